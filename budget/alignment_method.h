@@ -1,0 +1,26 @@
+#pragma once
+// The three alignment methods of Chart 3-1 and their optional aiding inputs
+// (Charts 4-1, 4-2: known latitude, known |g|, known Omega, known mirror zenith angle).
+#include <string>
+
+#include "models/earth.h"
+
+namespace isu {
+
+enum class Method { kLevel, kGyrocompass, kMirror };
+
+const char* method_name(Method m);  // "level", "gyrocompass", "mirror"
+Method parse_method(const std::string& name, const std::string& field);
+
+struct AlignmentAids {
+  bool known_latitude = false;  // gyrocompass: W.U = sin(latitude) instead of the measured value
+  bool known_gravity = false;   // level, gyrocompass: U = g_meas / |g|_survey (not normalised)
+  bool known_earth_rate = false;  // gyrocompass: W = w_meas / Omega_survey (not normalised)
+  bool known_zenith = false;    // level: M1.U = cos(zenith of mirror 1) from the autocollimator
+};
+
+// "latitude,g,omega,zenith" (any subset; "none" for none).
+AlignmentAids parse_aids(const std::string& list, const std::string& field);
+std::string aids_to_string(const AlignmentAids& aids);
+
+}  // namespace isu

@@ -1,0 +1,206 @@
+#include "budget/budget.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+using Vec18 = Eigen::Matrix<double, 18, 1>;
+
+std::string display(double si, const TermInfo& info) {
+  char buf[64];
+  if (std::string(info.display_unit) == "1") std::snprintf(buf, sizeof buf, "%.4g", si);
+  else std::snprintf(buf, sizeof buf, "%.4g %s", si / info.display_unit_si, info.display_unit);
+  return buf;
+}
+
+std::string display_arcsec(double rad) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g arcsec", rad / unit::kArcsec);
+  return buf;
+}
+
+Vec18 stack(const Jacobian9& dT, const Jacobian9& dTTt, const Eigen::VectorXd& column) {
+  Vec18 v;
+  v.head<9>() = dT * column;
+  v.tail<9>() = dTTt * column;
+  return v;
+}
+
+// Inputs of the calibration-error blocks: every coefficient (through the component
+// errors) and, for level alignment, the mirror azimuth; for mirror alignment the four
+// autocollimator angles. `bounds` selects bounds instead of one-sigmas.
+std::vector<PropagationInput> calibration_inputs(const BudgetRequest& req, const BudgetResult& r, bool bounds) {
+  std::vector<PropagationInput> in;
+  const InstrumentSpec& spec = req.spec;
+  const auto& s = r.sensitivity;
+  if (r.method == Method::kMirror) {
+    const char* names[4] = {"autocollimator.alpha1", "autocollimator.theta1", "autocollimator.alpha2", "autocollimator.theta2"};
+    for (int k = 0; k < 4; ++k) {
+      PropagationInput p;
+      p.name = names[k];
+      const bool az = k % 2 == 0;
+      p.size = bounds ? (az ? spec.autocollimator_azimuth_bound() : spec.autocollimator_zenith_bound())
+                      : (az ? spec.autocollimator_azimuth_sigma_rad : spec.autocollimator_zenith_sigma_rad);
+      p.display = display_arcsec(p.size);
+      p.J = stack(s.J_dT_dx, s.J_dTTt_dx, Eigen::Vector4d::Unit(k));
+      in.push_back(p);
+    }
+    return in;
+  }
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    PropagationInput p;
+    p.name = coefficient_name(i);
+    p.size = bounds ? spec.effective_bound(i) : spec.one_sigma[i];
+    p.display = display(p.size, coefficient_info(i));
+    p.J = stack(s.J_dT_dx, s.J_dTTt_dx, r.components.J_x_dcoef.col(i));
+    in.push_back(p);
+  }
+  if (r.method == Method::kLevel) {
+    PropagationInput p;
+    p.name = "autocollimator.azimuth";
+    p.size = bounds ? spec.autocollimator_azimuth_bound() : spec.autocollimator_azimuth_sigma_rad;
+    p.display = display_arcsec(p.size);
+    p.J.head<9>() = s.J_dT_dalpha;
+    p.J.tail<9>() = s.J_dTTt_dalpha;
+    in.push_back(p);
+  }
+  return in;
+}
+
+Eigen::MatrixXd calibration_covariance(const BudgetRequest& req, const std::vector<PropagationInput>& inputs, Method m) {
+  if (m == Method::kMirror || req.spec.correlations.empty()) return {};
+  const int n = int(inputs.size());
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
+  cov.topLeftCorner(kCoefficientCount, kCoefficientCount) = req.spec.coefficient_covariance();
+  for (int i = kCoefficientCount; i < n; ++i) cov(i, i) = inputs[std::size_t(i)].size * inputs[std::size_t(i)].size;
+  return cov;
+}
+
+std::vector<PropagationInput> quantization_inputs(const BudgetRequest& req, const BudgetResult& r, double dt_s) {
+  std::vector<PropagationInput> in;
+  const auto& s = r.sensitivity;
+  for (int k = 0; k < 6; ++k) {
+    const bool gyro = k < 3;
+    if (r.method == Method::kLevel && gyro) continue;
+    PropagationInput p;
+    p.name = std::string(gyro ? "gyro" : "accelerometer") + std::to_string(k % 3 + 1) + ".quantization";
+    const double pulses = gyro ? req.spec.gyro_quantization_pulses : req.spec.accel_quantization_pulses;
+    p.size = pulses / dt_s;  // pulse-rate error bound, pulses/s
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4g pulse in %.4g s", pulses, dt_s);
+    p.display = buf;
+    p.J = stack(s.J_dT_dx, s.J_dTTt_dx, r.components.J_x_dpulse_rate.col(k));
+    in.push_back(p);
+  }
+  return in;
+}
+
+ComponentErrors component_errors(const Eigen::MatrixXd& J_x_in, const Eigen::VectorXd& sizes, bool worst,
+                                 const Eigen::MatrixXd& covariance) {
+  ComponentErrors c;
+  Eigen::VectorXd v(6);
+  if (worst) {
+    v = J_x_in.cwiseAbs() * sizes;
+  } else {
+    const Eigen::MatrixXd cov = covariance.size() ? covariance : Eigen::MatrixXd(sizes.array().square().matrix().asDiagonal());
+    v = (J_x_in * cov * J_x_in.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+  }
+  c.g = v.head<3>();
+  c.w = v.tail<3>();
+  return c;
+}
+
+LinearizationCheck linearization_check(const BudgetResult& r, const ComponentErrors& bounds, double alpha_bound) {
+  const int n = r.geometry.input_count();
+  Eigen::VectorXd b(n);
+  if (n == 4) b = bounds.mirror_rad;
+  else b << bounds.g, bounds.w;
+  if (r.method == Method::kLevel) b.tail<3>().setZero();
+  const bool use_alpha = r.method == Method::kLevel && alpha_bound > 0.0;
+  const int bits = n + (use_alpha ? 1 : 0);
+  LinearizationCheck best;
+  best.x = Eigen::VectorXd::Zero(n);
+  for (int pattern = 0; pattern < (1 << bits); ++pattern) {
+    Eigen::VectorXd x(n);
+    for (int k = 0; k < n; ++k) x[k] = (pattern >> k & 1) ? -b[k] : b[k];
+    const double da = use_alpha ? ((pattern >> n & 1) ? -alpha_bound : alpha_bound) : 0.0;
+    Eigen::Matrix<double, 9, 1> v = r.sensitivity.J_dTTt_dx * x + r.sensitivity.J_dTTt_dalpha * da;
+    Mat3 m;
+    for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = v[i];
+    const double lin = total_rotation(m);
+    if (lin > best.linear_total_rotation_rad || pattern == 0) {
+      best.linear_total_rotation_rad = lin;
+      best.x = x;
+      best.dalpha_rad = da;
+    }
+  }
+  best.exact_total_rotation_rad =
+      exact_rotation_angle(r.geometry.T_true, computed_alignment(r.geometry, best.x, best.dalpha_rad));
+  return best;
+}
+
+}  // namespace
+
+BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
+  BudgetResult r;
+  r.orientation = orientation;
+  r.method = method;
+  r.latitude_deg = req.earth.latitude_rad / unit::kDeg;
+  r.geometry = make_alignment_geometry(method, orientation.T_earth_from_body, req.earth, req.aids,
+                                       req.spec.mirror1_body, req.spec.mirror2_body);
+  r.sensitivity = alignment_sensitivity(r.geometry);
+  r.components = component_sensitivity(req.spec, orientation.T_earth_from_body, req.earth);
+
+  for (bool bounds : {false, true}) {
+    const auto inputs = calibration_inputs(req, r, bounds);
+    const Eigen::MatrixXd cov = bounds ? Eigen::MatrixXd() : calibration_covariance(req, inputs, method);
+    ErrorBlock block = bounds ? propagate_worst_case(inputs) : propagate_one_sigma(inputs, cov);
+    ComponentErrors comps;
+    if (method == Method::kMirror) {
+      for (int k = 0; k < 4; ++k) comps.mirror_rad[k] = inputs[std::size_t(k)].size;
+    }
+    {
+      Eigen::VectorXd sizes(kCoefficientCount);
+      for (int i = 0; i < kCoefficientCount; ++i) sizes[i] = bounds ? req.spec.effective_bound(i) : req.spec.one_sigma[i];
+      const Eigen::MatrixXd ccov = (!bounds && !req.spec.correlations.empty()) ? req.spec.coefficient_covariance() : Eigen::MatrixXd();
+      const ComponentErrors c = component_errors(r.components.J_x_dcoef, sizes, bounds, ccov);
+      comps.g = c.g;
+      comps.w = c.w;
+      if (method == Method::kLevel) comps.w.setZero();  // level alignment uses no gyro
+    }
+    if (bounds) {
+      r.worst_case = block;
+      r.worst_case_components = comps;
+    } else {
+      r.one_sigma = block;
+      r.one_sigma_components = comps;
+    }
+  }
+  if (req.dt_s) {
+    const auto inputs = quantization_inputs(req, r, *req.dt_s);
+    r.quantization = propagate_worst_case(inputs);
+    Eigen::VectorXd sizes(6);
+    sizes << Eigen::Vector3d::Constant(req.spec.gyro_quantization_pulses / *req.dt_s),
+        Eigen::Vector3d::Constant(req.spec.accel_quantization_pulses / *req.dt_s);
+    r.quantization_components = component_errors(r.components.J_x_dpulse_rate, sizes, true, {});
+    if (method == Method::kLevel) r.quantization_components.w.setZero();
+    if (method == Method::kMirror) r.quantization.reset();  // mirror alignment reads no inertial instrument
+  }
+  const double alpha_bound = method == Method::kLevel ? req.spec.autocollimator_azimuth_bound() : 0.0;
+  r.check = linearization_check(r, r.worst_case_components, alpha_bound);
+  return r;
+}
+
+std::vector<BudgetResult> run_budget(const BudgetRequest& request) {
+  std::vector<BudgetResult> out;
+  out.reserve(request.orientations.size() * request.methods.size());
+  for (const auto& o : request.orientations)
+    for (Method m : request.methods) out.push_back(run_budget_case(request, o, m));
+  return out;
+}
+
+}  // namespace isu

@@ -1,0 +1,134 @@
+#include "budget/budget_json.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+nlohmann::json mat(const Mat3& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) j.push_back({m(i, 0), m(i, 1), m(i, 2)});
+  return j;
+}
+
+nlohmann::json rows(const Jacobian9& J) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < J.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int k = 0; k < J.cols(); ++k) row.push_back(J(i, k));
+    j.push_back(row);
+  }
+  return j;
+}
+
+nlohmann::json vec(const Eigen::VectorXd& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) j.push_back(v[i]);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json error_block_to_json(const ErrorBlock& b, const ComponentErrors& c, Method method) {
+  nlohmann::json j;
+  j["dT"] = mat(b.dT);
+  j["dTTt"] = mat(b.dTTt);
+  j["cone_angles_rad"] = {{"up", b.cone.up}, {"east", b.cone.east}, {"north", b.cone.north}};
+  j["total_rotation_rad"] = b.total;
+  const double as = unit::kArcsec;
+  j["cone_angles_arcsec"] = {{"up", b.cone.up / as}, {"east", b.cone.east / as}, {"north", b.cone.north / as}};
+  j["total_rotation_arcsec"] = b.total / as;
+  j["component_sigma"] = {{"g", vec(c.g)}, {"w", vec(c.w)}};
+  if (method == Method::kMirror) j["component_sigma"]["mirror_rad"] = vec(c.mirror_rad);
+  nlohmann::json contributors = nlohmann::json::array();
+  for (const auto& s : b.contributors) {
+    contributors.push_back({{"name", s.name},
+                            {"size", s.display},
+                            {"share",
+                             {{"dTTt_12", s.dTTt_12},
+                              {"dTTt_13", s.dTTt_13},
+                              {"dTTt_23", s.dTTt_23},
+                              {"up", s.up},
+                              {"east", s.east},
+                              {"north", s.north},
+                              {"total", s.total}}}});
+  }
+  j["contributors"] = contributors;
+  if (b.correlation_share_total != 0.0) j["correlation_share_total"] = b.correlation_share_total;
+  return j;
+}
+
+nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<BudgetResult>& results) {
+  nlohmann::json j;
+  j["schema"] = "isu.budget/1";
+  nlohmann::json inputs;
+  inputs["spec"] = spec_to_json(req.spec);
+  inputs["latitude_deg"] = req.earth.latitude_rad / unit::kDeg;
+  inputs["gravity_m_s2"] = req.earth.gravity_m_s2;
+  inputs["earth_rate_deg_h"] = req.earth.earth_rate_rad_s / unit::kDegPerHour;
+  inputs["aids"] = aids_to_string(req.aids);
+  if (req.dt_s) inputs["dt_min"] = *req.dt_s / unit::kMinute;
+  nlohmann::json methods = nlohmann::json::array(), orientations = nlohmann::json::array();
+  for (Method m : req.methods) methods.push_back(method_name(m));
+  for (const auto& o : req.orientations) orientations.push_back({{"name", o.name}, {"T", mat(o.T_earth_from_body)}});
+  inputs["methods"] = methods;
+  inputs["orientations"] = orientations;
+  const auto defaulted = req.spec.defaulted_bounds();
+  inputs["bound_defaults"] = {{"rule", "a coefficient with no bound in the spec uses 3 x its one-sigma"},
+                              {"coefficients", defaulted}};
+  inputs["conventions"] = {
+      {"T", "T maps body to earth components; rows U, E, N"},
+      {"sensitivity_rows", "row 3i+j is element (i, j), 0-based, row-major"},
+      {"error", "component error = estimate - truth; coefficient error = calibrated - true"},
+      {"one_sigma", "root of the expected square; cone angles and total rotation are rms values"},
+      {"worst_case", "sum of |sensitivity| x bound; cone angles and total rotation from the element bounds"}};
+  j["inputs"] = inputs;
+
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : results) {
+    nlohmann::json e;
+    e["orientation"] = r.orientation.name;
+    e["method"] = method_name(r.method);
+    e["latitude_deg"] = r.latitude_deg;
+    e["T"] = mat(r.orientation.T_earth_from_body);
+    nlohmann::json sens;
+    sens["inputs"] = alignment_input_names(r.method);
+    sens["dT"] = rows(r.sensitivity.J_dT_dx);
+    sens["dTTt"] = rows(r.sensitivity.J_dTTt_dx);
+    if (r.method == Method::kLevel) {
+      sens["dT_dalpha"] = vec(r.sensitivity.J_dT_dalpha);
+      sens["dTTt_dalpha"] = vec(r.sensitivity.J_dTTt_dalpha);
+      e["mirror_azimuth_deg"] = r.geometry.alpha_rad / unit::kDeg;
+    }
+    if (r.method == Method::kMirror) {
+      Eigen::Vector4d deg = r.geometry.mirror_angles / unit::kDeg;
+      e["mirror_angles_deg"] = {{"alpha1", deg[0]}, {"theta1", deg[1]}, {"alpha2", deg[2]}, {"theta2", deg[3]}};
+    }
+    e["sensitivity"] = sens;
+    e["one_sigma"] = error_block_to_json(r.one_sigma, r.one_sigma_components, r.method);
+    e["worst_case"] = error_block_to_json(r.worst_case, r.worst_case_components, r.method);
+    if (r.quantization) e["quantization"] = error_block_to_json(*r.quantization, r.quantization_components, r.method);
+    e["linearization_check"] = {{"x", vec(r.check.x)},
+                                {"dalpha_rad", r.check.dalpha_rad},
+                                {"linear_total_rotation_rad", r.check.linear_total_rotation_rad},
+                                {"exact_total_rotation_rad", r.check.exact_total_rotation_rad}};
+    out.push_back(e);
+  }
+  j["results"] = out;
+  return j;
+}
+
+void require_finite(const nlohmann::json& j, const std::string& path) {
+  if (j.is_number_float()) {
+    if (!std::isfinite(j.get<double>())) throw std::runtime_error("refusing to write a non-finite number at " + (path.empty() ? "/" : path));
+  } else if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) require_finite(v, path + "/" + k);
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) require_finite(j[i], path + "/" + std::to_string(i));
+  }
+}
+
+}  // namespace isu

@@ -1,0 +1,47 @@
+#pragma once
+// Section 4.3 and Section 6: from the statistics (or bounds) of independent inputs to
+// the statistics (or bounds) of the 18 outputs dT (9) and dT T^t (9).
+//   one-sigma:  Sigma_out = J Sigma_in J^t          (correlated inputs allowed)
+//   worst case: bound_out = sum_i |J_i| bound_i     (each input at its bound, worst signs)
+// and each input's share of each output (variance share, or share of the bound sum).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "budget/error_measures.h"
+
+namespace isu {
+
+// One input of the propagation: its name and its column of the 18 x 1 Jacobian
+// (rows 0..8 dT, 9..17 dT T^t, row-major), its one-sigma or bound (in display units too).
+struct PropagationInput {
+  std::string name;
+  Eigen::Matrix<double, 18, 1> J;
+  double size = 0.0;  // one-sigma or bound, SI
+  std::string display;  // the input's size with its unit, for the JSON
+};
+
+// The shares reported per contributor: of the three rotation components, the cone
+// angles and the total rotation.
+struct ContributorShare {
+  std::string name;
+  std::string display;
+  double dTTt_12 = 0, dTTt_13 = 0, dTTt_23 = 0, up = 0, east = 0, north = 0, total = 0;
+};
+
+struct ErrorBlock {
+  Mat3 dT = Mat3::Zero();    // per element: one-sigma (rms) or bound
+  Mat3 dTTt = Mat3::Zero();
+  ConeAngles cone;
+  double total = 0.0;
+  std::vector<ContributorShare> contributors;  // sorted by share of the total, largest first
+  double correlation_share_total = 0.0;         // one-sigma with correlated inputs: the part not attributable
+};
+
+// One-sigma block. `covariance` is over the inputs (size n x n); pass an empty matrix
+// for independent inputs with one-sigma `size`.
+ErrorBlock propagate_one_sigma(const std::vector<PropagationInput>& inputs, const Eigen::MatrixXd& covariance);
+ErrorBlock propagate_worst_case(const std::vector<PropagationInput>& inputs);
+
+}  // namespace isu

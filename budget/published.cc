@@ -1,0 +1,234 @@
+#include "budget/published.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "budget/budget.h"
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+struct CaseKey {
+  std::string orientation;
+  Method method;
+  bool operator<(const CaseKey& o) const {
+    return orientation != o.orientation ? orientation < o.orientation : int(method) < int(o.method);
+  }
+};
+
+// The source's conditions, computed once per orientation and method.
+const BudgetResult& source_case(const std::string& orientation, Method method, const std::string& where) {
+  static std::map<CaseKey, BudgetResult> cache;
+  const CaseKey key{orientation, method};
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  BudgetRequest req;
+  req.spec = default_instrument_spec();
+  req.earth = Earth::source_default();
+  req.dt_s = unit::kMinute;  // quantization for a data time of one minute
+  int number = 0;
+  for (int c = 1; c <= 4; ++c)
+    if (orientation == "case" + std::to_string(c)) number = c;
+  if (number == 0) throw InputError(where + ".orientation", "unknown \"" + orientation + "\"; allowed: case1..case4");
+  const Orientation o = nominal_case(number, req.earth.latitude_rad);
+  return cache.emplace(key, run_budget_case(req, o, method)).first->second;
+}
+
+// The normalised unit in which the source states each coefficient error (Chart 6-7):
+// E1 = dR/W = dB g/W = dC g^2/W, E2 = d(1/dtheta)/(1/dtheta) = d(G.B) = dQ W,
+// E3 = dD1/D1 = d(A.B) = dD2 g = dD3 g^2, E4 = dD0/g. Returns the group and the SI
+// size of one unit of it for the coefficient.
+std::pair<std::string, double> source_unit(int flat) {
+  const Earth e = Earth::source_default();
+  const double W = e.earth_rate_rad_s, g = e.gravity_m_s2;
+  const TermInfo& info = coefficient_info(flat);
+  const std::string group = info.group, name = info.name;
+  if (flat < kInstrumentsPerKind * kGyroTermCount) {
+    if (group == "bias") return {"E1", W};
+    if (group == "unbalance") return {"E1", W / g};
+    if (group == "compliance") return {"E1", W / (g * g)};
+    if (group == "scale_factor" || group == "misalignment") return {"E2", 1.0};
+    return {"E2", 1.0 / W};  // dynamic
+  }
+  if (group == "bias") return {"E4", g};
+  if (group == "second_order") return {"E3", 1.0 / g};
+  if (group == "third_order") return {"E3", 1.0 / (g * g)};
+  return {"E3", 1.0};
+}
+
+// Which coefficients the source's worst-case sums include: it leaves out C_IO and Q_IS.
+bool in_source_worst_case(int flat) {
+  const std::string name = coefficient_info(flat).name;
+  return !(flat < kInstrumentsPerKind * kGyroTermCount && (name == "compliance_IO" || name == "dynamic_IS"));
+}
+
+int component_index(const std::string& c, const std::string& where) {
+  static const std::vector<std::string> names = {"g1", "g2", "g3", "w1", "w2", "w3"};
+  const auto it = std::find(names.begin(), names.end(), c);
+  if (it == names.end()) throw InputError(where, "unknown component \"" + c + "\"; allowed: g1, g2, g3, w1, w2, w3");
+  return int(it - names.begin());
+}
+
+int element_row(const JsonObject& q, const std::string& matrix) {
+  const int row = int(q.get_number("row")), col = int(q.get_number("col"));
+  if (row < 1 || row > 3 || col < 1 || col > 3) throw InputError(q.path("row"), "row and col are 1-based, 1..3");
+  return (matrix == "dTTt" ? 9 : 0) + 3 * (row - 1) + (col - 1);
+}
+
+std::string matrix_of(const JsonObject& q) {
+  const std::string m = q.get_string("matrix");
+  if (m != "dT" && m != "dTTt") throw InputError(q.path("matrix"), "unknown matrix \"" + m + "\"; allowed: dT, dTTt");
+  return m;
+}
+
+Eigen::Matrix<double, 18, Eigen::Dynamic> stacked_alignment(const BudgetResult& r) {
+  Eigen::Matrix<double, 18, Eigen::Dynamic> J(18, r.sensitivity.J_dT_dx.cols());
+  J.topRows<9>() = r.sensitivity.J_dT_dx;
+  J.bottomRows<9>() = r.sensitivity.J_dTTt_dx;
+  return J;
+}
+
+}  // namespace
+
+std::vector<PublishedRecord> load_published(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw InputError("--published", "\"" + dir + "\" is not a directory");
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  std::vector<PublishedRecord> out;
+  for (const auto& f : files) {
+    const nlohmann::json j = read_json_file(f.string(), "--published");
+    const JsonObject root(j, f.string());
+    root.allow_only({"comment", "source", "records"});
+    const auto& recs = root.raw("records");
+    if (!recs.is_array()) throw InputError(root.path("records"), "expected an array of records");
+    for (std::size_t i = 0; i < recs.size(); ++i) {
+      const JsonObject r(recs[i], f.string() + ": records[" + std::to_string(i) + "]");
+      r.allow_only({"id", "chart", "quantity", "printed", "printed_text", "tolerance", "status", "reason", "note"});
+      PublishedRecord rec;
+      rec.file = f.filename().string();
+      rec.id = r.get_string("id");
+      rec.chart = r.get_string("chart");
+      rec.quantity = r.raw("quantity");
+      rec.printed = r.get_number("printed");
+      rec.printed_text = r.has("printed_text") ? r.get_string("printed_text") : "";
+      rec.tolerance = r.get_number("tolerance");
+      if (rec.tolerance < 0) throw InputError(r.path("tolerance"), "must not be negative");
+      rec.status = r.get_string("status");
+      if (rec.status != "reproduces" && rec.status != "known-discrepancy")
+        throw InputError(r.path("status"), "\"" + rec.status + "\"; allowed: reproduces, known-discrepancy");
+      if (rec.status == "known-discrepancy") rec.reason = r.get_string("reason");
+      else if (r.has("reason")) rec.reason = r.get_string("reason");
+      out.push_back(rec);
+    }
+  }
+  return out;
+}
+
+double evaluate_published_quantity(const nlohmann::json& quantity, const std::string& where) {
+  const JsonObject q(quantity, where + ": quantity");
+  const std::string kind = q.get_string("kind");
+  const double as = unit::kArcsec;
+  if (kind == "T") {
+    q.allow_only({"kind", "orientation", "row", "col"});
+    const auto& r = source_case(q.get_string("orientation"), Method::kLevel, q.path("orientation"));
+    const int e = element_row(q, "dT");
+    return r.orientation.T_earth_from_body(e / 3, e % 3);
+  }
+  if (kind == "sensitivity") {
+    q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "input"});
+    const Method m = parse_method(q.get_string("method"), q.path("method"));
+    const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+    const int e = element_row(q, matrix_of(q));
+    return stacked_alignment(r)(e, component_index(q.get_string("input"), q.path("input")));
+  }
+  if (kind == "component_sigma") {
+    q.allow_only({"kind", "orientation", "component"});
+    const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+    const int c = component_index(q.get_string("component"), q.path("component"));
+    return c < 3 ? r.one_sigma_components.g[c] : r.one_sigma_components.w[c - 3];
+  }
+  if (kind == "one_sigma") {
+    q.allow_only({"kind", "orientation", "method", "matrix", "row", "col"});
+    const Method m = parse_method(q.get_string("method"), q.path("method"));
+    const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+    const std::string matrix = matrix_of(q);
+    const int e = element_row(q, matrix) % 9;
+    return (matrix == "dT" ? r.one_sigma.dT : r.one_sigma.dTTt)(e / 3, e % 3);
+  }
+  if (kind == "error_coefficient") {
+    q.allow_only({"kind", "orientation", "component", "coefficient"});
+    const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+    const int c = component_index(q.get_string("component"), q.path("component"));
+    const int flat = coefficient_index(q.get_string("coefficient"));
+    if (flat < 0) throw InputError(q.path("coefficient"), "unknown coefficient \"" + q.get_string("coefficient") + "\"");
+    return r.components.J_x_dcoef(c, flat) * source_unit(flat).second;
+  }
+  if (kind == "worst_coefficient") {
+    q.allow_only({"kind", "orientation", "group", "component", "method", "matrix", "row", "col"});
+    const std::string group = q.get_string("group");
+    if (group != "E1" && group != "E2" && group != "E3" && group != "E4")
+      throw InputError(q.path("group"), "\"" + group + "\"; allowed: E1, E2, E3, E4");
+    const bool component = q.has("component");
+    const Method m = component ? Method::kGyrocompass : parse_method(q.get_string("method"), q.path("method"));
+    const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+    double sum = 0.0;
+    for (int i = 0; i < kCoefficientCount; ++i) {
+      const auto [g, size] = source_unit(i);
+      if (g != group || !in_source_worst_case(i)) continue;
+      double j;
+      if (component) {
+        j = r.components.J_x_dcoef(component_index(q.get_string("component"), q.path("component")), i);
+      } else {
+        const int e = element_row(q, matrix_of(q));
+        j = (stacked_alignment(r) * r.components.J_x_dcoef.col(i))[e];
+      }
+      sum += std::abs(j) * size;
+    }
+    return sum;
+  }
+  if (kind == "quantization_component") {
+    q.allow_only({"kind", "component"});
+    const auto& r = source_case("case1", Method::kGyrocompass, q.path("component"));
+    const std::string c = q.get_string("component");
+    if (c == "w") return r.quantization_components.w.maxCoeff();
+    if (c == "g") return r.quantization_components.g.maxCoeff();
+    throw InputError(q.path("component"), "\"" + c + "\"; allowed: g, w");
+  }
+  if (kind == "quantization_alignment") {
+    q.allow_only({"kind", "orientation", "method", "measure"});
+    const Method m = parse_method(q.get_string("method"), q.path("method"));
+    const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+    const ErrorBlock& b = *r.quantization;  // data time one minute: value x dt in arcsec min
+    const std::string measure = q.get_string("measure");
+    if (measure == "azimuth") return b.dTTt(1, 2) / as;
+    if (measure == "up_cone") return b.cone.up / as;
+    if (measure == "total") return b.total / as;
+    throw InputError(q.path("measure"), "\"" + measure + "\"; allowed: azimuth, up_cone, total");
+  }
+  throw InputError(q.path("kind"), "unknown kind \"" + kind + "\"; allowed: T, sensitivity, component_sigma, one_sigma, "
+                                   "error_coefficient, worst_coefficient, quantization_component, quantization_alignment");
+}
+
+std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records) {
+  std::vector<VerifyOutcome> out;
+  for (const auto& rec : records) {
+    VerifyOutcome o;
+    o.record = rec;
+    o.ours = evaluate_published_quantity(rec.quantity, rec.file + ": " + rec.id);
+    o.difference = o.ours - rec.printed;
+    o.within = std::abs(o.difference) <= rec.tolerance;
+    o.ok = (rec.status == "reproduces") == o.within;
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace isu

@@ -1,0 +1,42 @@
+#pragma once
+// The source's published numbers (cases/published/*.json) and their recomputation.
+// Each record: id, chart, quantity (what to compute, docs/published-numbers.md), printed
+// (the value as printed, reconstructed where the OCR garbled it), printed_text, tolerance
+// (absolute), status "reproduces" or "known-discrepancy" (with reason).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace isu {
+
+struct PublishedRecord {
+  std::string file;
+  std::string id;
+  std::string chart;
+  nlohmann::json quantity;
+  double printed = 0.0;
+  std::string printed_text;
+  double tolerance = 0.0;
+  std::string status;  // "reproduces" or "known-discrepancy"
+  std::string reason;
+};
+
+struct VerifyOutcome {
+  PublishedRecord record;
+  double ours = 0.0;
+  double difference = 0.0;  // ours - printed
+  bool within = false;      // |difference| <= tolerance
+  bool ok = false;          // reproduces and within, or known-discrepancy and outside
+};
+
+// Reads every *.json in `dir` (each {"records": [...]}), strictly.
+std::vector<PublishedRecord> load_published(const std::string& dir);
+
+// Recomputes one quantity with the source's conditions (Chart 6-10 spec, latitude 45 deg,
+// Omega 15 deg/h). Throws InputError naming the record's field for a malformed quantity.
+double evaluate_published_quantity(const nlohmann::json& quantity, const std::string& where);
+
+std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records);
+
+}  // namespace isu

@@ -1,0 +1,14 @@
+# The isu program: the command-line front end over isu::budget.
+add_library(isu_cli STATIC
+  args.cc
+  atomic_write.cc
+  budget_request_args.cc
+  budget_table.cc
+  budget_command.cc
+  verify_command.cc
+)
+target_link_libraries(isu_cli PUBLIC isu::budget PRIVATE isu_warnings)
+target_compile_definitions(isu_cli PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(isu main.cc)
+target_link_libraries(isu PRIVATE isu_cli isu_warnings)

@@ -1,0 +1,67 @@
+#include "cli/budget_request_args.h"
+
+#include "models/input_error.h"
+#include "models/units.h"
+
+namespace isu {
+
+const std::vector<std::string>& budget_valued_options() {
+  static const std::vector<std::string> v = {"spec", "orientation", "latitude", "method", "dt", "set",
+                                             "out", "earth-rate", "gravity", "aids"};
+  return v;
+}
+
+namespace {
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const auto c = s.find(',', start);
+    out.push_back(s.substr(start, c == std::string::npos ? std::string::npos : c - start));
+    if (c == std::string::npos) break;
+    start = c + 1;
+  }
+  return out;
+}
+}  // namespace
+
+BudgetRequest budget_request_from_args(const Args& args) {
+  BudgetRequest req;
+  req.spec = args.has("spec") ? load_instrument_spec(args.value("spec")) : default_instrument_spec();
+  for (const auto& s : args.values("set")) apply_override(req.spec, s);
+
+  req.earth = Earth::source_default();
+  if (args.has("latitude")) req.earth.latitude_rad = parse_number(args.value("latitude"), "--latitude") * unit::kDeg;
+  if (args.has("earth-rate"))
+    req.earth.earth_rate_rad_s = parse_quantity(args.value("earth-rate"), dim::kAngularRate, "--earth-rate", "15.041 deg/h");
+  if (args.has("gravity"))
+    req.earth.gravity_m_s2 = parse_quantity(args.value("gravity"), dim::kAcceleration, "--gravity", "9.80665 m/s^2, 1 g");
+  validate(req.earth, "--latitude/--earth-rate/--gravity");
+  if (args.has("aids")) req.aids = parse_aids(args.value("aids"), "--aids");
+
+  const std::string method = args.value_or("method", "level,gyrocompass");
+  for (const auto& m : split_commas(method)) {
+    if (m == "all") {
+      req.methods = {Method::kLevel, Method::kGyrocompass, Method::kMirror};
+      break;
+    }
+    req.methods.push_back(parse_method(m, "--method"));
+  }
+
+  std::vector<std::string> orientations;
+  for (const auto& o : args.values("orientation"))
+    for (const auto& item : split_commas(o)) orientations.push_back(item);
+  if (orientations.empty() || (orientations.size() == 1 && orientations[0] == "all"))
+    orientations = {"case1", "case2", "case3", "case4"};
+  for (const auto& o : orientations) req.orientations.push_back(parse_orientation_argument(o, req.earth.latitude_rad));
+
+  if (args.has("dt")) {
+    const double dt_min = parse_number(args.value("dt"), "--dt");
+    if (!(dt_min > 0.0) || dt_min > 1e6)
+      throw InputError("--dt", "\"" + args.value("dt") + "\" minutes is out of range; allowed: a data time above 0 and at most 1e6 minutes");
+    req.dt_s = dt_min * unit::kMinute;
+  }
+  return req;
+}
+
+}  // namespace isu

@@ -1,0 +1,9 @@
+#pragma once
+// The isu subcommands. Each returns the process exit status; bad input is thrown as
+// InputError (status 2) and geometry trouble as GeometryError (status 3) to main.
+namespace isu {
+
+int budget_command(int argc, char** argv);
+int verify_command(int argc, char** argv);
+
+}  // namespace isu

@@ -1,0 +1,49 @@
+// isu: error budgets for the laboratory calibration and alignment of strapdown
+// inertial sensing units. `isu help` lists the commands.
+#include <cstring>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "models/input_error.h"
+
+namespace {
+
+void print_help(std::ostream& os) {
+  os << "isu: alignment error budgets for strapdown inertial sensing units\n\n"
+        "usage:\n"
+        "  isu budget [--spec FILE] [--orientation case1|case2|case3|case4|all|FILE[,...]] [--latitude DEG]\n"
+        "             [--method level|gyrocompass|mirror|all[,...]] [--dt MINUTES] [--set KEY=VALUE]...\n"
+        "             [--earth-rate VALUE] [--gravity VALUE] [--aids latitude,g,omega,zenith|none]\n"
+        "             [--out FILE|-] [--quiet]\n"
+        "      With no options: the source's Chart 6-10 one-sigmas, all four orientation cases, level and\n"
+        "      gyrocompass alignment at latitude 45 deg; a table on the terminal. --out writes the JSON budget.\n"
+        "  isu verify [--published DIR] [--quiet]\n"
+        "      Recomputes every published number in DIR (default cases/published) and compares.\n"
+        "  isu help | --help\n\n"
+        "exit status: 0 success, 1 verification failed, 2 bad input, 3 singular geometry, 4 internal error\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    print_help(std::cout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  try {
+    if (command == "budget") return isu::budget_command(argc, argv);
+    if (command == "verify") return isu::verify_command(argc, argv);
+    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, verify, help\n";
+    return 2;
+  } catch (const isu::InputError& e) {
+    std::cerr << "isu " << command << ": " << e.what() << "\n";
+    return 2;
+  } catch (const isu::GeometryError& e) {
+    std::cerr << "isu " << command << ": " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "isu " << command << ": error: " << e.what() << "\n";
+    return 4;
+  }
+}

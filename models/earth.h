@@ -1,0 +1,33 @@
+#pragma once
+// The earth frame and its two reference vectors, with the conventions of docs/conventions.md:
+//   E1 = U (up), E2 = E (east), E3 = N (north), right-handed (U x E = N).
+//   g points up (the reaction to gravity that accelerometers sense at rest).
+//   omega_E = Omega (sin(phi) U + cos(phi) N) at geodetic latitude phi.
+// The source writes lambda for the colatitude: cos(lambda) = sin(phi).
+#include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
+
+namespace isu {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+struct Earth {
+  double latitude_rad = 0.0;
+  double gravity_m_s2 = 0.0;
+  double earth_rate_rad_s = 0.0;
+
+  // The source's laboratory: latitude 45 deg, g = 1 standard g, Omega = 15 deg/h.
+  static Earth source_default();
+
+  Vec3 up_earth() const { return Vec3(1.0, 0.0, 0.0); }
+  // Unit vector along earth rate, W = omega_E / Omega, in earth components (U, E, N).
+  Vec3 earth_rate_unit_earth() const;
+  Vec3 gravity_earth() const { return gravity_m_s2 * up_earth(); }
+  Vec3 earth_rate_earth() const { return earth_rate_rad_s * earth_rate_unit_earth(); }
+};
+
+// Throws InputError when the latitude is outside [-90, 90] deg or g, Omega are not positive.
+void validate(const Earth& earth, const char* field);
+
+}  // namespace isu

@@ -1,0 +1,77 @@
+#pragma once
+// An instrument specification: for three gyros and three accelerometers, the
+// nominal (true) value, one-sigma and worst-case bound of every Chart 6-1
+// coefficient, the pulse weights and readout quantization, the mounting, and
+// the autocollimator and mirrors used by level and mirror alignment.
+// All values SI; JSON inputs carry their units (docs/instrument-spec.md).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "models/instrument_terms.h"
+#include "models/mounting.h"
+
+namespace isu {
+
+struct Correlation {
+  int a = 0, b = 0;  // flat coefficient indices
+  double rho = 0.0;
+};
+
+struct InstrumentSpec {
+  std::string name;
+  Mounting mounting = source_mounting();
+
+  double gyro_pulse_weight_rad = 0.0;        // angle per pulse
+  double gyro_quantization_pulses = 0.0;     // worst-case readout error, pulses
+  double accel_pulses_per_s_per_mps2 = 0.0;  // D1
+  double accel_quantization_pulses = 0.0;    // worst-case readout error, pulses
+
+  Eigen::VectorXd nominal = Eigen::VectorXd::Zero(kCoefficientCount);
+  Eigen::VectorXd one_sigma = Eigen::VectorXd::Zero(kCoefficientCount);
+  Eigen::VectorXd bound = Eigen::VectorXd::Zero(kCoefficientCount);
+  std::vector<bool> bound_given = std::vector<bool>(kCoefficientCount, false);
+  std::vector<Correlation> correlations;
+
+  // Autocollimator one-sigmas and bounds (mirror azimuth and zenith angles).
+  double autocollimator_azimuth_sigma_rad = 0.0;
+  double autocollimator_zenith_sigma_rad = 0.0;
+  double autocollimator_azimuth_bound_rad = 0.0;
+  double autocollimator_zenith_bound_rad = 0.0;
+  bool autocollimator_azimuth_bound_given = false;
+  bool autocollimator_zenith_bound_given = false;
+
+  // Mirror normals in body components (level alignment uses M1).
+  Vec3 mirror1_body = Vec3::UnitX();
+  Vec3 mirror2_body = Vec3::UnitY();
+
+  // The bound used for worst-case sums: the given bound, or three times the one-sigma.
+  double effective_bound(int flat_index) const;
+  double autocollimator_azimuth_bound() const;
+  double autocollimator_zenith_bound() const;
+  // Covariance of the coefficients (diagonal from the one-sigmas plus correlations).
+  Eigen::MatrixXd coefficient_covariance() const;
+  // Flat names of the coefficients whose bound defaulted to 3 sigma (and is non-zero).
+  std::vector<std::string> defaulted_bounds() const;
+};
+
+// The source's Chart 6-10 one-sigmas with its mounting, pulse weights and D0 = -0.1 g.
+InstrumentSpec default_instrument_spec();
+const std::string& default_instrument_spec_json();
+
+InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string& label);
+InstrumentSpec load_instrument_spec(const std::string& path);
+
+// --set KIND.TERM=VALUE, KIND.TERM.bound=VALUE, KIND.TERM.nominal=VALUE.
+// KIND is gyro, accelerometer (all three) or gyro1..3, accelerometer1..3; TERM a group
+// (bias, scale_factor, unbalance, compliance, dynamic, misalignment; for accelerometers
+// bias, scale_factor, second_order, third_order, misalignment) or a fine term name.
+// Also autocollimator.azimuth=VALUE and autocollimator.zenith=VALUE (with .bound).
+void apply_override(InstrumentSpec& spec, const std::string& assignment);
+
+// The spec as JSON, in the input format (display units), for the budget's "inputs".
+nlohmann::json spec_to_json(const InstrumentSpec& spec);
+
+}  // namespace isu

@@ -1,0 +1,150 @@
+#include "models/json_fields.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "models/input_error.h"
+
+namespace isu {
+
+nlohmann::json read_json_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(what, "cannot open file \"" + path + "\"");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return nlohmann::json::parse(buffer.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, std::string("malformed JSON: ") + e.what());
+  }
+}
+
+JsonObject::JsonObject(const nlohmann::json& j, std::string path) : j_(j), path_(std::move(path)) {
+  if (!j_.is_object()) throw InputError(path_, "expected a JSON object, got " + std::string(j_.type_name()));
+}
+
+std::string JsonObject::path(const std::string& key) const {
+  // The first segment (up to ": ") is the file; fields are joined with dots.
+  const auto colon = path_.find(": ");
+  if (colon == std::string::npos) return path_ + ": " + key;
+  return path_ + "." + key;
+}
+
+void JsonObject::allow_only(std::initializer_list<const char*> keys) const {
+  allow_only(std::vector<std::string>(keys.begin(), keys.end()));
+}
+
+void JsonObject::allow_only(const std::vector<std::string>& allowed) const {
+  for (const auto& [key, value] : j_.items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string msg = "unknown key \"" + key + "\"";
+    const std::string guess = did_you_mean(key, allowed);
+    if (!guess.empty()) msg += " (did you mean \"" + guess + "\"?)";
+    msg += "; allowed keys: ";
+    for (std::size_t i = 0; i < allowed.size(); ++i) msg += (i ? ", " : "") + allowed[i];
+    throw InputError(path_, msg);
+  }
+}
+
+const nlohmann::json& JsonObject::raw(const std::string& key) const {
+  if (!j_.contains(key)) throw InputError(path(key), "missing required field");
+  return j_.at(key);
+}
+
+JsonObject JsonObject::child(const std::string& key) const { return JsonObject(raw(key), path(key)); }
+
+std::string JsonObject::get_string(const std::string& key) const {
+  const auto& v = raw(key);
+  if (!v.is_string()) throw InputError(path(key), "expected a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+double JsonObject::get_number(const std::string& key) const {
+  const auto& v = raw(key);
+  if (!v.is_number()) throw InputError(path(key), "expected a number, got " + v.dump());
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) throw InputError(path(key), "expected a finite number");
+  return d;
+}
+
+std::vector<double> JsonObject::get_number_array(const std::string& key, std::size_t size) const {
+  const auto& v = raw(key);
+  if (!v.is_array() || v.size() != size)
+    throw InputError(path(key), "expected an array of " + std::to_string(size) + " numbers, got " + v.dump());
+  std::vector<double> out;
+  for (const auto& e : v) {
+    if (!e.is_number()) throw InputError(path(key), "expected numbers, got " + e.dump());
+    out.push_back(e.get<double>());
+  }
+  return out;
+}
+
+Eigen::Vector3d JsonObject::get_vector3(const std::string& key) const {
+  const auto v = get_number_array(key, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+Eigen::Matrix3d JsonObject::get_matrix3(const std::string& key) const {
+  const auto& v = raw(key);
+  if (!v.is_array() || v.size() != 3)
+    throw InputError(path(key), "expected a 3x3 matrix as three rows of three numbers, got " + v.dump());
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i) {
+    const auto& row = v[std::size_t(i)];
+    if (!row.is_array() || row.size() != 3)
+      throw InputError(path(key), "row " + std::to_string(i) + " must have three numbers, got " + row.dump());
+    for (int k = 0; k < 3; ++k) {
+      if (!row[std::size_t(k)].is_number())
+        throw InputError(path(key), "expected numbers, got " + row[std::size_t(k)].dump());
+      m(i, k) = row[std::size_t(k)].get<double>();
+    }
+  }
+  return m;
+}
+
+double JsonObject::get_quantity(const std::string& key, Dimension expected, std::string_view examples) const {
+  const auto& v = raw(key);
+  if (v.is_number()) {
+    // A bare JSON number is accepted only where no unit is needed, or for zero.
+    return parse_quantity(v.dump(), expected, path(key), examples);
+  }
+  if (!v.is_string())
+    throw InputError(path(key), "expected a quantity string with its unit (e.g. \"" + std::string(examples) +
+                                    "\"), got " + v.dump());
+  const double value = parse_quantity(v.get<std::string>(), expected, path(key), examples);
+  return value;
+}
+
+std::vector<std::string> JsonObject::keys() const {
+  std::vector<std::string> k;
+  for (const auto& [key, value] : j_.items()) k.push_back(key);
+  return k;
+}
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+      std::swap(prev, cur);
+    }
+    return prev[b.size()];
+  };
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+}  // namespace isu

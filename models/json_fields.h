@@ -1,0 +1,50 @@
+#pragma once
+// Strict reading of JSON inputs: every object says which keys it allows, every
+// value is checked for type, and every error names the file and the field path
+// (e.g. "spec.json: gyro.one_sigma.bias: ..."). Units are read through units.h.
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "models/units.h"
+
+namespace isu {
+
+// Reads and parses a JSON file; a missing file or a syntax error is an InputError
+// naming the file (and the byte position of a syntax error).
+nlohmann::json read_json_file(const std::string& path, const std::string& what);
+
+class JsonObject {
+ public:
+  // `path` is the label of this object: "file.json" or "file.json: gyro.one_sigma".
+  JsonObject(const nlohmann::json& j, std::string path);
+
+  bool has(const std::string& key) const { return j_.contains(key); }
+  std::string path(const std::string& key) const;
+  // Unknown keys are an error, with a did-you-mean suggestion.
+  void allow_only(std::initializer_list<const char*> keys) const;
+  void allow_only(const std::vector<std::string>& keys) const;
+
+  const nlohmann::json& raw(const std::string& key) const;
+  JsonObject child(const std::string& key) const;
+  std::string get_string(const std::string& key) const;
+  double get_number(const std::string& key) const;
+  std::vector<double> get_number_array(const std::string& key, std::size_t size) const;
+  Eigen::Matrix3d get_matrix3(const std::string& key) const;
+  Eigen::Vector3d get_vector3(const std::string& key) const;
+  // A string quantity with its unit ("0.1 deg/h"), converted to SI.
+  double get_quantity(const std::string& key, Dimension expected, std::string_view examples) const;
+  std::vector<std::string> keys() const;
+
+ private:
+  const nlohmann::json& j_;
+  std::string path_;
+};
+
+// The closest of `candidates` to `word` (edit distance), or "" when none is close.
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace isu

@@ -1,0 +1,36 @@
+#pragma once
+// Where the instruments sit in the body frame: each gyro's input (G), spin (S) and
+// output (O) axes, each accelerometer's input axis (A) and the two cross axes its
+// misalignment angles tilt toward, all in body components.
+//
+// The source's mounting, reconstructed from its error equations (docs/mounting.md):
+//   gyro 1: I = B1, S = B2, O = B3
+//   gyro 2: I = B2, S = B3, O = B1
+//   gyro 3: I = B3, S = B2, O = B1
+//   accelerometer k: A = B_k, cross axes the other two body axes in increasing order.
+#include <array>
+#include <string>
+
+#include "models/earth.h"
+
+namespace isu {
+
+struct GyroAxes {
+  Vec3 input, spin, output;
+};
+struct AccelAxes {
+  Vec3 input, cross1, cross2;
+};
+
+struct Mounting {
+  std::array<GyroAxes, 3> gyro;
+  std::array<AccelAxes, 3> accel;
+};
+
+Mounting source_mounting();
+
+// Each instrument's axes must be orthonormal (within 1e-6) and the three input axes
+// of each kind must span space (|det| >= 1e-3); throws InputError naming `field`.
+void validate(const Mounting& m, const std::string& field);
+
+}  // namespace isu

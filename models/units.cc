@@ -1,0 +1,225 @@
+#include "models/units.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <vector>
+
+#include "models/input_error.h"
+
+namespace isu {
+namespace {
+
+struct UnitDef {
+  const char* name;
+  double si;
+  Dimension dim;
+};
+
+// Longest names first where one is a prefix of another is not needed: names are
+// matched whole (the tokenizer cuts at operators and spaces).
+const std::vector<UnitDef>& unit_table() {
+  static const std::vector<UnitDef> table = {
+      {"rad", 1.0, dim::kAngle},
+      {"mrad", 1e-3, dim::kAngle},
+      {"urad", 1e-6, dim::kAngle},
+      {"\xC2\xB5rad", 1e-6, dim::kAngle},
+      {"deg", unit::kDeg, dim::kAngle},
+      {"\xC2\xB0", unit::kDeg, dim::kAngle},
+      {"arcmin", unit::kArcmin, dim::kAngle},
+      {"arcsec", unit::kArcsec, dim::kAngle},
+      {"s", 1.0, dim::kTime},
+      {"sec", 1.0, dim::kTime},
+      {"ms", 1e-3, dim::kTime},
+      {"min", unit::kMinute, dim::kTime},
+      {"h", unit::kHour, dim::kTime},
+      {"hr", unit::kHour, dim::kTime},
+      {"hour", unit::kHour, dim::kTime},
+      {"Hz", 1.0, Dimension{0, -1, 0, 0}},
+      {"cps", 1.0, Dimension{0, -1, 0, 0}},
+      {"m", 1.0, Dimension{0, 0, 1, 0}},
+      {"mm", 1e-3, Dimension{0, 0, 1, 0}},
+      {"ft", 0.3048, Dimension{0, 0, 1, 0}},
+      {"g", unit::kStandardGravity, dim::kAcceleration},
+      {"mg", 1e-3 * unit::kStandardGravity, dim::kAcceleration},
+      {"ug", 1e-6 * unit::kStandardGravity, dim::kAcceleration},
+      {"\xC2\xB5g", 1e-6 * unit::kStandardGravity, dim::kAcceleration},
+      {"ppm", 1e-6, dim::kNone},
+      {"ppb", 1e-9, dim::kNone},
+      {"%", 1e-2, dim::kNone},
+      {"pulse", 1.0, dim::kPulse},
+      {"pulses", 1.0, dim::kPulse},
+  };
+  return table;
+}
+
+std::string known_units() {
+  std::string s;
+  for (const auto& u : unit_table()) {
+    if (!s.empty()) s += ", ";
+    s += u.name;
+  }
+  return s;
+}
+
+Dimension combine(Dimension a, Dimension b, int sign) {
+  return {a.angle + sign * b.angle, a.time + sign * b.time, a.length + sign * b.length,
+          a.pulse + sign * b.pulse};
+}
+Dimension scale(Dimension a, int p) { return {a.angle * p, a.time * p, a.length * p, a.pulse * p}; }
+
+// Recursive-descent parser for unit expressions:
+//   expr   := factor (('*' | '/' | ' ') factor)*
+//   factor := atom ('^' signed-int)?
+//   atom   := name | '1' | '(' expr ')'
+class UnitParser {
+ public:
+  UnitParser(std::string_view s, const std::string& field, std::string_view whole)
+      : s_(s), field_(field), whole_(whole) {}
+
+  std::pair<double, Dimension> parse() {
+    auto r = expr();
+    skip_space();
+    if (pos_ != s_.size()) fail("unexpected '" + std::string(s_.substr(pos_)) + "'");
+    return r;
+  }
+
+ private:
+  void skip_space() {
+    while (pos_ < s_.size() && s_[pos_] == ' ') ++pos_;
+  }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw InputError(field_, "cannot read the unit of \"" + std::string(whole_) + "\" (" + why +
+                                 "); known units: " + known_units() +
+                                 ", combined with '/', '*', '^' and parentheses");
+  }
+  std::pair<double, Dimension> expr() {
+    auto [value, d] = factor();
+    for (;;) {
+      skip_space();
+      if (pos_ >= s_.size() || s_[pos_] == ')') break;
+      int sign = 1;
+      if (s_[pos_] == '/') {
+        sign = -1;
+        ++pos_;
+      } else if (s_[pos_] == '*') {
+        ++pos_;
+      }
+      auto [v2, d2] = factor();
+      value = sign > 0 ? value * v2 : value / v2;
+      d = combine(d, d2, sign);
+    }
+    return {value, d};
+  }
+  std::pair<double, Dimension> factor() {
+    auto [value, d] = atom();
+    skip_space();
+    if (pos_ < s_.size() && s_[pos_] == '^') {
+      ++pos_;
+      std::size_t start = pos_;
+      if (pos_ < s_.size() && (s_[pos_] == '-' || s_[pos_] == '+')) ++pos_;
+      while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+      const std::string digits(s_.substr(start, pos_ - start));
+      if (digits.empty() || digits == "-" || digits == "+") fail("'^' needs a whole number");
+      const int p = std::stoi(digits);
+      value = std::pow(value, p);
+      d = scale(d, p);
+    }
+    return {value, d};
+  }
+  std::pair<double, Dimension> atom() {
+    skip_space();
+    if (pos_ >= s_.size()) fail("a unit name is missing");
+    if (s_[pos_] == '(') {
+      ++pos_;
+      auto r = expr();
+      skip_space();
+      if (pos_ >= s_.size() || s_[pos_] != ')') fail("missing ')'");
+      ++pos_;
+      return r;
+    }
+    if (s_[pos_] == '1') {
+      ++pos_;
+      return {1.0, dim::kNone};
+    }
+    std::size_t start = pos_;
+    while (pos_ < s_.size() && s_[pos_] != ' ' && s_[pos_] != '/' && s_[pos_] != '*' &&
+           s_[pos_] != '^' && s_[pos_] != '(' && s_[pos_] != ')')
+      ++pos_;
+    const std::string_view name = s_.substr(start, pos_ - start);
+    for (const auto& u : unit_table())
+      if (name == u.name) return {u.si, u.dim};
+    fail("unknown unit '" + std::string(name) + "'");
+  }
+
+  std::string_view s_;
+  std::size_t pos_ = 0;
+  const std::string& field_;
+  std::string_view whole_;
+};
+
+}  // namespace
+
+std::string describe_dimension(Dimension d) {
+  if (d == dim::kNone) return "dimensionless";
+  if (d == dim::kAngle) return "an angle";
+  if (d == dim::kTime) return "a time";
+  if (d == dim::kAngularRate) return "an angular rate";
+  if (d == dim::kAcceleration) return "an acceleration";
+  if (d == dim::kRatePerAccel) return "an angular rate per acceleration";
+  if (d == dim::kRatePerAccel2) return "an angular rate per acceleration squared";
+  if (d == dim::kPerRate) return "a reciprocal angular rate";
+  if (d == dim::kPerAccel) return "a reciprocal acceleration";
+  if (d == dim::kPerAccel2) return "a reciprocal acceleration squared";
+  if (d == dim::kAnglePerPulse) return "an angle per pulse";
+  if (d == dim::kPulsePerSecondPerAccel) return "pulses per second per acceleration";
+  if (d == dim::kPulse) return "a pulse count";
+  std::ostringstream os;
+  os << "rad^" << d.angle << " s^" << d.time << " m^" << d.length << " pulse^" << d.pulse;
+  return os.str();
+}
+
+ParsedQuantity parse_quantity_text(std::string_view text, const std::string& field) {
+  std::string s(text);
+  // trim
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string::npos) throw InputError(field, "empty value; expected a number with its unit");
+  s = s.substr(first, s.find_last_not_of(" \t") - first + 1);
+  const char* begin = s.c_str();
+  char* end = nullptr;
+  const double number = std::strtod(begin, &end);
+  if (end == begin) throw InputError(field, "\"" + s + "\" does not start with a number");
+  if (!std::isfinite(number)) throw InputError(field, "\"" + s + "\" is not a finite number");
+  std::string rest(end);
+  const auto r0 = rest.find_first_not_of(" \t");
+  rest = r0 == std::string::npos ? std::string() : rest.substr(r0);
+  ParsedQuantity q;
+  if (rest.empty()) {
+    q.si_value = number;
+    return q;
+  }
+  UnitParser parser(rest, field, s);
+  const auto [factor, d] = parser.parse();
+  q.si_value = number * factor;
+  q.dimension = d;
+  q.unit_given = true;
+  return q;
+}
+
+double parse_quantity(std::string_view text, Dimension expected, const std::string& field,
+                      std::string_view examples) {
+  const ParsedQuantity q = parse_quantity_text(text, field);
+  if (!q.unit_given) {
+    if (expected == dim::kNone || q.si_value == 0.0) return q.si_value;
+    throw InputError(field, "\"" + std::string(text) + "\" has no unit; expected " +
+                                describe_dimension(expected) + " such as " + std::string(examples));
+  }
+  if (!(q.dimension == expected))
+    throw InputError(field, "\"" + std::string(text) + "\" is " + describe_dimension(q.dimension) +
+                                "; expected " + describe_dimension(expected) + " such as " +
+                                std::string(examples));
+  return q.si_value;
+}
+
+}  // namespace isu

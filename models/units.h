@@ -1,0 +1,69 @@
+#pragma once
+// Quantities with units, as every JSON input and --set value carries them
+// ("0.1 deg/h", "6.7e-6 g", "3e-5 rad", "12 arcsec", "254 pulses/s/g", "1e-4").
+// Each is converted to SI (rad, s, m, pulse) exactly once, here, at parse time.
+// Angles are kept as a dimension of their own so that "deg/h" and "1/h" differ.
+#include <string>
+#include <string_view>
+
+namespace isu {
+
+struct Dimension {
+  int angle = 0;
+  int time = 0;
+  int length = 0;
+  int pulse = 0;
+  friend bool operator==(const Dimension&, const Dimension&) = default;
+};
+
+namespace dim {
+inline constexpr Dimension kNone{};
+inline constexpr Dimension kAngle{1, 0, 0, 0};
+inline constexpr Dimension kTime{0, 1, 0, 0};
+inline constexpr Dimension kAngularRate{1, -1, 0, 0};
+inline constexpr Dimension kAcceleration{0, -2, 1, 0};
+// gyro unbalance: angular rate per acceleration, e.g. deg/h/g
+inline constexpr Dimension kRatePerAccel{1, 1, -1, 0};
+// gyro compliance: angular rate per acceleration squared, e.g. deg/h/g^2
+inline constexpr Dimension kRatePerAccel2{1, 3, -2, 0};
+// gyro dynamic coupling Q: angular rate per angular rate squared, e.g. 1/(deg/h)
+inline constexpr Dimension kPerRate{-1, 1, 0, 0};
+// accelerometer second- and third-order coefficients: g/g^2 = 1/g, g/g^3 = 1/g^2
+inline constexpr Dimension kPerAccel{0, 2, -1, 0};
+inline constexpr Dimension kPerAccel2{0, 4, -2, 0};
+inline constexpr Dimension kAnglePerPulse{1, 0, 0, -1};
+inline constexpr Dimension kPulsePerSecondPerAccel{0, 1, -1, 1};
+inline constexpr Dimension kPulse{0, 0, 0, 1};
+}  // namespace dim
+
+struct ParsedQuantity {
+  double si_value = 0.0;
+  Dimension dimension;
+  bool unit_given = false;
+};
+
+// Parses "<number> [unit expression]". Throws InputError(field, ...) on a
+// malformed number or an unknown unit.
+ParsedQuantity parse_quantity_text(std::string_view text, const std::string& field);
+
+// Parses and checks the dimension. A bare 0 is accepted for any dimension
+// ("zero is zero in every unit"); any other bare number only for a
+// dimensionless quantity. `examples` lists allowed units for the message.
+double parse_quantity(std::string_view text, Dimension expected, const std::string& field,
+                      std::string_view examples);
+
+std::string describe_dimension(Dimension d);
+
+// Unit constants (SI values of common units), for code and tests.
+namespace unit {
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDeg = kPi / 180.0;
+inline constexpr double kArcsec = kDeg / 3600.0;
+inline constexpr double kArcmin = kDeg / 60.0;
+inline constexpr double kHour = 3600.0;
+inline constexpr double kMinute = 60.0;
+inline constexpr double kDegPerHour = kDeg / kHour;
+inline constexpr double kStandardGravity = 9.80665;  // m/s^2: the unit "g"
+}  // namespace unit
+
+}  // namespace isu
