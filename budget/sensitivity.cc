@@ -5,8 +5,7 @@
 #include <Eigen/LU>
 #include <ceres/jet.h>
 
-#include "models/accelerometer_model.h"
-#include "models/gyro_model.h"
+#include "budget/component_estimate.h"
 
 namespace isu {
 
@@ -47,66 +46,19 @@ AlignmentSensitivity alignment_sensitivity(const AlignmentGeometry& geo) {
 ComponentSensitivity component_sensitivity(const InstrumentSpec& spec, const Mat3& T_true, const Earth& earth) {
   constexpr int kN = kCoefficientCount + 6;
   using J = ceres::Jet<double, kN>;
-  using V = Eigen::Matrix<J, 3, 1>;
   const Vec3 a_true = T_true.transpose() * earth.gravity_earth();
   const Vec3 w_true = T_true.transpose() * earth.earth_rate_earth();
-
-  // True readouts, from the true (nominal) coefficients.
-  std::array<double, 3> gyro_rate{}, accel_rate{};
-  for (int k = 0; k < 3; ++k) {
-    GyroCoefficients<double> cg = spec.nominal.segment<kGyroTermCount>(gyro_index(k, 0));
-    gyro_rate[std::size_t(k)] = gyro_pulse_rate<double>(spec.mounting.gyro[std::size_t(k)], cg,
-                                                        spec.gyro_pulse_weight_rad, a_true, w_true);
-    AccelCoefficients<double> ca = spec.nominal.segment<kAccelTermCount>(accel_index(k, 0));
-    accel_rate[std::size_t(k)] =
-        accel_pulse_rate<double>(spec.mounting.accel[std::size_t(k)], ca, spec.accel_pulses_per_s_per_mps2, a_true);
-  }
-
-  // Calibrated coefficients = true + infinitesimal error; readouts + infinitesimal error.
-  auto calibrated = [&](int flat) { return J(spec.nominal[flat], flat); };
-  auto readout = [&](double value, int slot) { return J(value, kCoefficientCount + slot); };
-
-  // Accelerometers: a.A_k estimates, then body components through the calibrated axes.
-  Eigen::Matrix<J, 3, 3> A_rows;
-  V aA;
-  for (int k = 0; k < 3; ++k) {
-    AccelCoefficients<J> c;
-    for (int t = 0; t < kAccelTermCount; ++t) c[t] = calibrated(accel_index(k, t));
-    A_rows.row(k) = accel_input_axis(spec.mounting.accel[std::size_t(k)], c).transpose();
-    aA[k] = accel_specific_force_along_input(c, spec.accel_pulses_per_s_per_mps2, readout(accel_rate[std::size_t(k)], 3 + k));
-  }
-  const V a_est = A_rows.lu().solve(aA);
-
-  // Gyros: a first pass without the spin-axis rate for w.S, then the full preprocessing.
-  Eigen::Matrix<J, 3, 3> G_rows;
-  std::array<GyroCoefficients<J>, 3> cg;
-  V raw;
-  for (int k = 0; k < 3; ++k) {
-    for (int t = 0; t < kGyroTermCount; ++t) cg[std::size_t(k)][t] = calibrated(gyro_index(k, t));
-    G_rows.row(k) = gyro_input_axis(spec.mounting.gyro[std::size_t(k)], cg[std::size_t(k)]).transpose();
-    raw[k] = readout(gyro_rate[std::size_t(k)], k) * J(spec.gyro_pulse_weight_rad) *
-                 (J(1.0) + cg[std::size_t(k)][kGyroScaleFactor]) -
-             cg[std::size_t(k)][kGyroBias];
-  }
-  const auto G_lu = G_rows.lu();
-  const V w_raw = G_lu.solve(raw);
-  V wG;
-  for (int k = 0; k < 3; ++k) {
-    const auto& axes = spec.mounting.gyro[std::size_t(k)];
-    const J wS = w_raw.dot(axes.spin.cast<J>());
-    wG[k] = gyro_rate_along_input(axes, cg[std::size_t(k)], spec.gyro_pulse_weight_rad,
-                                  readout(gyro_rate[std::size_t(k)], k), a_est, wS);
-  }
-  const V w_est = G_lu.solve(wG);
-
+  const TrueReadouts truth = true_readouts(spec, a_true, w_true);
+  std::array<J, kCoefficientCount> coef_error;
+  for (int i = 0; i < kCoefficientCount; ++i) coef_error[std::size_t(i)] = J(0.0, i);
+  std::array<J, 6> readout_error;
+  for (int k = 0; k < 6; ++k) readout_error[std::size_t(k)] = J(0.0, kCoefficientCount + k);
+  const Eigen::Matrix<J, 6, 1> x =
+      component_errors_from_calibration<J>(spec, truth, a_true, w_true, earth, coef_error, readout_error);
   ComponentSensitivity out;
-  for (int k = 0; k < 3; ++k) {
-    const Eigen::Matrix<double, kN, 1> dg = a_est[k].v / earth.gravity_m_s2;
-    const Eigen::Matrix<double, kN, 1> dw = w_est[k].v / earth.earth_rate_rad_s;
-    out.J_x_dcoef.row(k) = dg.head<kCoefficientCount>().transpose();
-    out.J_x_dcoef.row(k + 3) = dw.head<kCoefficientCount>().transpose();
-    out.J_x_dpulse_rate.row(k) = dg.tail<6>().transpose();
-    out.J_x_dpulse_rate.row(k + 3) = dw.tail<6>().transpose();
+  for (int k = 0; k < 6; ++k) {
+    out.J_x_dcoef.row(k) = x[k].v.head<kCoefficientCount>().transpose();
+    out.J_x_dpulse_rate.row(k) = x[k].v.tail<6>().transpose();
   }
   return out;
 }
