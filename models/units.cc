@@ -196,12 +196,14 @@ ParsedQuantity parse_quantity_text(std::string_view text, const std::string& fie
   rest = r0 == std::string::npos ? std::string() : rest.substr(r0);
   ParsedQuantity q;
   if (rest.empty()) {
-    q.si_value = number;
+    q.value_si = number;
     return q;
   }
+  // "1/(deg/h)": strtod took the 1; the unit expression starts at the operator.
+  if (rest[0] == '/' || rest[0] == '*') rest = "1" + rest;
   UnitParser parser(rest, field, s);
   const auto [factor, d] = parser.parse();
-  q.si_value = number * factor;
+  q.value_si = number * factor;
   q.dimension = d;
   q.unit_given = true;
   return q;
@@ -211,7 +213,7 @@ double parse_quantity(std::string_view text, Dimension expected, const std::stri
                       std::string_view examples) {
   const ParsedQuantity q = parse_quantity_text(text, field);
   if (!q.unit_given) {
-    if (expected == dim::kNone || q.si_value == 0.0) return q.si_value;
+    if (expected == dim::kNone || q.value_si == 0.0) return q.value_si;
     throw InputError(field, "\"" + std::string(text) + "\" has no unit; expected " +
                                 describe_dimension(expected) + " such as " + std::string(examples));
   }
@@ -219,7 +221,7 @@ double parse_quantity(std::string_view text, Dimension expected, const std::stri
     throw InputError(field, "\"" + std::string(text) + "\" is " + describe_dimension(q.dimension) +
                                 "; expected " + describe_dimension(expected) + " such as " +
                                 std::string(examples));
-  return q.si_value;
+  return q.value_si;
 }
 
 }  // namespace isu

@@ -37,7 +37,7 @@ inline constexpr Dimension kPulse{0, 0, 0, 1};
 }  // namespace dim
 
 struct ParsedQuantity {
-  double si_value = 0.0;
+  double value_si = 0.0;
   Dimension dimension;
   bool unit_given = false;
 };

@@ -1,1 +1,22 @@
-find_package(GTest REQUIRED)
+find_package(GTest 1.10 REQUIRED)
+include(GoogleTest)
+
+# One helper for every test program: a GoogleTest executable registered with CTest.
+function(isu_add_test name)
+  add_executable(${name} ${name}.cc ${ARGN})
+  target_link_libraries(${name} PRIVATE isu::budget GTest::gtest_main isu_warnings)
+  target_compile_definitions(${name} PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISU_BINARY="$<TARGET_FILE:isu>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+isu_add_test(test_units)
+isu_add_test(test_orientation)
+isu_add_test(test_instrument_spec)
+isu_add_test(test_alignment_sensitivity)
+isu_add_test(test_component_sensitivity)
+isu_add_test(test_propagation)
+isu_add_test(test_cli)
+add_dependencies(test_cli isu)
+
+# The published numbers, recomputed through the command line as a user runs it.
+add_test(NAME isu_verify_published COMMAND isu verify --published ${PROJECT_SOURCE_DIR}/cases/published)

@@ -1,0 +1,165 @@
+// The isu program end to end, as a user drives it.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct CommandRun {
+  int status = -1;
+  std::string out;  // stdout and stderr together
+};
+
+CommandRun run(const std::string& args) {
+  const std::string cmd = std::string(ISU_BINARY) + " " + args + " 2>&1";
+  CommandRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string temp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Cli, DefaultBudgetPrintsAllCasesAndBothMethods) {
+  const CommandRun r = run("budget");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* c : {"case1", "case2", "case3", "case4", "level", "gyrocompass", "gyro1.bias"})
+    EXPECT_NE(r.out.find(c), std::string::npos) << c;
+}
+
+TEST(Cli, JsonBudgetHasTheContractFields) {
+  const std::string path = temp("budget.json");
+  const CommandRun r = run("budget --dt 10 --out " + path);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(read(path));
+  EXPECT_EQ(j["schema"], "isu.budget/1");
+  ASSERT_EQ(j["results"].size(), 8u);
+  for (const auto& res : j["results"]) {
+    for (const char* k : {"orientation", "method", "latitude_deg", "T", "sensitivity", "one_sigma", "worst_case", "quantization"})
+      EXPECT_TRUE(res.contains(k)) << k;
+    EXPECT_EQ(res["sensitivity"]["dT"].size(), 9u);
+    EXPECT_EQ(res["sensitivity"]["dTTt"][0].size(), 6u);
+    for (const char* block : {"one_sigma", "worst_case", "quantization"})
+      for (const char* k : {"dT", "dTTt", "cone_angles_rad", "total_rotation_rad", "cone_angles_arcsec",
+                            "total_rotation_arcsec", "component_sigma", "contributors"})
+        EXPECT_TRUE(res[block].contains(k)) << block << "." << k;
+  }
+  // Section 3.3: east-gyro quantization dominates gyrocompass azimuth. Case 1 over 10 min:
+  // (dT T^t)23 = x1 - sqrt(2) x4, so (sqrt(2) 1.3333e-2 + 1.3123e-4) / 10 rad = 391.6 arcsec
+  // (the source's "on the order of 3700/dt" counts the east gyro alone).
+  const auto& gc1 = j["results"][1];
+  ASSERT_EQ(gc1["method"], "gyrocompass");
+  EXPECT_NEAR(gc1["quantization"]["dTTt"][1][2].get<double>() / 4.84813681109536e-6, 391.64, 0.01);
+  EXPECT_NE(j["inputs"]["bound_defaults"]["coefficients"].size(), 0u);
+}
+
+TEST(Cli, WhatIfSpecAndSetChangeTheBudget) {
+  const std::string spec = temp("whatif.json");
+  std::string text = read(std::string(ISU_SOURCE_DIR) + "/cases/instruments/chart6-10.json");
+  const auto pos = text.find("\"0.1 deg/h\"");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 11, "\"0.01 deg/h\"");
+  write(spec, text);
+  const std::string a = temp("a.json"), b = temp("b.json");
+  ASSERT_EQ(run("budget --quiet --orientation case1 --method gyrocompass --out " + a).status, 0);
+  ASSERT_EQ(run("budget --quiet --orientation case1 --method gyrocompass --spec " + spec + " --out " + b).status, 0);
+  const auto ja = nlohmann::json::parse(read(a)), jb = nlohmann::json::parse(read(b));
+  const double ta = ja["results"][0]["one_sigma"]["total_rotation_arcsec"], tb = jb["results"][0]["one_sigma"]["total_rotation_arcsec"];
+  EXPECT_LT(tb, ta);
+  // the same what-if through --set
+  ASSERT_EQ(run("budget --quiet --orientation case1 --method gyrocompass --set gyro.bias=0.01deg/h --out " + a).status, 0);
+  EXPECT_NEAR(nlohmann::json::parse(read(a))["results"][0]["one_sigma"]["total_rotation_arcsec"].get<double>(), tb, 1e-9 * tb);
+}
+
+TEST(Cli, MirrorMethodUsesTheAutocollimatorSigmas) {
+  const std::string path = temp("mirror.json");
+  const CommandRun r = run("budget --method all --orientation case2 --set autocollimator.azimuth=1arcsec "
+                    "--set autocollimator.zenith=1arcsec --out " + path);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(read(path));
+  ASSERT_EQ(j["results"].size(), 3u);
+  EXPECT_EQ(j["results"][2]["method"], "mirror");
+  EXPECT_EQ(j["results"][2]["sensitivity"]["dT"][0].size(), 4u);
+  const double total = j["results"][2]["one_sigma"]["total_rotation_arcsec"];
+  EXPECT_GT(total, 0.5);
+  EXPECT_LT(total, 5.0);
+}
+
+TEST(Cli, OutDashWritesOnlyJsonToStdout) {
+  const CommandRun r = run("budget --orientation case1 --method level --out -");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_NO_THROW(nlohmann::json::parse(r.out));
+}
+
+struct BadInput {
+  std::string args;
+  int status;
+  std::string message;  // a piece the one clear message must contain
+};
+
+TEST(Cli, BadInputGetsOneClearMessageAndExitStatus) {
+  const std::string bad_json = temp("bad.json"), bad_T = temp("badT.json"), unknown = temp("unknown.json");
+  write(bad_json, "{\"gyro\": ");
+  write(bad_T, "{\"T\": [[1,0,0],[0,1,0.01],[0,0,1]]}");
+  write(unknown, "{\"gyro\": {\"pulse_weight\": \"12 arcsec/pulse\", \"quantization\": \"1 pulse\", \"bias\": \"1 deg/h\"},"
+                 " \"accelerometer\": {\"pulse_weight\": \"254 pulses/s/g\", \"quantization\": \"2 pulses\"}}");
+  const std::vector<BadInput> cases = {
+      {"budget --bogus 1", 2, "unknown option"},
+      {"budget --latitude 100", 2, "latitude"},
+      {"budget --latitude north", 2, "not a number"},
+      {"budget --method levle", 2, "allowed: level, gyrocompass, mirror"},
+      {"budget --orientation case5", 2, "case5"},
+      {"budget --spec " + bad_json, 2, "malformed JSON"},
+      {"budget --spec /nonexistent/spec.json", 2, "cannot open"},
+      {"budget --spec " + unknown, 2, "unknown key \"bias\""},
+      {"budget --orientation " + bad_T, 2, "not orthonormal"},
+      {"budget --set gyro.bias=0.1g", 2, "expected an angular rate"},
+      {"budget --set accelerometer.scale_factor=-1e-5", 2, "must not be negative"},
+      {"budget --dt 0", 2, "--dt"},
+      {"budget --dt -5", 2, "--dt"},
+      {"budget --method gyrocompass --latitude 90", 3, "parallel to the vertical"},
+      {"frobnicate", 2, "unknown command"},
+  };
+  for (const auto& c : cases) {
+    const CommandRun r = run(c.args);
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one message, one line: " << r.out;
+  }
+}
+
+TEST(Cli, AFailedRunLeavesTheOldOutputIntact) {
+  const std::string path = temp("keep.json");
+  write(path, "old contents\n");
+  EXPECT_EQ(run("budget --set gyro.bias=oops --out " + path).status, 2);
+  EXPECT_EQ(read(path), "old contents\n");
+  EXPECT_EQ(run("budget --quiet --orientation case1 --method level --out " + path).status, 0);
+  EXPECT_NE(read(path), "old contents\n");
+}
+
+TEST(Cli, VerifyReproducesThePublishedNumbers) {
+  const CommandRun r = run("verify --quiet --published " + std::string(ISU_SOURCE_DIR) + "/cases/published");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find(" 0 failed"), std::string::npos) << r.out;
+}
+
+}  // namespace
