@@ -86,6 +86,15 @@ std::string matrix_of(const JsonObject& q) {
   return m;
 }
 
+// {"g": [3], "w": [3]} (either may be absent: zeros) as the 6 components.
+Eigen::VectorXd component_values(const JsonObject& o) {
+  o.allow_only({"g", "w"});
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(6);
+  if (o.has("g")) v.head<3>() = o.get_vector3("g");
+  if (o.has("w")) v.tail<3>() = o.get_vector3("w");
+  return v;
+}
+
 Eigen::Matrix<double, 18, Eigen::Dynamic> stacked_alignment(const BudgetResult& r) {
   Eigen::Matrix<double, 18, Eigen::Dynamic> J(18, r.sensitivity.J_dT_dx.cols());
   J.topRows<9>() = r.sensitivity.J_dT_dx;
@@ -142,6 +151,13 @@ double evaluate_published_quantity(const nlohmann::json& quantity, const std::st
     const int e = element_row(q, "dT");
     return r.orientation.T_earth_from_body(e / 3, e % 3);
   }
+  if (kind == "nominal_component") {  // g.B_k / g and w.B_k / W of the nominal orientation
+    q.allow_only({"kind", "orientation", "component"});
+    const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+    const int c = component_index(q.get_string("component"), q.path("component"));
+    return c < 3 ? r.geometry.g_body[c] / r.geometry.earth.gravity_m_s2
+                 : r.geometry.w_body[c - 3] / r.geometry.earth.earth_rate_rad_s;
+  }
   if (kind == "sensitivity") {
     q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "input"});
     const Method m = parse_method(q.get_string("method"), q.path("method"));
@@ -156,12 +172,18 @@ double evaluate_published_quantity(const nlohmann::json& quantity, const std::st
     return c < 3 ? r.one_sigma_components.g[c] : r.one_sigma_components.w[c - 3];
   }
   if (kind == "one_sigma") {
-    q.allow_only({"kind", "orientation", "method", "matrix", "row", "col"});
+    q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "component_sigma"});
     const Method m = parse_method(q.get_string("method"), q.path("method"));
     const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
     const std::string matrix = matrix_of(q);
-    const int e = element_row(q, matrix) % 9;
-    return (matrix == "dT" ? r.one_sigma.dT : r.one_sigma.dTTt)(e / 3, e % 3);
+    const int e = element_row(q, matrix);
+    if (q.has("component_sigma")) {
+      // Section 4.3 with given (e.g. the source's printed) component one-sigmas.
+      const Eigen::VectorXd sigma = component_values(q.child("component_sigma"));
+      const Eigen::VectorXd row = stacked_alignment(r).row(e).transpose();
+      return std::sqrt(row.cwiseProduct(sigma).squaredNorm());
+    }
+    return (matrix == "dT" ? r.one_sigma.dT : r.one_sigma.dTTt)((e % 9) / 3, e % 3);
   }
   if (kind == "error_coefficient") {
     q.allow_only({"kind", "orientation", "component", "coefficient"});
@@ -172,13 +194,20 @@ double evaluate_published_quantity(const nlohmann::json& quantity, const std::st
     return r.components.J_x_dcoef(c, flat) * source_unit(flat).second;
   }
   if (kind == "worst_coefficient") {
-    q.allow_only({"kind", "orientation", "group", "component", "method", "matrix", "row", "col"});
+    q.allow_only({"kind", "orientation", "group", "component", "method", "matrix", "row", "col", "component_bounds"});
     const std::string group = q.get_string("group");
     if (group != "E1" && group != "E2" && group != "E3" && group != "E4")
       throw InputError(q.path("group"), "\"" + group + "\"; allowed: E1, E2, E3, E4");
     const bool component = q.has("component");
     const Method m = component ? Method::kGyrocompass : parse_method(q.get_string("method"), q.path("method"));
     const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+    if (q.has("component_bounds")) {
+      // Charts 6-8, 6-9 the source's way: sum_k |c_k| x (the Chart 6-7 bound of component k).
+      if (component) throw InputError(q.path("component_bounds"), "applies to a matrix element, not a component");
+      const Eigen::VectorXd b = component_values(q.child("component_bounds"));
+      const Eigen::VectorXd row = stacked_alignment(r).row(element_row(q, matrix_of(q))).transpose();
+      return row.cwiseAbs().dot(b);
+    }
     double sum = 0.0;
     for (int i = 0; i < kCoefficientCount; ++i) {
       const auto [g, size] = source_unit(i);
@@ -203,17 +232,32 @@ double evaluate_published_quantity(const nlohmann::json& quantity, const std::st
     throw InputError(q.path("component"), "\"" + c + "\"; allowed: g, w");
   }
   if (kind == "quantization_alignment") {
-    q.allow_only({"kind", "orientation", "method", "measure"});
+    q.allow_only({"kind", "orientation", "method", "measure", "instrument"});
     const Method m = parse_method(q.get_string("method"), q.path("method"));
     const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
-    const ErrorBlock& b = *r.quantization;  // data time one minute: value x dt in arcsec min
+    // Data time one minute: the value is (error x dt) in arcsec min.
+    ErrorBlock b = *r.quantization;
+    if (q.has("instrument")) {  // one instrument's readout alone, e.g. the east gyro
+      static const std::vector<std::string> names = {"gyro1", "gyro2", "gyro3", "accelerometer1", "accelerometer2", "accelerometer3"};
+      const std::string name = q.get_string("instrument");
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it == names.end()) throw InputError(q.path("instrument"), "\"" + name + "\"; allowed: gyro1..3, accelerometer1..3");
+      const int k = int(it - names.begin());
+      const InstrumentSpec spec = default_instrument_spec();
+      const double bound = (k < 3 ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses) / unit::kMinute;
+      PropagationInput in;
+      in.name = name;
+      in.size = bound;
+      in.J = stacked_alignment(r) * r.components.J_x_dpulse_rate.col(k);
+      b = propagate_worst_case({in});
+    }
     const std::string measure = q.get_string("measure");
     if (measure == "azimuth") return b.dTTt(1, 2) / as;
     if (measure == "up_cone") return b.cone.up / as;
     if (measure == "total") return b.total / as;
     throw InputError(q.path("measure"), "\"" + measure + "\"; allowed: azimuth, up_cone, total");
   }
-  throw InputError(q.path("kind"), "unknown kind \"" + kind + "\"; allowed: T, sensitivity, component_sigma, one_sigma, "
+  throw InputError(q.path("kind"), "unknown kind \"" + kind + "\"; allowed: T, nominal_component, sensitivity, component_sigma, one_sigma, "
                                    "error_coefficient, worst_coefficient, quantization_component, quantization_alignment");
 }
 
