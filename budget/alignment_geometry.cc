@@ -41,7 +41,7 @@ AlignmentGeometry make_alignment_geometry(Method method, const Mat3& T_true, con
     case Method::kGyrocompass: {
       if (std::cos(earth.latitude_rad) < 1e-3)
         throw GeometryError("gyrocompass alignment is singular at latitude " +
-                            std::to_string(earth.latitude_rad / unit::kDeg) +
+                            format_number(earth.latitude_rad / unit::kDeg) +
                             " deg: earth rate is (nearly) parallel to the vertical, so east is undefined; allowed: |latitude| < 89.94 deg");
       break;
     }

@@ -36,7 +36,7 @@ BudgetRequest budget_request_from_args(const Args& args) {
     req.earth.earth_rate_rad_s = parse_quantity(args.value("earth-rate"), dim::kAngularRate, "--earth-rate", "15.041 deg/h");
   if (args.has("gravity"))
     req.earth.gravity_m_s2 = parse_quantity(args.value("gravity"), dim::kAcceleration, "--gravity", "9.80665 m/s^2, 1 g");
-  validate(req.earth, "--latitude/--earth-rate/--gravity");
+  validate(req.earth, "--latitude", "--gravity", "--earth-rate");
   if (args.has("aids")) req.aids = parse_aids(args.value("aids"), "--aids");
 
   const std::string method = args.value_or("method", "level,gyrocompass");

@@ -39,6 +39,9 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
     if (req.dt_s) os << (r.quantization ? fmt(" %9.1f", r.quantization->total / as) : std::string("         -"));
     os << "\n";
   }
+  const auto defaulted = req.spec.defaulted_bounds();
+  if (!defaulted.empty())
+    os << "(worst case: " << defaulted.size() << " coefficients have no bound in the spec and use 3 x their one-sigma)\n";
   os << "\nlargest contributors to the one-sigma total rotation (share of its variance):\n";
   for (const auto& r : results) {
     os << "  " << r.orientation.name << " " << method_name(r.method) << ":";

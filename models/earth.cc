@@ -1,7 +1,6 @@
 #include "models/earth.h"
 
 #include <cmath>
-#include <string>
 
 #include "models/input_error.h"
 #include "models/units.h"
@@ -16,18 +15,16 @@ Vec3 Earth::earth_rate_unit_earth() const {
   return Vec3(std::sin(latitude_rad), 0.0, std::cos(latitude_rad));
 }
 
-void validate(const Earth& earth, const char* field) {
-  const std::string f(field);
+void validate(const Earth& earth, const std::string& latitude_field, const std::string& gravity_field,
+              const std::string& earth_rate_field) {
   const double lat_deg = earth.latitude_rad / unit::kDeg;
   if (!std::isfinite(lat_deg) || lat_deg < -90.0 || lat_deg > 90.0)
-    throw InputError(f + ".latitude", "latitude " + std::to_string(lat_deg) +
-                                          " deg is outside the allowed range -90..90 deg");
+    throw InputError(latitude_field, format_number(lat_deg) + " deg is outside the allowed range -90..90 deg");
   if (!std::isfinite(earth.gravity_m_s2) || earth.gravity_m_s2 <= 0.0)
-    throw InputError(f + ".gravity", "gravity must be positive, got " +
-                                         std::to_string(earth.gravity_m_s2) + " m/s^2");
+    throw InputError(gravity_field, format_number(earth.gravity_m_s2) + " m/s^2: gravity must be positive");
   if (!std::isfinite(earth.earth_rate_rad_s) || earth.earth_rate_rad_s <= 0.0)
-    throw InputError(f + ".earth_rate", "earth rate must be positive, got " +
-                                            std::to_string(earth.earth_rate_rad_s) + " rad/s");
+    throw InputError(earth_rate_field, format_number(earth.earth_rate_rad_s / unit::kDegPerHour) +
+                                           " deg/h: the earth rate must be positive");
 }
 
 }  // namespace isu

@@ -27,7 +27,9 @@ struct Earth {
   Vec3 earth_rate_earth() const { return earth_rate_rad_s * earth_rate_unit_earth(); }
 };
 
-// Throws InputError when the latitude is outside [-90, 90] deg or g, Omega are not positive.
-void validate(const Earth& earth, const char* field);
+// Throws InputError, naming the given field, when the latitude is outside [-90, 90] deg
+// or g or Omega is not positive.
+void validate(const Earth& earth, const std::string& latitude_field, const std::string& gravity_field,
+              const std::string& earth_rate_field);
 
 }  // namespace isu

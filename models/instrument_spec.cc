@@ -62,10 +62,10 @@ int flat_index(InstrumentKind kind, int instrument, int term) {
   return kind == InstrumentKind::kGyro ? gyro_index(instrument, term) : accel_index(instrument, term);
 }
 
-void store(InstrumentSpec& spec, Field field, int flat, double value, const std::string& where) {
+void store(InstrumentSpec& spec, Field field, int flat, double value, const std::string& where, const std::string& text) {
   if (field != Field::kNominal && value < 0.0)
     throw InputError(where, "a " + std::string(field == Field::kSigma ? "one-sigma" : "bound") +
-                                " must not be negative, got " + std::to_string(value) + " (SI); allowed: >= 0");
+                                " must not be negative, got \"" + text + "\"; allowed: zero or more");
   switch (field) {
     case Field::kNominal: spec.nominal[flat] = value; break;
     case Field::kSigma: spec.one_sigma[flat] = value; break;
@@ -88,7 +88,9 @@ void apply_term_map(InstrumentSpec& spec, InstrumentKind kind, const JsonObject&
       if (pass == 1 && key == info.group) continue;  // group and fine name coincide: done in pass 0
       if (!obj.has(key)) continue;
       const double v = obj.get_quantity(key, info.dimension, info.examples);
-      for (int i = first_instrument; i <= last_instrument; ++i) store(spec, field, flat_index(kind, i, t), v, obj.path(key));
+      const auto& raw = obj.raw(key);
+      const std::string text = raw.is_string() ? raw.get<std::string>() : raw.dump();
+      for (int i = first_instrument; i <= last_instrument; ++i) store(spec, field, flat_index(kind, i, t), v, obj.path(key), text);
     }
   }
 }
@@ -257,7 +259,7 @@ InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string&
       const Vec3& v = key[1] == '1' ? spec.mirror1_body : spec.mirror2_body;
       if (std::abs(v.norm() - 1.0) > 1e-6)
         throw InputError(m.path(key), "a mirror normal must be a unit vector in body axes (norm " +
-                                          std::to_string(v.norm()) + ")");
+                                          format_number(v.norm()) + ")");
     }
     if (spec.mirror1_body.cross(spec.mirror2_body).norm() < 1e-3)
       throw InputError(m.path("M2"), "the two mirror normals are (nearly) parallel; allowed: at least 0.06 deg apart");
@@ -325,7 +327,7 @@ void apply_override(InstrumentSpec& spec, const std::string& assignment) {
     if (parts[1] != info.group && parts[1] != info.name) continue;
     matched = true;
     const double v = parse_quantity(value, info.dimension, field, info.examples);
-    for (int i = first; i <= last; ++i) store(spec, which, flat_index(kind, i, t), v, field);
+    for (int i = first; i <= last; ++i) store(spec, which, flat_index(kind, i, t), v, field, value);
   }
   if (!matched) {
     const auto keys = term_keys(kind);

@@ -77,7 +77,7 @@ Orientation orientation_from_matrix(const Mat3& T, const std::string& name, cons
   }
   const double det = T.determinant();
   if (det < 0.0) {
-    throw InputError(field, "the matrix has determinant " + std::to_string(det) +
+    throw InputError(field, "the matrix has determinant " + format_number(det) +
                                 ": a left-handed body frame; allowed: a rotation (determinant +1)");
   }
   return Orientation{name, T};
@@ -86,7 +86,7 @@ Orientation orientation_from_matrix(const Mat3& T, const std::string& name, cons
 Mat3 matrix_from_quaternion(double w, double x, double y, double z, const std::string& field) {
   const double n = std::sqrt(w * w + x * x + y * y + z * z);
   if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-6)
-    throw InputError(field, "quaternion norm is " + std::to_string(n) + "; allowed: a unit quaternion (norm 1 within 1e-6)");
+    throw InputError(field, "quaternion norm is " + format_number(n) + "; allowed: a unit quaternion (norm 1 within 1e-6)");
   return Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
 }
 

@@ -161,6 +161,12 @@ class UnitParser {
 
 }  // namespace
 
+std::string format_number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 std::string describe_dimension(Dimension d) {
   if (d == dim::kNone) return "dimensionless";
   if (d == dim::kAngle) return "an angle";
@@ -200,7 +206,7 @@ ParsedQuantity parse_quantity_text(std::string_view text, const std::string& fie
     return q;
   }
   // "1/(deg/h)": strtod took the 1; the unit expression starts at the operator.
-  if (rest[0] == '/' || rest[0] == '*') rest = "1" + rest;
+  if (rest[0] == '/' || rest[0] == '*') rest.insert(0, 1, '1');
   UnitParser parser(rest, field, s);
   const auto [factor, d] = parser.parse();
   q.value_si = number * factor;

@@ -54,6 +54,9 @@ double parse_quantity(std::string_view text, Dimension expected, const std::stri
 
 std::string describe_dimension(Dimension d);
 
+// A number for messages: shortest "%g"-style text (100, 0.5, 1.2e-05).
+std::string format_number(double v);
+
 // Unit constants (SI values of common units), for code and tests.
 namespace unit {
 inline constexpr double kPi = 3.14159265358979323846;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -154,6 +155,27 @@ TEST(Cli, AFailedRunLeavesTheOldOutputIntact) {
   EXPECT_EQ(read(path), "old contents\n");
   EXPECT_EQ(run("budget --quiet --orientation case1 --method level --out " + path).status, 0);
   EXPECT_NE(read(path), "old contents\n");
+}
+
+TEST(Cli, VerifyFailsOnAMissedNumberAndOnAKnownDiscrepancyThatNowAgrees) {
+  const std::string dir = temp("published");
+  std::system(("mkdir -p " + dir).c_str());
+  const std::string q = R"({"kind": "T", "orientation": "case1", "row": 1, "col": 3})";  // = 1
+  auto write_record = [&](const std::string& status, double printed) {
+    write(dir + "/r.json", std::string(R"({"records": [{"id": "x", "chart": "3-2", "quantity": )") + q +
+                               R"(, "printed": )" + std::to_string(printed) + R"(, "tolerance": 0.001, "status": ")" +
+                               status + R"(", "reason": "test"}]})");
+  };
+  write_record("reproduces", 1.0);
+  EXPECT_EQ(run("verify --published " + dir).status, 0);
+  write_record("reproduces", 0.9);
+  EXPECT_EQ(run("verify --published " + dir).status, 1);
+  write_record("known-discrepancy", 0.9);
+  EXPECT_EQ(run("verify --published " + dir).status, 0);
+  write_record("known-discrepancy", 1.0);
+  const CommandRun r = run("verify --published " + dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("now agrees"), std::string::npos) << r.out;
 }
 
 TEST(Cli, VerifyReproducesThePublishedNumbers) {

@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "models/input_error.h"
@@ -59,6 +61,26 @@ TEST(InstrumentSpec, BadOverridesSayWhatIsAllowed) {
   EXPECT_NE(message("gyro.bias=-0.1 deg/h").find("must not be negative"), std::string::npos);
   EXPECT_NE(message("gyros.bias=0.1 deg/h").find("did you mean \"gyro\""), std::string::npos);
   EXPECT_NE(message("gyro.bias").find("KIND.TERM=VALUE"), std::string::npos);
+}
+
+TEST(InstrumentSpec, CorrelationsAndPerInstrumentValues) {
+  nlohmann::json j = nlohmann::json::parse(default_instrument_spec_json());
+  j["correlations"] = {{{"a", "gyro1.bias"}, {"b", "gyro2.bias"}, {"rho", 0.5}}};
+  j["gyro"]["instruments"] = nlohmann::json::array({nlohmann::json::object(), {{"one_sigma", {{"bias", "0.2 deg/h"}}}}, nlohmann::json::object()});
+  const InstrumentSpec s = parse_instrument_spec(j, "spec.json");
+  EXPECT_NEAR(s.one_sigma[gyro_index(1, kGyroBias)], 0.2 * unit::kDegPerHour, 1e-20);
+  EXPECT_NEAR(s.one_sigma[gyro_index(0, kGyroBias)], 0.1 * unit::kDegPerHour, 1e-20);
+  const Eigen::MatrixXd cov = s.coefficient_covariance();
+  EXPECT_NEAR(cov(gyro_index(0, kGyroBias), gyro_index(1, kGyroBias)), 0.5 * 0.1 * 0.2 * std::pow(unit::kDegPerHour, 2), 1e-12 * 2.35e-13);
+  j["correlations"] = {{{"a", "gyro1.bais"}, {"b", "gyro2.bias"}, {"rho", 0.5}}};
+  try {
+    parse_instrument_spec(j, "spec.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean \"gyro1.bias\""), std::string::npos) << e.what();
+  }
+  j["correlations"] = {{{"a", "gyro1.bias"}, {"b", "gyro2.bias"}, {"rho", 1.5}}};
+  EXPECT_THROW(parse_instrument_spec(j, "spec.json"), InputError);
 }
 
 TEST(InstrumentSpec, StrictJson) {
