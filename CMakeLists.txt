@@ -14,7 +14,7 @@ option(ISU_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(Boost 1.74 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): quadrature
 
 # One place for the warning flags every target shares.
 add_library(isu_warnings INTERFACE)

@@ -8,6 +8,7 @@ add_library(isu_models
   instrument_terms.cc
   instrument_spec.cc
   json_fields.cc
+  spectrum.cc
 )
 add_library(isu::models ALIAS isu_models)
 target_include_directories(isu_models PUBLIC ${PROJECT_SOURCE_DIR})

@@ -36,11 +36,11 @@ const std::vector<UnitDef>& unit_table() {
       {"h", unit::kHour, dim::kTime},
       {"hr", unit::kHour, dim::kTime},
       {"hour", unit::kHour, dim::kTime},
-      {"Hz", 1.0, Dimension{0, -1, 0, 0}},
-      {"cps", 1.0, Dimension{0, -1, 0, 0}},
-      {"m", 1.0, Dimension{0, 0, 1, 0}},
-      {"mm", 1e-3, Dimension{0, 0, 1, 0}},
-      {"ft", 0.3048, Dimension{0, 0, 1, 0}},
+      {"Hz", 1.0, dim::kFrequency},
+      {"cps", 1.0, dim::kFrequency},
+      {"m", 1.0, Dimension{0, 0, 2, 0}},
+      {"mm", 1e-3, Dimension{0, 0, 2, 0}},
+      {"ft", 0.3048, Dimension{0, 0, 2, 0}},
       {"g", unit::kStandardGravity, dim::kAcceleration},
       {"mg", 1e-3 * unit::kStandardGravity, dim::kAcceleration},
       {"ug", 1e-6 * unit::kStandardGravity, dim::kAcceleration},
@@ -68,11 +68,13 @@ Dimension combine(Dimension a, Dimension b, int sign) {
           a.pulse + sign * b.pulse};
 }
 Dimension scale(Dimension a, int p) { return {a.angle * p, a.time * p, a.length * p, a.pulse * p}; }
+bool halvable(Dimension a) { return a.angle % 2 == 0 && a.time % 2 == 0 && a.length % 2 == 0 && a.pulse % 2 == 0; }
+Dimension halve(Dimension a) { return {a.angle / 2, a.time / 2, a.length / 2, a.pulse / 2}; }
 
 // Recursive-descent parser for unit expressions:
 //   expr   := factor (('*' | '/' | ' ') factor)*
 //   factor := atom ('^' signed-int)?
-//   atom   := name | '1' | '(' expr ')'
+//   atom   := name | '1' | '(' expr ')' | ('sqrt' | 'rt') '(' expr ')' | '\u221a' atom
 class UnitParser {
  public:
   UnitParser(std::string_view s, const std::string& field, std::string_view whole)
@@ -143,8 +145,24 @@ class UnitParser {
       ++pos_;
       return {1.0, dim::kNone};
     }
+    for (const char* root : {"sqrt(", "rt(", "\xE2\x88\x9A"}) {  // sqrt(h), rt(h), and the sign U+221A
+      const std::string_view r(root);
+      if (s_.substr(pos_, r.size()) != r) continue;
+      pos_ += r.size();
+      std::pair<double, Dimension> inner;
+      if (r.back() == '(') {
+        inner = expr();
+        skip_space();
+        if (pos_ >= s_.size() || s_[pos_] != ')') fail("missing ')'");
+        ++pos_;
+      } else {
+        inner = atom();
+      }
+      if (!halvable(inner.second)) fail("cannot take the square root of a unit that is already a square root");
+      return {std::sqrt(inner.first), halve(inner.second)};
+    }
     std::size_t start = pos_;
-    while (pos_ < s_.size() && s_[pos_] != ' ' && s_[pos_] != '/' && s_[pos_] != '*' &&
+    while (pos_ < s_.size() && s_[pos_] != ' ' && s_[pos_] != '/' && s_[pos_] != '*' && s_.substr(pos_, 3) != "\xE2\x88\x9A" &&
            s_[pos_] != '^' && s_[pos_] != '(' && s_[pos_] != ')')
       ++pos_;
     const std::string_view name = s_.substr(start, pos_ - start);
@@ -182,7 +200,15 @@ std::string describe_dimension(Dimension d) {
   if (d == dim::kPulsePerSecondPerAccel) return "pulses per second per acceleration";
   if (d == dim::kPulse) return "a pulse count";
   std::ostringstream os;
-  os << "rad^" << d.angle << " s^" << d.time << " m^" << d.length << " pulse^" << d.pulse;
+  if (d == dim::kFrequency) return "a frequency";
+  if (d == dim::kAngleRandomWalk) return "an angle random walk";
+  if (d == dim::kVelocityRandomWalk) return "a velocity random walk";
+  if (d == dim::kRateRandomWalk) return "a rate random walk";
+  if (d == dim::kAccelRandomWalk) return "an acceleration random walk";
+  if (d == dim::kRatePsd) return "an angular-rate power spectral density";
+  if (d == dim::kAnglePsd) return "an angle power spectral density";
+  if (d == dim::kAccelPsd) return "an acceleration power spectral density";
+  os << "rad^" << d.angle / 2.0 << " s^" << d.time / 2.0 << " m^" << d.length / 2.0 << " pulse^" << d.pulse / 2.0;
   return os.str();
 }
 

@@ -8,6 +8,8 @@
 
 namespace isu {
 
+// Exponents of rad, s, m and pulse, stored doubled so that square roots (deg/sqrt(h),
+// the unit of angle random walk) stay exact: {2, -1, 0, 0} is rad/s^(1/2).
 struct Dimension {
   int angle = 0;
   int time = 0;
@@ -18,22 +20,33 @@ struct Dimension {
 
 namespace dim {
 inline constexpr Dimension kNone{};
-inline constexpr Dimension kAngle{1, 0, 0, 0};
-inline constexpr Dimension kTime{0, 1, 0, 0};
-inline constexpr Dimension kAngularRate{1, -1, 0, 0};
-inline constexpr Dimension kAcceleration{0, -2, 1, 0};
+inline constexpr Dimension kAngle{2, 0, 0, 0};
+inline constexpr Dimension kTime{0, 2, 0, 0};
+inline constexpr Dimension kAngularRate{2, -2, 0, 0};
+inline constexpr Dimension kAcceleration{0, -4, 2, 0};
 // gyro unbalance: angular rate per acceleration, e.g. deg/h/g
-inline constexpr Dimension kRatePerAccel{1, 1, -1, 0};
+inline constexpr Dimension kRatePerAccel{2, 2, -2, 0};
 // gyro compliance: angular rate per acceleration squared, e.g. deg/h/g^2
-inline constexpr Dimension kRatePerAccel2{1, 3, -2, 0};
+inline constexpr Dimension kRatePerAccel2{2, 6, -4, 0};
 // gyro dynamic coupling Q: angular rate per angular rate squared, e.g. 1/(deg/h)
-inline constexpr Dimension kPerRate{-1, 1, 0, 0};
+inline constexpr Dimension kPerRate{-2, 2, 0, 0};
 // accelerometer second- and third-order coefficients: g/g^2 = 1/g, g/g^3 = 1/g^2
-inline constexpr Dimension kPerAccel{0, 2, -1, 0};
-inline constexpr Dimension kPerAccel2{0, 4, -2, 0};
-inline constexpr Dimension kAnglePerPulse{1, 0, 0, -1};
-inline constexpr Dimension kPulsePerSecondPerAccel{0, 1, -1, 1};
-inline constexpr Dimension kPulse{0, 0, 0, 1};
+inline constexpr Dimension kPerAccel{0, 4, -2, 0};
+inline constexpr Dimension kPerAccel2{0, 8, -4, 0};
+inline constexpr Dimension kAnglePerPulse{2, 0, 0, -2};
+inline constexpr Dimension kPulsePerSecondPerAccel{0, 2, -2, 2};
+inline constexpr Dimension kPulse{0, 0, 0, 2};
+inline constexpr Dimension kFrequency{0, -2, 0, 0};
+// angle random walk (deg/sqrt(h)) and velocity random walk ((m/s)/sqrt(h))
+inline constexpr Dimension kAngleRandomWalk{2, -1, 0, 0};
+inline constexpr Dimension kVelocityRandomWalk{0, -3, 2, 0};
+// rate random walk (deg/h/sqrt(h)) and acceleration random walk
+inline constexpr Dimension kRateRandomWalk{2, -3, 0, 0};
+inline constexpr Dimension kAccelRandomWalk{0, -5, 2, 0};
+// power spectral densities (one-sided), per Hz: rate^2/Hz, angle^2/Hz, acceleration^2/Hz
+inline constexpr Dimension kRatePsd{4, -2, 0, 0};
+inline constexpr Dimension kAnglePsd{4, 2, 0, 0};
+inline constexpr Dimension kAccelPsd{0, -6, 4, 0};
 }  // namespace dim
 
 struct ParsedQuantity {

@@ -1,0 +1,41 @@
+#pragma once
+// Appendix A, Equations: the variance of a sensor output averaged over a data time,
+//   var = integral_0^inf |Ts(f)|^2 K(f) P(f) df,
+// with the boxcar kernel of the average over dt, K = |T_I|^2 / dt^2 = sinc^2(pi f dt)
+// (|T_I|^2 = 2 (1 - cos 2 pi f dt) / (2 pi f)^2, Appendix A), and, for Allan variances,
+// K = 2 sin^4(pi f tau) / (pi f tau)^2 (one-sided P).
+//
+// The kernels oscillate with period 1/dt out to the end of the spectrum (10^6 periods and
+// more), so the integral is split: up to F = N/dt (N = 64 periods) by Gauss-Kronrod
+// quadrature (Boost.Math) on every period and spectrum piece; beyond F the kernel is
+// written as sum_j a_j cos(w_j f) / f^2, the non-oscillating part integrated by tanh-sinh /
+// exp-sinh quadrature and each oscillating part by two terms of integration by parts,
+//   int_a^b g cos(w f) df = [g sin(w f)/w + g' cos(w f)/w^2]_a^b + O(|g'| / w^2),
+// which is below 1e-9 of the total for N = 64 (tests check 1e-6 against an independent
+// brute-force reference and the closed forms).
+#include "models/spectrum.h"
+
+namespace isu {
+
+enum class NoiseKernel { kBoxcarAverage, kAllan };
+
+struct NoiseIntegralOptions {
+  double sensor_bandwidth_hz = 0.0;  // first-order sensor loop; 0: |Ts|^2 = 1 (the source's curves)
+  int low_band_periods = 64;
+};
+
+// Variance of the average over dt of a process with one-sided spectrum P (SI units of P * Hz).
+// Throws GeometryError when the integral diverges (a spectrum like 1/f or 1/f^2 down to f = 0).
+double average_variance(const Spectrum& P, double dt_s, const NoiseIntegralOptions& options = {});
+double allan_variance(const Spectrum& P, double tau_s, const NoiseIntegralOptions& options = {});
+
+// The source's approximation (Appendix A.4): |T_I|^2/dt^2 replaced by a constant `level`
+// (0.7 in its text) from 0 to 1/dt and by the envelope 1/(pi f dt)^2 beyond.
+double report_average_variance(const Spectrum& P, double dt_s, double level = 0.7, const NoiseIntegralOptions& options = {});
+
+// The same integral by brute force (adaptive Gauss-Kronrod over every period out to the end of
+// the spectrum or `f_max_hz`, plus the mean of the kernel beyond): an independent reference for
+// tests. Slow.
+double average_variance_reference(const Spectrum& P, double dt_s, double f_max_hz, const NoiseIntegralOptions& options = {});
+
+}  // namespace isu

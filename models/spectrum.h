@@ -1,0 +1,110 @@
+#pragma once
+// One-sided power spectral densities P(f), f in Hz >= 0, in SI units of the quantity
+// squared per Hz ((rad/s)^2/Hz for a rate, rad^2/Hz for an angle, (m/s^2)^2/Hz for an
+// acceleration). A spectrum is a sum of piecewise power-law segments, P = c f^p on
+// [f_lo, f_hi), and first-order (Gauss-Markov) terms, P = P0 / (1 + (f/fc)^2), optionally
+// cut to zero below a frequency (the bubble-level Model 1 of Section 2.2.4).
+// value<T>() is templated so the integrator can differentiate it; no Ceres here.
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace isu {
+
+struct PowerLawSegment {
+  double f_lo_hz = 0.0;
+  double f_hi_hz = std::numeric_limits<double>::infinity();
+  double coeff = 0.0;     // SI units of P per Hz^exponent
+  double exponent = 0.0;  // p in c f^p
+};
+
+struct FirstOrderTerm {
+  double level = 0.0;      // P(0), SI
+  double corner_hz = 1.0;  // half-power frequency fc
+};
+
+class Spectrum {
+ public:
+  std::string name;
+  std::vector<PowerLawSegment> segments;
+  std::vector<FirstOrderTerm> first_order;
+  double zero_below_hz = 0.0;
+
+  template <typename T>
+  T value(const T& f) const {
+    using std::pow;
+    T p = T(0.0);
+    if (f < T(zero_below_hz)) return p;
+    for (const auto& s : segments)
+      if (f >= T(s.f_lo_hz) && f < T(s.f_hi_hz)) {
+        if (s.exponent == 0.0) p += T(s.coeff);
+        else if (f > T(0.0)) p += T(s.coeff) * pow(f, s.exponent);
+      }
+    for (const auto& t : first_order) {
+      const T r = f / T(t.corner_hz);
+      p += T(t.level) / (T(1.0) + r * r);
+    }
+    return p;
+  }
+  double operator()(double f) const { return value(f); }
+
+  // Frequencies where P or its derivative may jump (segment edges, the Model 1 cut).
+  std::vector<double> breakpoints() const;
+  // The highest frequency with non-zero power (infinity if the spectrum has an infinite tail).
+  double support_end_hz() const;
+  // Integral of P over [a, b] (exact: closed forms per term).
+  double integral(double a, double b) const;
+  // Integral of P / f^2 over [a, b], a > 0 (the tail of the boxcar and Allan kernels).
+  double integral_over_f2(double a, double b) const;
+  double total_power() const { return integral(0.0, std::numeric_limits<double>::infinity()); }
+
+  Spectrum scaled(double k) const;
+  // (2 pi f)^2 P: the spectrum of the derivative (angular velocity from angular displacement).
+  // Defined for power-law segments only (a first-order term would not be integrable).
+  Spectrum differentiated() const;
+  Spectrum plus(const Spectrum& other) const;
+  Spectrum cut_below(double f_hz) const;
+  bool empty() const { return segments.empty() && first_order.empty(); }
+};
+
+// Today's datasheet parameters (IEEE Std 952 / 1293), as a one-sided rate (or
+// acceleration) spectrum. IEEE's two-sided S(f) is doubled to one-sided:
+//   random walk N (rad/sqrt(s)):      P = 2 N^2
+//   bias instability B (rad/s):       P = (B^2 / pi) / f         for f <= f0 (default 1 Hz)
+//   rate random walk K (rad/s/sqrt(s)): P = 2 (K / (2 pi))^2 / f^2
+//   quantization Q (rad) at sample time ts: P = 2 (2 pi f)^2 Q^2 ts for f < 1/(2 ts)
+struct DatasheetNoise {
+  double random_walk = 0.0;
+  double bias_instability = 0.0;
+  double bias_instability_corner_hz = 1.0;
+  double rate_random_walk = 0.0;
+  double quantization = 0.0;
+  double sample_time_s = 0.0;
+};
+Spectrum spectrum_from_datasheet(const DatasheetNoise& d, const std::string& name);
+
+// Bubble-level compensation (Section 2.2.4) of an angular-displacement spectrum:
+//   model1: zero below 1/(50 min);  model2: first order, rms 4.5 arcsec, fc = 1e-2 Hz.
+enum class BubbleModel { kNone, kModel1, kModel2 };
+const char* bubble_name(BubbleModel b);
+Spectrum apply_bubble(const Spectrum& angular_displacement, BubbleModel b);
+
+// The source's spectra (Appendix A), converted to SI:
+//   Table A-1 gyro internal noise ((deg/h)^2/Hz -> (rad/s)^2/Hz),
+//   Table A-2 angular displacement (the table is (w_E sin(theta0))^2 P_theta with
+//             w_E = 15 deg/h, sin(theta0) = 1/sqrt(2); divided out to rad^2/Hz),
+//   Table A-3 environment acceleration (g^2/Hz -> (m/s^2)^2/Hz).
+Spectrum source_gyro_noise();
+Spectrum source_angular_displacement();
+Spectrum source_environment_acceleration();
+
+// Sensor dynamics as a first-order loop: |Ts|^2 = 1 / (1 + (f/fs)^2); fs = 0 means |Ts|^2 = 1.
+template <typename T>
+T sensor_gain_squared(const T& f, double bandwidth_hz) {
+  if (bandwidth_hz <= 0.0) return T(1.0);
+  const T r = f / T(bandwidth_hz);
+  return T(1.0) / (T(1.0) + r * r);
+}
+
+}  // namespace isu
