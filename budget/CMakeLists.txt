@@ -10,6 +10,7 @@ add_library(isu_budget
   budget_json.cc
   published.cc
   noise_integral.cc
+  caltime.cc
 )
 add_library(isu::budget ALIAS isu_budget)
 target_link_libraries(isu_budget PUBLIC isu::models PRIVATE Ceres::ceres Boost::headers isu_warnings)

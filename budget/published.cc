@@ -6,6 +6,7 @@
 #include <map>
 
 #include "budget/budget.h"
+#include "budget/caltime.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"
@@ -257,7 +258,33 @@ double evaluate_published_quantity(const nlohmann::json& quantity, const std::st
     if (measure == "total") return b.total / as;
     throw InputError(q.path("measure"), "\"" + measure + "\"; allowed: azimuth, up_cone, total");
   }
-  throw InputError(q.path("kind"), "unknown kind \"" + kind + "\"; allowed: T, nominal_component, sensitivity, component_sigma, one_sigma, "
+  if (kind == "caltime_quantization") {  // Charts 2-1, 2-2: beta x dt, in deg, s, s, g s
+    q.allow_only({"kind", "term"});
+    const CoefficientErrors e = quantization_errors(CaltimeConditions(), 1.0);
+    const std::string t = q.get_string("term");
+    if (t == "beta1") return e.beta1_deg_h / 3600.0;
+    return term_value(e, t);
+  }
+  if (kind == "caltime_contribution") {  // Appendix A.4: a + b/dt + c/dt^2 + d dt
+    q.allow_only({"kind", "sensor", "axis", "bubble", "kernel", "source", "coefficient", "report_level", "dt_range_s"});
+    CaltimeConditions c;
+    if (q.has("report_level")) c.report_level = q.get_number("report_level");
+    const Sensor sensor = q.get_string("sensor") == "gyro" ? Sensor::kGyro : Sensor::kAccelerometer;
+    const SensorAxis axis = q.get_string("axis") == "vertical" ? SensorAxis::kVertical : SensorAxis::kHorizontal;
+    const std::string b = q.has("bubble") ? q.get_string("bubble") : "none";
+    const BubbleModel bubble = b == "model1" ? BubbleModel::kModel1 : b == "model2" ? BubbleModel::kModel2 : BubbleModel::kNone;
+    const KernelChoice kernel = q.has("kernel") && q.get_string("kernel") == "exact" ? KernelChoice::kExact : KernelChoice::kReport;
+    const auto range = q.get_number_array("dt_range_s", 2);
+    const auto k = contribution_coefficients(c, source_spectra(), sensor, axis, bubble, kernel, q.get_string("source"),
+                                             range[0], range[1]);
+    const std::string which = q.get_string("coefficient");
+    if (which == "constant") return k.constant;
+    if (which == "per_dt") return k.per_dt;
+    if (which == "per_dt2") return k.per_dt2;
+    if (which == "dt") return k.dt;
+    throw InputError(q.path("coefficient"), "\"" + which + "\"; allowed: constant, per_dt, per_dt2, dt");
+  }
+  throw InputError(q.path("kind"), "unknown kind \"" + kind + "\"; allowed: T, nominal_component, sensitivity, caltime_quantization, caltime_contribution, component_sigma, one_sigma, "
                                    "error_coefficient, worst_coefficient, quantization_component, quantization_alignment");
 }
 

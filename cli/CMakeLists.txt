@@ -6,6 +6,7 @@ add_library(isu_cli STATIC
   budget_table.cc
   budget_command.cc
   verify_command.cc
+  caltime_command.cc
 )
 target_link_libraries(isu_cli PUBLIC isu::budget PRIVATE isu_warnings)
 target_compile_definitions(isu_cli PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

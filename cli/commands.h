@@ -5,5 +5,6 @@ namespace isu {
 
 int budget_command(int argc, char** argv);
 int verify_command(int argc, char** argv);
+int caltime_command(int argc, char** argv);
 
 }  // namespace isu

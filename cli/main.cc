@@ -17,6 +17,10 @@ void print_help(std::ostream& os) {
         "             [--out FILE|-] [--quiet]\n"
         "      With no options: the source's Chart 6-10 one-sigmas, all four orientation cases, level and\n"
         "      gyrocompass alignment at latitude 45 deg; a table on the terminal. --out writes the JSON budget.\n"
+        "  isu caltime [--spec FILE] [--spectra FILE] [--sensor gyro|accelerometer|both] [--axis vertical|horizontal|both]\n"
+        "              [--bubble none|model1|model2|all] [--kernel exact|report|both] [--dt MINUTES,...]\n"
+        "              [--target TERM=VALUE] [--latitude DEG] [--set KEY=VALUE]... [--out FILE|-] [--quiet]\n"
+        "      Calibration-coefficient errors against data time (Charts 2-1..2-4): quantization and noise.\n"
         "  isu verify [--published DIR] [--quiet]\n"
         "      Recomputes every published number in DIR (default cases/published) and compares.\n"
         "  isu help | --help\n\n"
@@ -34,7 +38,8 @@ int main(int argc, char** argv) {
   try {
     if (command == "budget") return isu::budget_command(argc, argv);
     if (command == "verify") return isu::verify_command(argc, argv);
-    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, verify, help\n";
+    if (command == "caltime") return isu::caltime_command(argc, argv);
+    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, verify, help\n";
     return 2;
   } catch (const isu::InputError& e) {
     std::cerr << "isu " << command << ": " << e.what() << "\n";

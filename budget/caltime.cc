@@ -1,0 +1,263 @@
+#include "budget/caltime.h"
+
+#include <cmath>
+
+#include <Eigen/QR>
+#include <boost/math/tools/roots.hpp>
+
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double variance(const Spectrum& P, double dt, KernelChoice k, double bw, double level) {
+  NoiseIntegralOptions o;
+  o.sensor_bandwidth_hz = bw;
+  return k == KernelChoice::kExact ? average_variance(P, dt, o) : report_average_variance(P, dt, level, o);
+}
+
+Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension expected, const char* examples) {
+  o.allow_only({"unit", "segments", "first_order", "datasheet", "comment"});
+  Spectrum s;
+  s.name = name;
+  if (o.has("segments") || o.has("first_order")) {
+    const std::string unit_text = o.get_string("unit");
+    const double unit_si = parse_quantity("1 " + unit_text, expected, o.path("unit"), examples);
+    if (o.has("segments")) {
+      const auto& arr = o.raw("segments");
+      if (!arr.is_array()) throw InputError(o.path("segments"), "expected an array of segments");
+      for (std::size_t i = 0; i < arr.size(); ++i) {
+        const JsonObject seg(arr[i], o.path("segments[" + std::to_string(i) + "]"));
+        seg.allow_only({"from", "to", "coefficient", "exponent"});
+        PowerLawSegment p;
+        p.f_lo_hz = seg.get_quantity("from", dim::kFrequency, "0 Hz");
+        const auto& to = seg.raw("to");
+        p.f_hi_hz = to.is_string() && to.get<std::string>() == "inf" ? kInf : seg.get_quantity("to", dim::kFrequency, "10 Hz, inf");
+        p.exponent = seg.has("exponent") ? seg.get_number("exponent") : 0.0;
+        // coefficient in `unit` per Hz^exponent: f in Hz, so only the unit converts.
+        p.coeff = seg.get_number("coefficient") * unit_si;
+        if (!(p.f_hi_hz > p.f_lo_hz) || p.f_lo_hz < 0.0)
+          throw InputError(seg.path("to"), "a segment needs 0 <= from < to");
+        if (p.coeff < 0.0) throw InputError(seg.path("coefficient"), "a power spectral density must not be negative");
+        s.segments.push_back(p);
+      }
+    }
+    if (o.has("first_order")) {
+      const auto& arr = o.raw("first_order");
+      if (!arr.is_array()) throw InputError(o.path("first_order"), "expected an array");
+      for (std::size_t i = 0; i < arr.size(); ++i) {
+        const JsonObject t(arr[i], o.path("first_order[" + std::to_string(i) + "]"));
+        t.allow_only({"level", "corner"});
+        FirstOrderTerm f{t.get_number("level") * unit_si, t.get_quantity("corner", dim::kFrequency, "0.01 Hz")};
+        if (f.level < 0.0 || !(f.corner_hz > 0.0)) throw InputError(t.path("level"), "level must be >= 0 and corner > 0");
+        s.first_order.push_back(f);
+      }
+    }
+  }
+  if (o.has("datasheet")) {
+    const JsonObject d = o.child("datasheet");
+    d.allow_only({"random_walk", "bias_instability", "bias_instability_corner", "rate_random_walk", "quantization", "sample_time"});
+    const bool rate = expected == dim::kRatePsd;
+    if (!rate && expected != dim::kAccelPsd)
+      throw InputError(o.path("datasheet"), "datasheet terms describe a gyro or an accelerometer noise, not an angular displacement");
+    DatasheetNoise n;
+    const Dimension base = rate ? dim::kAngularRate : dim::kAcceleration;
+    if (d.has("random_walk"))
+      n.random_walk = d.get_quantity("random_walk", rate ? dim::kAngleRandomWalk : dim::kVelocityRandomWalk,
+                                     rate ? "0.005 deg/sqrt(h)" : "0.02 m/s/sqrt(h)");
+    if (d.has("bias_instability")) n.bias_instability = d.get_quantity("bias_instability", base, rate ? "0.003 deg/h" : "10 ug");
+    if (d.has("bias_instability_corner"))
+      n.bias_instability_corner_hz = d.get_quantity("bias_instability_corner", dim::kFrequency, "1 Hz");
+    if (d.has("rate_random_walk"))
+      n.rate_random_walk = d.get_quantity("rate_random_walk", rate ? dim::kRateRandomWalk : dim::kAccelRandomWalk,
+                                          rate ? "0.001 deg/h/sqrt(h)" : "1 ug/sqrt(h)");
+    if (d.has("quantization"))
+      n.quantization = d.get_quantity("quantization", rate ? dim::kAngle : Dimension{0, -2, 2, 0}, rate ? "1 arcsec" : "1e-4 m/s");
+    if (d.has("sample_time")) n.sample_time_s = d.get_quantity("sample_time", dim::kTime, "0.01 s");
+    if (n.quantization > 0.0 && !(n.sample_time_s > 0.0))
+      throw InputError(d.path("sample_time"), "quantization noise needs a positive sample time");
+    const Spectrum ds = spectrum_from_datasheet(n, s.name);
+    s.segments.insert(s.segments.end(), ds.segments.begin(), ds.segments.end());
+  }
+  return s;
+}
+
+}  // namespace
+
+const char* sensor_name(Sensor s) { return s == Sensor::kGyro ? "gyro" : "accelerometer"; }
+const char* axis_name(SensorAxis a) { return a == SensorAxis::kVertical ? "vertical" : "horizontal"; }
+const char* kernel_name(KernelChoice k) { return k == KernelChoice::kExact ? "exact" : "report"; }
+
+CaltimeConditions::CaltimeConditions() : table_rate_rad_s(43200.0 * unit::kDegPerHour) {}
+
+CaltimeSpectra source_spectra() {
+  return {source_gyro_noise(), source_angular_displacement(), source_environment_acceleration(), false, 20.0, 1000.0};
+}
+
+CaltimeSpectra load_spectra(const std::string& path) {
+  const nlohmann::json j = read_json_file(path, "--spectra");
+  const JsonObject root(j, path);
+  root.allow_only({"schema", "comment", "gyro_noise", "angular_displacement", "environment_acceleration", "sensor_dynamics"});
+  if (root.has("schema") && root.get_string("schema") != "isu.spectra/1")
+    throw InputError(root.path("schema"), "unknown schema; allowed: isu.spectra/1");
+  CaltimeSpectra s = source_spectra();  // anything not given stays the source's
+  if (root.has("gyro_noise")) s.gyro_noise = read_spectrum(root.child("gyro_noise"), "gyro_noise", dim::kRatePsd, "(deg/h)^2/Hz");
+  if (root.has("angular_displacement"))
+    s.angular_displacement = read_spectrum(root.child("angular_displacement"), "angular_displacement", dim::kAnglePsd, "rad^2/Hz, arcsec^2/Hz");
+  if (root.has("environment_acceleration"))
+    s.environment_acceleration = read_spectrum(root.child("environment_acceleration"), "environment_acceleration", dim::kAccelPsd, "g^2/Hz");
+  if (root.has("sensor_dynamics")) {
+    const JsonObject d = root.child("sensor_dynamics");
+    d.allow_only({"enabled", "gyro_bandwidth", "accelerometer_bandwidth"});
+    if (d.has("enabled")) {
+      if (!d.raw("enabled").is_boolean()) throw InputError(d.path("enabled"), "expected true or false");
+      s.sensor_dynamics = d.raw("enabled").get<bool>();
+    }
+    if (d.has("gyro_bandwidth")) s.gyro_bandwidth_hz = d.get_quantity("gyro_bandwidth", dim::kFrequency, "20 Hz");
+    if (d.has("accelerometer_bandwidth"))
+      s.accel_bandwidth_hz = d.get_quantity("accelerometer_bandwidth", dim::kFrequency, "1000 Hz");
+  }
+  return s;
+}
+
+std::vector<NoiseTerm> noise_terms(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                                   BubbleModel bubble) {
+  const Spectrum tilt = apply_bubble(s.angular_displacement, bubble);
+  const double phi = c.earth.latitude_rad;
+  if (sensor == Sensor::kGyro) {
+    const double sin_theta0 = axis == SensorAxis::kVertical ? std::cos(phi) : std::sin(phi);
+    const double w = c.earth.earth_rate_rad_s * sin_theta0;
+    std::vector<NoiseTerm> t = {{"sensor_noise", s.gyro_noise}, {"angular_displacement", tilt.scaled(w * w)}};
+    if (axis == SensorAxis::kHorizontal) t.push_back({"angular_velocity", s.angular_displacement.differentiated()});
+    return t;
+  }
+  std::vector<NoiseTerm> t = {{"environment_acceleration", s.environment_acceleration}};
+  if (axis == SensorAxis::kHorizontal) {
+    const double g = c.earth.gravity_m_s2;
+    t.push_back({"g_pickup", tilt.scaled(g * g)});
+  }
+  return t;
+}
+
+CoefficientErrors quantization_errors(const CaltimeConditions& c, double dt) {
+  CoefficientErrors e;
+  const double rate = c.spec.gyro_pulse_weight_rad * c.gyro_readout_pulses / dt;  // rad/s
+  e.beta1_deg_h = rate / unit::kDegPerHour;
+  e.beta2 = rate / c.table_rate_rad_s;
+  const double accel = c.accel_readout_pulses / (c.spec.accel_pulses_per_s_per_mps2 * dt);  // m/s^2
+  e.beta4_g = accel / unit::kStandardGravity;
+  e.beta3 = accel / c.earth.gravity_m_s2;
+  return e;
+}
+
+CoefficientErrors noise_errors(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                               BubbleModel bubble, KernelChoice kernel, double dt) {
+  CoefficientErrors e;
+  const double bw = s.sensor_dynamics ? (sensor == Sensor::kGyro ? s.gyro_bandwidth_hz : s.accel_bandwidth_hz) : 0.0;
+  double var = 0.0;
+  for (const auto& t : noise_terms(c, s, sensor, axis, bubble)) var += variance(t.spectrum, dt, kernel, bw, c.report_level);
+  const double sigma = std::sqrt(var);
+  if (sensor == Sensor::kGyro) {
+    e.beta1_deg_h = sigma / unit::kDegPerHour;
+    e.beta2 = sigma / c.table_rate_rad_s;
+  } else {
+    e.beta4_g = sigma / unit::kStandardGravity;
+    e.beta3 = sigma / c.earth.gravity_m_s2;
+  }
+  return e;
+}
+
+CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                           BubbleModel bubble, KernelChoice kernel, const std::vector<double>& dt_s) {
+  CaltimeCurve curve{sensor, axis, bubble, kernel, dt_s, {}, {}, {}};
+  const double bw = s.sensor_dynamics ? (sensor == Sensor::kGyro ? s.gyro_bandwidth_hz : s.accel_bandwidth_hz) : 0.0;
+  const auto terms = noise_terms(c, s, sensor, axis, bubble);
+  const double to_out = sensor == Sensor::kGyro ? unit::kDegPerHour : unit::kStandardGravity;
+  for (const auto& t : terms)
+    curve.contributions.push_back({t.source, sensor == Sensor::kGyro ? "(deg/h)^2" : "g^2", {}});
+  for (double dt : dt_s) {
+    curve.quantization.push_back(quantization_errors(c, dt));
+    double var = 0.0;
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      const double v = variance(terms[i].spectrum, dt, kernel, bw, c.report_level);
+      curve.contributions[i].variance.push_back(v / (to_out * to_out));
+      var += v;
+    }
+    CoefficientErrors e;
+    const double sigma = std::sqrt(var);
+    if (sensor == Sensor::kGyro) {
+      e.beta1_deg_h = sigma / unit::kDegPerHour;
+      e.beta2 = sigma / c.table_rate_rad_s;
+    } else {
+      e.beta4_g = sigma / unit::kStandardGravity;
+      e.beta3 = sigma / c.earth.gravity_m_s2;
+    }
+    curve.noise.push_back(e);
+  }
+  return curve;
+}
+
+double term_value(const CoefficientErrors& e, const std::string& term) {
+  if (term == "beta1") return e.beta1_deg_h;
+  if (term == "beta2") return e.beta2;
+  if (term == "beta3") return e.beta3;
+  if (term == "beta4") return e.beta4_g;
+  throw InputError("--target", "unknown term \"" + term + "\"; allowed: beta1 (deg/h), beta2, beta3, beta4 (g)");
+}
+
+ContributionCoefficients contribution_coefficients(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor,
+                                                   SensorAxis axis, BubbleModel bubble, KernelChoice kernel,
+                                                   const std::string& source, double dt_lo, double dt_hi) {
+  const auto terms = noise_terms(c, s, sensor, axis, bubble);
+  const NoiseTerm* term = nullptr;
+  for (const auto& t : terms)
+    if (t.source == source) term = &t;
+  if (!term) throw InputError("source", "no noise source \"" + source + "\" for this sensor and axis");
+  const double bw = s.sensor_dynamics ? (sensor == Sensor::kGyro ? s.gyro_bandwidth_hz : s.accel_bandwidth_hz) : 0.0;
+  const double to_out = sensor == Sensor::kGyro ? unit::kDegPerHour : unit::kStandardGravity;
+  Eigen::Matrix4d A;
+  Eigen::Vector4d y;
+  for (int i = 0; i < 4; ++i) {
+    const double dt = dt_lo * std::pow(dt_hi / dt_lo, i / 3.0);
+    A.row(i) << 1.0, 1.0 / dt, 1.0 / (dt * dt), dt;
+    y[i] = variance(term->spectrum, dt, kernel, bw, c.report_level) / (to_out * to_out);
+  }
+  const Eigen::Vector4d x = A.colPivHouseholderQr().solve(y);
+  return {x[0], x[1], x[2], x[3]};
+}
+
+TargetResult shortest_dt(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                         BubbleModel bubble, KernelChoice kernel, const std::string& term, double target) {
+  TargetResult r{term, target, {}, {}, {}};
+  term_value(CoefficientErrors{}, term);  // validates the name
+  if (!(target > 0.0)) throw InputError("--target", "the target must be positive");
+  const bool gyro_term = term == "beta1" || term == "beta2";
+  if (gyro_term != (sensor == Sensor::kGyro)) return r;  // the term belongs to the other sensor
+  // Quantization: beta = k / dt exactly.
+  r.dt_quantization_s = term_value(quantization_errors(c, 1.0), term) / target;
+  // Noise: scan a log grid from 1 s to 1e7 s for the first dt that meets the target, then refine.
+  const auto f = [&](double log_dt) {
+    return std::log(term_value(noise_errors(c, s, sensor, axis, bubble, kernel, std::exp(log_dt)), term) / target);
+  };
+  double prev = std::log(1.0), fprev = f(prev);
+  if (fprev <= 0.0) r.dt_noise_s = 1.0;
+  for (int i = 1; i <= 140 && !r.dt_noise_s; ++i) {
+    const double x = std::log(1.0) + i * std::log(1e7) / 140.0, fx = f(x);
+    if (fx <= 0.0) {
+      boost::uintmax_t iters = 60;
+      const auto root = boost::math::tools::toms748_solve(f, prev, x, fprev, fx,
+                                                          boost::math::tools::eps_tolerance<double>(40), iters);
+      r.dt_noise_s = std::exp(0.5 * (root.first + root.second));
+    }
+    prev = x;
+    fprev = fx;
+  }
+  if (r.dt_noise_s && r.dt_quantization_s) r.dt_s = std::max(*r.dt_noise_s, *r.dt_quantization_s);
+  return r;
+}
+
+}  // namespace isu

@@ -1,0 +1,116 @@
+#pragma once
+// Section 2.2 and Appendix A: calibration-coefficient errors against the data time dt.
+//
+// Chart 2-1 / 2-2 (worst-case readout quantization, dP_G = 1 pulse, dP_A = 0.2 pulse):
+//   beta1 = dtheta dP_G / dt                (gyro bias, unbalance, compliance; deg/h)
+//   beta2 = beta1 / w_T                     (gyro scale factor, alignment, nonlinearity; w_T the table rate)
+//   beta4 = dP_A / (D1 dt)                  (accelerometer bias; g)
+//   beta3 = beta4 / g                       (accelerometer scale factor, alignment, D2 g, D3 g^2)
+// Chart 2-3 / 2-4 (noise, one-sigma): beta1 = sqrt(var of the averaged gyro input error), with
+//   gyro:          P_in = P_n + cos^2(theta0) P_we + (W sin(theta0))^2 P_theta  
+//   accelerometer: P_in = P_ae + (g sin(theta0))^2 P_theta                     
+// theta0: for the gyro the angle between earth rate and the input axis (vertical: the
+// colatitude; horizontal, input north: the latitude; 45 deg in the source), cos(theta0) = 1 for a
+// horizontal gyro (angular-velocity noise sensed) and 0 vertical; for the accelerometer
+// sin(theta0) = 1 horizontal, 0 vertical. P_we = (2 pi f)^2 P_theta. A bubble level (model1,
+// model2) corrects the tilt P_theta in the pickup terms; it does not remove the angular
+// velocity the gyro senses.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "budget/noise_integral.h"
+#include "models/earth.h"
+#include "models/instrument_spec.h"
+#include "models/spectrum.h"
+
+namespace isu {
+
+enum class Sensor { kGyro, kAccelerometer };
+enum class SensorAxis { kVertical, kHorizontal };
+enum class KernelChoice { kExact, kReport };
+const char* sensor_name(Sensor s);
+const char* axis_name(SensorAxis a);
+const char* kernel_name(KernelChoice k);
+
+struct CaltimeSpectra {
+  Spectrum gyro_noise;                // (rad/s)^2/Hz
+  Spectrum angular_displacement;      // rad^2/Hz
+  Spectrum environment_acceleration;  // (m/s^2)^2/Hz
+  bool sensor_dynamics = false;       // the source's curves: |Ts|^2 = 1
+  double gyro_bandwidth_hz = 20.0;
+  double accel_bandwidth_hz = 1000.0;
+};
+CaltimeSpectra source_spectra();
+CaltimeSpectra load_spectra(const std::string& path);
+
+struct CaltimeConditions {
+  InstrumentSpec spec = default_instrument_spec();
+  Earth earth = Earth::source_default();
+  double table_rate_rad_s = 0.0;       // w_T; default 43200 deg/h (Chart 2-1)
+  double gyro_readout_pulses = 1.0;    // Chart 2-1: dP_G = 1 pulse
+  double accel_readout_pulses = 0.2;   // Chart 2-2: dP_A = 0.2 pulse (0.1 on each string)
+  double report_level = 0.7;           // Appendix A.4's constant below 1/dt
+  CaltimeConditions();
+};
+
+struct CoefficientErrors {
+  double beta1_deg_h = 0, beta2 = 0, beta3 = 0, beta4_g = 0;
+};
+
+struct VarianceContribution {
+  std::string source;  // sensor_noise, angular_displacement, angular_velocity, environment_acceleration, g_pickup
+  std::string unit;    // (deg/h)^2 for gyros, g^2 for accelerometers
+  std::vector<double> variance;
+};
+
+struct CaltimeCurve {
+  Sensor sensor;
+  SensorAxis axis;
+  BubbleModel bubble;
+  KernelChoice kernel;
+  std::vector<double> dt_s;
+  std::vector<CoefficientErrors> quantization;  // worst case
+  std::vector<CoefficientErrors> noise;         // one-sigma
+  std::vector<VarianceContribution> contributions;
+};
+
+CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                           BubbleModel bubble, KernelChoice kernel, const std::vector<double>& dt_s);
+
+// The noise terms of one sensor and axis: (source name, spectrum in SI, weight) before the kernel.
+struct NoiseTerm {
+  std::string source;
+  Spectrum spectrum;
+};
+std::vector<NoiseTerm> noise_terms(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                                   BubbleModel bubble);
+
+// beta1..beta4 at one dt: quantization (worst case) and noise (one-sigma).
+CoefficientErrors quantization_errors(const CaltimeConditions& c, double dt_s);
+CoefficientErrors noise_errors(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                               BubbleModel bubble, KernelChoice kernel, double dt_s);
+
+// The shortest dt at which a coefficient error meets `target` (in the term's output unit:
+// deg/h for beta1, g for beta4, dimensionless for beta2, beta3), for quantization and for noise.
+struct TargetResult {
+  std::string term;
+  double target = 0;
+  std::optional<double> dt_quantization_s, dt_noise_s;  // empty: not reachable within 1e7 s
+  std::optional<double> dt_s;                           // both met
+};
+TargetResult shortest_dt(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                         BubbleModel bubble, KernelChoice kernel, const std::string& term, double target);
+double term_value(const CoefficientErrors& e, const std::string& term);
+
+// Appendix A.4 writes each noise source's variance contribution as a + b/dt + c/dt^2 + d dt
+// (dt in seconds). These are those coefficients for one source, fitted exactly through four
+// data times in [dt_lo, dt_hi] (exact where the kernel's break 1/dt stays in one spectrum piece).
+struct ContributionCoefficients {
+  double constant = 0, per_dt = 0, per_dt2 = 0, dt = 0;
+};
+ContributionCoefficients contribution_coefficients(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor,
+                                                   SensorAxis axis, BubbleModel bubble, KernelChoice kernel,
+                                                   const std::string& source, double dt_lo, double dt_hi);
+
+}  // namespace isu

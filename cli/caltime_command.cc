@@ -1,0 +1,172 @@
+// isu caltime: calibration-coefficient errors against data time (Section 2.2, Appendix A).
+#include <cstdio>
+#include <iostream>
+
+#include "budget/budget_json.h"
+#include "budget/caltime.h"
+#include "cli/args.h"
+#include "cli/atomic_write.h"
+#include "cli/commands.h"
+#include "models/input_error.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const auto c = s.find(',', start);
+    out.push_back(s.substr(start, c == std::string::npos ? std::string::npos : c - start));
+    if (c == std::string::npos) break;
+    start = c + 1;
+  }
+  return out;
+}
+
+template <typename E>
+std::vector<E> choices(const Args& args, const std::string& name, const std::string& fallback,
+                       const std::vector<std::pair<std::string, E>>& allowed) {
+  std::vector<E> out;
+  for (const auto& item : split(args.value_or(name, fallback))) {
+    if (item == "both" || item == "all") {
+      for (const auto& [n, e] : allowed) out.push_back(e);
+      continue;
+    }
+    bool found = false;
+    for (const auto& [n, e] : allowed)
+      if (item == n) {
+        out.push_back(e);
+        found = true;
+      }
+    if (!found) {
+      std::string list;
+      for (const auto& [n, e] : allowed) list += (list.empty() ? "" : ", ") + n;
+      throw InputError("--" + name, "\"" + item + "\"; allowed: " + list + (allowed.size() == 2 ? ", both" : ", all"));
+    }
+  }
+  return out;
+}
+
+nlohmann::json errors_json(const std::vector<CoefficientErrors>& v, Sensor sensor) {
+  nlohmann::json j;
+  std::vector<double> a, b;
+  for (const auto& e : v) {
+    a.push_back(sensor == Sensor::kGyro ? e.beta1_deg_h : e.beta3);
+    b.push_back(sensor == Sensor::kGyro ? e.beta2 : e.beta4_g);
+  }
+  if (sensor == Sensor::kGyro) {
+    j["beta1"] = a;
+    j["beta2"] = b;
+  } else {
+    j["beta3"] = a;
+    j["beta4"] = b;
+  }
+  return j;
+}
+
+}  // namespace
+
+int caltime_command(int argc, char** argv) {
+  const Args args(argc, argv, 2,
+                  {"spec", "spectra", "sensor", "axis", "bubble", "kernel", "dt", "target", "out", "latitude", "set"},
+                  {"quiet"});
+  CaltimeConditions c;
+  if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"));
+  for (const auto& s : args.values("set")) apply_override(c.spec, s);
+  if (args.has("latitude")) c.earth.latitude_rad = parse_number(args.value("latitude"), "--latitude") * unit::kDeg;
+  validate(c.earth, "--latitude", "--gravity", "--earth-rate");
+  const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra")) : source_spectra();
+  const auto sensors = choices<Sensor>(args, "sensor", "both", {{"gyro", Sensor::kGyro}, {"accelerometer", Sensor::kAccelerometer}});
+  const auto axes = choices<SensorAxis>(args, "axis", "both", {{"vertical", SensorAxis::kVertical}, {"horizontal", SensorAxis::kHorizontal}});
+  const auto bubbles = choices<BubbleModel>(args, "bubble", "none",
+                                            {{"none", BubbleModel::kNone}, {"model1", BubbleModel::kModel1}, {"model2", BubbleModel::kModel2}});
+  const auto kernels = choices<KernelChoice>(args, "kernel", "exact", {{"exact", KernelChoice::kExact}, {"report", KernelChoice::kReport}});
+  std::vector<double> dt_s;
+  for (const auto& d : split(args.value_or("dt", "2,5,10,15,20,30,40,50"))) {
+    const double m = parse_number(d, "--dt");
+    if (!(m > 0.0) || m > 1e6) throw InputError("--dt", "\"" + d + "\" minutes; allowed: above 0 and at most 1e6");
+    dt_s.push_back(m * unit::kMinute);
+  }
+  std::string target_term;
+  double target_value = 0.0;
+  if (args.has("target")) {
+    const std::string t = args.value("target");
+    const auto eq = t.find('=');
+    if (eq == std::string::npos) throw InputError("--target", "expected TERM=VALUE, e.g. beta1=0.01deg/h or beta4=5e-6g");
+    target_term = t.substr(0, eq);
+    const std::string v = t.substr(eq + 1);
+    if (target_term == "beta1") target_value = parse_quantity(v, dim::kAngularRate, "--target", "0.01 deg/h") / unit::kDegPerHour;
+    else if (target_term == "beta4") target_value = parse_quantity(v, dim::kAcceleration, "--target", "5e-6 g") / unit::kStandardGravity;
+    else if (target_term == "beta2" || target_term == "beta3") target_value = parse_quantity(v, dim::kNone, "--target", "1e-6");
+    else throw InputError("--target", "unknown term \"" + target_term + "\"; allowed: beta1, beta2, beta3, beta4");
+  }
+
+  nlohmann::json curves = nlohmann::json::array();
+  const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
+  if (table) {
+    std::printf("isu caltime: coefficient errors against data time (Charts 2-1..2-4); quantization worst case, noise one-sigma\n");
+    std::printf("%-13s %-10s %-6s %-6s %6s  %12s %12s   %12s %12s\n", "sensor", "axis", "bubble", "kernel", "dt_min",
+                "quant beta1|3", "quant beta2|4", "noise beta1|3", "noise beta2|4");
+  }
+  for (Sensor s : sensors)
+    for (SensorAxis a : axes)
+      for (BubbleModel b : bubbles)
+        for (KernelChoice k : kernels) {
+          const CaltimeCurve curve = caltime_curve(c, spectra, s, a, b, k, dt_s);
+          nlohmann::json j = {{"sensor", sensor_name(s)}, {"axis", axis_name(a)}, {"bubble", bubble_name(b)},
+                              {"kernel", kernel_name(k)}, {"dt_s", dt_s}};
+          j["quantization"] = errors_json(curve.quantization, s);
+          j["noise"] = errors_json(curve.noise, s);
+          nlohmann::json contrib = nlohmann::json::array();
+          for (const auto& v : curve.contributions) contrib.push_back({{"source", v.source}, {"unit", v.unit}, {"variance", v.variance}});
+          j["noise"]["variance_contributions"] = contrib;
+          j["noise"]["units"] = s == Sensor::kGyro ? nlohmann::json{{"beta1", "deg/h"}, {"beta2", "1"}}
+                                                   : nlohmann::json{{"beta3", "1"}, {"beta4", "g"}};
+          if (!target_term.empty()) {
+            const TargetResult t = shortest_dt(c, spectra, s, a, b, k, target_term, target_value);
+            nlohmann::json tj = {{"term", t.term}, {"target", t.target}};
+            tj["dt_quantization_s"] = t.dt_quantization_s ? nlohmann::json(*t.dt_quantization_s) : nlohmann::json(nullptr);
+            tj["dt_noise_s"] = t.dt_noise_s ? nlohmann::json(*t.dt_noise_s) : nlohmann::json(nullptr);
+            tj["dt_s"] = t.dt_s ? nlohmann::json(*t.dt_s) : nlohmann::json(nullptr);
+            j["target"] = tj;
+            if (table && t.dt_s)
+              std::printf("  target %s = %g: shortest dt %.2f min (quantization %.2f min, noise %.2f min) for %s %s\n",
+                          t.term.c_str(), t.target, *t.dt_s / 60, *t.dt_quantization_s / 60, *t.dt_noise_s / 60,
+                          sensor_name(s), axis_name(a));
+            else if (table && t.dt_quantization_s)
+              std::printf("  target %s = %g: not reached by the noise within 1e7 s for %s %s\n", t.term.c_str(), t.target,
+                          sensor_name(s), axis_name(a));
+          }
+          curves.push_back(j);
+          if (table)
+            for (std::size_t i = 0; i < dt_s.size(); ++i) {
+              const auto& q = curve.quantization[i];
+              const auto& n = curve.noise[i];
+              const bool g = s == Sensor::kGyro;
+              std::printf("%-13s %-10s %-6s %-6s %6.1f  %12.4g %12.4g   %12.4g %12.4g\n", sensor_name(s), axis_name(a),
+                          bubble_name(b), kernel_name(k), dt_s[i] / 60, g ? q.beta1_deg_h : q.beta3, g ? q.beta2 : q.beta4_g,
+                          g ? n.beta1_deg_h : n.beta3, g ? n.beta2 : n.beta4_g);
+            }
+        }
+  if (args.has("out")) {
+    nlohmann::json out;
+    out["schema"] = "isu.caltime/1";
+    out["inputs"] = {{"spec", spec_to_json(c.spec)},
+                     {"spectra", args.value_or("spectra", "the source's Tables A-1, A-2, A-3")},
+                     {"sensor_dynamics", spectra.sensor_dynamics},
+                     {"latitude_deg", c.earth.latitude_rad / unit::kDeg},
+                     {"table_rate_deg_h", c.table_rate_rad_s / unit::kDegPerHour},
+                     {"gyro_readout_pulses", c.gyro_readout_pulses},
+                     {"accel_readout_pulses", c.accel_readout_pulses},
+                     {"report_kernel_level", c.report_level}};
+    out["curves"] = curves;
+    require_finite(out);
+    write_file_atomically(args.value("out"), out.dump(2) + "\n");
+    if (table) std::printf("\nwrote %s\n", args.value("out").c_str());
+  }
+  return 0;
+}
+
+}  // namespace isu
