@@ -1,2 +1,2 @@
-add_executable(bench_budget bench_budget.cc)
-target_link_libraries(bench_budget PRIVATE isu::budget benchmark::benchmark isu_warnings)
+add_executable(bench_isu bench_budget.cc bench_caltime.cc)
+target_link_libraries(bench_isu PRIVATE isu::budget benchmark::benchmark isu_warnings)

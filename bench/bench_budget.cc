@@ -1,5 +1,5 @@
 // The whole default budget (Chart 6-10 spec, four cases, level and gyrocompass) in one
-// process, with and without the JSON. Run: build/bench/bench_budget --benchmark_repetitions=10
+// process, with and without the JSON. Run: build/bench/bench_isu --benchmark_repetitions=10
 #include <benchmark/benchmark.h>
 
 #include "budget/budget.h"
@@ -37,5 +37,6 @@ void BM_OneCaseSensitivities(benchmark::State& state) {
 BENCHMARK(BM_OneCaseSensitivities)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
 
 BENCHMARK_MAIN();

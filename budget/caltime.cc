@@ -60,7 +60,8 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
   }
   if (o.has("datasheet")) {
     const JsonObject d = o.child("datasheet");
-    d.allow_only({"random_walk", "bias_instability", "bias_instability_corner", "rate_random_walk", "quantization", "sample_time"});
+    d.allow_only({"random_walk", "bias_instability", "bias_instability_corner", "bias_instability_low_corner",
+                  "rate_random_walk", "quantization", "sample_time"});
     const bool rate = expected == dim::kRatePsd;
     if (!rate && expected != dim::kAccelPsd)
       throw InputError(o.path("datasheet"), "datasheet terms describe a gyro or an accelerometer noise, not an angular displacement");
@@ -72,6 +73,10 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
     if (d.has("bias_instability")) n.bias_instability = d.get_quantity("bias_instability", base, rate ? "0.003 deg/h" : "10 ug");
     if (d.has("bias_instability_corner"))
       n.bias_instability_corner_hz = d.get_quantity("bias_instability_corner", dim::kFrequency, "1 Hz");
+    if (d.has("bias_instability_low_corner"))
+      n.bias_instability_low_corner_hz = d.get_quantity("bias_instability_low_corner", dim::kFrequency, "1e-5 Hz");
+    if (n.bias_instability_low_corner_hz >= n.bias_instability_corner_hz)
+      throw InputError(d.path("bias_instability_low_corner"), "must lie below bias_instability_corner");
     if (d.has("rate_random_walk"))
       n.rate_random_walk = d.get_quantity("rate_random_walk", rate ? dim::kRateRandomWalk : dim::kAccelRandomWalk,
                                           rate ? "0.001 deg/h/sqrt(h)" : "1 ug/sqrt(h)");

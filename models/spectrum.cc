@@ -114,8 +114,11 @@ Spectrum spectrum_from_datasheet(const DatasheetNoise& d, const std::string& nam
   s.name = name;
   const double pi = unit::kPi;
   if (d.random_walk > 0.0) s.segments.push_back({0.0, kInf, 2.0 * d.random_walk * d.random_walk, 0.0});
-  if (d.bias_instability > 0.0)
-    s.segments.push_back({0.0, d.bias_instability_corner_hz, d.bias_instability * d.bias_instability / pi, -1.0});
+  if (d.bias_instability > 0.0) {
+    const double c = d.bias_instability * d.bias_instability / pi, lo = d.bias_instability_low_corner_hz;
+    s.segments.push_back({lo, d.bias_instability_corner_hz, c, -1.0});
+    if (lo > 0.0) s.segments.push_back({0.0, lo, c / lo, 0.0});
+  }
   if (d.rate_random_walk > 0.0)
     s.segments.push_back({0.0, kInf, 2.0 * std::pow(d.rate_random_walk / (2.0 * pi), 2), -2.0});
   if (d.quantization > 0.0 && d.sample_time_s > 0.0)

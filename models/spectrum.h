@@ -71,13 +71,17 @@ class Spectrum {
 // Today's datasheet parameters (IEEE Std 952 / 1293), as a one-sided rate (or
 // acceleration) spectrum. IEEE's two-sided S(f) is doubled to one-sided:
 //   random walk N (rad/sqrt(s)):      P = 2 N^2
-//   bias instability B (rad/s):       P = (B^2 / pi) / f         for f <= f0 (default 1 Hz)
+//   bias instability B (rad/s):       P = (B^2 / pi) / f         for f_low <= f <= f0 (default 1 Hz),
+//                                     flat at its f_low value below f_low (default 1e-5 Hz, about a
+//                                     day: a 1/f law down to f = 0 would make the variance of any
+//                                     average infinite)
 //   rate random walk K (rad/s/sqrt(s)): P = 2 (K / (2 pi))^2 / f^2
 //   quantization Q (rad) at sample time ts: P = 2 (2 pi f)^2 Q^2 ts for f < 1/(2 ts)
 struct DatasheetNoise {
   double random_walk = 0.0;
   double bias_instability = 0.0;
   double bias_instability_corner_hz = 1.0;
+  double bias_instability_low_corner_hz = 1e-5;
   double rate_random_walk = 0.0;
   double quantization = 0.0;
   double sample_time_s = 0.0;

@@ -15,6 +15,7 @@ isu_add_test(test_instrument_spec)
 isu_add_test(test_alignment_sensitivity)
 isu_add_test(test_component_sensitivity)
 isu_add_test(test_propagation)
+isu_add_test(test_caltime)
 isu_add_test(test_cli)
 add_dependencies(test_cli isu)
 

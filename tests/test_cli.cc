@@ -157,6 +157,48 @@ TEST(Cli, AFailedRunLeavesTheOldOutputIntact) {
   EXPECT_NE(read(path), "old contents\n");
 }
 
+TEST(Cli, CaltimeDefaultAndJson) {
+  const CommandRun table = run("caltime");
+  ASSERT_EQ(table.status, 0) << table.out;
+  for (const char* w : {"gyro", "accelerometer", "vertical", "horizontal", "exact"}) EXPECT_NE(table.out.find(w), std::string::npos) << w;
+  const std::string path = temp("caltime.json");
+  const CommandRun r = run("caltime --bubble all --kernel both --target beta4=5e-6g --out " + path);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(read(path));
+  EXPECT_EQ(j["schema"], "isu.caltime/1");
+  ASSERT_EQ(j["curves"].size(), 2u * 2u * 3u * 2u);  // sensors x axes x bubble models x kernels
+  for (const auto& c : j["curves"]) {
+    for (const char* k : {"sensor", "axis", "bubble", "kernel", "dt_s", "quantization", "noise", "target"}) EXPECT_TRUE(c.contains(k)) << k;
+    EXPECT_EQ(c["dt_s"].size(), 8u);  // 2, 5, 10, 15, 20, 30, 40, 50 minutes
+    const bool gyro = c["sensor"] == "gyro";
+    EXPECT_TRUE(c["quantization"].contains(gyro ? "beta1" : "beta3"));
+    EXPECT_TRUE(c["noise"].contains(gyro ? "beta2" : "beta4"));
+    EXPECT_FALSE(c["noise"]["variance_contributions"].empty());
+  }
+  // The accelerometer curves answer the beta4 target; the gyro curves cannot.
+  EXPECT_TRUE(j["curves"].back()["target"]["dt_quantization_s"].is_number());
+  EXPECT_TRUE(j["curves"].front()["target"]["dt_s"].is_null());
+}
+
+TEST(Cli, CaltimeBadInput) {
+  const std::string bad = temp("badspectra.json");
+  write(bad, R"({"gyro_noise": {"unit": "g^2/Hz", "segments": [{"from": "0 Hz", "to": "1 Hz", "coefficient": 1}]}})");
+  const std::vector<BadInput> cases = {
+      {"caltime --sensor gyroscope", 2, "allowed: gyro, accelerometer, both"},
+      {"caltime --axis up", 2, "allowed: vertical, horizontal"},
+      {"caltime --kernel fast", 2, "allowed: exact, report"},
+      {"caltime --dt 0", 2, "--dt"},
+      {"caltime --target beta1", 2, "TERM=VALUE"},
+      {"caltime --target beta1=0.01g", 2, "expected an angular rate"},
+      {"caltime --spectra " + bad, 2, "expected an angular-rate power spectral density"},
+  };
+  for (const auto& c : cases) {
+    const CommandRun r = run(c.args);
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+  }
+}
+
 TEST(Cli, VerifyFailsOnAMissedNumberAndOnAKnownDiscrepancyThatNowAgrees) {
   const std::string dir = temp("published");
   std::system(("mkdir -p " + dir).c_str());

@@ -1,0 +1,155 @@
+// Section 2.2 and Appendix A: the noise integrals against closed forms and an independent
+// brute-force reference, the A.4 approximation against the exact integral, the Chart 2-1/2-2
+// quantization constants, datasheet spectra and Allan deviations, and the inverse.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "budget/caltime.h"
+#include "budget/noise_integral.h"
+#include "models/input_error.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Spectrum white(double S) {
+  Spectrum s;
+  s.name = "white";
+  s.segments = {{0.0, kInf, S, 0.0}};
+  return s;
+}
+
+TEST(NoiseIntegral, WhiteNoiseSummedOverDtHasVarianceSDtOver2) {
+  for (double dt : {0.5, 60.0, 3000.0, 1e5}) {
+    const double S = 3.7e-9;
+    EXPECT_NEAR(average_variance(white(S), dt) * dt * dt, S * dt / 2.0, 1e-9 * S * dt);
+  }
+}
+
+TEST(NoiseIntegral, FirstOrderSpectrumGivesTheModel2ClosedForm) {
+  // Section 2.2.4 Model 2: var[int_0^dt theta dt] = 2 C1 (e^(-C2 dt) - 1 + C2 dt) / C2^2,
+  // C1 = (4.5 arcsec)^2, C2 = 2 pi 1e-2 /s.
+  const Spectrum s = apply_bubble(source_angular_displacement(), BubbleModel::kModel2);
+  const double C1 = std::pow(4.5 * unit::kArcsec, 2), C2 = 2.0 * unit::kPi * 1e-2;
+  EXPECT_NEAR(s.total_power(), C1, 1e-12 * C1);
+  for (double dt : {10.0, 120.0, 600.0, 3000.0}) {
+    const double expected = 2.0 * C1 * (std::exp(-C2 * dt) - 1.0 + C2 * dt) / (C2 * C2);
+    EXPECT_NEAR(average_variance(s, dt) * dt * dt, expected, 1e-9 * expected) << dt;
+  }
+}
+
+TEST(NoiseIntegral, SourceSpectraAgreeWithTheBruteForceReferenceTo1e6) {
+  for (const Spectrum& s : {source_gyro_noise(), source_angular_displacement(), source_environment_acceleration()})
+    for (double dt : {120.0, 600.0}) {
+      const double fast = average_variance(s, dt), ref = average_variance_reference(s, dt, 20.0);
+      EXPECT_NEAR(fast, ref, 1e-6 * ref) << s.name << " dt " << dt;
+      NoiseIntegralOptions o;
+      o.sensor_bandwidth_hz = 20.0;
+      const double fast_ts = average_variance(s, dt, o), ref_ts = average_variance_reference(s, dt, 20.0, o);
+      EXPECT_NEAR(fast_ts, ref_ts, 1e-6 * ref_ts) << s.name << " dt " << dt << " with the 20 Hz sensor loop";
+    }
+}
+
+TEST(NoiseIntegral, ReportApproximationAgainstTheExactIntegral) {
+  // A.4's approximation: 0.7 below 1/dt, and above it the envelope 1/(pi f dt)^2 of the
+  // kernel, which is twice the kernel's mean. So noise far below 1/dt comes out at 0.7 of the
+  // exact value, noise far above at twice it, and everything in between.
+  const double dt = 600.0;
+  Spectrum low, high;
+  low.segments = {{0.0, 1e-3 / dt, 1.0, 0.0}};
+  high.segments = {{100.0 / dt, 1000.0 / dt, 1.0, 0.0}};
+  EXPECT_NEAR(report_average_variance(low, dt) / average_variance(low, dt), 0.7, 1e-6);
+  EXPECT_NEAR(report_average_variance(high, dt) / average_variance(high, dt), 2.0, 0.01);
+  for (const Spectrum& s : {source_gyro_noise(), source_angular_displacement(), source_environment_acceleration()})
+    for (double dt_min : {2.0, 10.0, 50.0}) {
+      const double ratio = report_average_variance(s, dt_min * 60.0) / average_variance(s, dt_min * 60.0);
+      EXPECT_GT(ratio, 0.7 - 1e-6) << s.name << " " << dt_min;
+      EXPECT_LT(ratio, 2.0 + 1e-3) << s.name << " " << dt_min;
+    }
+  // White noise: exact 1/(2 dt) against 0.7/dt + 1/(pi^2 dt).
+  EXPECT_NEAR(report_average_variance(white(1.0), 100.0), 0.7 / 100.0 + 1.0 / (unit::kPi * unit::kPi * 100.0), 1e-12);
+}
+
+TEST(Datasheet, AllanVarianceOfTheIeeeTerms) {
+  DatasheetNoise d;
+  d.random_walk = 0.005 * unit::kDeg / std::sqrt(unit::kHour);
+  const Spectrum arw = spectrum_from_datasheet(d, "arw");
+  for (double tau : {1.0, 100.0, 1e4}) {
+    EXPECT_NEAR(allan_variance(arw, tau), d.random_walk * d.random_walk / tau, 1e-9 * d.random_walk * d.random_walk / tau);
+    EXPECT_NEAR(average_variance(arw, tau), d.random_walk * d.random_walk / tau, 1e-9 * d.random_walk * d.random_walk / tau);
+  }
+  DatasheetNoise k;
+  k.rate_random_walk = 1e-3 * unit::kDegPerHour / std::sqrt(unit::kHour);
+  const Spectrum rrw = spectrum_from_datasheet(k, "rrw");
+  for (double tau : {10.0, 1000.0}) {
+    const double expected = k.rate_random_walk * k.rate_random_walk * tau / 3.0;
+    EXPECT_NEAR(allan_variance(rrw, tau), expected, 1e-6 * expected);
+  }
+  DatasheetNoise b;
+  b.bias_instability = 0.003 * unit::kDegPerHour;
+  const Spectrum bi = spectrum_from_datasheet(b, "bias instability");
+  // The flicker floor: sigma(tau) -> sqrt(2 ln 2 / pi) B = 0.664 B for tau >> 1/f0.
+  EXPECT_NEAR(std::sqrt(allan_variance(bi, 1000.0)) / b.bias_instability, std::sqrt(2.0 * std::log(2.0) / unit::kPi), 2e-3);
+  // A 1/f or 1/f^2 spectrum down to f = 0 has no finite variance of the average: a clear error.
+  Spectrum flicker;
+  flicker.segments = {{0.0, 1.0, 1.0, -1.0}};
+  EXPECT_THROW(average_variance(flicker, 100.0), GeometryError);
+  EXPECT_TRUE(std::isfinite(average_variance(bi, 100.0)));  // the datasheet form is flat below its low corner
+  EXPECT_THROW(average_variance(white(1.0), 0.0), InputError);
+}
+
+TEST(Caltime, QuantizationConstantsOfCharts21And22) {
+  const CoefficientErrors e = quantization_errors(CaltimeConditions(), 60.0);
+  EXPECT_NEAR(e.beta1_deg_h * 60.0 / 3600.0, 1.0 / 300.0, 1e-15);  // deg
+  EXPECT_NEAR(e.beta2 * 60.0, 1.0 / 3600.0, 1e-15);               // s
+  EXPECT_NEAR(e.beta3 * 60.0, 1.0 / 1270.0, 1e-15);               // s
+  EXPECT_NEAR(e.beta4_g * 60.0, 1.0 / 1270.0, 1e-15);             // g s
+}
+
+TEST(Caltime, NoiseBreakdownSumsToTheTotalAndBubbleLevelsHelpTheHorizontalAccelerometer) {
+  const CaltimeConditions c;
+  const CaltimeSpectra s = source_spectra();
+  const std::vector<double> dt = {120.0, 600.0, 3000.0};
+  for (Sensor sensor : {Sensor::kGyro, Sensor::kAccelerometer})
+    for (SensorAxis axis : {SensorAxis::kVertical, SensorAxis::kHorizontal}) {
+      const CaltimeCurve curve = caltime_curve(c, s, sensor, axis, BubbleModel::kNone, KernelChoice::kExact, dt);
+      for (std::size_t i = 0; i < dt.size(); ++i) {
+        double sum = 0.0;
+        for (const auto& v : curve.contributions) sum += v.variance[i];
+        const double total = sensor == Sensor::kGyro ? curve.noise[i].beta1_deg_h : curve.noise[i].beta4_g;
+        EXPECT_NEAR(std::sqrt(sum), total, 1e-12 * total);
+      }
+    }
+  // Section 2.2.4: the horizontal accelerometer is dominated by g pickup of tilt; both bubble
+  // models reduce it, Model 2 by more than an order of magnitude at 50 minutes.
+  const double none = noise_errors(c, s, Sensor::kAccelerometer, SensorAxis::kHorizontal, BubbleModel::kNone, KernelChoice::kExact, 3000).beta4_g;
+  const double m1 = noise_errors(c, s, Sensor::kAccelerometer, SensorAxis::kHorizontal, BubbleModel::kModel1, KernelChoice::kExact, 3000).beta4_g;
+  const double m2 = noise_errors(c, s, Sensor::kAccelerometer, SensorAxis::kHorizontal, BubbleModel::kModel2, KernelChoice::kExact, 3000).beta4_g;
+  EXPECT_LT(m1, none);
+  EXPECT_LT(m2, none / 10.0);
+  // Section 2.2.5: for the gyro and the vertical accelerometer, quantization predominates.
+  for (double t : {120.0, 600.0, 3000.0}) {
+    EXPECT_GT(quantization_errors(c, t).beta1_deg_h,
+              noise_errors(c, s, Sensor::kGyro, SensorAxis::kHorizontal, BubbleModel::kNone, KernelChoice::kExact, t).beta1_deg_h);
+    EXPECT_GT(quantization_errors(c, t).beta4_g,
+              noise_errors(c, s, Sensor::kAccelerometer, SensorAxis::kVertical, BubbleModel::kNone, KernelChoice::kExact, t).beta4_g);
+  }
+}
+
+TEST(Caltime, ShortestDtMeetsTheTarget) {
+  const CaltimeConditions c;
+  const CaltimeSpectra s = source_spectra();
+  const TargetResult r = shortest_dt(c, s, Sensor::kGyro, SensorAxis::kHorizontal, BubbleModel::kNone, KernelChoice::kExact, "beta1", 0.005);
+  ASSERT_TRUE(r.dt_noise_s && r.dt_quantization_s && r.dt_s);
+  EXPECT_NEAR(*r.dt_quantization_s, 12.0 / 0.005 * 0.05 * 60.0 / 3.0, 1e-9);  // 1/300 deg / 0.005 deg/h = 2400 s
+  const double at = noise_errors(c, s, Sensor::kGyro, SensorAxis::kHorizontal, BubbleModel::kNone, KernelChoice::kExact, *r.dt_noise_s).beta1_deg_h;
+  EXPECT_NEAR(at, 0.005, 1e-6 * 0.005);
+  EXPECT_GT(noise_errors(c, s, Sensor::kGyro, SensorAxis::kHorizontal, BubbleModel::kNone, KernelChoice::kExact, 0.9 * *r.dt_noise_s).beta1_deg_h, 0.005);
+  EXPECT_EQ(*r.dt_s, std::max(*r.dt_noise_s, *r.dt_quantization_s));
+}
+
+}  // namespace
+}  // namespace isu
