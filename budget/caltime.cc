@@ -91,6 +91,23 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
   return s;
 }
 
+double sensor_bandwidth(const CaltimeSpectra& s, Sensor sensor) {
+  return s.sensor_dynamics ? (sensor == Sensor::kGyro ? s.gyro_bandwidth_hz : s.accel_bandwidth_hz) : 0.0;
+}
+
+// beta1, beta2 (gyro) or beta3, beta4 (accelerometer) from the one-sigma of the averaged input error.
+CoefficientErrors errors_from_sigma(const CaltimeConditions& c, Sensor sensor, double sigma) {
+  CoefficientErrors e;
+  if (sensor == Sensor::kGyro) {
+    e.beta1_deg_h = sigma / unit::kDegPerHour;
+    e.beta2 = sigma / c.table_rate_rad_s;
+  } else {
+    e.beta4_g = sigma / unit::kStandardGravity;
+    e.beta3 = sigma / c.earth.gravity_m_s2;
+  }
+  return e;
+}
+
 }  // namespace
 
 const char* sensor_name(Sensor s) { return s == Sensor::kGyro ? "gyro" : "accelerometer"; }
@@ -161,25 +178,16 @@ CoefficientErrors quantization_errors(const CaltimeConditions& c, double dt) {
 
 CoefficientErrors noise_errors(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
                                BubbleModel bubble, KernelChoice kernel, double dt) {
-  CoefficientErrors e;
-  const double bw = s.sensor_dynamics ? (sensor == Sensor::kGyro ? s.gyro_bandwidth_hz : s.accel_bandwidth_hz) : 0.0;
+  const double bw = sensor_bandwidth(s, sensor);
   double var = 0.0;
   for (const auto& t : noise_terms(c, s, sensor, axis, bubble)) var += variance(t.spectrum, dt, kernel, bw, c.report_level);
-  const double sigma = std::sqrt(var);
-  if (sensor == Sensor::kGyro) {
-    e.beta1_deg_h = sigma / unit::kDegPerHour;
-    e.beta2 = sigma / c.table_rate_rad_s;
-  } else {
-    e.beta4_g = sigma / unit::kStandardGravity;
-    e.beta3 = sigma / c.earth.gravity_m_s2;
-  }
-  return e;
+  return errors_from_sigma(c, sensor, std::sqrt(var));
 }
 
 CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
                            BubbleModel bubble, KernelChoice kernel, const std::vector<double>& dt_s) {
   CaltimeCurve curve{sensor, axis, bubble, kernel, dt_s, {}, {}, {}};
-  const double bw = s.sensor_dynamics ? (sensor == Sensor::kGyro ? s.gyro_bandwidth_hz : s.accel_bandwidth_hz) : 0.0;
+  const double bw = sensor_bandwidth(s, sensor);
   const auto terms = noise_terms(c, s, sensor, axis, bubble);
   const double to_out = sensor == Sensor::kGyro ? unit::kDegPerHour : unit::kStandardGravity;
   for (const auto& t : terms)
@@ -192,16 +200,7 @@ CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, 
       curve.contributions[i].variance.push_back(v / (to_out * to_out));
       var += v;
     }
-    CoefficientErrors e;
-    const double sigma = std::sqrt(var);
-    if (sensor == Sensor::kGyro) {
-      e.beta1_deg_h = sigma / unit::kDegPerHour;
-      e.beta2 = sigma / c.table_rate_rad_s;
-    } else {
-      e.beta4_g = sigma / unit::kStandardGravity;
-      e.beta3 = sigma / c.earth.gravity_m_s2;
-    }
-    curve.noise.push_back(e);
+    curve.noise.push_back(errors_from_sigma(c, sensor, std::sqrt(var)));
   }
   return curve;
 }
@@ -222,7 +221,7 @@ ContributionCoefficients contribution_coefficients(const CaltimeConditions& c, c
   for (const auto& t : terms)
     if (t.source == source) term = &t;
   if (!term) throw InputError("source", "no noise source \"" + source + "\" for this sensor and axis");
-  const double bw = s.sensor_dynamics ? (sensor == Sensor::kGyro ? s.gyro_bandwidth_hz : s.accel_bandwidth_hz) : 0.0;
+  const double bw = sensor_bandwidth(s, sensor);
   const double to_out = sensor == Sensor::kGyro ? unit::kDegPerHour : unit::kStandardGravity;
   Eigen::Matrix4d A;
   Eigen::Vector4d y;
