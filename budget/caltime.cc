@@ -1,6 +1,7 @@
 #include "budget/caltime.h"
 
 #include <cmath>
+#include <tuple>
 
 #include <Eigen/QR>
 #include <boost/math/tools/roots.hpp>
@@ -211,6 +212,67 @@ double term_value(const CoefficientErrors& e, const std::string& term) {
   if (term == "beta3") return e.beta3;
   if (term == "beta4") return e.beta4_g;
   throw InputError("--target", "unknown term \"" + term + "\"; allowed: beta1 (deg/h), beta2, beta3, beta4 (g)");
+}
+
+std::pair<std::string, double> parse_target(const std::string& t, const std::string& field) {
+  const auto eq = t.find('=');
+  if (eq == std::string::npos) throw InputError(field, "expected TERM=VALUE, e.g. beta1=0.01deg/h or beta4=5e-6g");
+  const std::string term = t.substr(0, eq), v = t.substr(eq + 1);
+  double value = 0.0;
+  if (term == "beta1") value = parse_quantity(v, dim::kAngularRate, field, "0.01 deg/h") / unit::kDegPerHour;
+  else if (term == "beta4") value = parse_quantity(v, dim::kAcceleration, field, "5e-6 g") / unit::kStandardGravity;
+  else if (term == "beta2" || term == "beta3") value = parse_quantity(v, dim::kNone, field, "1e-6");
+  else throw InputError(field, "unknown term \"" + term + "\"; allowed: beta1, beta2, beta3, beta4");
+  if (!(value > 0.0)) throw InputError(field, "the target must be positive, got \"" + v + "\"");
+  return {term, value};
+}
+
+CaltimePlan load_caltime_plan(const std::string& path) {
+  const nlohmann::json j = read_json_file(path, "--plan");
+  const JsonObject root(j, path);
+  root.allow_only({"schema", "name", "comment", "positions"});
+  if (root.has("schema") && root.get_string("schema") != "isu.caltime-plan/1")
+    throw InputError(root.path("schema"), "unknown schema; allowed: isu.caltime-plan/1");
+  CaltimePlan plan;
+  plan.name = root.has("name") ? root.get_string("name") : path;
+  const auto& arr = root.raw("positions");
+  if (!arr.is_array() || arr.empty()) throw InputError(root.path("positions"), "expected a non-empty array of positions");
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const JsonObject o(arr[i], root.path("positions[" + std::to_string(i) + "]"));
+    o.allow_only({"name", "sensor", "axis", "bubble", "target", "count", "comment"});
+    PlanPosition p;
+    p.name = o.has("name") ? o.get_string("name") : "position " + std::to_string(i + 1);
+    const std::string sensor = o.get_string("sensor"), axis = o.get_string("axis");
+    if (sensor != "gyro" && sensor != "accelerometer") throw InputError(o.path("sensor"), "\"" + sensor + "\"; allowed: gyro, accelerometer");
+    if (axis != "vertical" && axis != "horizontal") throw InputError(o.path("axis"), "\"" + axis + "\"; allowed: vertical, horizontal");
+    p.sensor = sensor == "gyro" ? Sensor::kGyro : Sensor::kAccelerometer;
+    p.axis = axis == "vertical" ? SensorAxis::kVertical : SensorAxis::kHorizontal;
+    const std::string bubble = o.has("bubble") ? o.get_string("bubble") : "none";
+    if (bubble == "none") p.bubble = BubbleModel::kNone;
+    else if (bubble == "model1") p.bubble = BubbleModel::kModel1;
+    else if (bubble == "model2") p.bubble = BubbleModel::kModel2;
+    else throw InputError(o.path("bubble"), "\"" + bubble + "\"; allowed: none, model1, model2");
+    std::tie(p.term, p.target) = parse_target(o.get_string("target"), o.path("target"));
+    const bool gyro_term = p.term == "beta1" || p.term == "beta2";
+    if (gyro_term != (p.sensor == Sensor::kGyro))
+      throw InputError(o.path("target"), p.term + " is a coefficient of the " + (gyro_term ? "gyro" : "accelerometer") +
+                                             "; allowed for a " + sensor + ": " + (gyro_term ? "beta3, beta4" : "beta1, beta2"));
+    if (o.has("count")) {
+      const double n = o.get_number("count");
+      if (n < 1 || n != std::floor(n) || n > 1e6) throw InputError(o.path("count"), "expected a whole number of positions, 1 or more");
+      p.count = int(n);
+    }
+    plan.positions.push_back(p);
+  }
+  return plan;
+}
+
+void plan_time(const CaltimeConditions& c, const CaltimeSpectra& s, KernelChoice kernel, CaltimePlan& plan) {
+  plan.total_s = 0.0;
+  for (auto& p : plan.positions) {
+    p.result = shortest_dt(c, s, p.sensor, p.axis, p.bubble, kernel, p.term, p.target);
+    plan.total_s += p.result.dt_s ? p.count * *p.result.dt_s : kInf;
+  }
 }
 
 ContributionCoefficients contribution_coefficients(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor,

@@ -103,6 +103,29 @@ TargetResult shortest_dt(const CaltimeConditions& c, const CaltimeSpectra& s, Se
                          BubbleModel bubble, KernelChoice kernel, const std::string& term, double target);
 double term_value(const CoefficientErrors& e, const std::string& term);
 
+// The total data time of a multi-position calibration plan: each position names a sensor, an
+// axis, a bubble model, a target "TERM=VALUE" and how many such positions the plan has; its data
+// time is the shortest dt that meets the target for both quantization and noise.
+struct PlanPosition {
+  std::string name;
+  Sensor sensor = Sensor::kGyro;
+  SensorAxis axis = SensorAxis::kVertical;
+  BubbleModel bubble = BubbleModel::kNone;
+  std::string term;
+  double target = 0.0;  // in the term's output unit (deg/h, g, or dimensionless)
+  int count = 1;
+  TargetResult result;  // filled by plan_time
+};
+struct CaltimePlan {
+  std::string name;
+  std::vector<PlanPosition> positions;
+  double total_s = 0.0;  // sum of count x dt; infinite when a target cannot be met
+};
+CaltimePlan load_caltime_plan(const std::string& path);
+void plan_time(const CaltimeConditions& c, const CaltimeSpectra& s, KernelChoice kernel, CaltimePlan& plan);
+// "beta1=0.01deg/h" -> ("beta1", 0.01); throws InputError naming `field`.
+std::pair<std::string, double> parse_target(const std::string& text, const std::string& field);
+
 // Appendix A.4 writes each noise source's variance contribution as a + b/dt + c/dt^2 + d dt
 // (dt in seconds). These are those coefficients for one source, fitted exactly through four
 // data times in [dt_lo, dt_hi] (exact where the kernel's break 1/dt stays in one spectrum piece).

@@ -1,5 +1,8 @@
 // isu caltime: calibration-coefficient errors against data time (Section 2.2, Appendix A).
+#include <cmath>
 #include <cstdio>
+#include <optional>
+#include <tuple>
 #include <iostream>
 
 #include "budget/budget_json.h"
@@ -70,7 +73,7 @@ nlohmann::json errors_json(const std::vector<CoefficientErrors>& v, Sensor senso
 
 int caltime_command(int argc, char** argv) {
   const Args args(argc, argv, 2,
-                  {"spec", "spectra", "sensor", "axis", "bubble", "kernel", "dt", "target", "out", "latitude", "set"},
+                  {"spec", "spectra", "sensor", "axis", "bubble", "kernel", "dt", "target", "out", "latitude", "set", "plan"},
                   {"quiet"});
   CaltimeConditions c;
   if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"));
@@ -91,16 +94,11 @@ int caltime_command(int argc, char** argv) {
   }
   std::string target_term;
   double target_value = 0.0;
-  if (args.has("target")) {
-    const std::string t = args.value("target");
-    const auto eq = t.find('=');
-    if (eq == std::string::npos) throw InputError("--target", "expected TERM=VALUE, e.g. beta1=0.01deg/h or beta4=5e-6g");
-    target_term = t.substr(0, eq);
-    const std::string v = t.substr(eq + 1);
-    if (target_term == "beta1") target_value = parse_quantity(v, dim::kAngularRate, "--target", "0.01 deg/h") / unit::kDegPerHour;
-    else if (target_term == "beta4") target_value = parse_quantity(v, dim::kAcceleration, "--target", "5e-6 g") / unit::kStandardGravity;
-    else if (target_term == "beta2" || target_term == "beta3") target_value = parse_quantity(v, dim::kNone, "--target", "1e-6");
-    else throw InputError("--target", "unknown term \"" + target_term + "\"; allowed: beta1, beta2, beta3, beta4");
+  if (args.has("target")) std::tie(target_term, target_value) = parse_target(args.value("target"), "--target");
+  std::optional<CaltimePlan> plan;
+  if (args.has("plan")) {
+    plan = load_caltime_plan(args.value("plan"));
+    plan_time(c, spectra, kernels.front(), *plan);
   }
 
   nlohmann::json curves = nlohmann::json::array();
@@ -150,8 +148,37 @@ int caltime_command(int argc, char** argv) {
                           g ? n.beta1_deg_h : n.beta3, g ? n.beta2 : n.beta4_g);
             }
         }
+  nlohmann::json plan_json;
+  if (plan) {
+    plan_json = {{"name", plan->name}, {"kernel", kernel_name(kernels.front())}};
+    nlohmann::json positions = nlohmann::json::array();
+    if (table) std::printf("\nplan %s (%s kernel):\n", plan->name.c_str(), kernel_name(kernels.front()));
+    for (const auto& p : plan->positions) {
+      const auto& r = p.result;
+      nlohmann::json pj = {{"name", p.name}, {"sensor", sensor_name(p.sensor)}, {"axis", axis_name(p.axis)},
+                           {"bubble", bubble_name(p.bubble)}, {"term", p.term}, {"target", p.target}, {"count", p.count}};
+      pj["dt_quantization_s"] = r.dt_quantization_s ? nlohmann::json(*r.dt_quantization_s) : nlohmann::json(nullptr);
+      pj["dt_noise_s"] = r.dt_noise_s ? nlohmann::json(*r.dt_noise_s) : nlohmann::json(nullptr);
+      pj["dt_s"] = r.dt_s ? nlohmann::json(*r.dt_s) : nlohmann::json(nullptr);
+      positions.push_back(pj);
+      if (table) {
+        if (r.dt_s)
+          std::printf("  %-40s %d x %8.2f min  (quantization %.2f, noise %.2f)\n", p.name.c_str(), p.count, *r.dt_s / 60,
+                      *r.dt_quantization_s / 60, *r.dt_noise_s / 60);
+        else
+          std::printf("  %-40s %d x  not reachable: the noise stays above %g within 1e7 s\n", p.name.c_str(), p.count, p.target);
+      }
+    }
+    plan_json["positions"] = positions;
+    plan_json["total_s"] = std::isfinite(plan->total_s) ? nlohmann::json(plan->total_s) : nlohmann::json(nullptr);
+    if (table) {
+      if (std::isfinite(plan->total_s)) std::printf("  total data time %.1f min (%.2f h)\n", plan->total_s / 60, plan->total_s / 3600);
+      else std::printf("  total data time: not reachable (a target cannot be met)\n");
+    }
+  }
   if (args.has("out")) {
     nlohmann::json out;
+    if (plan) out["plan"] = plan_json;
     out["schema"] = "isu.caltime/1";
     out["inputs"] = {{"spec", spec_to_json(c.spec)},
                      {"spectra", args.value_or("spectra", "the source's Tables A-1, A-2, A-3")},

@@ -19,7 +19,7 @@ void print_help(std::ostream& os) {
         "      gyrocompass alignment at latitude 45 deg; a table on the terminal. --out writes the JSON budget.\n"
         "  isu caltime [--spec FILE] [--spectra FILE] [--sensor gyro|accelerometer|both] [--axis vertical|horizontal|both]\n"
         "              [--bubble none|model1|model2|all] [--kernel exact|report|both] [--dt MINUTES,...]\n"
-        "              [--target TERM=VALUE] [--latitude DEG] [--set KEY=VALUE]... [--out FILE|-] [--quiet]\n"
+        "              [--target TERM=VALUE] [--plan FILE] [--latitude DEG] [--set KEY=VALUE]... [--out FILE|-] [--quiet]\n"
         "      Calibration-coefficient errors against data time (Charts 2-1..2-4): quantization and noise.\n"
         "  isu verify [--published DIR] [--quiet]\n"
         "      Recomputes every published number in DIR (default cases/published) and compares.\n"

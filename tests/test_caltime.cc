@@ -151,5 +151,27 @@ TEST(Caltime, ShortestDtMeetsTheTarget) {
   EXPECT_EQ(*r.dt_s, std::max(*r.dt_noise_s, *r.dt_quantization_s));
 }
 
+TEST(Caltime, PlanTotalIsTheSumOfCountTimesShortestDt) {
+  CaltimePlan plan = load_caltime_plan(std::string(ISU_SOURCE_DIR) + "/cases/caltime/six-position-plan.json");
+  ASSERT_EQ(plan.positions.size(), 4u);
+  const CaltimeConditions c;
+  const CaltimeSpectra s = source_spectra();
+  plan_time(c, s, KernelChoice::kExact, plan);
+  double sum = 0.0;
+  for (const auto& p : plan.positions) {
+    ASSERT_TRUE(p.result.dt_s);
+    const TargetResult r = shortest_dt(c, s, p.sensor, p.axis, p.bubble, KernelChoice::kExact, p.term, p.target);
+    EXPECT_DOUBLE_EQ(*r.dt_s, *p.result.dt_s);
+    sum += p.count * *r.dt_s;
+  }
+  EXPECT_DOUBLE_EQ(plan.total_s, sum);
+  // A target that the horizontal accelerometer's noise never reaches without a bubble level
+  // (its g pickup levels off near 1e-4 g (9.7e-5 g)): the total is infinite, and says so.
+  plan.positions = {{"horizontal bias", Sensor::kAccelerometer, SensorAxis::kHorizontal, BubbleModel::kNone, "beta4", 1e-6, 1, {}}};
+  plan_time(c, s, KernelChoice::kExact, plan);
+  EXPECT_FALSE(plan.positions[0].result.dt_noise_s.has_value());
+  EXPECT_TRUE(std::isinf(plan.total_s));
+}
+
 }  // namespace
 }  // namespace isu

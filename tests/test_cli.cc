@@ -191,6 +191,7 @@ TEST(Cli, CaltimeBadInput) {
       {"caltime --target beta1", 2, "TERM=VALUE"},
       {"caltime --target beta1=0.01g", 2, "expected an angular rate"},
       {"caltime --spectra " + bad, 2, "expected an angular-rate power spectral density"},
+      {"caltime --plan " + bad, 2, "unknown key \"gyro_noise\""},
   };
   for (const auto& c : cases) {
     const CommandRun r = run(c.args);
