@@ -202,6 +202,11 @@ CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, 
       var += v;
     }
     curve.noise.push_back(errors_from_sigma(c, sensor, std::sqrt(var)));
+    NoiseIntegralOptions o;
+    o.sensor_bandwidth_hz = bw;
+    double avar = 0.0;
+    for (const auto& t : terms) avar += allan_variance(t.spectrum, dt, o);
+    curve.allan_deviation.push_back(std::sqrt(avar) / to_out);
   }
   return curve;
 }

@@ -73,6 +73,9 @@ struct CaltimeCurve {
   std::vector<CoefficientErrors> quantization;  // worst case
   std::vector<CoefficientErrors> noise;         // one-sigma
   std::vector<VarianceContribution> contributions;
+  // Allan deviation of the same input noise at tau = dt (deg/h for gyros, g for accelerometers),
+  // for comparison with a datasheet's Allan plot.
+  std::vector<double> allan_deviation;
 };
 
 CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,

@@ -120,6 +120,8 @@ int caltime_command(int argc, char** argv) {
           nlohmann::json contrib = nlohmann::json::array();
           for (const auto& v : curve.contributions) contrib.push_back({{"source", v.source}, {"unit", v.unit}, {"variance", v.variance}});
           j["noise"]["variance_contributions"] = contrib;
+          j["variance_contributions"] = contrib;
+          j["allan_deviation"] = {{"tau_s", dt_s}, {"value", curve.allan_deviation}, {"unit", s == Sensor::kGyro ? "deg/h" : "g"}};
           j["noise"]["units"] = s == Sensor::kGyro ? nlohmann::json{{"beta1", "deg/h"}, {"beta2", "1"}}
                                                    : nlohmann::json{{"beta3", "1"}, {"beta4", "g"}};
           if (!target_term.empty()) {

@@ -121,6 +121,7 @@ TEST(Caltime, NoiseBreakdownSumsToTheTotalAndBubbleLevelsHelpTheHorizontalAccele
         for (const auto& v : curve.contributions) sum += v.variance[i];
         const double total = sensor == Sensor::kGyro ? curve.noise[i].beta1_deg_h : curve.noise[i].beta4_g;
         EXPECT_NEAR(std::sqrt(sum), total, 1e-12 * total);
+        EXPECT_GT(curve.allan_deviation[i], 0.0);
       }
     }
   // Section 2.2.4: the horizontal accelerometer is dominated by g pickup of tilt; both bubble
