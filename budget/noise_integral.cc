@@ -114,7 +114,7 @@ double smooth_integral(const std::function<double(double)>& f, double a, double 
 
 double kernel_integral(const Spectrum& P, const Kernel& K, const NoiseIntegralOptions& opt) {
   const double bw = opt.sensor_bandwidth_hz;
-  const double end = std::min(P.support_end_hz(), kInf);
+  const double end = P.support_end_hz();
   const double F = std::min(opt.low_band_periods * K.period_hz(), end);
   // Low band: every kernel period and spectrum piece by Gauss-Kronrod.
   std::vector<double> periods;

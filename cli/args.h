@@ -27,4 +27,7 @@ class Args {
 
 double parse_number(const std::string& text, const std::string& option);
 
+// "a,b,c" -> {"a", "b", "c"} (option values that list several choices).
+std::vector<std::string> split_commas(const std::string& s);
+
 }  // namespace isu

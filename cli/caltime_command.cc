@@ -16,23 +16,12 @@
 namespace isu {
 namespace {
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const auto c = s.find(',', start);
-    out.push_back(s.substr(start, c == std::string::npos ? std::string::npos : c - start));
-    if (c == std::string::npos) break;
-    start = c + 1;
-  }
-  return out;
-}
 
 template <typename E>
 std::vector<E> choices(const Args& args, const std::string& name, const std::string& fallback,
                        const std::vector<std::pair<std::string, E>>& allowed) {
   std::vector<E> out;
-  for (const auto& item : split(args.value_or(name, fallback))) {
+  for (const auto& item : split_commas(args.value_or(name, fallback))) {
     if (item == "both" || item == "all") {
       for (const auto& [n, e] : allowed) out.push_back(e);
       continue;
@@ -87,7 +76,7 @@ int caltime_command(int argc, char** argv) {
                                             {{"none", BubbleModel::kNone}, {"model1", BubbleModel::kModel1}, {"model2", BubbleModel::kModel2}});
   const auto kernels = choices<KernelChoice>(args, "kernel", "exact", {{"exact", KernelChoice::kExact}, {"report", KernelChoice::kReport}});
   std::vector<double> dt_s;
-  for (const auto& d : split(args.value_or("dt", "2,5,10,15,20,30,40,50"))) {
+  for (const auto& d : split_commas(args.value_or("dt", "2,5,10,15,20,30,40,50"))) {
     const double m = parse_number(d, "--dt");
     if (!(m > 0.0) || m > 1e6) throw InputError("--dt", "\"" + d + "\" minutes; allowed: above 0 and at most 1e6");
     dt_s.push_back(m * unit::kMinute);

@@ -94,15 +94,6 @@ Spectrum Spectrum::differentiated() const {
   return s;
 }
 
-Spectrum Spectrum::plus(const Spectrum& other) const {
-  // The cut of the sum is the higher of the two: add only spectra with the same cut.
-  Spectrum s = *this;
-  s.segments.insert(s.segments.end(), other.segments.begin(), other.segments.end());
-  s.first_order.insert(s.first_order.end(), other.first_order.begin(), other.first_order.end());
-  s.zero_below_hz = std::max(zero_below_hz, other.zero_below_hz);
-  return s;
-}
-
 Spectrum Spectrum::cut_below(double f_hz) const {
   Spectrum s = *this;
   s.zero_below_hz = std::max(s.zero_below_hz, f_hz);

@@ -63,7 +63,6 @@ class Spectrum {
   // (2 pi f)^2 P: the spectrum of the derivative (angular velocity from angular displacement).
   // Defined for power-law segments only (a first-order term would not be integrable).
   Spectrum differentiated() const;
-  Spectrum plus(const Spectrum& other) const;
   Spectrum cut_below(double f_hz) const;
   bool empty() const { return segments.empty() && first_order.empty(); }
 };
