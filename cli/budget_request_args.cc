@@ -11,9 +11,6 @@ const std::vector<std::string>& budget_valued_options() {
   return v;
 }
 
-namespace {
-}  // namespace
-
 BudgetRequest budget_request_from_args(const Args& args) {
   BudgetRequest req;
   req.spec = args.has("spec") ? load_instrument_spec(args.value("spec")) : default_instrument_spec();
