@@ -11,6 +11,9 @@ add_library(isu_budget
   published.cc
   noise_integral.cc
   caltime.cc
+  calibration_data.cc
+  calibration_simulation.cc
+  calibration_solve.cc
 )
 add_library(isu::budget ALIAS isu_budget)
 target_link_libraries(isu_budget PUBLIC isu::models PRIVATE Ceres::ceres Boost::headers isu_warnings)

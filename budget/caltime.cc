@@ -245,7 +245,7 @@ CaltimePlan load_caltime_plan(const std::string& path) {
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const JsonObject o(arr[i], root.path("positions[" + std::to_string(i) + "]"));
     o.allow_only({"name", "sensor", "axis", "bubble", "target", "count", "comment"});
-    PlanPosition p;
+    CaltimePlanPosition p;
     p.name = o.has("name") ? o.get_string("name") : "position " + std::to_string(i + 1);
     const std::string sensor = o.get_string("sensor"), axis = o.get_string("axis");
     if (sensor != "gyro" && sensor != "accelerometer") throw InputError(o.path("sensor"), "\"" + sensor + "\"; allowed: gyro, accelerometer");

@@ -109,7 +109,7 @@ double term_value(const CoefficientErrors& e, const std::string& term);
 // The total data time of a multi-position calibration plan: each position names a sensor, an
 // axis, a bubble model, a target "TERM=VALUE" and how many such positions the plan has; its data
 // time is the shortest dt that meets the target for both quantization and noise.
-struct PlanPosition {
+struct CaltimePlanPosition {
   std::string name;
   Sensor sensor = Sensor::kGyro;
   SensorAxis axis = SensorAxis::kVertical;
@@ -121,7 +121,7 @@ struct PlanPosition {
 };
 struct CaltimePlan {
   std::string name;
-  std::vector<PlanPosition> positions;
+  std::vector<CaltimePlanPosition> positions;
   double total_s = 0.0;  // sum of count x dt; infinite when a target cannot be met
 };
 CaltimePlan load_caltime_plan(const std::string& path);

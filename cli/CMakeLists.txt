@@ -7,6 +7,7 @@ add_library(isu_cli STATIC
   budget_command.cc
   verify_command.cc
   caltime_command.cc
+  calibration_commands.cc
 )
 target_link_libraries(isu_cli PUBLIC isu::budget PRIVATE isu_warnings)
 target_compile_definitions(isu_cli PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

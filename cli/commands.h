@@ -6,5 +6,7 @@ namespace isu {
 int budget_command(int argc, char** argv);
 int verify_command(int argc, char** argv);
 int caltime_command(int argc, char** argv);
+int simulate_calibration_command(int argc, char** argv);
+int calibrate_command(int argc, char** argv);
 
 }  // namespace isu

@@ -21,6 +21,11 @@ void print_help(std::ostream& os) {
         "              [--bubble none|model1|model2|all] [--kernel exact|report|both] [--dt MINUTES,...]\n"
         "              [--target TERM=VALUE] [--plan FILE] [--latitude DEG] [--set KEY=VALUE]... [--out FILE|-] [--quiet]\n"
         "      Calibration-coefficient errors against data time (Charts 2-1..2-4): quantization and noise.\n"
+        "  isu simulate-calibration --plan FILE [--truth FILE] [--seed N] [--noise none|source] [--quantization on|off]\n"
+        "              [--spec FILE] --out FILE\n"
+        "      Readings of a multi-position calibration plan from a truth instrument.\n"
+        "  isu calibrate --readings FILE [--out FILE] [--spec-out FILE] [--hold-unobservable] [--robust] [--quiet]\n"
+        "      Calibration constants and their covariance (Ceres), and the instrument spec for isu budget.\n"
         "  isu verify [--published DIR] [--quiet]\n"
         "      Recomputes every published number in DIR (default cases/published) and compares.\n"
         "  isu help | --help\n\n"
@@ -39,7 +44,9 @@ int main(int argc, char** argv) {
     if (command == "budget") return isu::budget_command(argc, argv);
     if (command == "verify") return isu::verify_command(argc, argv);
     if (command == "caltime") return isu::caltime_command(argc, argv);
-    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, verify, help\n";
+    if (command == "simulate-calibration") return isu::simulate_calibration_command(argc, argv);
+    if (command == "calibrate") return isu::calibrate_command(argc, argv);
+    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, simulate-calibration, calibrate, verify, help\n";
     return 2;
   } catch (const isu::InputError& e) {
     std::cerr << "isu " << command << ": " << e.what() << "\n";

@@ -9,6 +9,8 @@ add_library(isu_models
   instrument_spec.cc
   json_fields.cc
   spectrum.cc
+  test_table.cc
+  calibration_plan.cc
 )
 add_library(isu::models ALIAS isu_models)
 target_include_directories(isu_models PUBLIC ${PROJECT_SOURCE_DIR})

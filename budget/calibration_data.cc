@@ -1,0 +1,114 @@
+#include "budget/calibration_data.h"
+
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/units.h"
+
+namespace isu {
+
+nlohmann::json parameters_to_json(const Eigen::VectorXd& v, const char* value_key) {
+  nlohmann::json arr = nlohmann::json::array();
+  for (int i = 0; i < kCoefficientCount; ++i)
+    arr.push_back({{"name", coefficient_name(i)}, {"unit", coefficient_info(i).display_unit}, {value_key, v[i]}});
+  return arr;
+}
+
+Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string& label) {
+  const nlohmann::json* arr = &j;
+  if (j.is_object() && j.contains("parameters")) arr = &j.at("parameters");
+  if (!arr->is_array()) throw InputError(label, "expected a list of parameters [{\"name\", \"value\"}] (or {\"parameters\": [...]})");
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(kCoefficientCount);
+  std::vector<bool> seen(kCoefficientCount, false);
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const JsonObject p((*arr)[i], label + ": parameters[" + std::to_string(i) + "]");
+    p.allow_only({"name", "unit", "value", "estimate", "one_sigma"});
+    const std::string name = p.get_string("name");
+    const int idx = coefficient_index(name);
+    if (idx < 0) throw InputError(p.path("name"), "unknown coefficient \"" + name + "\"; allowed: names like gyro1.bias");
+    if (p.has("unit") && p.get_string("unit") != coefficient_info(idx).display_unit)
+      throw InputError(p.path("unit"), "\"" + p.get_string("unit") + "\"; " + name + " is given in " + coefficient_info(idx).display_unit);
+    v[idx] = p.has("value") ? p.get_number("value") : p.get_number("estimate");
+    seen[std::size_t(idx)] = true;
+  }
+  for (int i = 0; i < kCoefficientCount; ++i)
+    if (!seen[std::size_t(i)]) throw InputError(label, "missing coefficient \"" + coefficient_name(i) + "\"; every coefficient needs a value");
+  return v;
+}
+
+Eigen::VectorXd display_to_si(const Eigen::VectorXd& d) {
+  Eigen::VectorXd s(d.size());
+  for (int i = 0; i < d.size(); ++i) s[i] = d[i] * coefficient_info(i).display_unit_si;
+  return s;
+}
+
+Eigen::VectorXd example_truth() {
+  Eigen::VectorXd v(kCoefficientCount);
+  const double gyro[kGyroTermCount] = {0.5,  2e-4, 0.3,   -0.2, 0.15, 0.04,  -0.03,
+                                       0.02, 0.01, -0.02, 2e-11, -1e-11, 1e-4, -8e-5};
+  const double accel[kAccelTermCount] = {-0.1, 1e-4, 20e-6, -2e-6, 5e-5, -6e-5};
+  for (int k = 0; k < 3; ++k) {
+    const double s = 1.0 + 0.25 * k;  // every instrument different
+    for (int t = 0; t < kGyroTermCount; ++t) v[gyro_index(k, t)] = gyro[t] * (k == 1 ? -s : s);
+    for (int t = 0; t < kAccelTermCount; ++t) v[accel_index(k, t)] = accel[t] * (t == kAccelBias ? 1.0 : (k == 2 ? -s : s));
+  }
+  return v;
+}
+
+CalibrationReadings load_readings(const std::string& path) {
+  const nlohmann::json j = read_json_file(path, "--readings");
+  const JsonObject root(j, path);
+  root.allow_only({"schema", "comment", "plan", "instrument", "noise", "quantization", "accel_string_bias", "positions", "truth", "seed"});
+  if (root.has("schema") && root.get_string("schema") != "isu.readings/1")
+    throw InputError(root.path("schema"), "unknown schema; allowed: isu.readings/1");
+  CalibrationReadings r;
+  r.plan_json = root.raw("plan");
+  r.plan = parse_calibration_plan(r.plan_json, path + ": plan");
+  r.instrument = root.has("instrument") ? parse_instrument_spec(root.raw("instrument"), path + ": instrument") : default_instrument_spec();
+  if (root.has("noise")) {
+    const std::string n = root.get_string("noise");
+    if (n == "none") r.noise = NoiseModel::kNone;
+    else if (n == "source") r.noise = NoiseModel::kSource;
+    else throw InputError(root.path("noise"), "\"" + n + "\"; allowed: none, source");
+  }
+  if (root.has("accel_string_bias")) r.accel_string_bias_hz = root.get_quantity("accel_string_bias", dim::kFrequency, "10000 Hz");
+  const auto& arr = root.raw("positions");
+  if (!arr.is_array() || arr.size() != r.plan.positions.size())
+    throw InputError(root.path("positions"), "expected one reading per plan position (" + std::to_string(r.plan.positions.size()) +
+                                                 "), got " + (arr.is_array() ? std::to_string(arr.size()) : std::string("no array")));
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const JsonObject o(arr[i], root.path("positions[" + std::to_string(i) + "]"));
+    o.allow_only({"name", "clock_counts", "gyro_pulses", "accel_N1", "accel_N2"});
+    PositionReadings p;
+    p.name = o.has("name") ? o.get_string("name") : r.plan.positions[i].name;
+    p.clock_counts = o.get_number("clock_counts");
+    if (!(p.clock_counts > 0.0)) throw InputError(o.path("clock_counts"), "must be positive, got " + format_number(p.clock_counts));
+    const auto g = o.get_number_array("gyro_pulses", 3), n1 = o.get_number_array("accel_N1", 3), n2 = o.get_number_array("accel_N2", 3);
+    for (int k = 0; k < 3; ++k) {
+      p.gyro_pulses[std::size_t(k)] = g[std::size_t(k)];
+      p.accel_n1[std::size_t(k)] = n1[std::size_t(k)];
+      p.accel_n2[std::size_t(k)] = n2[std::size_t(k)];
+      if (n1[std::size_t(k)] < 0 || n2[std::size_t(k)] < 0) throw InputError(o.path("accel_N1"), "string counts must not be negative");
+    }
+    r.positions.push_back(p);
+  }
+  if (root.has("truth")) r.truth = parameters_from_json(root.raw("truth"), root.path("truth"));
+  return r;
+}
+
+nlohmann::json readings_to_json(const CalibrationReadings& r) {
+  nlohmann::json j;
+  j["schema"] = "isu.readings/1";
+  j["plan"] = r.plan_json;
+  j["instrument"] = spec_to_json(r.instrument);
+  j["noise"] = r.noise == NoiseModel::kNone ? "none" : "source";
+  j["accel_string_bias"] = format_number(r.accel_string_bias_hz) + " Hz";
+  nlohmann::json positions = nlohmann::json::array();
+  for (const auto& p : r.positions)
+    positions.push_back({{"name", p.name}, {"clock_counts", p.clock_counts}, {"gyro_pulses", p.gyro_pulses},
+                         {"accel_N1", p.accel_n1}, {"accel_N2", p.accel_n2}});
+  j["positions"] = positions;
+  if (r.truth) j["truth"] = {{"parameters", parameters_to_json(*r.truth)}};
+  return j;
+}
+
+}  // namespace isu

@@ -1,0 +1,50 @@
+#pragma once
+// Calibration readings (isu.readings/1): the plan they were taken with, the instrument's pulse
+// weights and mounting, and per position the frequency-counter readings: gyro pulse counts,
+// accelerometer string counts N1, N2 (Chart 6-1: P_A = N2 - N1) and the clock count. Readings
+// made by `isu simulate-calibration` also carry their truth (flat parameter list).
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "models/calibration_plan.h"
+#include "models/instrument_spec.h"
+
+namespace isu {
+
+struct PositionReadings {
+  std::string name;
+  double clock_counts = 0.0;
+  std::array<double, 3> gyro_pulses{};
+  std::array<double, 3> accel_n1{}, accel_n2{};
+};
+
+enum class NoiseModel { kNone, kSource };
+
+struct CalibrationReadings {
+  nlohmann::json plan_json;
+  CalibrationPlan plan;
+  InstrumentSpec instrument;  // pulse weights and mounting (its one-sigmas are not used)
+  NoiseModel noise = NoiseModel::kNone;
+  double accel_string_bias_hz = 10000.0;  // each string's frequency at zero input
+  std::vector<PositionReadings> positions;
+  std::optional<Eigen::VectorXd> truth;  // display units, flat order (models/instrument_terms.h)
+};
+
+// Flat parameter list [{"name", "unit", "value"}] in display units, and back.
+nlohmann::json parameters_to_json(const Eigen::VectorXd& display_values, const char* value_key = "value");
+Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string& label);
+
+CalibrationReadings load_readings(const std::string& path);
+nlohmann::json readings_to_json(const CalibrationReadings& r);
+
+// The built-in example truth: every Chart 6-1 term non-zero (display units).
+Eigen::VectorXd example_truth();
+// Display units -> SI and back, per flat coefficient.
+Eigen::VectorXd display_to_si(const Eigen::VectorXd& display);
+
+}  // namespace isu

@@ -1,0 +1,96 @@
+#include "budget/calibration_simulation.h"
+
+#include <cmath>
+#include <random>
+
+#include "budget/calibration_model.h"
+#include "budget/caltime.h"
+
+namespace isu {
+namespace {
+
+// The caltime noise one-sigma of the average over dt for a sensor whose input axis makes
+// the given angle with the vertical (vertical within 45 deg, else horizontal; turning: horizontal).
+double noise_sigma_counts(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst, bool gyro,
+                          const Vec3& input_axis_body, double dt) {
+  CaltimeConditions c;
+  c.spec = inst;
+  c.earth = plan.earth;
+  const Vec3 up_body = p.T_mount.transpose() * Vec3::UnitX();
+  const SensorAxis axis =
+      p.rate_rad_s == 0.0 && std::abs(up_body.dot(input_axis_body)) > std::sqrt(0.5) ? SensorAxis::kVertical : SensorAxis::kHorizontal;
+  const CoefficientErrors e =
+      noise_errors(c, source_spectra(), gyro ? Sensor::kGyro : Sensor::kAccelerometer, axis, BubbleModel::kNone, KernelChoice::kExact, dt);
+  if (gyro) return e.beta1_deg_h * unit::kDegPerHour * dt / inst.gyro_pulse_weight_rad;
+  return e.beta4_g * unit::kStandardGravity * dt * inst.accel_pulses_per_s_per_mps2;
+}
+
+}  // namespace
+
+ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst, NoiseModel noise,
+                             bool quantization, double dt) {
+  ReadingSigmas s;
+  // Gyro: a count from a random phase errs by -f or 1 - f (f the fractional part): variance
+  // f (1 - f), 1/6 on average. Accelerometer: two strings, each rounded to 0.1 pulse: 2 x 0.01/12.
+  const double qg = quantization ? 1.0 / 6.0 : 0.0, qa = quantization ? 2.0 * 0.01 / 12.0 : 0.0;
+  for (int k = 0; k < 3; ++k) {
+    double ng = 0.0, na = 0.0;
+    if (noise == NoiseModel::kSource) {
+      ng = noise_sigma_counts(plan, p, inst, true, inst.mounting.gyro[std::size_t(k)].input, dt);
+      na = noise_sigma_counts(plan, p, inst, false, inst.mounting.accel[std::size_t(k)].input, dt);
+    }
+    // A floor keeps whitening finite for exact (unquantized, noiseless) readings.
+    s.gyro[std::size_t(k)] = std::sqrt(qg + ng * ng + 1e-12);
+    s.accel[std::size_t(k)] = std::sqrt(qa + na * na + 1e-12);
+  }
+  return s;
+}
+
+CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std::string& plan_label,
+                                      const InstrumentSpec& instrument, const Eigen::VectorXd& truth_display,
+                                      const SimulationOptions& o) {
+  CalibrationReadings r;
+  r.plan_json = plan_json;
+  r.plan = parse_calibration_plan(plan_json, plan_label);
+  r.instrument = instrument;
+  r.noise = o.noise;
+  r.truth = truth_display;
+  const Eigen::VectorXd truth = display_to_si(truth_display);
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> phase(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (const auto& p : r.plan.positions) {
+    PositionReadings pr;
+    pr.name = p.name;
+    const double clock = std::round(p.data_time_s * r.plan.clock_hz);
+    pr.clock_counts = clock;
+    const double dt = clock / r.plan.clock_hz;  // the data time the counters actually span
+    const PositionEnvironment env = position_environment(r.plan, p);
+    const ReadingSigmas noise = reading_sigmas(r.plan, p, instrument, o.noise, false, dt);
+    for (int k = 0; k < 3; ++k) {
+      const GyroCoefficients<double> cg = truth.segment<kGyroTermCount>(gyro_index(k, 0));
+      double pulses = predicted_gyro_pulses(env, instrument, k, cg, dt);
+      if (o.noise == NoiseModel::kSource) pulses += noise.gyro[std::size_t(k)] * gauss(rng);
+      if (o.quantization) {
+        const double phi = phase(rng);
+        pulses = std::floor(phi + pulses) - std::floor(phi);
+      }
+      pr.gyro_pulses[std::size_t(k)] = pulses;
+
+      const AccelCoefficients<double> ca = truth.segment<kAccelTermCount>(accel_index(k, 0));
+      double diff = predicted_accel_difference(env, instrument, k, ca, dt);
+      if (o.noise == NoiseModel::kSource) diff += noise.accel[std::size_t(k)] * gauss(rng);
+      double n1 = (r.accel_string_bias_hz * dt) - diff / 2.0, n2 = (r.accel_string_bias_hz * dt) + diff / 2.0;
+      if (o.quantization) {
+        n1 = std::round(10.0 * n1 + phase(rng) - 0.5) / 10.0;
+        n2 = std::round(10.0 * n2 + phase(rng) - 0.5) / 10.0;
+      }
+      pr.accel_n1[std::size_t(k)] = n1;
+      pr.accel_n2[std::size_t(k)] = n2;
+    }
+    r.positions.push_back(pr);
+  }
+  return r;
+}
+
+}  // namespace isu

@@ -1,0 +1,329 @@
+// The one translation unit that solves: Ceres problem, autodiff cost functors, covariance.
+#include "budget/calibration_solve.h"
+
+#include <cmath>
+#include <memory>
+
+#include <Eigen/SVD>
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include "budget/calibration_model.h"
+#include "budget/calibration_simulation.h"
+#include "models/input_error.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+// Parameters are in display units (deg/h, deg/h/g, ...): well scaled for the solver and
+// the covariance comes out in the units users read.
+// The solver's unknowns are p = c_display / scale, with scales that equilibrate the Jacobian's
+// columns (the terms differ by twenty orders of magnitude in their effect on a count).
+struct GyroCountResidual {
+  const PositionEnvironment* env;
+  const InstrumentSpec* inst;
+  int k;
+  double dt, measured, sigma;
+  const double* scale;  // kGyroTermCount: display units per unknown
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    GyroCoefficients<T> c;
+    for (int t = 0; t < kGyroTermCount; ++t) c[t] = p[t] * T(scale[t] * gyro_terms()[std::size_t(t)].display_unit_si);
+    r[0] = (predicted_gyro_pulses(*env, *inst, k, c, dt) - T(measured)) / T(sigma);
+    return true;
+  }
+};
+
+struct AccelCountResidual {
+  const PositionEnvironment* env;
+  const InstrumentSpec* inst;
+  int k;
+  double dt, measured, sigma;
+  const double* scale;
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    AccelCoefficients<T> c;
+    for (int t = 0; t < kAccelTermCount; ++t) c[t] = p[t] * T(scale[t] * accel_terms()[std::size_t(t)].display_unit_si);
+    r[0] = (predicted_accel_difference(*env, *inst, k, c, dt) - T(measured)) / T(sigma);
+    return true;
+  }
+};
+
+bool group_estimated(const std::vector<std::string>& groups, const TermInfo& info) {
+  return groups.empty() || std::find(groups.begin(), groups.end(), info.group) != groups.end();
+}
+
+struct Problem {
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<double*> blocks;  // gyro 1..3 (14), accelerometer 1..3 (6)
+  std::vector<ceres::ResidualBlockId> residual_ids;
+  std::vector<ResidualEntry> labels;
+};
+
+Problem build(const CalibrationReadings& rd, const std::vector<PositionEnvironment>& envs, const std::vector<double>& dts,
+              const std::vector<ReadingSigmas>& sig, Eigen::VectorXd& x, const Eigen::VectorXd& scale,
+              const std::vector<bool>& held, bool robust) {
+  Problem P;
+  ceres::Problem::Options po;
+  P.problem = std::make_unique<ceres::Problem>(po);
+  for (int k = 0; k < 3; ++k) P.blocks.push_back(x.data() + gyro_index(k, 0));
+  for (int k = 0; k < 3; ++k) P.blocks.push_back(x.data() + accel_index(k, 0));
+  for (std::size_t i = 0; i < rd.positions.size(); ++i) {
+    const auto& pr = rd.positions[i];
+    for (int k = 0; k < 3; ++k) {
+      auto* g = new ceres::AutoDiffCostFunction<GyroCountResidual, 1, kGyroTermCount>(
+          new GyroCountResidual{&envs[i], &rd.instrument, k, dts[i], pr.gyro_pulses[std::size_t(k)], sig[i].gyro[std::size_t(k)],
+                                scale.data() + gyro_index(k, 0)});
+      P.residual_ids.push_back(P.problem->AddResidualBlock(g, robust ? new ceres::HuberLoss(3.0) : nullptr, P.blocks[std::size_t(k)]));
+      P.labels.push_back({pr.name, "gyro" + std::to_string(k + 1), 0, 0});
+      const double diff = pr.accel_n2[std::size_t(k)] - pr.accel_n1[std::size_t(k)];
+      auto* a = new ceres::AutoDiffCostFunction<AccelCountResidual, 1, kAccelTermCount>(
+          new AccelCountResidual{&envs[i], &rd.instrument, k, dts[i], diff, sig[i].accel[std::size_t(k)],
+                                 scale.data() + accel_index(k, 0)});
+      P.residual_ids.push_back(P.problem->AddResidualBlock(a, robust ? new ceres::HuberLoss(3.0) : nullptr, P.blocks[std::size_t(3 + k)]));
+      P.labels.push_back({pr.name, "accelerometer" + std::to_string(k + 1), 0, 0});
+    }
+  }
+  for (int b = 0; b < 6; ++b) {
+    const int first = b < 3 ? gyro_index(b, 0) : accel_index(b - 3, 0);
+    const int size = b < 3 ? int(kGyroTermCount) : int(kAccelTermCount);
+    std::vector<int> constant;
+    for (int t = 0; t < size; ++t)
+      if (held[std::size_t(first + t)]) constant.push_back(t);
+    if (int(constant.size()) == size) P.problem->SetParameterBlockConstant(P.blocks[std::size_t(b)]);
+    else if (!constant.empty()) P.problem->SetManifold(P.blocks[std::size_t(b)], new ceres::SubsetManifold(size, constant));
+  }
+  return P;
+}
+
+// Dense Jacobian (whitened) over the free coefficients, flat order.
+Eigen::MatrixXd dense_jacobian(Problem& P, const std::vector<bool>& held) {
+  ceres::Problem::EvaluateOptions eo;
+  for (double* b : P.blocks)
+    if (!P.problem->IsParameterBlockConstant(b)) eo.parameter_blocks.push_back(b);
+  ceres::CRSMatrix crs;
+  P.problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs);
+  // Map the evaluated columns (tangent space of each non-constant block) back to flat indices.
+  std::vector<int> flat_of_col;
+  for (int b = 0; b < 6; ++b) {
+    if (P.problem->IsParameterBlockConstant(P.blocks[std::size_t(b)])) continue;
+    const int first = b < 3 ? gyro_index(b, 0) : accel_index(b - 3, 0);
+    const int size = b < 3 ? int(kGyroTermCount) : int(kAccelTermCount);
+    for (int t = 0; t < size; ++t)
+      if (!held[std::size_t(first + t)]) flat_of_col.push_back(first + t);
+  }
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, kCoefficientCount);
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int idx = crs.rows[std::size_t(r)]; idx < crs.rows[std::size_t(r) + 1]; ++idx)
+      J(r, flat_of_col[std::size_t(crs.cols[std::size_t(idx)])]) = crs.values[std::size_t(idx)];
+  return J;
+}
+
+// Coefficients in the null space of the (column-scaled) Jacobian, and those with no effect at all.
+std::vector<int> unobservable(const Eigen::MatrixXd& J, const std::vector<bool>& held) {
+  std::vector<int> free;
+  for (int i = 0; i < kCoefficientCount; ++i)
+    if (!held[std::size_t(i)]) free.push_back(i);
+  Eigen::MatrixXd A(J.rows(), int(free.size()));
+  std::vector<int> out;
+  for (std::size_t c = 0; c < free.size(); ++c) {
+    A.col(int(c)) = J.col(free[c]);
+    const double n = A.col(int(c)).norm();
+    if (n == 0.0) out.push_back(free[c]);
+    else A.col(int(c)) /= n;
+  }
+  if (!out.empty()) return out;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const auto& s = svd.singularValues();
+  for (int j = 0; j < s.size(); ++j) {
+    if (s[j] > 1e-7 * s[0]) continue;
+    const Eigen::VectorXd v = svd.matrixV().col(j);
+    for (int c = 0; c < v.size(); ++c)
+      if (std::abs(v[c]) > 0.2 && std::find(out.begin(), out.end(), free[std::size_t(c)]) == out.end()) out.push_back(free[std::size_t(c)]);
+  }
+  if (A.rows() < A.cols()) {  // fewer readings than unknowns
+    for (int c = 0; c < A.cols(); ++c) out.push_back(free[std::size_t(c)]);
+  }
+  return out;
+}
+
+}  // namespace
+
+CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& opt) {
+  FLAGS_minloglevel = 3;  // isu reports failures itself, in one message
+  const auto& plan = rd.plan;
+  std::vector<PositionEnvironment> envs;
+  std::vector<double> dts;
+  std::vector<ReadingSigmas> sig;
+  for (std::size_t i = 0; i < plan.positions.size(); ++i) {
+    envs.push_back(position_environment(plan, plan.positions[i]));
+    dts.push_back(rd.positions[i].clock_counts / plan.clock_hz);
+    sig.push_back(reading_sigmas(plan, plan.positions[i], rd.instrument, rd.noise, opt.quantization, dts.back()));
+  }
+  CalibrationResult res;
+  res.held.assign(kCoefficientCount, false);
+  res.held_reason.assign(kCoefficientCount, "");
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    const bool gyro = i < kInstrumentsPerKind * kGyroTermCount;
+    if (!group_estimated(gyro ? plan.estimate_gyro : plan.estimate_accelerometer, coefficient_info(i))) {
+      res.held[std::size_t(i)] = true;
+      res.held_reason[std::size_t(i)] = "not estimated by the plan";
+    }
+  }
+  // Start from the nominal values (the prior) of the instrument description; equilibrate the
+  // unknowns with the column norms of the Jacobian there.
+  Eigen::VectorXd nominal(kCoefficientCount), scale = Eigen::VectorXd::Ones(kCoefficientCount);
+  for (int i = 0; i < kCoefficientCount; ++i) nominal[i] = rd.instrument.nominal[i] / coefficient_info(i).display_unit_si;
+  Eigen::VectorXd x = nominal;
+  {
+    std::vector<bool> none(kCoefficientCount, false);
+    Problem P = build(rd, envs, dts, sig, x, scale, none, false);
+    const Eigen::MatrixXd J = dense_jacobian(P, none);
+    for (int i = 0; i < kCoefficientCount; ++i) {
+      const double n = J.col(i).norm();
+      if (n > 0.0) scale[i] = 1.0 / n;
+    }
+    x = nominal.cwiseQuotient(scale);
+  }
+
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    Problem P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
+    const std::vector<int> bad = unobservable(dense_jacobian(P, res.held), res.held);
+    if (bad.empty()) break;
+    if (!opt.hold_unobservable || attempt == 1) {
+      std::string names;
+      for (int i : bad) names += (names.empty() ? "" : ", ") + coefficient_name(i);
+      throw GeometryError("the plan \"" + plan.name + "\" does not observe " + std::to_string(bad.size()) +
+                          " coefficient(s): " + names +
+                          "; add positions that excite them, list only the groups it can estimate in the plan's \"estimate\", "
+                          "or pass --hold-unobservable to hold them at their nominal values");
+    }
+    for (int i : bad) {
+      res.held[std::size_t(i)] = true;
+      res.held_reason[std::size_t(i)] = "unobservable in this plan";
+    }
+  }
+
+  Problem P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 100;
+  so.function_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, P.problem.get(), &summary);
+  res.solver_report = summary.BriefReport();
+  res.iterations = int(summary.iterations.size());
+  res.estimate = x.cwiseProduct(scale);
+
+  // Covariance of the free coefficients (ambient: held ones come out zero).
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = 0;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  std::vector<const double*> free_blocks;
+  for (double* b : P.blocks)
+    if (!P.problem->IsParameterBlockConstant(b)) free_blocks.push_back(b);
+  for (std::size_t i = 0; i < free_blocks.size(); ++i)
+    for (std::size_t j = i; j < free_blocks.size(); ++j) pairs.push_back({free_blocks[i], free_blocks[j]});
+  res.covariance = Eigen::MatrixXd::Zero(kCoefficientCount, kCoefficientCount);
+  if (!cov.Compute(pairs, P.problem.get()))
+    throw GeometryError("the covariance of the plan \"" + plan.name + "\" could not be computed: its information matrix is singular");
+  auto block_of = [&](const double* b) { return int(b - x.data()); };
+  auto block_size = [&](const double* b) { return block_of(b) < kInstrumentsPerKind * kGyroTermCount ? int(kGyroTermCount) : int(kAccelTermCount); };
+  for (const auto& [a, b] : pairs) {
+    const int na = block_size(a), nb = block_size(b);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(na, nb);
+    cov.GetCovarianceBlock(a, b, m.data());
+    res.covariance.block(block_of(a), block_of(b), na, nb) = m;
+    res.covariance.block(block_of(b), block_of(a), nb, na) = m.transpose();
+  }
+  res.covariance = scale.asDiagonal() * res.covariance * scale.asDiagonal();  // back to display units
+  res.one_sigma = res.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+
+  // Residuals per position and sensor, in counts and normalised.
+  double cost = 0.0;
+  std::vector<double> r;
+  ceres::Problem::EvaluateOptions eo;
+  eo.apply_loss_function = false;
+  P.problem->Evaluate(eo, &cost, &r, nullptr, nullptr);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    ResidualEntry e = P.labels[i];
+    const std::size_t pos = i / 6, k = (i % 6) / 2;
+    const double s = (i % 2 == 0) ? sig[pos].gyro[k] : sig[pos].accel[k];
+    e.normalized = -r[i];  // measured - predicted
+    e.residual_counts = -r[i] * s;
+    res.residuals.push_back(e);
+    res.chi2 += r[i] * r[i];
+  }
+  res.residual_count = int(r.size());
+  return res;
+}
+
+nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const CalibrationResult& res) {
+  nlohmann::json spec = spec_to_json(rd.instrument);
+  spec["name"] = "calibrated from " + rd.plan.name;
+  for (InstrumentKind kind : {InstrumentKind::kGyro, InstrumentKind::kAccelerometer}) {
+    auto& instruments = spec[kind_name(kind)]["instruments"];
+    for (int k = 0; k < 3; ++k) {
+      nlohmann::json nominal, sigma;
+      for (int t = 0; t < term_count(kind); ++t) {
+        const int i = kind == InstrumentKind::kGyro ? gyro_index(k, t) : accel_index(k, t);
+        const TermInfo& info = coefficient_info(i);
+        const std::string u = std::string(info.display_unit) == "1" ? "" : std::string(" ") + info.display_unit;
+        nominal[info.name] = format_number(res.estimate[i]) + u;
+        sigma[info.name] = format_number(res.one_sigma[i]) + u;
+      }
+      instruments[std::size_t(k)]["nominal"] = nominal;
+      instruments[std::size_t(k)]["one_sigma"] = sigma;
+      instruments[std::size_t(k)].erase("bound");
+    }
+  }
+  nlohmann::json corr = nlohmann::json::array();
+  for (int a = 0; a < kCoefficientCount; ++a)
+    for (int b = a + 1; b < kCoefficientCount; ++b) {
+      const double d = res.one_sigma[a] * res.one_sigma[b];
+      if (d <= 0.0) continue;
+      const double rho = std::clamp(res.covariance(a, b) / d, -1.0, 1.0);
+      if (std::abs(rho) >= 1e-3) corr.push_back({{"a", coefficient_name(a)}, {"b", coefficient_name(b)}, {"rho", rho}});
+    }
+  spec["correlations"] = corr;
+  return spec;
+}
+
+nlohmann::json calibration_to_json(const CalibrationReadings& rd, const CalibrationResult& res) {
+  nlohmann::json j;
+  j["schema"] = "isu.calibration/1";
+  j["plan"] = rd.plan.name;
+  nlohmann::json params = nlohmann::json::array();
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    nlohmann::json p = {{"name", coefficient_name(i)}, {"unit", coefficient_info(i).display_unit},
+                        {"estimate", res.estimate[i]}, {"one_sigma", res.one_sigma[i]}, {"held", bool(res.held[std::size_t(i)])}};
+    if (res.held[std::size_t(i)]) p["held_because"] = res.held_reason[std::size_t(i)];
+    if (rd.truth) p["truth"] = (*rd.truth)[i];
+    params.push_back(p);
+  }
+  j["parameters"] = params;
+  nlohmann::json cov = nlohmann::json::array();
+  for (int a = 0; a < kCoefficientCount; ++a) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int b = 0; b < kCoefficientCount; ++b) row.push_back(res.covariance(a, b));
+    cov.push_back(row);
+  }
+  j["covariance"] = cov;
+  nlohmann::json resid = nlohmann::json::array();
+  for (const auto& e : res.residuals)
+    resid.push_back({{"position", e.position}, {"sensor", e.sensor}, {"residual_counts", e.residual_counts}, {"normalized", e.normalized}});
+  j["residuals"] = resid;
+  j["chi2"] = res.chi2;
+  j["residual_count"] = res.residual_count;
+  j["solver"] = res.solver_report;
+  j["spec"] = calibrated_spec_json(rd, res);
+  return j;
+}
+
+}  // namespace isu

@@ -1,0 +1,101 @@
+// isu simulate-calibration (plan and truth -> readings) and isu calibrate (readings ->
+// constants, covariance and the instrument spec for isu budget).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "budget/budget_json.h"
+#include "budget/calibration_simulation.h"
+#include "budget/calibration_solve.h"
+#include "cli/args.h"
+#include "cli/atomic_write.h"
+#include "cli/commands.h"
+#include "models/input_error.h"
+#include "models/json_fields.h"
+
+namespace isu {
+
+int simulate_calibration_command(int argc, char** argv) {
+  const Args args(argc, argv, 2, {"plan", "truth", "seed", "noise", "quantization", "spec", "out"}, {"quiet"});
+  if (!args.has("plan")) throw InputError("--plan", "missing: give the calibration plan (e.g. cases/plans/standard-24-with-rotations.json)");
+  if (!args.has("out")) throw InputError("--out", "missing: give the readings file to write (- for standard output)");
+  const std::string plan_path = args.value("plan");
+  const nlohmann::json plan_json = read_json_file(plan_path, "--plan");
+  const InstrumentSpec instrument = args.has("spec") ? load_instrument_spec(args.value("spec")) : default_instrument_spec();
+  Eigen::VectorXd truth = example_truth();
+  if (args.has("truth")) {
+    const nlohmann::json t = read_json_file(args.value("truth"), "--truth");
+    const nlohmann::json& list = t.is_object() && t.contains("truth") ? t.at("truth") : t;
+    truth = parameters_from_json(list, args.value("truth"));
+  }
+  SimulationOptions o;
+  if (args.has("seed")) {
+    const double s = parse_number(args.value("seed"), "--seed");
+    if (s < 0 || s != std::floor(s)) throw InputError("--seed", "expected a whole number >= 0");
+    o.seed = std::uint64_t(s);
+  }
+  const std::string noise = args.value_or("noise", "none");
+  if (noise == "none") o.noise = NoiseModel::kNone;
+  else if (noise == "source") o.noise = NoiseModel::kSource;
+  else throw InputError("--noise", "\"" + noise + "\"; allowed: none, source");
+  const std::string q = args.value_or("quantization", "on");
+  if (q != "on" && q != "off") throw InputError("--quantization", "\"" + q + "\"; allowed: on, off");
+  o.quantization = q == "on";
+  const CalibrationReadings r = simulate_readings(plan_json, plan_path, instrument, truth, o);
+  nlohmann::json j = readings_to_json(r);
+  j["seed"] = o.seed;
+  j["quantization"] = o.quantization;
+  require_finite(j);
+  write_file_atomically(args.value("out"), j.dump(1) + "\n");
+  if (!args.flag("quiet") && args.value("out") != "-")
+    std::printf("isu simulate-calibration: %zu positions of \"%s\", noise %s, quantization %s, seed %llu -> %s\n",
+                r.positions.size(), r.plan.name.c_str(), noise.c_str(), q.c_str(), (unsigned long long)o.seed,
+                args.value("out").c_str());
+  return 0;
+}
+
+int calibrate_command(int argc, char** argv) {
+  const Args args(argc, argv, 2, {"readings", "out", "spec-out"}, {"hold-unobservable", "robust", "quiet"});
+  if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file");
+  const std::string path = args.value("readings");
+  const CalibrationReadings r = load_readings(path);
+  const nlohmann::json raw = read_json_file(path, "--readings");
+  SolveOptions o;
+  o.hold_unobservable = args.flag("hold-unobservable");
+  o.robust = args.flag("robust");
+  o.quantization = !raw.contains("quantization") || raw.at("quantization").get<bool>();
+  const CalibrationResult res = calibrate(r, o);
+  const nlohmann::json j = calibration_to_json(r, res);
+  require_finite(j);
+  const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
+  if (table) {
+    std::printf("isu calibrate: %s (%zu positions, %d readings), chi2 %.1f, %s\n", r.plan.name.c_str(), r.positions.size(),
+                res.residual_count, res.chi2, res.solver_report.c_str());
+    std::printf("%-32s %14s %12s %-10s%s\n", "parameter", "estimate", "one-sigma", "unit", r.truth ? "       truth   error/sigma" : "");
+    for (int i = 0; i < kCoefficientCount; ++i) {
+      std::printf("%-32s %14.6g %12.3g %-10s", coefficient_name(i).c_str(), res.estimate[i], res.one_sigma[i], coefficient_info(i).display_unit);
+      if (res.held[std::size_t(i)]) std::printf(" held (%s)", res.held_reason[std::size_t(i)].c_str());
+      else if (r.truth) std::printf(" %12.6g %8.2f", (*r.truth)[i], res.one_sigma[i] > 0 ? (res.estimate[i] - (*r.truth)[i]) / res.one_sigma[i] : 0.0);
+      std::printf("\n");
+    }
+    double worst = 0;
+    std::string where;
+    for (const auto& e : res.residuals)
+      if (std::abs(e.normalized) > worst) {
+        worst = std::abs(e.normalized);
+        where = e.position + ", " + e.sensor;
+      }
+    std::printf("largest normalised residual: %.2f (%s)\n", worst, where.c_str());
+  }
+  if (args.has("out")) {
+    write_file_atomically(args.value("out"), j.dump(1) + "\n");
+    if (table) std::printf("wrote %s\n", args.value("out").c_str());
+  }
+  if (args.has("spec-out")) {
+    write_file_atomically(args.value("spec-out"), j["spec"].dump(2) + "\n");
+    if (table) std::printf("wrote the instrument spec for isu budget: %s\n", args.value("spec-out").c_str());
+  }
+  return 0;
+}
+
+}  // namespace isu

@@ -1,0 +1,146 @@
+#include "models/calibration_plan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/orientation.h"
+#include "models/units.h"
+
+namespace isu {
+
+Mat3 PlanPosition::orientation_at(double t) const {
+  if (rate_rad_s == 0.0) return T_mount;
+  // T(t) = T(0) R_body(w t) about the rotary axis in body components (constant).
+  return T_mount * rotation_about(rotary_axis_body, rate_rad_s * t);
+}
+
+namespace {
+
+std::vector<std::string> read_groups(const JsonObject& o, const std::string& key, const std::vector<std::string>& allowed) {
+  std::vector<std::string> out;
+  const auto& arr = o.raw(key);
+  if (!arr.is_array()) throw InputError(o.path(key), "expected an array of term groups");
+  for (const auto& v : arr) {
+    if (!v.is_string()) throw InputError(o.path(key), "expected strings, got " + v.dump());
+    const std::string g = v.get<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), g) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(o.path(key), "unknown group \"" + g + "\"; allowed: " + list);
+    }
+    out.push_back(g);
+  }
+  return out;
+}
+
+}  // namespace
+
+CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::string& label) {
+  const JsonObject root(j, label);
+  root.allow_only({"schema", "name", "comment", "latitude_deg", "gravity", "earth_rate", "clock", "estimate", "positions"});
+  if (root.has("schema") && root.get_string("schema") != "isu.plan/1")
+    throw InputError(root.path("schema"), "unknown schema \"" + root.get_string("schema") + "\"; allowed: isu.plan/1");
+  CalibrationPlan plan;
+  plan.name = root.has("name") ? root.get_string("name") : label;
+  plan.earth = Earth::source_default();
+  if (root.has("latitude_deg")) plan.earth.latitude_rad = root.get_number("latitude_deg") * unit::kDeg;
+  if (root.has("gravity")) plan.earth.gravity_m_s2 = root.get_quantity("gravity", dim::kAcceleration, "1 g, 9.80665 m/s^2");
+  if (root.has("earth_rate")) plan.earth.earth_rate_rad_s = root.get_quantity("earth_rate", dim::kAngularRate, "15 deg/h");
+  validate(plan.earth, root.path("latitude_deg"), root.path("gravity"), root.path("earth_rate"));
+  if (root.has("clock")) {
+    plan.clock_hz = root.get_quantity("clock", dim::kFrequency, "1e6 Hz");
+    if (!(plan.clock_hz > 0.0)) throw InputError(root.path("clock"), "must be positive");
+  }
+  if (root.has("estimate")) {
+    const JsonObject e = root.child("estimate");
+    e.allow_only({"gyro", "accelerometer"});
+    if (e.has("gyro"))
+      plan.estimate_gyro = read_groups(e, "gyro", {"bias", "scale_factor", "unbalance", "compliance", "dynamic", "misalignment"});
+    if (e.has("accelerometer"))
+      plan.estimate_accelerometer = read_groups(e, "accelerometer", {"bias", "scale_factor", "second_order", "third_order", "misalignment"});
+  }
+  const auto& arr = root.raw("positions");
+  if (!arr.is_array() || arr.empty()) throw InputError(root.path("positions"), "expected a non-empty array of positions");
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const JsonObject o(arr[i], root.path("positions[" + std::to_string(i) + "]"));
+    o.allow_only({"name", "table_deg", "T", "yaw_pitch_roll_deg", "rotation", "data_time", "comment"});
+    // With "T" or "yaw_pitch_roll_deg" the table turns about the up axis.
+    PlanPosition p;
+    p.name = o.has("name") ? o.get_string("name") : "position " + std::to_string(i + 1);
+    const int given = int(o.has("table_deg")) + int(o.has("T")) + int(o.has("yaw_pitch_roll_deg"));
+    if (given != 1) throw InputError(o.path("table_deg"), "give exactly one of \"table_deg\", \"T\" or \"yaw_pitch_roll_deg\"");
+    TableAngles angles;
+    Mat3 mount = nominal_case(1, plan.earth.latitude_rad).T_earth_from_body;  // B1 E, B2 N, B3 U on the inner gimbal
+    if (o.has("table_deg")) {
+      const JsonObject t = o.child("table_deg");
+      t.allow_only({"trunnion", "rotary", "outer", "inner"});
+      if (t.has("trunnion")) angles.trunnion_rad = t.get_number("trunnion") * unit::kDeg;
+      if (t.has("rotary")) angles.rotary_rad = t.get_number("rotary") * unit::kDeg;
+      if (t.has("outer")) angles.outer_rad = t.get_number("outer") * unit::kDeg;
+      if (t.has("inner")) angles.inner_rad = t.get_number("inner") * unit::kDeg;
+      p.table = angles;
+      p.T_mount = table_orientation(angles, mount);
+      p.rotary_axis_body = rotary_axis_body(angles, mount);
+    } else if (o.has("T")) {
+      p.T_mount = orientation_from_matrix(o.get_matrix3("T"), p.name, o.path("T")).T_earth_from_body;
+      p.rotary_axis_body = p.T_mount.transpose() * Vec3::UnitX();  // the rotary axis is up
+    } else {
+      const auto v = o.get_number_array("yaw_pitch_roll_deg", 3);
+      p.T_mount = matrix_from_yaw_pitch_roll(v[0] * unit::kDeg, v[1] * unit::kDeg, v[2] * unit::kDeg);
+      p.rotary_axis_body = p.T_mount.transpose() * Vec3::UnitX();
+    }
+    if (o.has("rotation")) {
+      const JsonObject r = o.child("rotation");
+      r.allow_only({"rate", "turns"});
+      p.rate_rad_s = r.get_quantity("rate", dim::kAngularRate, "12 deg/s");
+      const double turns = r.get_number("turns");
+      if (!(std::abs(p.rate_rad_s) > 0.0)) throw InputError(r.path("rate"), "a turning position needs a non-zero rate");
+      if (turns < 1 || turns != std::floor(turns) || turns > 1e6)
+        throw InputError(r.path("turns"), "whole turns only (Section 2.1.5): a whole number from 1 up, got " + format_number(turns));
+      p.turns = int(turns);
+      p.data_time_s = p.turns * 2.0 * unit::kPi / std::abs(p.rate_rad_s);
+      if (o.has("data_time")) throw InputError(o.path("data_time"), "a turning position's data time follows from its turns; give one of the two");
+    } else {
+      p.data_time_s = o.get_quantity("data_time", dim::kTime, "60 s, 10 min");
+      if (!(p.data_time_s > 0.0)) throw InputError(o.path("data_time"), "must be positive");
+    }
+    plan.positions.push_back(p);
+  }
+  return plan;
+}
+
+CalibrationPlan load_calibration_plan(const std::string& path) {
+  return parse_calibration_plan(read_json_file(path, "--plan"), path);
+}
+
+nlohmann::json plan_to_json(const CalibrationPlan& plan) {
+  nlohmann::json j;
+  j["schema"] = "isu.plan/1";
+  j["name"] = plan.name;
+  j["latitude_deg"] = plan.earth.latitude_rad / unit::kDeg;
+  j["gravity"] = format_number(plan.earth.gravity_m_s2) + " m/s^2";
+  j["earth_rate"] = format_number(plan.earth.earth_rate_rad_s / unit::kDegPerHour) + " deg/h";
+  j["clock"] = format_number(plan.clock_hz) + " Hz";
+  if (!plan.estimate_gyro.empty() || !plan.estimate_accelerometer.empty()) {
+    j["estimate"] = nlohmann::json::object();
+    if (!plan.estimate_gyro.empty()) j["estimate"]["gyro"] = plan.estimate_gyro;
+    if (!plan.estimate_accelerometer.empty()) j["estimate"]["accelerometer"] = plan.estimate_accelerometer;
+  }
+  nlohmann::json positions = nlohmann::json::array();
+  for (const auto& p : plan.positions) {
+    nlohmann::json pj;
+    pj["name"] = p.name;
+    nlohmann::json T = nlohmann::json::array();
+    for (int i = 0; i < 3; ++i) T.push_back({p.T_mount(i, 0), p.T_mount(i, 1), p.T_mount(i, 2)});
+    pj["T"] = T;
+    if (p.rate_rad_s != 0.0) pj["rotation"] = {{"rate", format_number(p.rate_rad_s / unit::kDeg) + " deg/s"}, {"turns", p.turns}};
+    else pj["data_time"] = format_number(p.data_time_s) + " s";
+    positions.push_back(pj);
+  }
+  j["positions"] = positions;
+  return j;
+}
+
+}  // namespace isu
