@@ -30,9 +30,10 @@ double noise_sigma_counts(const CalibrationPlan& plan, const PlanPosition& p, co
 ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst, NoiseModel noise,
                              bool quantization, double dt) {
   ReadingSigmas s;
-  // Gyro: a count from a random phase errs by -f or 1 - f (f the fractional part): variance
-  // f (1 - f), 1/6 on average. Accelerometer: two strings, each rounded to 0.1 pulse: 2 x 0.01/12.
-  const double qg = quantization ? 1.0 / 6.0 : 0.0, qa = quantization ? 2.0 * 0.01 / 12.0 : 0.0;
+  // A count read from a random phase errs by -f or 1 - f (f the fractional part of the true
+  // count, in units of the resolution): variance f (1 - f), 1/6 on average. Gyro: whole
+  // pulses; accelerometer: two strings, each to 0.1 pulse: 2 x 0.01 / 6.
+  const double qg = quantization ? 1.0 / 6.0 : 0.0, qa = quantization ? 2.0 * 0.01 / 6.0 : 0.0;
   for (int k = 0; k < 3; ++k) {
     double ng = 0.0, na = 0.0;
     if (noise == NoiseModel::kSource) {

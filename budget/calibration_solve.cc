@@ -2,6 +2,7 @@
 #include "budget/calibration_solve.h"
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include <Eigen/SVD>
@@ -264,6 +265,14 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   return res;
 }
 
+namespace {
+std::string precise(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+}  // namespace
+
 nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const CalibrationResult& res) {
   nlohmann::json spec = spec_to_json(rd.instrument);
   spec["name"] = "calibrated from " + rd.plan.name;
@@ -275,8 +284,8 @@ nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const Calibra
         const int i = kind == InstrumentKind::kGyro ? gyro_index(k, t) : accel_index(k, t);
         const TermInfo& info = coefficient_info(i);
         const std::string u = std::string(info.display_unit) == "1" ? "" : std::string(" ") + info.display_unit;
-        nominal[info.name] = format_number(res.estimate[i]) + u;
-        sigma[info.name] = format_number(res.one_sigma[i]) + u;
+        nominal[info.name] = precise(res.estimate[i]) + u;
+        sigma[info.name] = precise(res.one_sigma[i]) + u;
       }
       instruments[std::size_t(k)]["nominal"] = nominal;
       instruments[std::size_t(k)]["one_sigma"] = sigma;

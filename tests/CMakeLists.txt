@@ -16,6 +16,7 @@ isu_add_test(test_alignment_sensitivity)
 isu_add_test(test_component_sensitivity)
 isu_add_test(test_propagation)
 isu_add_test(test_caltime)
+isu_add_test(test_calibration)
 isu_add_test(test_cli)
 add_dependencies(test_cli isu)
 

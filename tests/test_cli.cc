@@ -200,6 +200,52 @@ TEST(Cli, CaltimeBadInput) {
   }
 }
 
+TEST(Cli, DataToConstantsToBudgetInThreeCommands) {
+  const std::string readings = temp("readings.json"), cal = temp("calibration.json"), spec = temp("calibrated-spec.json");
+  const std::string plan = std::string(ISU_SOURCE_DIR) + "/cases/plans/standard-24-with-rotations.json";
+  ASSERT_EQ(run("simulate-calibration --plan " + plan + " --noise source --seed 7 --quiet --out " + readings).status, 0);
+  const auto rj = nlohmann::json::parse(read(readings));
+  EXPECT_EQ(rj["schema"], "isu.readings/1");
+  EXPECT_EQ(rj["positions"].size(), 24u);
+  EXPECT_EQ(rj["truth"]["parameters"].size(), 60u);
+  const CommandRun c = run("calibrate --readings " + readings + " --out " + cal + " --spec-out " + spec);
+  ASSERT_EQ(c.status, 0) << c.out;
+  EXPECT_NE(c.out.find("gyro1.bias"), std::string::npos);
+  const auto cj = nlohmann::json::parse(read(cal));
+  EXPECT_EQ(cj["parameters"].size(), 60u);
+  for (const char* k : {"name", "unit", "estimate", "one_sigma"}) EXPECT_TRUE(cj["parameters"][0].contains(k)) << k;
+  EXPECT_EQ(cj["covariance"].size(), 60u);
+  EXPECT_EQ(cj["residuals"].size(), 24u * 6u);
+  const CommandRun b = run("budget --spec " + spec + " --orientation case1 --method gyrocompass --quiet --out -");
+  ASSERT_EQ(b.status, 0) << b.out;
+  EXPECT_GT(nlohmann::json::parse(b.out)["results"][0]["one_sigma"]["total_rotation_arcsec"].get<double>(), 0.0);
+  // The same truth back through --truth: the readings are identical.
+  const std::string truth = temp("truth.json"), readings2 = temp("readings2.json");
+  write(truth, rj["truth"].dump());
+  ASSERT_EQ(run("simulate-calibration --plan " + plan + " --noise source --seed 7 --quiet --truth " + truth + " --out " + readings2).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(read(readings2))["positions"], rj["positions"]);
+}
+
+TEST(Cli, CalibrationBadInput) {
+  const std::string plan = std::string(ISU_SOURCE_DIR) + "/cases/plans/source-sections-2-1.json";
+  const std::string readings = temp("source-readings.json"), bad_plan = temp("badplan.json");
+  ASSERT_EQ(run("simulate-calibration --plan " + plan + " --quiet --out " + readings).status, 0);
+  write(bad_plan, R"({"positions": [{"T": [[1,0,0],[0,1,0],[0,0,1]], "rotation": {"rate": "12 deg/s", "turns": 2.5}}]})");
+  const std::vector<BadInput> cases = {
+      {"calibrate --readings " + readings, 3, "does not observe"},
+      {"simulate-calibration --plan " + bad_plan + " --out " + temp("x.json"), 2, "whole turns only"},
+      {"simulate-calibration --plan " + plan, 2, "--out: missing"},
+      {"simulate-calibration --plan " + plan + " --noise loud --out " + temp("x.json"), 2, "allowed: none, source"},
+      {"calibrate", 2, "--readings: missing"},
+  };
+  for (const auto& c : cases) {
+    const CommandRun r = run(c.args);
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+  }
+  EXPECT_EQ(run("calibrate --quiet --hold-unobservable --readings " + readings).status, 0);
+}
+
 TEST(Cli, VerifyFailsOnAMissedNumberAndOnAKnownDiscrepancyThatNowAgrees) {
   const std::string dir = temp("published");
   std::system(("mkdir -p " + dir).c_str());

@@ -1,0 +1,180 @@
+// The calibration path: plan -> readings -> Ceres solve -> constants and covariance -> budget.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+
+#include "budget/budget.h"
+#include "budget/calibration_simulation.h"
+#include "budget/calibration_solve.h"
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/test_table.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+std::string plan_path(const char* name) { return std::string(ISU_SOURCE_DIR) + "/cases/plans/" + name; }
+
+CalibrationReadings simulate(const char* plan, NoiseModel noise, bool quantization, std::uint64_t seed,
+                             const Eigen::VectorXd& truth = example_truth()) {
+  SimulationOptions o;
+  o.noise = noise;
+  o.quantization = quantization;
+  o.seed = seed;
+  return simulate_readings(read_json_file(plan_path(plan), "plan"), plan, default_instrument_spec(), truth, o);
+}
+
+TEST(TestTable, KinematicsMatchTheirDefinition) {
+  const Mat3 mount = Mat3::Identity();
+  TableAngles a;
+  a.rotary_rad = 0.3;
+  // Turning the rotary axis with the trunnion at zero turns the body about up.
+  EXPECT_LT((table_orientation(a, mount) - rotation_about(Vec3::UnitX(), 0.3)).norm(), 1e-15);
+  a.trunnion_rad = 0.5;
+  a.outer_rad = 0.2;
+  a.inner_rad = -0.4;
+  const Mat3 T = table_orientation(a, mount);
+  EXPECT_LT((T * T.transpose() - Mat3::Identity()).norm(), 1e-14);
+  // The rotary axis: up tilted by the trunnion about north, in body components.
+  const Vec3 r_earth = rotation_about(Vec3::UnitZ(), 0.5) * Vec3::UnitX();
+  EXPECT_LT((T * rotary_axis_body(a, mount) - r_earth).norm(), 1e-14);
+}
+
+// To round-off of the solve: the worst-conditioned coefficient (Q_IS, seen only through the
+// product of two rates) comes back to about 1e-7 of its value, the others far closer.
+TEST(Calibration, RecoversTheTruthFromExactReadingsToRoundOff) {
+  const CalibrationReadings r = simulate("standard-24-with-rotations.json", NoiseModel::kNone, false, 1);
+  SolveOptions o;
+  o.quantization = false;
+  const CalibrationResult res = calibrate(r, o);
+  const Eigen::VectorXd truth = example_truth();
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    EXPECT_FALSE(res.held[std::size_t(i)]) << coefficient_name(i);
+    EXPECT_NEAR(res.estimate[i], truth[i], 1e-6 * std::abs(truth[i])) << coefficient_name(i);
+  }
+  for (const auto& e : res.residuals) EXPECT_LT(std::abs(e.residual_counts), 1e-6) << e.position << " " << e.sensor;
+}
+
+// The normalised estimation error squared, e^t C^-1 e over the 60 coefficients, averaged over
+// seeded datasets with the source's quantization and noise, is chi-square with 60 degrees of
+// freedom per dataset if the Ceres covariance is right: its mean over 40 datasets lies within
+// 60 +- 4 sigma, sigma = sqrt(2 x 60 / 40). A gyro count from a random phase errs with variance
+// f (1 - f), f the fractional part of the true count; the whitening takes its mean 1/6, so each
+// dataset draws its gyro and accelerometer biases afresh (within +-0.5 deg/h and +-1e-4 g,
+// several resolution steps of every count), which makes f uniform.
+TEST(Calibration, EstimationErrorIsConsistentWithTheCeresCovariance) {
+  const int datasets = 40;
+  double sum = 0.0;
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> shift(-0.5, 0.5);
+  for (int d = 0; d < datasets; ++d) {
+    Eigen::VectorXd truth = example_truth();
+    for (int k = 0; k < 3; ++k) {
+      truth[gyro_index(k, kGyroBias)] += shift(rng);
+      truth[accel_index(k, kAccelBias)] += 2e-4 * shift(rng);
+    }
+    const CalibrationReadings r = simulate("standard-24-with-rotations.json", NoiseModel::kSource, true, 1000 + d, truth);
+    const CalibrationResult res = calibrate(r, SolveOptions());
+    const Eigen::VectorXd e = res.estimate - truth;
+    // Scale to unit variances before inverting: the covariance spans many decades.
+    const Eigen::VectorXd s = res.one_sigma;
+    const Eigen::MatrixXd corr = s.cwiseInverse().asDiagonal() * res.covariance * s.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd z = e.cwiseQuotient(s);
+    sum += z.dot(corr.ldlt().solve(z));
+  }
+  const double mean = sum / datasets, sigma = std::sqrt(2.0 * 60.0 / datasets);
+  std::printf("normalised estimation error squared: mean %.2f over %d datasets (expected 60 +- %.2f)\n", mean, datasets, sigma);
+  EXPECT_NEAR(mean, 60.0, 4.0 * sigma);
+}
+
+TEST(Calibration, AnUnobservablePlanNamesTheCoefficientsOrHoldsThem) {
+  const CalibrationReadings r = simulate("source-sections-2-1.json", NoiseModel::kNone, true, 2);
+  try {
+    calibrate(r, SolveOptions());
+    FAIL() << "the source plan cannot observe every compliance cross term";
+  } catch (const GeometryError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("does not observe"), std::string::npos) << m;
+    EXPECT_NE(m.find("compliance"), std::string::npos) << m;
+    EXPECT_NE(m.find("--hold-unobservable"), std::string::npos) << m;
+  }
+  SolveOptions hold;
+  hold.hold_unobservable = true;
+  const CalibrationResult res = calibrate(r, hold);
+  int held = 0;
+  for (int i = 0; i < kCoefficientCount; ++i) held += res.held[std::size_t(i)];
+  EXPECT_GT(held, 0);
+  EXPECT_LT(held, 10);
+}
+
+TEST(Calibration, TheSmallPlanEstimatesItsGroupsAndHoldsTheRest) {
+  // A truth with only bias, scale factor and misalignment: the small plan recovers it.
+  Eigen::VectorXd truth = example_truth();
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    const std::string g = coefficient_info(i).group;
+    if (g != "bias" && g != "scale_factor" && g != "misalignment") truth[i] = 0.0;
+    if (i >= kInstrumentsPerKind * kGyroTermCount && g == "bias") truth[i] = -0.1;  // the nominal D0
+  }
+  const CalibrationReadings r = simulate("small-bias-scale-misalignment.json", NoiseModel::kNone, false, 3, truth);
+  SolveOptions o;
+  o.quantization = false;
+  const CalibrationResult res = calibrate(r, o);
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    const std::string g = coefficient_info(i).group;
+    const bool estimated = g == "bias" || g == "scale_factor" || g == "misalignment";
+    EXPECT_EQ(res.held[std::size_t(i)], !estimated) << coefficient_name(i);
+    if (estimated) EXPECT_NEAR(res.estimate[i], truth[i], 1e-7 * std::abs(truth[i]) + 1e-12) << coefficient_name(i);
+  }
+}
+
+TEST(Calibration, TheCalibratedSpecFeedsTheBudget) {
+  const CalibrationReadings r = simulate("standard-24-with-rotations.json", NoiseModel::kSource, true, 5);
+  const CalibrationResult res = calibrate(r, SolveOptions());
+  const InstrumentSpec spec = parse_instrument_spec(calibrated_spec_json(r, res), "calibrated spec");
+  for (int i = 0; i < kCoefficientCount; ++i)
+    EXPECT_NEAR(spec.one_sigma[i], res.one_sigma[i] * coefficient_info(i).display_unit_si,
+                1e-6 * res.one_sigma[i] * coefficient_info(i).display_unit_si + 1e-30);
+  BudgetRequest req;
+  req.spec = spec;
+  const BudgetResult b = run_budget_case(req, nominal_case(1, req.earth.latitude_rad), Method::kGyrocompass);
+  // The budget's one-sigma equals the covariance pushed through the sensitivities.
+  EXPECT_GT(b.one_sigma.total, 0.0);
+  EXPECT_TRUE(std::isfinite(b.one_sigma.total));
+}
+
+TEST(Calibration, MalformedReadingsAreRejectedClearly) {
+  nlohmann::json j = readings_to_json(simulate("small-bias-scale-misalignment.json", NoiseModel::kNone, true, 4));
+  const std::string path = ::testing::TempDir() + "/isu_readings.json";
+  auto message = [&](const nlohmann::json& jj) {
+    std::ofstream(path) << jj.dump();
+    try {
+      load_readings(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  nlohmann::json a = j;
+  a["positions"].erase(0);
+  EXPECT_NE(message(a).find("one reading per plan position"), std::string::npos);
+  nlohmann::json b = j;
+  b["positions"][0]["clock_counts"] = -5;
+  EXPECT_NE(message(b).find("clock_counts"), std::string::npos);
+  nlohmann::json c = j;
+  c["positions"][1].erase("gyro_pulses");
+  EXPECT_NE(message(c).find("gyro_pulses: missing"), std::string::npos);
+  nlohmann::json d = j;
+  d["positions"][1]["gyro_puls"] = 1;
+  EXPECT_NE(message(d).find("did you mean \"gyro_pulses\""), std::string::npos);
+  nlohmann::json e = j;
+  e["truth"]["parameters"][0]["unit"] = "rad/s";
+  EXPECT_NE(message(e).find("is given in deg/h"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace isu
