@@ -121,7 +121,8 @@ Eigen::MatrixXd dense_jacobian(Problem& P, const std::vector<bool>& held) {
   return J;
 }
 
-// Coefficients in the null space of the (column-scaled) Jacobian, and those with no effect at all.
+// Coefficients in the null space of the (column-scaled) Jacobian: those with no effect at all,
+// and those whose share of the null space (the diagonal of its projector) exceeds 0.1.
 std::vector<int> unobservable(const Eigen::MatrixXd& J, const std::vector<bool>& held) {
   std::vector<int> free;
   for (int i = 0; i < kCoefficientCount; ++i)
@@ -137,15 +138,11 @@ std::vector<int> unobservable(const Eigen::MatrixXd& J, const std::vector<bool>&
   if (!out.empty()) return out;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();
-  for (int j = 0; j < s.size(); ++j) {
-    if (s[j] > 1e-7 * s[0]) continue;
-    const Eigen::VectorXd v = svd.matrixV().col(j);
-    for (int c = 0; c < v.size(); ++c)
-      if (std::abs(v[c]) > 0.2 && std::find(out.begin(), out.end(), free[std::size_t(c)]) == out.end()) out.push_back(free[std::size_t(c)]);
-  }
-  if (A.rows() < A.cols()) {  // fewer readings than unknowns
-    for (int c = 0; c < A.cols(); ++c) out.push_back(free[std::size_t(c)]);
-  }
+  int rank = 0;
+  while (rank < s.size() && s[rank] > 1e-7 * s[0]) ++rank;
+  const Eigen::MatrixXd null = svd.matrixV().rightCols(A.cols() - rank);
+  for (int c = 0; c < A.cols(); ++c)
+    if (null.row(c).squaredNorm() > 0.1) out.push_back(free[std::size_t(c)]);
   return out;
 }
 
@@ -188,11 +185,11 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
     x = nominal.cwiseQuotient(scale);
   }
 
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  for (int attempt = 0;; ++attempt) {
     Problem P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
     const std::vector<int> bad = unobservable(dense_jacobian(P, res.held), res.held);
     if (bad.empty()) break;
-    if (!opt.hold_unobservable || attempt == 1) {
+    if (!opt.hold_unobservable || attempt == kCoefficientCount) {
       std::string names;
       for (int i : bad) names += (names.empty() ? "" : ", ") + coefficient_name(i);
       throw GeometryError("the plan \"" + plan.name + "\" does not observe " + std::to_string(bad.size()) +
