@@ -14,6 +14,7 @@ add_library(isu_budget
   calibration_data.cc
   calibration_simulation.cc
   calibration_solve.cc
+  reduced_equations.cc
 )
 add_library(isu::budget ALIAS isu_budget)
 target_link_libraries(isu_budget PUBLIC isu::models PRIVATE Ceres::ceres Boost::headers isu_warnings)

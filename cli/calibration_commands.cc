@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "budget/budget_json.h"
 #include "budget/calibration_simulation.h"
 #include "budget/calibration_solve.h"
+#include "budget/reduced_equations.h"
 #include "cli/args.h"
 #include "cli/atomic_write.h"
 #include "cli/commands.h"
@@ -55,7 +57,7 @@ int simulate_calibration_command(int argc, char** argv) {
 }
 
 int calibrate_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"readings", "out", "spec-out"}, {"hold-unobservable", "robust", "quiet"});
+  const Args args(argc, argv, 2, {"readings", "out", "spec-out"}, {"hold-unobservable", "robust", "reduced", "quiet"});
   if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file");
   const std::string path = args.value("readings");
   const CalibrationReadings r = load_readings(path);
@@ -65,7 +67,20 @@ int calibrate_command(int argc, char** argv) {
   o.robust = args.flag("robust");
   o.quantization = !raw.contains("quantization") || raw.at("quantization").get<bool>();
   const CalibrationResult res = calibrate(r, o);
-  const nlohmann::json j = calibration_to_json(r, res);
+  nlohmann::json j = calibration_to_json(r, res);
+  std::optional<ReducedEstimates> reduced;
+  if (args.flag("reduced")) {
+    reduced = reduced_equation_estimates(r);
+    nlohmann::json list = nlohmann::json::array();
+    for (int i = 0; i < kCoefficientCount; ++i) {
+      if (!reduced->estimated[std::size_t(i)]) continue;
+      const double diff = reduced->estimate[i] - res.estimate[i];
+      list.push_back({{"name", coefficient_name(i)}, {"unit", coefficient_info(i).display_unit}, {"estimate", reduced->estimate[i]},
+                      {"minus_full", diff}, {"minus_full_over_sigma", res.one_sigma[i] > 0 ? diff / res.one_sigma[i] : 0.0}});
+    }
+    j["reduced_equations"] = {{"method", "Section 2.1.1: pairs of positions, at most 2x2 solutions; other terms taken as zero"},
+                              {"parameters", list}};
+  }
   require_finite(j);
   const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
   if (table) {
@@ -86,6 +101,19 @@ int calibrate_command(int argc, char** argv) {
         where = e.position + ", " + e.sensor;
       }
     std::printf("largest normalised residual: %.2f (%s)\n", worst, where.c_str());
+    if (reduced) {
+      double worst_reduced = 0;
+      std::string name;
+      for (int i = 0; i < kCoefficientCount; ++i)
+        if (reduced->estimated[std::size_t(i)] && res.one_sigma[i] > 0) {
+          const double z = std::abs(reduced->estimate[i] - res.estimate[i]) / res.one_sigma[i];
+          if (z > worst_reduced) {
+            worst_reduced = z;
+            name = coefficient_name(i);
+          }
+        }
+      std::printf("reduced-equation estimates: largest difference from the full solve %.2f sigma (%s)\n", worst_reduced, name.c_str());
+    }
   }
   if (args.has("out")) {
     write_file_atomically(args.value("out"), j.dump(1) + "\n");

@@ -24,7 +24,7 @@ void print_help(std::ostream& os) {
         "  isu simulate-calibration --plan FILE [--truth FILE] [--seed N] [--noise none|source] [--quantization on|off]\n"
         "              [--spec FILE] --out FILE\n"
         "      Readings of a multi-position calibration plan from a truth instrument.\n"
-        "  isu calibrate --readings FILE [--out FILE] [--spec-out FILE] [--hold-unobservable] [--robust] [--quiet]\n"
+        "  isu calibrate --readings FILE [--out FILE] [--spec-out FILE] [--hold-unobservable] [--robust] [--reduced] [--quiet]\n"
         "      Calibration constants and their covariance (Ceres), and the instrument spec for isu budget.\n"
         "  isu verify [--published DIR] [--quiet]\n"
         "      Recomputes every published number in DIR (default cases/published) and compares.\n"

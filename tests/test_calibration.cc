@@ -10,6 +10,7 @@
 #include "budget/budget.h"
 #include "budget/calibration_simulation.h"
 #include "budget/calibration_solve.h"
+#include "budget/reduced_equations.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/test_table.h"
@@ -129,6 +130,60 @@ TEST(Calibration, TheSmallPlanEstimatesItsGroupsAndHoldsTheRest) {
     const bool estimated = g == "bias" || g == "scale_factor" || g == "misalignment";
     EXPECT_EQ(res.held[std::size_t(i)], !estimated) << coefficient_name(i);
     if (estimated) EXPECT_NEAR(res.estimate[i], truth[i], 1e-7 * std::abs(truth[i]) + 1e-12) << coefficient_name(i);
+  }
+}
+
+TEST(Calibration, ReducedEquationsAgreeWithTheFullSolve) {
+  Eigen::VectorXd truth = example_truth();
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    const std::string g = coefficient_info(i).group;
+    if (g != "bias" && g != "scale_factor" && g != "misalignment") truth[i] = 0.0;
+    if (i >= kInstrumentsPerKind * kGyroTermCount && g == "bias") truth[i] = -0.1;
+  }
+  // Exact readings: the reduced equations are exact to first order in the misalignments
+  // (1e-4 rad), so they agree with the truth and the full solve to about 1e-4 of each value.
+  const CalibrationReadings exact = simulate("small-bias-scale-misalignment.json", NoiseModel::kNone, false, 3, truth);
+  const ReducedEstimates red = reduced_equation_estimates(exact);
+  SolveOptions o;
+  o.quantization = false;
+  const CalibrationResult full = calibrate(exact, o);
+  int n = 0;
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    if (!red.estimated[std::size_t(i)]) continue;
+    ++n;
+    EXPECT_NEAR(red.estimate[i], truth[i], 2e-4 * std::abs(truth[i])) << coefficient_name(i);
+    EXPECT_NEAR(red.estimate[i], full.estimate[i], 2e-4 * std::abs(truth[i])) << coefficient_name(i);
+  }
+  EXPECT_EQ(n, 3 * 4 + 3 * 4);  // bias, scale factor, two misalignments per instrument
+  // Quantized, noisy readings: the two estimates differ by less than five of the reduced
+  // estimator's own one-sigmas (it uses fewer readings than the full solve), each propagated
+  // from the readings' one-sigmas by perturbing one reading at a time.
+  CalibrationReadings noisy = simulate("small-bias-scale-misalignment.json", NoiseModel::kSource, true, 9, truth);
+  const ReducedEstimates rn = reduced_equation_estimates(noisy);
+  const CalibrationResult fn = calibrate(noisy, SolveOptions());
+  Eigen::VectorXd var = Eigen::VectorXd::Zero(kCoefficientCount);
+  for (std::size_t p = 0; p < noisy.positions.size(); ++p) {
+    const double dt = noisy.positions[p].clock_counts / noisy.plan.clock_hz;
+    const ReadingSigmas sig = reading_sigmas(noisy.plan, noisy.plan.positions[p], noisy.instrument, NoiseModel::kSource, true, dt);
+    for (int k = 0; k < 3; ++k)
+      for (int which = 0; which < 2; ++which) {
+        CalibrationReadings bumped = noisy;
+        if (which == 0) bumped.positions[p].gyro_pulses[std::size_t(k)] += sig.gyro[std::size_t(k)];
+        else bumped.positions[p].accel_n2[std::size_t(k)] += sig.accel[std::size_t(k)];
+        const Eigen::VectorXd d = reduced_equation_estimates(bumped).estimate - rn.estimate;
+        var += d.cwiseProduct(d);
+      }
+  }
+  for (int i = 0; i < kCoefficientCount; ++i)
+    if (rn.estimated[std::size_t(i)])
+      EXPECT_LT(std::abs(rn.estimate[i] - fn.estimate[i]), 5.0 * std::sqrt(var[i])) << coefficient_name(i);
+  // A plan without the pairs it needs is refused with the missing positions named.
+  const CalibrationReadings other = simulate("large-96.json", NoiseModel::kNone, true, 1);
+  try {
+    reduced_equation_estimates(other);
+    FAIL();
+  } catch (const GeometryError& e) {
+    EXPECT_NE(std::string(e.what()).find("lacks"), std::string::npos) << e.what();
   }
 }
 
