@@ -57,7 +57,8 @@ Eigen::VectorXd example_truth() {
 CalibrationReadings load_readings(const std::string& path) {
   const nlohmann::json j = read_json_file(path, "--readings");
   const JsonObject root(j, path);
-  root.allow_only({"schema", "comment", "plan", "instrument", "noise", "quantization", "accel_string_bias", "positions", "truth", "seed"});
+  root.allow_only({"schema", "comment", "plan", "instrument", "noise", "noise_spectra", "quantization", "accel_string_bias", "positions",
+                   "truth", "seed"});
   if (root.has("schema") && root.get_string("schema") != "isu.readings/1")
     throw InputError(root.path("schema"), "unknown schema; allowed: isu.readings/1");
   CalibrationReadings r;
@@ -68,8 +69,10 @@ CalibrationReadings load_readings(const std::string& path) {
     const std::string n = root.get_string("noise");
     if (n == "none") r.noise = NoiseModel::kNone;
     else if (n == "source") r.noise = NoiseModel::kSource;
-    else throw InputError(root.path("noise"), "\"" + n + "\"; allowed: none, source");
+    else if (n == "spectra") r.noise = NoiseModel::kSpectra;
+    else throw InputError(root.path("noise"), "\"" + n + "\"; allowed: none, source, spectra (with noise_spectra)");
   }
+  if (r.noise == NoiseModel::kSpectra) r.noise_spectra = root.raw("noise_spectra");
   if (root.has("accel_string_bias")) r.accel_string_bias_hz = root.get_quantity("accel_string_bias", dim::kFrequency, "10000 Hz");
   const auto& arr = root.raw("positions");
   if (!arr.is_array() || arr.size() != r.plan.positions.size())
@@ -100,7 +103,8 @@ nlohmann::json readings_to_json(const CalibrationReadings& r) {
   j["schema"] = "isu.readings/1";
   j["plan"] = r.plan_json;
   j["instrument"] = spec_to_json(r.instrument);
-  j["noise"] = r.noise == NoiseModel::kNone ? "none" : "source";
+  j["noise"] = r.noise == NoiseModel::kNone ? "none" : r.noise == NoiseModel::kSource ? "source" : "spectra";
+  if (r.noise == NoiseModel::kSpectra) j["noise_spectra"] = r.noise_spectra;
   j["accel_string_bias"] = format_number(r.accel_string_bias_hz) + " Hz";
   nlohmann::json positions = nlohmann::json::array();
   for (const auto& p : r.positions)

@@ -23,13 +23,15 @@ struct PositionReadings {
   std::array<double, 3> accel_n1{}, accel_n2{};
 };
 
-enum class NoiseModel { kNone, kSource };
+// none; the source's Appendix A spectra; or a spectra file (isu.spectra/1), embedded in the readings.
+enum class NoiseModel { kNone, kSource, kSpectra };
 
 struct CalibrationReadings {
   nlohmann::json plan_json;
   CalibrationPlan plan;
   InstrumentSpec instrument;  // pulse weights and mounting (its one-sigmas are not used)
   NoiseModel noise = NoiseModel::kNone;
+  nlohmann::json noise_spectra;  // the isu.spectra/1 object, for kSpectra
   double accel_string_bias_hz = 10000.0;  // each string's frequency at zero input
   std::vector<PositionReadings> positions;
   std::optional<Eigen::VectorXd> truth;  // display units, flat order (models/instrument_terms.h)

@@ -4,7 +4,6 @@
 #include <random>
 
 #include "budget/calibration_model.h"
-#include "budget/caltime.h"
 
 namespace isu {
 namespace {
@@ -12,7 +11,7 @@ namespace {
 // The caltime noise one-sigma of the average over dt for a sensor whose input axis makes
 // the given angle with the vertical (vertical within 45 deg, else horizontal; turning: horizontal).
 double noise_sigma_counts(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst, bool gyro,
-                          const Vec3& input_axis_body, double dt) {
+                          const Vec3& input_axis_body, double dt, const CaltimeSpectra& spectra) {
   CaltimeConditions c;
   c.spec = inst;
   c.earth = plan.earth;
@@ -20,15 +19,21 @@ double noise_sigma_counts(const CalibrationPlan& plan, const PlanPosition& p, co
   const SensorAxis axis =
       p.rate_rad_s == 0.0 && std::abs(up_body.dot(input_axis_body)) > std::sqrt(0.5) ? SensorAxis::kVertical : SensorAxis::kHorizontal;
   const CoefficientErrors e =
-      noise_errors(c, source_spectra(), gyro ? Sensor::kGyro : Sensor::kAccelerometer, axis, BubbleModel::kNone, KernelChoice::kExact, dt);
+      noise_errors(c, spectra, gyro ? Sensor::kGyro : Sensor::kAccelerometer, axis, BubbleModel::kNone, KernelChoice::kExact, dt);
   if (gyro) return e.beta1_deg_h * unit::kDegPerHour * dt / inst.gyro_pulse_weight_rad;
   return e.beta4_g * unit::kStandardGravity * dt * inst.accel_pulses_per_s_per_mps2;
 }
 
 }  // namespace
 
-ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst, NoiseModel noise,
-                             bool quantization, double dt) {
+std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json) {
+  if (model == NoiseModel::kSource) return source_spectra();
+  if (model == NoiseModel::kSpectra) return parse_spectra(spectra_json, "noise_spectra");
+  return std::nullopt;
+}
+
+ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst,
+                             const CaltimeSpectra* noise, bool quantization, double dt) {
   ReadingSigmas s;
   // A count read from a random phase errs by -f or 1 - f (f the fractional part of the true
   // count, in units of the resolution): variance f (1 - f), 1/6 on average. Gyro: whole
@@ -36,9 +41,9 @@ ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p,
   const double qg = quantization ? 1.0 / 6.0 : 0.0, qa = quantization ? 2.0 * 0.01 / 6.0 : 0.0;
   for (int k = 0; k < 3; ++k) {
     double ng = 0.0, na = 0.0;
-    if (noise == NoiseModel::kSource) {
-      ng = noise_sigma_counts(plan, p, inst, true, inst.mounting.gyro[std::size_t(k)].input, dt);
-      na = noise_sigma_counts(plan, p, inst, false, inst.mounting.accel[std::size_t(k)].input, dt);
+    if (noise) {
+      ng = noise_sigma_counts(plan, p, inst, true, inst.mounting.gyro[std::size_t(k)].input, dt, *noise);
+      na = noise_sigma_counts(plan, p, inst, false, inst.mounting.accel[std::size_t(k)].input, dt, *noise);
     }
     // A floor keeps whitening finite for exact (unquantized, noiseless) readings.
     s.gyro[std::size_t(k)] = std::sqrt(qg + ng * ng + 1e-12);
@@ -55,7 +60,9 @@ CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std
   r.plan = parse_calibration_plan(plan_json, plan_label);
   r.instrument = instrument;
   r.noise = o.noise;
+  r.noise_spectra = o.noise_spectra;
   r.truth = truth_display;
+  const std::optional<CaltimeSpectra> spectra = noise_spectra(o.noise, o.noise_spectra);
   const Eigen::VectorXd truth = display_to_si(truth_display);
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> phase(0.0, 1.0);
@@ -67,11 +74,11 @@ CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std
     pr.clock_counts = clock;
     const double dt = clock / r.plan.clock_hz;  // the data time the counters actually span
     const PositionEnvironment env = position_environment(r.plan, p);
-    const ReadingSigmas noise = reading_sigmas(r.plan, p, instrument, o.noise, false, dt);
+    const ReadingSigmas noise = reading_sigmas(r.plan, p, instrument, spectra ? &*spectra : nullptr, false, dt);
     for (int k = 0; k < 3; ++k) {
       const GyroCoefficients<double> cg = truth.segment<kGyroTermCount>(gyro_index(k, 0));
       double pulses = predicted_gyro_pulses(env, instrument, k, cg, dt);
-      if (o.noise == NoiseModel::kSource) pulses += noise.gyro[std::size_t(k)] * gauss(rng);
+      if (spectra) pulses += noise.gyro[std::size_t(k)] * gauss(rng);
       if (o.quantization) {
         const double phi = phase(rng);
         pulses = std::floor(phi + pulses) - std::floor(phi);
@@ -80,7 +87,7 @@ CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std
 
       const AccelCoefficients<double> ca = truth.segment<kAccelTermCount>(accel_index(k, 0));
       double diff = predicted_accel_difference(env, instrument, k, ca, dt);
-      if (o.noise == NoiseModel::kSource) diff += noise.accel[std::size_t(k)] * gauss(rng);
+      if (spectra) diff += noise.accel[std::size_t(k)] * gauss(rng);
       double n1 = (r.accel_string_bias_hz * dt) - diff / 2.0, n2 = (r.accel_string_bias_hz * dt) + diff / 2.0;
       if (o.quantization) {
         n1 = std::round(10.0 * n1 + phase(rng) - 0.5) / 10.0;

@@ -6,13 +6,17 @@
 // Seeded and reproducible.
 #include <cstdint>
 
+#include <optional>
+
 #include "budget/calibration_data.h"
+#include "budget/caltime.h"
 
 namespace isu {
 
 struct SimulationOptions {
   std::uint64_t seed = 1;
   NoiseModel noise = NoiseModel::kNone;
+  nlohmann::json noise_spectra;  // isu.spectra/1, for NoiseModel::kSpectra
   bool quantization = true;
 };
 
@@ -24,7 +28,10 @@ CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std
 struct ReadingSigmas {
   std::array<double, 3> gyro{}, accel{};
 };
+// `noise`: the spectra of the noise model, or nullptr for none.
 ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst,
-                             NoiseModel noise, bool quantization, double dt_s);
+                             const CaltimeSpectra* noise, bool quantization, double dt_s);
+// The spectra a readings file's noise model stands for (empty for none).
+std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json);
 
 }  // namespace isu

@@ -154,10 +154,11 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   std::vector<PositionEnvironment> envs;
   std::vector<double> dts;
   std::vector<ReadingSigmas> sig;
+  const std::optional<CaltimeSpectra> spectra = noise_spectra(rd.noise, rd.noise_spectra);
   for (std::size_t i = 0; i < plan.positions.size(); ++i) {
     envs.push_back(position_environment(plan, plan.positions[i]));
     dts.push_back(rd.positions[i].clock_counts / plan.clock_hz);
-    sig.push_back(reading_sigmas(plan, plan.positions[i], rd.instrument, rd.noise, opt.quantization, dts.back()));
+    sig.push_back(reading_sigmas(plan, plan.positions[i], rd.instrument, spectra ? &*spectra : nullptr, opt.quantization, dts.back()));
   }
   CalibrationResult res;
   res.held.assign(kCoefficientCount, false);

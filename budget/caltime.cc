@@ -121,8 +121,9 @@ CaltimeSpectra source_spectra() {
   return {source_gyro_noise(), source_angular_displacement(), source_environment_acceleration(), false, 20.0, 1000.0};
 }
 
-CaltimeSpectra load_spectra(const std::string& path) {
-  const nlohmann::json j = read_json_file(path, "--spectra");
+CaltimeSpectra load_spectra(const std::string& path) { return parse_spectra(read_json_file(path, "--spectra"), path); }
+
+CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& path) {
   const JsonObject root(j, path);
   root.allow_only({"schema", "comment", "gyro_noise", "angular_displacement", "environment_acceleration", "sensor_dynamics"});
   if (root.has("schema") && root.get_string("schema") != "isu.spectra/1")

@@ -24,6 +24,8 @@
 #include "models/instrument_spec.h"
 #include "models/spectrum.h"
 
+#include <nlohmann/json.hpp>
+
 namespace isu {
 
 enum class Sensor { kGyro, kAccelerometer };
@@ -43,6 +45,7 @@ struct CaltimeSpectra {
 };
 CaltimeSpectra source_spectra();
 CaltimeSpectra load_spectra(const std::string& path);
+CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& label);
 
 struct CaltimeConditions {
   InstrumentSpec spec = default_instrument_spec();

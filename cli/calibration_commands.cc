@@ -39,7 +39,14 @@ int simulate_calibration_command(int argc, char** argv) {
   const std::string noise = args.value_or("noise", "none");
   if (noise == "none") o.noise = NoiseModel::kNone;
   else if (noise == "source") o.noise = NoiseModel::kSource;
-  else throw InputError("--noise", "\"" + noise + "\"; allowed: none, source");
+  else {
+    // A spectra file (isu.spectra/1): checked now, embedded in the readings for the solve.
+    if (noise.find(".json") == std::string::npos && noise.find('/') == std::string::npos)
+      throw InputError("--noise", "\"" + noise + "\"; allowed: none, source, or a spectra file (isu.spectra/1)");
+    o.noise = NoiseModel::kSpectra;
+    o.noise_spectra = read_json_file(noise, "--noise");
+    parse_spectra(o.noise_spectra, noise);
+  }
   const std::string q = args.value_or("quantization", "on");
   if (q != "on" && q != "off") throw InputError("--quantization", "\"" + q + "\"; allowed: on, off");
   o.quantization = q == "on";

@@ -21,7 +21,7 @@ void print_help(std::ostream& os) {
         "              [--bubble none|model1|model2|all] [--kernel exact|report|both] [--dt MINUTES,...]\n"
         "              [--target TERM=VALUE] [--plan FILE] [--latitude DEG] [--set KEY=VALUE]... [--out FILE|-] [--quiet]\n"
         "      Calibration-coefficient errors against data time (Charts 2-1..2-4): quantization and noise.\n"
-        "  isu simulate-calibration --plan FILE [--truth FILE] [--seed N] [--noise none|source] [--quantization on|off]\n"
+        "  isu simulate-calibration --plan FILE [--truth FILE] [--seed N] [--noise none|source|FILE] [--quantization on|off]\n"
         "              [--spec FILE] --out FILE\n"
         "      Readings of a multi-position calibration plan from a truth instrument.\n"
         "  isu calibrate --readings FILE [--out FILE] [--spec-out FILE] [--hold-unobservable] [--robust] [--reduced] [--quiet]\n"

@@ -164,7 +164,8 @@ TEST(Calibration, ReducedEquationsAgreeWithTheFullSolve) {
   Eigen::VectorXd var = Eigen::VectorXd::Zero(kCoefficientCount);
   for (std::size_t p = 0; p < noisy.positions.size(); ++p) {
     const double dt = noisy.positions[p].clock_counts / noisy.plan.clock_hz;
-    const ReadingSigmas sig = reading_sigmas(noisy.plan, noisy.plan.positions[p], noisy.instrument, NoiseModel::kSource, true, dt);
+    const CaltimeSpectra src = source_spectra();
+    const ReadingSigmas sig = reading_sigmas(noisy.plan, noisy.plan.positions[p], noisy.instrument, &src, true, dt);
     for (int k = 0; k < 3; ++k)
       for (int which = 0; which < 2; ++which) {
         CalibrationReadings bumped = noisy;

@@ -236,6 +236,7 @@ TEST(Cli, CalibrationBadInput) {
       {"simulate-calibration --plan " + bad_plan + " --out " + temp("x.json"), 2, "whole turns only"},
       {"simulate-calibration --plan " + plan, 2, "--out: missing"},
       {"simulate-calibration --plan " + plan + " --noise loud --out " + temp("x.json"), 2, "allowed: none, source"},
+      {"simulate-calibration --plan " + plan + " --noise /nonexistent/spectra.json --out " + temp("x.json"), 2, "cannot open"},
       {"calibrate", 2, "--readings: missing"},
   };
   for (const auto& c : cases) {
@@ -244,6 +245,13 @@ TEST(Cli, CalibrationBadInput) {
     EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
   }
   EXPECT_EQ(run("calibrate --quiet --hold-unobservable --readings " + readings).status, 0);
+  // Noise from a spectra file: embedded in the readings, and the solve whitens with it.
+  const std::string spectra = std::string(ISU_SOURCE_DIR) + "/cases/spectra/modern-mems-and-quiet-lab.json";
+  const std::string r2 = temp("spectra-readings.json");
+  ASSERT_EQ(run("simulate-calibration --quiet --plan " + std::string(ISU_SOURCE_DIR) + "/cases/plans/standard-24-with-rotations.json --noise " +
+                spectra + " --out " + r2).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(read(r2))["noise"], "spectra");
+  EXPECT_EQ(run("calibrate --quiet --readings " + r2).status, 0);
 }
 
 TEST(Cli, VerifyFailsOnAMissedNumberAndOnAKnownDiscrepancyThatNowAgrees) {
