@@ -1,4 +1,5 @@
 // The calibration path: plan -> readings -> Ceres solve -> constants and covariance -> budget.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -201,6 +202,25 @@ TEST(Calibration, TheCalibratedSpecFeedsTheBudget) {
   // The budget's one-sigma equals the covariance pushed through the sensitivities.
   EXPECT_GT(b.one_sigma.total, 0.0);
   EXPECT_TRUE(std::isfinite(b.one_sigma.total));
+}
+
+TEST(Calibration, ABadReadingStandsOutInTheResidualsAndTheRobustLossIgnoresIt) {
+  const CalibrationReadings clean = simulate("standard-24-with-rotations.json", NoiseModel::kSource, true, 11);
+  CalibrationReadings bad = clean;
+  bad.positions[5].gyro_pulses[1] += 40.0;  // a miscounted gyro 2 reading
+  const CalibrationResult c = calibrate(clean, SolveOptions()), b = calibrate(bad, SolveOptions());
+  SolveOptions robust;
+  robust.robust = true;
+  const CalibrationResult r = calibrate(bad, robust);
+  const auto worst = std::max_element(r.residuals.begin(), r.residuals.end(), [](const ResidualEntry& x, const ResidualEntry& y) {
+    return std::abs(x.normalized) < std::abs(y.normalized);
+  });
+  EXPECT_EQ(worst->position, bad.positions[5].name);
+  EXPECT_EQ(worst->sensor, "gyro2");
+  EXPECT_GT(std::abs(worst->normalized), 20.0);
+  const int bias = gyro_index(1, kGyroBias);
+  EXPECT_GT(std::abs(b.estimate[bias] - c.estimate[bias]), 2.0 * c.one_sigma[bias]);   // least squares is pulled away
+  EXPECT_LT(std::abs(r.estimate[bias] - c.estimate[bias]), 0.5 * c.one_sigma[bias]);   // the Huber loss is not
 }
 
 TEST(Calibration, MalformedReadingsAreRejectedClearly) {
