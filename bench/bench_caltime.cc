@@ -1,5 +1,5 @@
 // A full set of Figures 2-1..2-6 curves (both sensors, both axes, three bubble models, both
-// kernels) on a 200-point data-time grid from 2 to 50 minutes.
+// kernels) on a 200-point data-time grid from 2 to 50 minutes, with each curve's Allan deviation.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -16,9 +16,11 @@ void BM_CaltimeFigures200(benchmark::State& state) {
   for (auto _ : state)
     for (auto sensor : {isu::Sensor::kGyro, isu::Sensor::kAccelerometer})
       for (auto axis : {isu::SensorAxis::kVertical, isu::SensorAxis::kHorizontal})
-        for (auto bubble : {isu::BubbleModel::kNone, isu::BubbleModel::kModel1, isu::BubbleModel::kModel2})
+        for (auto bubble : {isu::BubbleModel::kNone, isu::BubbleModel::kModel1, isu::BubbleModel::kModel2}) {
+          benchmark::DoNotOptimize(isu::allan_deviation_curve(c, s, sensor, axis, bubble, dt));
           for (auto kernel : {isu::KernelChoice::kExact, isu::KernelChoice::kReport})
             benchmark::DoNotOptimize(isu::caltime_curve(c, s, sensor, axis, bubble, kernel, dt));
+        }
 }
 BENCHMARK(BM_CaltimeFigures200)->Unit(benchmark::kMillisecond);
 

@@ -73,6 +73,10 @@ CalibrationReadings load_readings(const std::string& path) {
     else throw InputError(root.path("noise"), "\"" + n + "\"; allowed: none, source, spectra (with noise_spectra)");
   }
   if (r.noise == NoiseModel::kSpectra) r.noise_spectra = root.raw("noise_spectra");
+  if (root.has("quantization")) {
+    if (!root.raw("quantization").is_boolean()) throw InputError(root.path("quantization"), "expected true or false");
+    r.quantized = root.raw("quantization").get<bool>();
+  }
   if (root.has("accel_string_bias")) r.accel_string_bias_hz = root.get_quantity("accel_string_bias", dim::kFrequency, "10000 Hz");
   const auto& arr = root.raw("positions");
   if (!arr.is_array() || arr.size() != r.plan.positions.size())
@@ -105,6 +109,7 @@ nlohmann::json readings_to_json(const CalibrationReadings& r) {
   j["instrument"] = spec_to_json(r.instrument);
   j["noise"] = r.noise == NoiseModel::kNone ? "none" : r.noise == NoiseModel::kSource ? "source" : "spectra";
   if (r.noise == NoiseModel::kSpectra) j["noise_spectra"] = r.noise_spectra;
+  j["quantization"] = r.quantized;
   j["accel_string_bias"] = format_number(r.accel_string_bias_hz) + " Hz";
   nlohmann::json positions = nlohmann::json::array();
   for (const auto& p : r.positions)

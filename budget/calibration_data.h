@@ -31,6 +31,7 @@ struct CalibrationReadings {
   CalibrationPlan plan;
   InstrumentSpec instrument;  // pulse weights and mounting (its one-sigmas are not used)
   NoiseModel noise = NoiseModel::kNone;
+  bool quantized = true;  // the counts are read to the counters' resolution (sets the whitening)
   nlohmann::json noise_spectra;  // the isu.spectra/1 object, for kSpectra
   double accel_string_bias_hz = 10000.0;  // each string's frequency at zero input
   std::vector<PositionReadings> positions;

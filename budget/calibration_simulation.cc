@@ -60,6 +60,7 @@ CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std
   r.plan = parse_calibration_plan(plan_json, plan_label);
   r.instrument = instrument;
   r.noise = o.noise;
+  r.quantized = o.quantization;
   r.noise_spectra = o.noise_spectra;
   r.truth = truth_display;
   const std::optional<CaltimeSpectra> spectra = noise_spectra(o.noise, o.noise_spectra);

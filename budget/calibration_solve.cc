@@ -186,8 +186,9 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
     x = nominal.cwiseQuotient(scale);
   }
 
+  Problem P;
   for (int attempt = 0;; ++attempt) {
-    Problem P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
+    P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
     const std::vector<int> bad = unobservable(dense_jacobian(P, res.held), res.held);
     if (bad.empty()) break;
     if (!opt.hold_unobservable || attempt == kCoefficientCount) {
@@ -204,7 +205,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
     }
   }
 
-  Problem P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
+  // P is the problem of the last (observable) attempt.
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 100;

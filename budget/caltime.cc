@@ -203,13 +203,23 @@ CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, 
       var += v;
     }
     curve.noise.push_back(errors_from_sigma(c, sensor, std::sqrt(var)));
-    NoiseIntegralOptions o;
-    o.sensor_bandwidth_hz = bw;
-    double avar = 0.0;
-    for (const auto& t : terms) avar += allan_variance(t.spectrum, dt, o);
-    curve.allan_deviation.push_back(std::sqrt(avar) / to_out);
   }
   return curve;
+}
+
+std::vector<double> allan_deviation_curve(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                                          BubbleModel bubble, const std::vector<double>& tau_s) {
+  NoiseIntegralOptions o;
+  o.sensor_bandwidth_hz = sensor_bandwidth(s, sensor);
+  const auto terms = noise_terms(c, s, sensor, axis, bubble);
+  const double to_out = sensor == Sensor::kGyro ? unit::kDegPerHour : unit::kStandardGravity;
+  std::vector<double> out;
+  for (double tau : tau_s) {
+    double avar = 0.0;
+    for (const auto& t : terms) avar += allan_variance(t.spectrum, tau, o);
+    out.push_back(std::sqrt(avar) / to_out);
+  }
+  return out;
 }
 
 double term_value(const CoefficientErrors& e, const std::string& term) {

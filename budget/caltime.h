@@ -76,13 +76,15 @@ struct CaltimeCurve {
   std::vector<CoefficientErrors> quantization;  // worst case
   std::vector<CoefficientErrors> noise;         // one-sigma
   std::vector<VarianceContribution> contributions;
-  // Allan deviation of the same input noise at tau = dt (deg/h for gyros, g for accelerometers),
-  // for comparison with a datasheet's Allan plot.
-  std::vector<double> allan_deviation;
 };
 
 CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
                            BubbleModel bubble, KernelChoice kernel, const std::vector<double>& dt_s);
+
+// Allan deviation of a curve's input noise at tau = dt (deg/h for gyros, g for accelerometers),
+// for comparison with a datasheet's Allan plot. It does not depend on the kernel.
+std::vector<double> allan_deviation_curve(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
+                                          BubbleModel bubble, const std::vector<double>& tau_s);
 
 // The noise terms of one sensor and axis: (source name, spectrum in SI, weight) before the kernel.
 struct NoiseTerm {

@@ -61,10 +61,9 @@ void check_inputs(const Spectrum& P, double t, const char* what, NoiseKernel kin
     throw InputError(what, "the data time must be positive and finite, got " + format_number(t) + " s");
   for (const auto& s : P.segments) {
     if (s.coeff == 0.0) continue;
-    const bool from_zero = s.f_lo_hz <= P.zero_below_hz;
     // Near f = 0 the boxcar kernel is 1 and the Allan kernel ~ f^2.
     const double limit = kind == NoiseKernel::kBoxcarAverage ? -1.0 : -3.0;
-    if (from_zero && P.zero_below_hz == 0.0 && s.exponent <= limit)
+    if (s.f_lo_hz == 0.0 && P.zero_below_hz == 0.0 && s.exponent <= limit)
       throw GeometryError(P.name + ": a f^" + format_number(s.exponent) +
                           " segment reaching f = 0 makes the " +
                           (kind == NoiseKernel::kBoxcarAverage ? "variance of the average" : "Allan variance") +

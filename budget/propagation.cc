@@ -87,14 +87,10 @@ ErrorBlock propagate_worst_case(const std::vector<PropagationInput>& inputs) {
   }
   ErrorBlock b;
   fill_matrices(bound, b);
-  // A measure that is a root-sum-square of elements is apportioned by each input's share
-  // of each element's bound, weighted by that element's squared bound.
+  // A measure that is a root-sum-square of elements is apportioned by each input's share of
+  // each element's bound, weighted by that element's squared bound: (c / bound) bound^2 = c bound.
   std::vector<Vec18> p;
-  for (const auto& ci : c) {
-    Vec18 q;
-    for (int k = 0; k < 18; ++k) q[k] = bound[k] > 0.0 ? ci[k] / bound[k] * bound[k] * bound[k] : 0.0;
-    p.push_back(q);
-  }
+  for (const auto& ci : c) p.push_back(ci.cwiseProduct(bound));
   add_shares(b, inputs, p, bound.array().square().matrix());
   return b;
 }

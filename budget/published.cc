@@ -209,18 +209,14 @@ double evaluate_published_quantity(const nlohmann::json& quantity, const std::st
       const Eigen::VectorXd row = stacked_alignment(r).row(element_row(q, matrix_of(q))).transpose();
       return row.cwiseAbs().dot(b);
     }
+    // The row of J_out_coef (or of J_x_coef for a component) that the record asks for.
+    const Eigen::VectorXd row =
+        component ? Eigen::VectorXd(r.components.J_x_dcoef.row(component_index(q.get_string("component"), q.path("component"))).transpose())
+                  : Eigen::VectorXd((stacked_alignment(r).row(element_row(q, matrix_of(q))) * r.components.J_x_dcoef).transpose());
     double sum = 0.0;
     for (int i = 0; i < kCoefficientCount; ++i) {
       const auto [g, size] = source_unit(i);
-      if (g != group || !in_source_worst_case(i)) continue;
-      double j;
-      if (component) {
-        j = r.components.J_x_dcoef(component_index(q.get_string("component"), q.path("component")), i);
-      } else {
-        const int e = element_row(q, matrix_of(q));
-        j = (stacked_alignment(r) * r.components.J_x_dcoef.col(i))[e];
-      }
-      sum += std::abs(j) * size;
+      if (g == group && in_source_worst_case(i)) sum += std::abs(row[i]) * size;
     }
     return sum;
   }

@@ -53,7 +53,6 @@ int simulate_calibration_command(int argc, char** argv) {
   const CalibrationReadings r = simulate_readings(plan_json, plan_path, instrument, truth, o);
   nlohmann::json j = readings_to_json(r);
   j["seed"] = o.seed;
-  j["quantization"] = o.quantization;
   require_finite(j);
   write_file_atomically(args.value("out"), j.dump(1) + "\n");
   if (!args.flag("quiet") && args.value("out") != "-")
@@ -68,11 +67,10 @@ int calibrate_command(int argc, char** argv) {
   if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file");
   const std::string path = args.value("readings");
   const CalibrationReadings r = load_readings(path);
-  const nlohmann::json raw = read_json_file(path, "--readings");
   SolveOptions o;
   o.hold_unobservable = args.flag("hold-unobservable");
   o.robust = args.flag("robust");
-  o.quantization = !raw.contains("quantization") || raw.at("quantization").get<bool>();
+  o.quantization = r.quantized;
   const CalibrationResult res = calibrate(r, o);
   nlohmann::json j = calibration_to_json(r, res);
   std::optional<ReducedEstimates> reduced;

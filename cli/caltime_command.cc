@@ -99,7 +99,8 @@ int caltime_command(int argc, char** argv) {
   }
   for (Sensor s : sensors)
     for (SensorAxis a : axes)
-      for (BubbleModel b : bubbles)
+      for (BubbleModel b : bubbles) {
+        const std::vector<double> allan = allan_deviation_curve(c, spectra, s, a, b, dt_s);  // the same for every kernel
         for (KernelChoice k : kernels) {
           const CaltimeCurve curve = caltime_curve(c, spectra, s, a, b, k, dt_s);
           nlohmann::json j = {{"sensor", sensor_name(s)}, {"axis", axis_name(a)}, {"bubble", bubble_name(b)},
@@ -110,7 +111,7 @@ int caltime_command(int argc, char** argv) {
           for (const auto& v : curve.contributions) contrib.push_back({{"source", v.source}, {"unit", v.unit}, {"variance", v.variance}});
           j["noise"]["variance_contributions"] = contrib;
           j["variance_contributions"] = contrib;
-          j["allan_deviation"] = {{"tau_s", dt_s}, {"value", curve.allan_deviation}, {"unit", s == Sensor::kGyro ? "deg/h" : "g"}};
+          j["allan_deviation"] = {{"tau_s", dt_s}, {"value", allan}, {"unit", s == Sensor::kGyro ? "deg/h" : "g"}};
           j["noise"]["units"] = s == Sensor::kGyro ? nlohmann::json{{"beta1", "deg/h"}, {"beta2", "1"}}
                                                    : nlohmann::json{{"beta3", "1"}, {"beta4", "g"}};
           if (!target_term.empty()) {
@@ -139,6 +140,7 @@ int caltime_command(int argc, char** argv) {
                           g ? n.beta1_deg_h : n.beta3, g ? n.beta2 : n.beta4_g);
             }
         }
+      }
   nlohmann::json plan_json;
   if (plan) {
     plan_json = {{"name", plan->name}, {"kernel", kernel_name(kernels.front())}};

@@ -80,7 +80,6 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
       if (t.has("rotary")) angles.rotary_rad = t.get_number("rotary") * unit::kDeg;
       if (t.has("outer")) angles.outer_rad = t.get_number("outer") * unit::kDeg;
       if (t.has("inner")) angles.inner_rad = t.get_number("inner") * unit::kDeg;
-      p.table = angles;
       p.T_mount = table_orientation(angles, mount);
       p.rotary_axis_body = rotary_axis_body(angles, mount);
     } else if (o.has("T")) {
@@ -113,34 +112,6 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
 
 CalibrationPlan load_calibration_plan(const std::string& path) {
   return parse_calibration_plan(read_json_file(path, "--plan"), path);
-}
-
-nlohmann::json plan_to_json(const CalibrationPlan& plan) {
-  nlohmann::json j;
-  j["schema"] = "isu.plan/1";
-  j["name"] = plan.name;
-  j["latitude_deg"] = plan.earth.latitude_rad / unit::kDeg;
-  j["gravity"] = format_number(plan.earth.gravity_m_s2) + " m/s^2";
-  j["earth_rate"] = format_number(plan.earth.earth_rate_rad_s / unit::kDegPerHour) + " deg/h";
-  j["clock"] = format_number(plan.clock_hz) + " Hz";
-  if (!plan.estimate_gyro.empty() || !plan.estimate_accelerometer.empty()) {
-    j["estimate"] = nlohmann::json::object();
-    if (!plan.estimate_gyro.empty()) j["estimate"]["gyro"] = plan.estimate_gyro;
-    if (!plan.estimate_accelerometer.empty()) j["estimate"]["accelerometer"] = plan.estimate_accelerometer;
-  }
-  nlohmann::json positions = nlohmann::json::array();
-  for (const auto& p : plan.positions) {
-    nlohmann::json pj;
-    pj["name"] = p.name;
-    nlohmann::json T = nlohmann::json::array();
-    for (int i = 0; i < 3; ++i) T.push_back({p.T_mount(i, 0), p.T_mount(i, 1), p.T_mount(i, 2)});
-    pj["T"] = T;
-    if (p.rate_rad_s != 0.0) pj["rotation"] = {{"rate", format_number(p.rate_rad_s / unit::kDeg) + " deg/s"}, {"turns", p.turns}};
-    else pj["data_time"] = format_number(p.data_time_s) + " s";
-    positions.push_back(pj);
-  }
-  j["positions"] = positions;
-  return j;
 }
 
 }  // namespace isu

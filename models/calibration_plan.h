@@ -4,7 +4,6 @@
 // a matrix or yaw/pitch/roll), whether the table is static or turns at a constant rate about
 // its rotary axis for whole turns (Section 2.1.5), and the data time. A plan may name which
 // coefficient groups it is meant to estimate; the solve holds the others at their nominal values.
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +17,6 @@ namespace isu {
 struct PlanPosition {
   std::string name;
   Mat3 T_mount = Mat3::Identity();  // body orientation at rotary angle 0 (T = R_U(rotary) T_mount is absorbed)
-  std::optional<TableAngles> table;  // when given by table angles
   double rate_rad_s = 0.0;          // table rate about the rotary axis (0: static)
   Vec3 rotary_axis_body = Vec3::UnitZ();
   double data_time_s = 0.0;         // whole turns when rotating
@@ -38,6 +36,5 @@ struct CalibrationPlan {
 
 CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::string& label);
 CalibrationPlan load_calibration_plan(const std::string& path);
-nlohmann::json plan_to_json(const CalibrationPlan& plan);
 
 }  // namespace isu

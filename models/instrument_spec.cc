@@ -237,7 +237,10 @@ const std::string& default_instrument_spec_json() {
 }
 
 InstrumentSpec default_instrument_spec() {
-  return parse_instrument_spec(nlohmann::json::parse(default_instrument_spec_json()), "built-in default spec");
+  // Parsed once: BudgetRequest, CaltimeConditions and the calibration noise model all start from it.
+  static const InstrumentSpec spec =
+      parse_instrument_spec(nlohmann::json::parse(default_instrument_spec_json()), "built-in default spec");
+  return spec;
 }
 
 InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string& label) {

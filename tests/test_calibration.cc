@@ -199,9 +199,15 @@ TEST(Calibration, TheCalibratedSpecFeedsTheBudget) {
   BudgetRequest req;
   req.spec = spec;
   const BudgetResult b = run_budget_case(req, nominal_case(1, req.earth.latitude_rad), Method::kGyrocompass);
-  // The budget's one-sigma equals the covariance pushed through the sensitivities.
-  EXPECT_GT(b.one_sigma.total, 0.0);
-  EXPECT_TRUE(std::isfinite(b.one_sigma.total));
+  // The budget's component one-sigmas are the solve's covariance pushed through the Chart 6-2
+  // sensitivities, J Sigma J^t (the spec keeps correlations down to |rho| = 1e-3, so 1 %).
+  const Eigen::VectorXd u = Eigen::VectorXd::NullaryExpr(kCoefficientCount, [](Eigen::Index i) { return coefficient_info(int(i)).display_unit_si; });
+  const Eigen::MatrixXd cov_si = u.asDiagonal() * res.covariance * u.asDiagonal();
+  const Eigen::VectorXd expected = (b.components.J_x_dcoef * cov_si * b.components.J_x_dcoef.transpose()).diagonal().cwiseSqrt();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(b.one_sigma_components.g[k], expected[k], 0.01 * expected[k]) << "g" << k + 1;
+    EXPECT_NEAR(b.one_sigma_components.w[k], expected[k + 3], 0.01 * expected[k + 3]) << "w" << k + 1;
+  }
 }
 
 TEST(Calibration, ABadReadingStandsOutInTheResidualsAndTheRobustLossIgnoresIt) {

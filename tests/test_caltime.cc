@@ -116,12 +116,17 @@ TEST(Caltime, NoiseBreakdownSumsToTheTotalAndBubbleLevelsHelpTheHorizontalAccele
   for (Sensor sensor : {Sensor::kGyro, Sensor::kAccelerometer})
     for (SensorAxis axis : {SensorAxis::kVertical, SensorAxis::kHorizontal}) {
       const CaltimeCurve curve = caltime_curve(c, s, sensor, axis, BubbleModel::kNone, KernelChoice::kExact, dt);
+      const std::vector<double> allan = allan_deviation_curve(c, s, sensor, axis, BubbleModel::kNone, dt);
       for (std::size_t i = 0; i < dt.size(); ++i) {
         double sum = 0.0;
         for (const auto& v : curve.contributions) sum += v.variance[i];
         const double total = sensor == Sensor::kGyro ? curve.noise[i].beta1_deg_h : curve.noise[i].beta4_g;
         EXPECT_NEAR(std::sqrt(sum), total, 1e-12 * total);
-        EXPECT_GT(curve.allan_deviation[i], 0.0);
+        // The Allan kernel 2 sin^4(x)/x^2 is 2 sin^2(x) times the boxcar kernel sin^2(x)/x^2, so
+        // for any spectrum the Allan variance is at most twice the variance of the average (and
+        // much less where, as for the tilt, the power sits far below 1/tau).
+        EXPECT_GT(allan[i], 0.0);
+        EXPECT_LE(allan[i], std::sqrt(2.0) * total * (1.0 + 1e-9));
       }
     }
   // Section 2.2.4: the horizontal accelerometer is dominated by g pickup of tilt; both bubble

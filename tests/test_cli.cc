@@ -117,6 +117,16 @@ struct BadInput {
   std::string message;  // a piece the one clear message must contain
 };
 
+// Each bad input gets its exit status and one message, on one line, that contains `message`.
+void expect_clear_errors(const std::vector<BadInput>& cases) {
+  for (const auto& c : cases) {
+    const CommandRun r = run(c.args);
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one message, one line: " << c.args << "\n" << r.out;
+  }
+}
+
 TEST(Cli, BadInputGetsOneClearMessageAndExitStatus) {
   const std::string bad_json = temp("bad.json"), bad_T = temp("badT.json"), unknown = temp("unknown.json");
   write(bad_json, "{\"gyro\": ");
@@ -140,12 +150,7 @@ TEST(Cli, BadInputGetsOneClearMessageAndExitStatus) {
       {"budget --method gyrocompass --latitude 90", 3, "parallel to the vertical"},
       {"frobnicate", 2, "unknown command"},
   };
-  for (const auto& c : cases) {
-    const CommandRun r = run(c.args);
-    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
-    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one message, one line: " << r.out;
-  }
+  expect_clear_errors(cases);
 }
 
 TEST(Cli, AFailedRunLeavesTheOldOutputIntact) {
@@ -193,11 +198,7 @@ TEST(Cli, CaltimeBadInput) {
       {"caltime --spectra " + bad, 2, "expected an angular-rate power spectral density"},
       {"caltime --plan " + bad, 2, "unknown key \"gyro_noise\""},
   };
-  for (const auto& c : cases) {
-    const CommandRun r = run(c.args);
-    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
-  }
+  expect_clear_errors(cases);
 }
 
 TEST(Cli, DataToConstantsToBudgetInThreeCommands) {
@@ -239,11 +240,7 @@ TEST(Cli, CalibrationBadInput) {
       {"simulate-calibration --plan " + plan + " --noise /nonexistent/spectra.json --out " + temp("x.json"), 2, "cannot open"},
       {"calibrate", 2, "--readings: missing"},
   };
-  for (const auto& c : cases) {
-    const CommandRun r = run(c.args);
-    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
-  }
+  expect_clear_errors(cases);
   EXPECT_EQ(run("calibrate --quiet --hold-unobservable --readings " + readings).status, 0);
   // Noise from a spectra file: embedded in the readings, and the solve whitens with it.
   const std::string spectra = std::string(ISU_SOURCE_DIR) + "/cases/spectra/modern-mems-and-quiet-lab.json";
