@@ -8,8 +8,9 @@ add_library(isu_cli STATIC
   verify_command.cc
   caltime_command.cc
   calibration_commands.cc
+  simulate_command.cc
 )
-target_link_libraries(isu_cli PUBLIC isu::budget PRIVATE isu_warnings)
+target_link_libraries(isu_cli PUBLIC isu::budget isu::simulate PRIVATE isu_warnings)
 target_compile_definitions(isu_cli PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(isu main.cc)

@@ -8,5 +8,6 @@ int verify_command(int argc, char** argv);
 int caltime_command(int argc, char** argv);
 int simulate_calibration_command(int argc, char** argv);
 int calibrate_command(int argc, char** argv);
+int simulate_command(int argc, char** argv);
 
 }  // namespace isu

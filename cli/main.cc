@@ -26,6 +26,11 @@ void print_help(std::ostream& os) {
         "      Readings of a multi-position calibration plan from a truth instrument.\n"
         "  isu calibrate --readings FILE [--out FILE] [--spec-out FILE] [--hold-unobservable] [--robust] [--reduced] [--quiet]\n"
         "      Calibration constants and their covariance (Ceres), and the instrument spec for isu budget.\n"
+        "  isu simulate [--config FILE | --preset NAME] [--trials N] [--threads N] [--seed N] [--shard i/n]\n"
+        "               [--out FILE|-] [--quiet] [--list-presets]\n"
+        "      Monte Carlo alignment simulation and the estimators of Section 5 (default preset table5-1).\n"
+        "  isu simulate --merge FILE... --out FILE\n"
+        "      Merges the shards of one run into the single run.\n"
         "  isu verify [--published DIR] [--quiet]\n"
         "      Recomputes every published number in DIR (default cases/published) and compares.\n"
         "  isu help | --help\n\n"
@@ -46,7 +51,8 @@ int main(int argc, char** argv) {
     if (command == "caltime") return isu::caltime_command(argc, argv);
     if (command == "simulate-calibration") return isu::simulate_calibration_command(argc, argv);
     if (command == "calibrate") return isu::calibrate_command(argc, argv);
-    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, simulate-calibration, calibrate, verify, help\n";
+    if (command == "simulate") return isu::simulate_command(argc, argv);
+    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, simulate-calibration, calibrate, simulate, verify, help\n";
     return 2;
   } catch (const isu::InputError& e) {
     std::cerr << "isu " << command << ": " << e.what() << "\n";

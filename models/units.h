@@ -24,6 +24,7 @@ inline constexpr Dimension kAngle{2, 0, 0, 0};
 inline constexpr Dimension kTime{0, 2, 0, 0};
 inline constexpr Dimension kAngularRate{2, -2, 0, 0};
 inline constexpr Dimension kAcceleration{0, -4, 2, 0};
+inline constexpr Dimension kVelocity{0, -2, 2, 0};  // m/s: an accelerometer's velocity quantum
 // gyro unbalance: angular rate per acceleration, e.g. deg/h/g
 inline constexpr Dimension kRatePerAccel{2, 2, -2, 0};
 // gyro compliance: angular rate per acceleration squared, e.g. deg/h/g^2
@@ -80,6 +81,7 @@ inline constexpr double kHour = 3600.0;
 inline constexpr double kMinute = 60.0;
 inline constexpr double kDegPerHour = kDeg / kHour;
 inline constexpr double kStandardGravity = 9.80665;  // m/s^2: the unit "g"
+inline constexpr double kFoot = 0.3048;              // m
 }  // namespace unit
 
 }  // namespace isu

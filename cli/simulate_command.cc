@@ -1,0 +1,127 @@
+// isu simulate: the Monte Carlo alignment simulation of Section 5 (docs/simulation.md).
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "cli/atomic_write.h"
+#include "cli/commands.h"
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "simulate/simulate_json.h"
+#include "simulate/simulation.h"
+
+namespace isu {
+namespace {
+
+int parse_count(const std::string& text, const std::string& option, int lo, int hi) {
+  const double x = parse_number(text, option);
+  if (x != std::floor(x) || x < lo || x > hi)
+    throw InputError(option, "\"" + text + "\" is not allowed; allowed: a whole number from " + std::to_string(lo) + " to " +
+                                 std::to_string(hi));
+  return int(x);
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) throw InputError("--shard", "\"" + text + "\"; expected i/n with 1 <= i <= n, e.g. 2/4");
+  const int n = parse_count(text.substr(slash + 1), "--shard", 1, 1000000);
+  const int i = parse_count(text.substr(0, slash), "--shard", 1, n);
+  return {i, n};
+}
+
+void print_table(const nlohmann::json& j) {
+  std::printf("%-12s %-13s %-8s %4s %9s %11s %10s %5s %-11s %6s %10s %21s\n", "method", "estimator", "orient.", "K", "dt (s)",
+              "q accel", "q gyro", "bits", "noise", "trials", "rms (\")", "95% interval (\")");
+  for (const auto& r : j["results"]) {
+    const std::string bits = r["word_bits"].is_null() ? "-" : std::to_string(r["word_bits"].get<int>());
+    std::string est = r["estimator"].get<std::string>();
+    if (r["steps"].get<int>() > 1) est += " #" + std::to_string(r["step"].get<int>() + 1);
+    std::printf("%-12s %-13s %-8s %4d %9.4g %11.3g %10.3g %5s %-11s %6d %10.3f   [%8.3f, %8.3f]\n",
+                r["method"].get<std::string>().c_str(), est.c_str(), r["orientation"].get<std::string>().c_str(),
+                r["K"].get<int>(), r["dt_s"].get<double>(), r["quantization"]["accelerometer_ft_s"].get<double>(),
+                r["quantization"]["gyro_rad"].get<double>(), bits.c_str(), r["noise"].get<std::string>().c_str(),
+                r["trials"].get<int>(), r["rms_arcsec"].get<double>(), r["rms_ci95_arcsec"][0].get<double>(),
+                r["rms_ci95_arcsec"][1].get<double>());
+  }
+}
+
+int merge_command(int argc, char** argv) {
+  std::vector<std::string> files;
+  std::string out = "-";
+  bool quiet = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--merge") continue;
+    if (a == "--out") {
+      if (i + 1 >= argc) throw InputError("--out", "needs a value (a file name, or - for standard output)");
+      out = argv[++i];
+    } else if (a.rfind("--out=", 0) == 0) {
+      out = a.substr(6);
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (a.rfind("--", 0) == 0) {
+      throw InputError(a, "is not allowed with --merge; allowed: --merge FILE... --out FILE [--quiet]");
+    } else {
+      files.push_back(a);
+    }
+  }
+  std::vector<nlohmann::json> parts;
+  for (const auto& f : files) parts.push_back(read_json_file(f, "--merge"));
+  const nlohmann::json merged = merge_simulations(parts, files);
+  write_file_atomically(out, merged.dump(1) + "\n");
+  if (!quiet && out != "-") {
+    print_table(merged);
+    std::cout << "merged " << files.size() << " files into " << out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int simulate_command(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--merge") || !std::strncmp(argv[i], "--merge=", 8)) return merge_command(argc, argv);
+  const Args args(argc, argv, 2, {"config", "preset", "trials", "threads", "seed", "shard", "out"}, {"quiet", "list-presets"});
+  if (args.flag("list-presets")) {
+    for (const auto& n : preset_names()) std::cout << n << "\n";
+    return 0;
+  }
+  if (args.has("config") && args.has("preset")) throw InputError("--config", "give --config FILE or --preset NAME, not both");
+  std::string preset = args.value_or("preset", args.has("config") ? "" : "table5-1");
+  const std::string file = args.has("config") ? args.value("config") : preset_path(preset);
+  SimConfig config = load_sim_config(file);
+  if (args.has("trials")) config.trials = parse_count(args.value("trials"), "--trials", 1, 100000000);
+  if (args.has("seed")) {
+    const double s = parse_number(args.value("seed"), "--seed");
+    if (s < 0 || s != double((unsigned long long)s) || s > 9.0e15)
+      throw InputError("--seed", "\"" + args.value("seed") + "\" is not allowed; allowed: a whole number from 0 to 9e15");
+    config.seed = (unsigned long long)s;
+  }
+  const int threads = args.has("threads") ? parse_count(args.value("threads"), "--threads", 1, 1024) : 0;
+  int begin = 0, end = config.trials;
+  std::string shard;
+  if (args.has("shard")) {
+    const auto [i, n] = parse_shard(args.value("shard"));
+    if (n > config.trials)
+      throw InputError("--shard", "\"" + args.value("shard") + "\": " + std::to_string(n) + " shards of " +
+                                      std::to_string(config.trials) + " trials; allowed: at most one shard per trial");
+    std::tie(begin, end) = shard_range(config.trials, i, n);
+    shard = std::to_string(i) + "/" + std::to_string(n);
+  }
+  const SimOutput output = run_simulation(config, begin, end, threads);
+  const nlohmann::json j = simulation_to_json(config, preset, output, shard);
+  const std::string out = args.value_or("out", "");
+  if (!out.empty()) write_file_atomically(out, j.dump(1) + "\n");
+  if (!args.flag("quiet") && out != "-") {
+    std::cout << config.name << (config.description.empty() ? "" : ": " + config.description) << "\n";
+    print_table(j);
+    if (!out.empty()) std::cout << "wrote " << out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace isu

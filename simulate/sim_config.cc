@@ -1,0 +1,405 @@
+#include "simulate/sim_config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/units.h"
+
+#ifndef ISU_SOURCE_DIR
+#define ISU_SOURCE_DIR "."
+#endif
+
+namespace isu {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct EstimatorInfo {
+  Estimator e;
+  const char* code;
+  const char* name;
+  SimMethod method;
+};
+constexpr EstimatorInfo kEstimators[] = {
+    {Estimator::kA, "A", "simple average (level)", SimMethod::kLevel},
+    {Estimator::kB, "B", "posterior-mean estimate of the average components (level)", SimMethod::kLevel},
+    {Estimator::kC, "C", "posterior-mean estimate of the instantaneous components (level)", SimMethod::kLevel},
+    {Estimator::kCIterative, "C-iterative", "posterior-mean estimate of the instantaneous components, iterative (level)", SimMethod::kLevel},
+    {Estimator::kCAsymptotic, "C-asymptotic", "posterior-mean estimate of the instantaneous components, iterative with the asymptotic covariance (level)", SimMethod::kLevel},
+    {Estimator::kD, "D", "simple average (gyrocompass)", SimMethod::kGyrocompass},
+    {Estimator::kE, "E", "posterior-mean estimate of the average components (gyrocompass)", SimMethod::kGyrocompass},
+    {Estimator::kCD, "C+D", "instantaneous gravity (C) with the average earth rate (D) (gyrocompass)", SimMethod::kGyrocompass},
+};
+
+const EstimatorInfo& info(Estimator e) {
+  for (const auto& i : kEstimators)
+    if (i.e == e) return i;
+  return kEstimators[0];
+}
+
+std::string array_path(const JsonObject& o, const std::string& key, std::size_t i) {
+  return o.path(key) + "[" + std::to_string(i) + "]";
+}
+
+const nlohmann::json& require_array(const JsonObject& o, const std::string& key) {
+  const auto& a = o.raw(key);
+  if (!a.is_array() || a.empty()) throw InputError(o.path(key), "expected a non-empty array");
+  return a;
+}
+
+std::string element_string(const nlohmann::json& v, const std::string& path) {
+  if (!v.is_string()) throw InputError(path, "expected a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+int element_int(const nlohmann::json& v, const std::string& path, int lo, int hi) {
+  if (!v.is_number() || std::floor(v.get<double>()) != v.get<double>())
+    throw InputError(path, "expected a whole number, got " + v.dump());
+  const double x = v.get<double>();
+  if (x < lo || x > hi)
+    throw InputError(path, v.dump() + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
+  return int(x);
+}
+
+double non_negative(double x, const std::string& path) {
+  if (!(x >= 0.0) || !std::isfinite(x)) throw InputError(path, format_number(x) + " is not allowed; allowed: a finite value >= 0");
+  return x;
+}
+
+double positive(double x, const std::string& path) {
+  if (!(x > 0.0) || !std::isfinite(x)) throw InputError(path, format_number(x) + " is not allowed; allowed: a finite value > 0");
+  return x;
+}
+
+GaussMarkov read_gauss_markov(const JsonObject& o, Dimension rate_dim, std::string_view examples, GaussMarkov g) {
+  o.allow_only({"rms", "half_power_frequency"});
+  if (o.has("rms")) g.sigma = non_negative(o.get_quantity("rms", rate_dim, examples), o.path("rms"));
+  if (o.has("half_power_frequency"))
+    g.tau_s = 1.0 / (2.0 * unit::kPi * positive(o.get_quantity("half_power_frequency", dim::kFrequency, "\"2e-5 Hz\""),
+                                                  o.path("half_power_frequency")));
+  return g;
+}
+
+Quantization source_nominal_quantization() { return {1.27e-2 * unit::kFoot, 1.22e-4}; }
+
+HfNoiseKind parse_noise(const std::string& s, const std::string& path) {
+  if (s == "gaussian") return HfNoiseKind::kGaussian;
+  if (s == "nongaussian") return HfNoiseKind::kNonGaussian;
+  throw InputError(path, "\"" + s + "\"; allowed: gaussian, nongaussian" +
+                             [&] { const auto d = did_you_mean(s, {"gaussian", "nongaussian"}); return d.empty() ? std::string() : " (did you mean \"" + d + "\"?)"; }());
+}
+
+Estimator parse_estimator(const std::string& s, const std::string& path) {
+  std::vector<std::string> codes;
+  for (const auto& i : kEstimators) {
+    if (s == i.code) return i.e;
+    codes.push_back(i.code);
+  }
+  std::string allowed;
+  for (const auto& c : codes) allowed += (allowed.empty() ? "" : ", ") + c;
+  const auto d = did_you_mean(s, codes);
+  throw InputError(path, "unknown estimator \"" + s + "\"; allowed: " + allowed + (d.empty() ? "" : " (did you mean \"" + d + "\"?)"));
+}
+
+Orientation parse_sim_orientation(const std::string& s, const fs::path& base, double latitude) {
+  if (s.rfind("case", 0) == 0 && s.size() == 5) return parse_orientation_argument(s, latitude);
+  fs::path p(s);
+  if (p.is_relative() && !fs::exists(p)) p = base / p;
+  Orientation o = parse_orientation_argument(p.string(), latitude);
+  return o;
+}
+
+void parse_laboratory(const JsonObject& o, Laboratory& lab) {
+  o.allow_only({"lf_motion", "data_phase", "hf_noise", "nongaussian", "translation", "static_tilt", "static_azimuth", "comment"});
+  if (o.has("static_tilt")) lab.static_tilt_rad = non_negative(o.get_quantity("static_tilt", dim::kAngle, "\"1 arcmin\""), o.path("static_tilt"));
+  if (o.has("static_azimuth"))
+    lab.static_azimuth_rad = non_negative(o.get_quantity("static_azimuth", dim::kAngle, "\"1 arcmin\""), o.path("static_azimuth"));
+  if (o.has("lf_motion")) {
+    lab.motion.harmonics.clear();
+    const auto& arr = o.raw("lf_motion");
+    if (!arr.is_array()) throw InputError(o.path("lf_motion"), "expected an array of harmonic motions (may be empty)");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const JsonObject h(arr[i], array_path(o, "lf_motion", i));
+      h.allow_only({"amplitude", "period", "axis_azimuth", "phase", "comment"});
+      HarmonicMotion m;
+      m.amplitude_rad = non_negative(h.get_quantity("amplitude", dim::kAngle, "\"1 arcmin\""), h.path("amplitude"));
+      m.omega_rad_s = 2.0 * unit::kPi / positive(h.get_quantity("period", dim::kTime, "\"1 h\""), h.path("period"));
+      const double az = h.has("axis_azimuth") ? h.get_quantity("axis_azimuth", dim::kAngle, "\"45 deg\"") : 45.0 * unit::kDeg;
+      m.axis_earth = Vec3(0.0, std::sin(az), std::cos(az));  // from north toward east, horizontal
+      m.phase_rad = h.has("phase") ? h.get_quantity("phase", dim::kAngle, "\"0 deg\"") : 0.0;
+      lab.motion.harmonics.push_back(m);
+    }
+  }
+  if (o.has("data_phase")) {
+    const std::string p = o.get_string("data_phase");
+    if (p == "centred") lab.data_phase = DataPhase::kCentred;
+    else if (p == "level_at_start") lab.data_phase = DataPhase::kLevelAtStart;
+    else throw InputError(o.path("data_phase"), "\"" + p + "\"; allowed: centred (the data symmetric about the LF zero phase), level_at_start");
+  }
+  if (o.has("hf_noise")) lab.hf = read_gauss_markov(o.child("hf_noise"), dim::kAngle, "\"0.8 arcsec\"", lab.hf);
+  if (o.has("nongaussian")) {
+    const JsonObject n = o.child("nongaussian");
+    n.allow_only({"probability", "mean", "sd", "step"});
+    if (n.has("probability")) {
+      lab.nongaussian.probability = n.get_number("probability");
+      if (!(lab.nongaussian.probability >= 0.0 && lab.nongaussian.probability <= 1.0))
+        throw InputError(n.path("probability"), format_number(lab.nongaussian.probability) + " is not allowed; allowed: 0 to 1");
+    }
+    if (n.has("mean")) lab.nongaussian.mean_rad = n.get_quantity("mean", dim::kAngle, "\"1.6 arcsec\"");
+    if (n.has("sd")) lab.nongaussian.sd_rad = non_negative(n.get_quantity("sd", dim::kAngle, "\"0.8 arcsec\""), n.path("sd"));
+    if (n.has("step")) lab.nongaussian.step_s = positive(n.get_quantity("step", dim::kTime, "\"0.1 s\""), n.path("step"));
+  }
+  if (o.has("translation")) {
+    const auto& arr = o.raw("translation");
+    if (!arr.is_array()) throw InputError(o.path("translation"), "expected an array of harmonic accelerations");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const JsonObject t(arr[i], array_path(o, "translation", i));
+      t.allow_only({"amplitude", "period", "phase", "direction_earth", "comment"});
+      Translation tr;
+      tr.amplitude_m_s2 = non_negative(t.get_quantity("amplitude", dim::kAcceleration, "\"1e-4 g\""), t.path("amplitude"));
+      tr.omega_rad_s = 2.0 * unit::kPi / positive(t.get_quantity("period", dim::kTime, "\"10 s\""), t.path("period"));
+      tr.phase_rad = t.has("phase") ? t.get_quantity("phase", dim::kAngle, "\"0 deg\"") : 0.0;
+      const Vec3 d = t.get_vector3("direction_earth");
+      if (!(d.norm() > 0.0)) throw InputError(t.path("direction_earth"), "must not be the zero vector");
+      tr.direction_earth = d.normalized();
+      lab.translation.push_back(tr);
+    }
+  }
+}
+
+void parse_sensors(const JsonObject& o, Sensors& s, const fs::path& base) {
+  o.allow_only({"gyro_noise", "accelerometer_noise", "quantization_mode", "gyro_senses_lab_rotation", "calibration_errors", "comment"});
+  if (o.has("gyro_noise")) s.gyro_noise = read_gauss_markov(o.child("gyro_noise"), dim::kAngularRate, "\"0.005 deg/h\"", s.gyro_noise);
+  if (o.has("accelerometer_noise"))
+    s.accel_noise = read_gauss_markov(o.child("accelerometer_noise"), dim::kAcceleration, "\"10 ug\"", s.accel_noise);
+  if (o.has("quantization_mode")) {
+    const std::string m = o.get_string("quantization_mode");
+    if (m == "per_interval") s.quantization_mode = QuantizationMode::kPerInterval;
+    else if (m == "counter") s.quantization_mode = QuantizationMode::kCounter;
+    else throw InputError(o.path("quantization_mode"), "\"" + m + "\"; allowed: per_interval (the source), counter");
+  }
+  if (o.has("gyro_senses_lab_rotation")) {
+    const auto& v = o.raw("gyro_senses_lab_rotation");
+    if (!v.is_boolean()) throw InputError(o.path("gyro_senses_lab_rotation"), "expected true or false, got " + v.dump());
+    s.gyro_senses_lab_rotation = v.get<bool>();
+  }
+  if (o.has("calibration_errors")) {
+    fs::path p(o.get_string("calibration_errors"));
+    if (p.is_relative() && !fs::exists(p)) p = base / p;
+    s.calibration_errors = load_instrument_spec(p.string());
+    s.calibration_errors_file = p.string();
+  }
+}
+
+void parse_estimation(const JsonObject& o, SimConfig& c) {
+  o.allow_only({"prior_tilt", "prior_azimuth", "prior_gravity", "prior_earth_rate", "prior_motion",
+                "asymptotic_steps", "prediction_delay", "word_rounding", "mirror1_body", "comment"});
+  auto& p = c.prior;
+  if (o.has("prior_tilt")) p.tilt_sigma_rad = non_negative(o.get_quantity("prior_tilt", dim::kAngle, "\"0.1 deg\""), o.path("prior_tilt"));
+  if (o.has("prior_azimuth"))
+    p.azimuth_sigma_rad = non_negative(o.get_quantity("prior_azimuth", dim::kAngle, "\"0.1 deg\""), o.path("prior_azimuth"));
+  if (o.has("prior_gravity"))
+    p.gravity_sigma_m_s2 = non_negative(o.get_quantity("prior_gravity", dim::kAcceleration, "\"1e-4 g\""), o.path("prior_gravity"));
+  if (o.has("prior_earth_rate"))
+    p.earth_rate_sigma_rad_s = non_negative(o.get_quantity("prior_earth_rate", dim::kAngularRate, "\"0.01 deg/h\""), o.path("prior_earth_rate"));
+  if (o.has("prior_motion")) {
+    const auto& arr = o.raw("prior_motion");
+    if (!arr.is_array()) throw InputError(o.path("prior_motion"), "expected an array of motions (may be empty)");
+    p.motion.clear();
+    p.motion_given = true;
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const JsonObject m(arr[i], array_path(o, "prior_motion", i));
+      m.allow_only({"rms", "period", "axis_azimuth", "damping_ratio", "comment"});
+      PriorMotion pm;
+      pm.sigma_rad = non_negative(m.get_quantity("rms", dim::kAngle, "\"42 arcsec\""), m.path("rms"));
+      pm.omega_rad_s = 2.0 * unit::kPi / positive(m.get_quantity("period", dim::kTime, "\"1 h\""), m.path("period"));
+      const double az = m.has("axis_azimuth") ? m.get_quantity("axis_azimuth", dim::kAngle, "\"45 deg\"") : 45.0 * unit::kDeg;
+      pm.axis_earth = Vec3(0.0, std::sin(az), std::cos(az));
+      if (m.has("damping_ratio")) {
+        pm.damping_ratio = m.get_number("damping_ratio");
+        if (!(pm.damping_ratio >= 0.0 && pm.damping_ratio < 1.0))
+          throw InputError(m.path("damping_ratio"), format_number(pm.damping_ratio) + " is not allowed; allowed: 0 <= ratio < 1");
+      }
+      p.motion.push_back(pm);
+    }
+  }
+  if (o.has("asymptotic_steps")) p.asymptotic_steps = element_int(o.raw("asymptotic_steps"), o.path("asymptotic_steps"), 1, 100000);
+  if (o.has("prediction_delay"))
+    c.prediction_delay_s = non_negative(o.get_quantity("prediction_delay", dim::kTime, "\"1 s\""), o.path("prediction_delay"));
+  if (o.has("word_rounding")) {
+    const std::string r = o.get_string("word_rounding");
+    if (r == "truncate") c.word_rounding = WordRounding::kTruncate;
+    else if (r == "round") c.word_rounding = WordRounding::kRound;
+    else throw InputError(o.path("word_rounding"), "\"" + r + "\"; allowed: truncate (the source), round");
+  }
+  if (o.has("mirror1_body")) {
+    const Vec3 m = o.get_vector3("mirror1_body");
+    if (std::abs(m.norm() - 1.0) > 1e-6) throw InputError(o.path("mirror1_body"), "must be a unit vector (norm " + format_number(m.norm()) + ")");
+    c.mirror1_body = m;
+  }
+}
+
+Run parse_run(const JsonObject& o, const SimConfig& c, const fs::path& base) {
+  o.allow_only({"estimators", "orientations", "windows", "quantization", "word_bits", "noise", "steps", "comment"});
+  Run run;
+  const auto& est = require_array(o, "estimators");
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const std::string path = array_path(o, "estimators", i);
+    run.estimators.push_back(parse_estimator(element_string(est[i], path), path));
+  }
+  if (o.has("orientations")) {
+    const auto& arr = require_array(o, "orientations");
+    for (std::size_t i = 0; i < arr.size(); ++i)
+      run.orientations.push_back(parse_sim_orientation(element_string(arr[i], array_path(o, "orientations", i)), base, c.earth.latitude_rad));
+  } else {
+    run.orientations.push_back(nominal_case(1, c.earth.latitude_rad));
+  }
+  const auto& win = require_array(o, "windows");
+  for (std::size_t i = 0; i < win.size(); ++i) {
+    const JsonObject w(win[i], array_path(o, "windows", i));
+    w.allow_only({"K", "dt"});
+    Window window;
+    window.K = element_int(w.raw("K"), w.path("K"), 1, 1000);
+    window.dt_s = positive(w.get_quantity("dt", dim::kTime, "\"30 s\" or \"5 min\""), w.path("dt"));
+    run.windows.push_back(window);
+  }
+  if (o.has("quantization")) {
+    const auto& arr = require_array(o, "quantization");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const JsonObject q(arr[i], array_path(o, "quantization", i));
+      q.allow_only({"accelerometer", "gyro"});
+      Quantization qq;
+      qq.accel_quantum_m_s = non_negative(q.get_quantity("accelerometer", dim::kVelocity, "\"1.27e-2 ft/s\""), q.path("accelerometer"));
+      qq.gyro_quantum_rad = non_negative(q.get_quantity("gyro", dim::kAngle, "\"1.22e-4 rad\""), q.path("gyro"));
+      run.quantizations.push_back(qq);
+    }
+  } else {
+    run.quantizations.push_back(source_nominal_quantization());
+  }
+  if (o.has("word_bits")) {
+    const auto& arr = require_array(o, "word_bits");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const std::string path = array_path(o, "word_bits", i);
+      const int b = element_int(arr[i], path, 0, 53);
+      if (b == 1) throw InputError(path, "1 is not allowed; allowed: 0 (unrestricted) or 2 to 53 bits");
+      run.word_bits.push_back(b);
+    }
+  } else {
+    run.word_bits.push_back(0);
+  }
+  if (o.has("noise")) {
+    const auto& arr = require_array(o, "noise");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const std::string path = array_path(o, "noise", i);
+      run.noises.push_back(parse_noise(element_string(arr[i], path), path));
+    }
+  } else {
+    run.noises.push_back(HfNoiseKind::kGaussian);
+  }
+  if (o.has("steps")) run.steps = element_int(o.raw("steps"), o.path("steps"), 1, 100000);
+  return run;
+}
+
+}  // namespace
+
+std::vector<PriorMotion> prior_from_laboratory(const LabMotion& motion) {
+  std::vector<PriorMotion> out;
+  for (const auto& h : motion.harmonics) out.push_back({h.amplitude_rad / std::sqrt(2.0), h.omega_rad_s, 0.0, h.axis_earth});
+  return out;
+}
+
+std::string estimator_code(Estimator e) { return info(e).code; }
+std::string estimator_name(Estimator e) { return info(e).name; }
+SimMethod estimator_method(Estimator e) { return info(e).method; }
+bool estimator_is_iterative(Estimator e) { return e == Estimator::kCIterative || e == Estimator::kCAsymptotic; }
+std::string hf_noise_code(HfNoiseKind k) { return k == HfNoiseKind::kGaussian ? "gaussian" : "nongaussian"; }
+
+SimConfig default_sim_config() {
+  SimConfig c;
+  c.name = "source-laboratory";
+  c.lab.motion.harmonics.push_back({1.0 * unit::kArcmin, 2.0 * unit::kPi / unit::kHour, 0.0,
+                                    Vec3(0.0, std::sqrt(0.5), std::sqrt(0.5))});
+  c.lab.hf = {0.8 * unit::kArcsec, 1.0 / (2.0 * unit::kPi * 0.1)};
+  c.lab.nongaussian = {0.1, 1.6 * unit::kArcsec, 0.8 * unit::kArcsec, 0.1};
+  c.sensors.gyro_noise = {0.005 * unit::kDegPerHour, 1.0 / (2.0 * unit::kPi * 2e-5)};
+  c.sensors.accel_noise = {0.0, 1.0 / (2.0 * unit::kPi * 1.0)};
+  c.prior.tilt_sigma_rad = 0.1 * unit::kDeg;
+  c.prior.azimuth_sigma_rad = 0.1 * unit::kDeg;
+  c.prior.gravity_sigma_m_s2 = 1e-4 * unit::kStandardGravity;
+  c.prior.earth_rate_sigma_rad_s = 0.01 * unit::kDegPerHour;
+  c.prior.motion = prior_from_laboratory(c.lab.motion);
+  return c;
+}
+
+SimConfig parse_sim_config(const nlohmann::json& j, const std::string& path) {
+  const JsonObject root(j, path);
+  root.allow_only({"schema", "name", "description", "source", "comment", "trials", "seed", "earth", "laboratory",
+                   "sensors", "estimation", "runs"});
+  if (root.has("schema") && root.get_string("schema") != "isu.simulate-config/1")
+    throw InputError(root.path("schema"), "\"" + root.get_string("schema") + "\"; allowed: isu.simulate-config/1");
+  const fs::path base = fs::path(path).parent_path();
+  SimConfig c = default_sim_config();
+  c.source_json = j;
+  c.name = root.has("name") ? root.get_string("name") : fs::path(path).stem().string();
+  if (root.has("description")) c.description = root.get_string("description");
+  if (root.has("trials")) c.trials = element_int(root.raw("trials"), root.path("trials"), 1, 100000000);
+  if (root.has("seed")) {
+    const auto& s = root.raw("seed");
+    if (!s.is_number_unsigned()) throw InputError(root.path("seed"), "expected a non-negative whole number, got " + s.dump());
+    c.seed = s.get<std::uint64_t>();
+  }
+  if (root.has("earth")) {
+    const JsonObject e = root.child("earth");
+    e.allow_only({"latitude", "gravity", "earth_rate"});
+    if (e.has("latitude")) c.earth.latitude_rad = e.get_quantity("latitude", dim::kAngle, "\"45 deg\"");
+    if (e.has("gravity")) c.earth.gravity_m_s2 = e.get_quantity("gravity", dim::kAcceleration, "\"1 g\"");
+    if (e.has("earth_rate")) c.earth.earth_rate_rad_s = e.get_quantity("earth_rate", dim::kAngularRate, "\"15 deg/h\"");
+    validate(c.earth, e.path("latitude"), e.path("gravity"), e.path("earth_rate"));
+  }
+  if (root.has("laboratory")) parse_laboratory(root.child("laboratory"), c.lab);
+  if (root.has("sensors")) parse_sensors(root.child("sensors"), c.sensors, base);
+  if (root.has("estimation")) parse_estimation(root.child("estimation"), c);
+  if (!c.prior.motion_given) c.prior.motion = prior_from_laboratory(c.lab.motion);
+  const auto& runs = require_array(root, "runs");
+  for (std::size_t i = 0; i < runs.size(); ++i) c.runs.push_back(parse_run(JsonObject(runs[i], array_path(root, "runs", i)), c, base));
+  return c;
+}
+
+SimConfig load_sim_config(const std::string& file) { return parse_sim_config(read_json_file(file, "--config"), file); }
+
+namespace {
+std::vector<fs::path> preset_dirs(const std::string& presets_dir) {
+  if (!presets_dir.empty()) return {fs::path(presets_dir)};
+  return {fs::path("cases/simulate"), fs::path(ISU_SOURCE_DIR) / "cases/simulate"};
+}
+}  // namespace
+
+std::vector<std::string> preset_names(const std::string& presets_dir) {
+  std::vector<std::string> names;
+  for (const auto& d : preset_dirs(presets_dir)) {
+    if (!fs::is_directory(d)) continue;
+    for (const auto& entry : fs::directory_iterator(d))
+      if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+    if (!names.empty()) break;
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string preset_path(const std::string& name, const std::string& presets_dir) {
+  for (const auto& d : preset_dirs(presets_dir)) {
+    const fs::path p = d / (name + ".json");
+    if (fs::is_regular_file(p)) return p.string();
+  }
+  const auto names = preset_names(presets_dir);
+  std::string allowed;
+  for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+  const auto d = did_you_mean(name, names);
+  throw InputError("--preset", "unknown preset \"" + name + "\"; allowed: " + (allowed.empty() ? "(none found in cases/simulate)" : allowed) +
+                                   (d.empty() ? "" : " (did you mean \"" + d + "\"?)"));
+}
+
+}  // namespace isu

@@ -1,0 +1,140 @@
+#pragma once
+// A simulation configuration (isu.simulate-config/1, docs/simulation.md): the laboratory,
+// the sensors, the estimators' prior, and runs, each a sweep over orientations, sample
+// windows (K, dt), quantization levels, word lengths and HF noise kinds.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "models/earth.h"
+#include "models/instrument_spec.h"
+#include "models/orientation.h"
+#include "simulate/gauss_markov.h"
+#include "simulate/lab_motion.h"
+
+namespace isu {
+
+enum class SimMethod { kLevel, kGyrocompass };
+
+// A, B, C as the source names them for level alignment; D, E for gyrocompass; and the
+// iterative forms of C and the combination the source suggests (instantaneous g from C,
+// average earth rate from D).
+enum class Estimator { kA, kB, kC, kCIterative, kCAsymptotic, kD, kE, kCD };
+
+std::string estimator_code(Estimator e);  // "A", ..., "C-iterative", "C-asymptotic", "C+D"
+std::string estimator_name(Estimator e);  // the long name
+SimMethod estimator_method(Estimator e);
+bool estimator_is_iterative(Estimator e);
+
+enum class HfNoiseKind { kGaussian, kNonGaussian };
+enum class WordRounding { kTruncate, kRound };
+enum class QuantizationMode { kPerInterval, kCounter };
+enum class DataPhase { kCentred, kLevelAtStart };
+
+struct Quantization {
+  double accel_quantum_m_s = 0.0;  // 0 = none
+  double gyro_quantum_rad = 0.0;
+};
+
+struct Window {
+  int K = 1;
+  double dt_s = 60.0;
+};
+
+struct Translation {  // translational acceleration a(t) = A sin(w t + phase) d (earth)
+  double amplitude_m_s2 = 0.0;
+  double omega_rad_s = 0.0;
+  double phase_rad = 0.0;
+  Vec3 direction_earth = Vec3::UnitY();
+};
+
+struct NonGaussianNoise {  // Section 5.1.1: about every tenth value replaced
+  double probability = 0.1;
+  double mean_rad = 0.0;
+  double sd_rad = 0.0;
+  double step_s = 0.1;
+};
+
+struct Laboratory {
+  LabMotion motion;
+  // The body's static misalignment from its nominal orientation, drawn per trial (rms about
+  // E and N, and about U). The source's body sat at its nominal orientation: 0.
+  double static_tilt_rad = 0.0, static_azimuth_rad = 0.0;
+  DataPhase data_phase = DataPhase::kCentred;
+  GaussMarkov hf;  // per axis (north-south, east-west)
+  NonGaussianNoise nongaussian;
+  std::vector<Translation> translation;
+};
+
+struct Sensors {
+  GaussMarkov gyro_noise;   // per body axis, rad/s
+  GaussMarkov accel_noise;  // per body axis, m/s^2
+  QuantizationMode quantization_mode = QuantizationMode::kPerInterval;
+  bool gyro_senses_lab_rotation = false;
+  std::optional<InstrumentSpec> calibration_errors;  // coefficient errors drawn from its one-sigmas
+  std::string calibration_errors_file;
+};
+
+// One LF motion of the estimators' prior model: a stationary stochastic oscillator about a
+// horizontal axis (docs/simulation.md). By default the lab's own harmonic motions (damping 0).
+struct PriorMotion {
+  double sigma_rad = 0.0;  // rms tilt (a harmonic of amplitude A: A / sqrt 2)
+  double omega_rad_s = 0.0;
+  double damping_ratio = 0.0;
+  Vec3 axis_earth = Vec3::UnitY();
+};
+
+struct EstimatorPrior {
+  std::vector<PriorMotion> motion;
+  bool motion_given = false;  // false: taken from the laboratory's LF motion
+  double tilt_sigma_rad = 0.0;        // the prior's static misalignment about E and N
+  double azimuth_sigma_rad = 0.0;     // static misalignment about U
+  double gravity_sigma_m_s2 = 0.0;    // |g| uncertainty of the prior
+  double earth_rate_sigma_rad_s = 0.0;
+  int asymptotic_steps = 3;  // C-asymptotic: windows after which the gain is frozen
+};
+
+struct Run {
+  std::vector<Estimator> estimators;
+  std::vector<Orientation> orientations;
+  std::vector<Window> windows;
+  std::vector<Quantization> quantizations;
+  std::vector<int> word_bits;  // 0 = unrestricted (double precision)
+  std::vector<HfNoiseKind> noises;
+  int steps = 1;  // consecutive windows; iterative estimators carry their posterior
+};
+
+struct SimConfig {
+  std::string name;
+  std::string description;
+  Earth earth = Earth::source_default();
+  Laboratory lab;
+  Sensors sensors;
+  EstimatorPrior prior;
+  double prediction_delay_s = 1.0;
+  Vec3 mirror1_body = Vec3::UnitX();  // level alignment: the mirror whose azimuth is read
+  WordRounding word_rounding = WordRounding::kTruncate;
+  std::vector<Run> runs;
+  int trials = 10;
+  std::uint64_t seed = 1;
+  nlohmann::json source_json;  // the configuration as read, echoed in the output's inputs
+};
+
+// The source's laboratory and sensors (Section 5.1.1) with the nominal quantization.
+SimConfig default_sim_config();
+
+// The prior that knows the laboratory's harmonic motions but not their phase.
+std::vector<PriorMotion> prior_from_laboratory(const LabMotion& motion);
+
+SimConfig parse_sim_config(const nlohmann::json& j, const std::string& path);
+SimConfig load_sim_config(const std::string& file);
+
+// cases/simulate/<name>.json, searched in `presets_dir` (or the default places).
+std::string preset_path(const std::string& name, const std::string& presets_dir = "");
+std::vector<std::string> preset_names(const std::string& presets_dir = "");
+
+std::string hf_noise_code(HfNoiseKind k);
+
+}  // namespace isu

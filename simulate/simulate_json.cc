@@ -1,0 +1,119 @@
+#include "simulate/simulate_json.h"
+
+#include <algorithm>
+
+#include "models/input_error.h"
+#include "models/units.h"
+
+namespace isu {
+
+void set_summary(nlohmann::json& r, const std::vector<double>& per_trial_arcsec) {
+  const RmsSummary s = summarize(per_trial_arcsec);
+  r["trials"] = per_trial_arcsec.size();
+  r["rms_arcsec"] = s.rms;
+  r["rms_ci95_arcsec"] = {s.ci_low, s.ci_high};
+  r["mean_arcsec"] = s.mean;
+  r["max_arcsec"] = s.max;
+  r["per_trial_arcsec"] = per_trial_arcsec;
+}
+
+nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
+                                  const std::string& shard) {
+  nlohmann::json j;
+  j["schema"] = "isu.simulate/1";
+  nlohmann::json& in = j["inputs"];
+  in["name"] = config.name;
+  in["preset"] = preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(preset);
+  in["trials"] = output.trials;
+  in["seed"] = config.seed;
+  in["trial_begin"] = output.trial_begin;
+  in["trial_end"] = output.trial_end;
+  in["shard"] = shard.empty() ? nlohmann::json(nullptr) : nlohmann::json(shard);
+  in["latitude_deg"] = config.earth.latitude_rad / unit::kDeg;
+  in["config"] = config.source_json;
+  nlohmann::json results = nlohmann::json::array();
+  for (const auto& r : output.results) {
+    nlohmann::json x;
+    x["method"] = r.method == SimMethod::kLevel ? "level" : "gyrocompass";
+    x["estimator"] = estimator_code(r.estimator);
+    x["estimator_name"] = estimator_name(r.estimator);
+    x["orientation"] = r.orientation;
+    x["K"] = r.window.K;
+    x["dt_s"] = r.window.dt_s;
+    x["quantization"] = {{"accelerometer_ft_s", r.quantization.accel_quantum_m_s / unit::kFoot},
+                         {"gyro_rad", r.quantization.gyro_quantum_rad}};
+    x["word_bits"] = r.word_bits > 0 ? nlohmann::json(r.word_bits) : nlohmann::json(nullptr);
+    x["word_rounding"] = r.word_bits > 0 ? (config.word_rounding == WordRounding::kTruncate ? "truncate" : "round") : "none";
+    x["noise"] = hf_noise_code(r.noise);
+    x["step"] = r.step;
+    x["steps"] = r.steps;
+    x["t_end_s"] = r.t_end_s;
+    std::vector<double> arcsec;
+    arcsec.reserve(r.per_trial_rad.size());
+    for (const double e : r.per_trial_rad) arcsec.push_back(e / unit::kArcsec);
+    set_summary(x, arcsec);
+    results.push_back(std::move(x));
+  }
+  j["results"] = std::move(results);
+  return j;
+}
+
+nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const std::vector<std::string>& files) {
+  if (parts.empty()) throw InputError("--merge", "give at least one file");
+  auto field = [&](std::size_t i, const char* key) -> const nlohmann::json& {
+    if (!parts[i].is_object() || parts[i].value("schema", "") != "isu.simulate/1")
+      throw InputError(files[i], "not an isu.simulate/1 output (its \"schema\" must be \"isu.simulate/1\")");
+    if (!parts[i].contains(key)) throw InputError(files[i], std::string("missing \"") + key + "\"");
+    return parts[i].at(key);
+  };
+  auto comparable_inputs = [&](std::size_t i) {
+    nlohmann::json in = field(i, "inputs");
+    for (const char* k : {"trial_begin", "trial_end", "shard"}) in.erase(k);
+    return in;
+  };
+  std::vector<std::size_t> order(parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i) order[i] = i;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (!field(i, "inputs").contains("trial_begin") || !field(i, "inputs")["trial_begin"].is_number_integer())
+      throw InputError(files[i] + ": inputs.trial_begin", "missing or not a whole number");
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return parts[a]["inputs"]["trial_begin"].get<int>() < parts[b]["inputs"]["trial_begin"].get<int>();
+  });
+  const nlohmann::json reference = comparable_inputs(order[0]);
+  const int trials = reference.value("trials", -1);
+  int expected_begin = 0;
+  for (const std::size_t i : order) {
+    if (comparable_inputs(i) != reference)
+      throw InputError(files[i] + ": inputs", "differs from " + files[order[0]] + "; only shards of one configuration (same config, seed and trials) merge");
+    const int begin = parts[i]["inputs"]["trial_begin"].get<int>(), end = parts[i]["inputs"].value("trial_end", -1);
+    if (begin != expected_begin)
+      throw InputError(files[i] + ": inputs.trial_begin", std::to_string(begin) + " leaves a gap or an overlap; expected " +
+                                                           std::to_string(expected_begin));
+    expected_begin = end;
+    if (field(i, "results").size() != field(order[0], "results").size())
+      throw InputError(files[i] + ": results", "has a different number of results from " + files[order[0]]);
+  }
+  if (expected_begin != trials)
+    throw InputError("--merge", "the shards cover trials 0 to " + std::to_string(expected_begin) + " of " + std::to_string(trials) +
+                                    "; a shard is missing");
+  nlohmann::json out = parts[order[0]];
+  out["inputs"]["trial_begin"] = 0;
+  out["inputs"]["trial_end"] = trials;
+  out["inputs"]["shard"] = nullptr;
+  for (std::size_t r = 0; r < out["results"].size(); ++r) {
+    std::vector<double> all;
+    for (const std::size_t i : order) {
+      const auto& res = parts[i]["results"][r];
+      nlohmann::json a = res, b = out["results"][r];
+      for (auto* x : {&a, &b})
+        for (const char* k : {"trials", "rms_arcsec", "rms_ci95_arcsec", "mean_arcsec", "max_arcsec", "per_trial_arcsec"}) x->erase(k);
+      if (a != b) throw InputError(files[i] + ": results[" + std::to_string(r) + "]", "describes a different configuration from " + files[order[0]]);
+      const auto& p = res.at("per_trial_arcsec");
+      for (const auto& v : p) all.push_back(v.get<double>());
+    }
+    set_summary(out["results"][r], all);
+  }
+  return out;
+}
+
+}  // namespace isu

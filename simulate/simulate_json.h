@@ -1,0 +1,28 @@
+#pragma once
+// The simulation's JSON (isu.simulate/1, docs/simulation.md):
+//   {"schema": "isu.simulate/1", "inputs": {...}, "results": [...]}
+// one result per configuration (estimator, orientation, window, quantization, word length,
+// noise, window step) with its rms, 95 % interval and every trial's error in arcsec. The
+// summaries are computed from the per-trial values exactly as written, so a merge of
+// shards reproduces the single run bit for bit.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "simulate/simulation.h"
+
+namespace isu {
+
+// `shard` is "i/n" or empty.
+nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
+                                  const std::string& shard);
+
+// Merges shard outputs of one configuration (the same inputs, trial blocks that together
+// cover every trial once) into the whole run. Throws InputError naming the file otherwise.
+nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const std::vector<std::string>& files);
+
+// The summary fields of a result from its per-trial errors (arcsec).
+void set_summary(nlohmann::json& result, const std::vector<double>& per_trial_arcsec);
+
+}  // namespace isu

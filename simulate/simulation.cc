@@ -1,0 +1,103 @@
+#include "simulate/simulation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "models/input_error.h"
+#include "simulate/estimator_bank.h"
+#include "simulate/random_stream.h"
+#include "simulate/trial_data.h"
+
+namespace isu {
+
+std::pair<int, int> shard_range(int trials, int shard_index, int shard_count) {
+  const long long begin = (long long)trials * (shard_index - 1) / shard_count;
+  const long long end = (long long)trials * shard_index / shard_count;
+  return {int(begin), int(end)};
+}
+
+RmsSummary summarize(const std::vector<double>& e) {
+  RmsSummary s;
+  if (e.empty()) return s;
+  const double n = double(e.size());
+  double sum2 = 0.0, sum4 = 0.0, sum = 0.0;
+  for (const double x : e) {
+    sum += x;
+    sum2 += x * x;
+    sum4 += x * x * x * x;
+    s.max = std::max(s.max, x);
+  }
+  const double ms = sum2 / n;
+  const double var2 = e.size() > 1 ? std::max(0.0, (sum4 - n * ms * ms) / (n - 1.0)) : 0.0;
+  const double se = std::sqrt(var2 / n);
+  s.rms = std::sqrt(ms);
+  s.mean = sum / n;
+  s.ci_low = std::sqrt(std::max(0.0, ms - 1.96 * se));
+  s.ci_high = std::sqrt(ms + 1.96 * se);
+  return s;
+}
+
+SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end, int threads) {
+  SimOutput out;
+  out.trials = config.trials;
+  out.trial_begin = trial_begin;
+  out.trial_end = trial_end;
+  const int count = trial_end - trial_begin;
+  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, count));
+
+  for (const Run& run : config.runs)
+    for (const Orientation& orientation : run.orientations)
+      for (const Window& window : run.windows)
+        for (const Quantization& q : run.quantizations)
+          for (const HfNoiseKind noise : run.noises) {
+            const ScenarioSetup setup = make_scenario(config, orientation.T_earth_from_body, window, run.steps, q, noise);
+            const EstimatorBank bank(setup, run.estimators);
+            const std::size_t first = out.results.size();
+            for (const Estimator e : run.estimators)
+              for (const int bits : run.word_bits)
+                for (int j = 0; j < run.steps; ++j) {
+                  SimResult r;
+                  r.method = estimator_method(e);
+                  r.estimator = e;
+                  r.orientation = orientation.name;
+                  r.window = window;
+                  r.quantization = q;
+                  r.word_bits = bits;
+                  r.noise = noise;
+                  r.step = j;
+                  r.steps = run.steps;
+                  r.t_end_s = setup.window_end_s(j);
+                  r.per_trial_rad.assign(std::size_t(count), 0.0);
+                  out.results.push_back(std::move(r));
+                }
+            std::atomic<int> next{0};
+            auto worker = [&]() {
+              for (int i; (i = next.fetch_add(1)) < count;) {
+                RandomStream rng(config.seed, std::uint64_t(trial_begin + i));
+                const TrialData data = simulate_trial(setup, rng);
+                std::size_t r = first;
+                for (const Estimator e : run.estimators)
+                  for (const int bits : run.word_bits) {
+                    const std::vector<double> errs = bank.errors(data, e, bits, config.word_rounding);
+                    for (int j = 0; j < run.steps; ++j) out.results[r++].per_trial_rad[std::size_t(i)] = errs[std::size_t(j)];
+                  }
+              }
+            };
+            std::vector<std::thread> pool;
+            for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+            worker();
+            for (auto& t : pool) t.join();
+          }
+  for (const auto& r : out.results)
+    for (const double e : r.per_trial_rad)
+      if (!std::isfinite(e))
+        throw GeometryError("the simulation produced a non-finite alignment error (estimator " +
+                            estimator_code(r.estimator) + ", orientation " + r.orientation +
+                            "): the geometry or the estimator is degenerate for this configuration");
+  return out;
+}
+
+}  // namespace isu

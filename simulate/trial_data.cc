@@ -1,0 +1,148 @@
+#include "simulate/trial_data.h"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "simulate/calibration_errors.h"
+#include "simulate/gauss_markov.h"
+
+namespace isu {
+namespace {
+
+double quantize(double x, double quantum) { return quantum > 0.0 ? quantum * std::round(x / quantum) : x; }
+
+// The HF tilt integrals over one interval about north (first) and east (second).
+struct HfIntegrator {
+  const SimConfig& config;
+  HfNoiseKind kind;
+  GaussMarkovInterval interval;
+  int substeps = 1;
+  double h = 0.0, a = 0.0, innovation = 0.0;
+
+  HfIntegrator(const SimConfig& c, HfNoiseKind k, double D)
+      : config(c), kind(k), interval(c.lab.hf, D) {
+    if (kind == HfNoiseKind::kNonGaussian) {
+      // The non-Gaussian variant replaces values of the filter's output sequence, so it is
+      // defined on that sequence: stepped at its sample interval.
+      substeps = std::max(1, int(std::lround(D / c.lab.nongaussian.step_s)));
+      h = D / substeps;
+      a = std::exp(-h / c.lab.hf.tau_s);
+      innovation = c.lab.hf.sigma * std::sqrt(1.0 - a * a);
+    }
+  }
+
+  double integrate(double& x, RandomStream& rng) const {
+    if (kind == HfNoiseKind::kGaussian) return interval.step(x, rng);
+    const auto& ng = config.lab.nongaussian;
+    double sum = 0.0;
+    for (int i = 0; i < substeps; ++i) {
+      const double value = rng.uniform() < ng.probability ? ng.mean_rad + ng.sd_rad * rng.normal() : x;
+      sum += h * value;
+      x = a * x + innovation * rng.normal();
+    }
+    return sum;
+  }
+};
+
+}  // namespace
+
+ScenarioSetup make_scenario(const SimConfig& config, const Mat3& T0, const Window& window, int steps,
+                            const Quantization& q, HfNoiseKind noise) {
+  ScenarioSetup s;
+  s.config = &config;
+  s.T0 = T0;
+  s.window = window;
+  s.steps = steps;
+  s.quantization = q;
+  s.noise = noise;
+  const double total = steps * window.K * window.dt_s;
+  s.t_first_s = config.lab.data_phase == DataPhase::kCentred ? -0.5 * total : 0.0;
+  for (int i = 0; i < s.intervals(); ++i) {
+    const double a = s.t_first_s + i * window.dt_s;
+    s.motion.push_back(integrate_interval(config.lab.motion, a, a + window.dt_s));
+  }
+  for (int j = 0; j < steps; ++j)
+    s.RL_at_prediction.push_back(config.lab.motion.level_to_earth(s.window_end_s(j) + config.prediction_delay_s));
+  if (config.sensors.calibration_errors)
+    s.calibration_sqrt = component_error_sqrt(*config.sensors.calibration_errors, T0, config.earth);
+  return s;
+}
+
+TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
+  const SimConfig& c = *s.config;
+  const double D = s.window.dt_s;
+  const Vec3 g_E = c.earth.gravity_earth(), w_E = c.earth.earth_rate_earth();
+
+  // The body's static misalignment (U, E, N components).
+  const Vec3 eps(c.lab.static_azimuth_rad * rng.normal(), c.lab.static_tilt_rad * rng.normal(),
+                 c.lab.static_tilt_rad * rng.normal());
+  const double eps_angle = eps.norm();
+  const Mat3 T_static =
+      (eps_angle > 0.0 ? Eigen::AngleAxisd(eps_angle, eps / eps_angle).toRotationMatrix() : Mat3::Identity()) * s.T0;
+  const Mat3 Bt = T_static.transpose();
+
+  Eigen::Matrix<double, 6, 1> cal_rate = Eigen::Matrix<double, 6, 1>::Zero();
+  if (s.calibration_sqrt) {
+    Eigen::Matrix<double, 6, 1> z;
+    for (int k = 0; k < 6; ++k) z[k] = rng.normal();
+    cal_rate = *s.calibration_sqrt * z;
+  }
+
+  const HfIntegrator hf(c, s.noise, D);
+  const GaussMarkovInterval gyro_noise(c.sensors.gyro_noise, D), accel_noise(c.sensors.accel_noise, D);
+  double hf_state[2] = {c.lab.hf.stationary_draw(rng), c.lab.hf.stationary_draw(rng)};  // north, east
+  double gyro_state[3], accel_state[3];
+  for (int k = 0; k < 3; ++k) {
+    gyro_state[k] = c.sensors.gyro_noise.stationary_draw(rng);
+    accel_state[k] = c.sensors.accel_noise.stationary_draw(rng);
+  }
+
+  const int n = s.intervals();
+  TrialData out;
+  out.accel.resize(3 * n);
+  out.gyro.resize(3 * n);
+  Vec3 count_a = Vec3::Zero(), count_w = Vec3::Zero(), reported_a = Vec3::Zero(), reported_w = Vec3::Zero();
+  const bool counter = c.sensors.quantization_mode == QuantizationMode::kCounter;
+  for (int i = 0; i < n; ++i) {
+    const auto& m = s.motion[std::size_t(i)];
+    Vec3 dv = Bt * (m.RLt * g_E), dth = Bt * (m.RLt * w_E);
+    if (c.sensors.gyro_senses_lab_rotation) dth += Bt * m.rate_level;
+    if (c.lab.hf.active()) {
+      const double in = hf.integrate(hf_state[0], rng), ie = hf.integrate(hf_state[1], rng);
+      const Vec3 tilt_integral = in * Vec3::UnitZ() + ie * Vec3::UnitY();  // about N and E
+      dv += Bt * g_E.cross(tilt_integral);
+      dth += Bt * w_E.cross(tilt_integral);
+    }
+    const double a = s.t_first_s + i * D, b = a + D;
+    for (const auto& tr : c.lab.translation)
+      dv += Bt * tr.direction_earth *
+            (tr.amplitude_m_s2 / tr.omega_rad_s *
+             (std::cos(tr.omega_rad_s * a + tr.phase_rad) - std::cos(tr.omega_rad_s * b + tr.phase_rad)));
+    for (int k = 0; k < 3; ++k) {
+      if (c.sensors.gyro_noise.active()) dth[k] += gyro_noise.step(gyro_state[k], rng);
+      if (c.sensors.accel_noise.active()) dv[k] += accel_noise.step(accel_state[k], rng);
+    }
+    dv += D * cal_rate.head<3>();
+    dth += D * cal_rate.tail<3>();
+    for (int k = 0; k < 3; ++k) {
+      if (counter) {  // a pulse counter: the increments of the quantized cumulative count
+        count_a[k] += dv[k];
+        count_w[k] += dth[k];
+        const double qa = quantize(count_a[k], s.quantization.accel_quantum_m_s);
+        const double qw = quantize(count_w[k], s.quantization.gyro_quantum_rad);
+        out.accel[3 * i + k] = qa - reported_a[k];
+        out.gyro[3 * i + k] = qw - reported_w[k];
+        reported_a[k] = qa;
+        reported_w[k] = qw;
+      } else {  // the source: each interval's integral divided by the quantum, rounded, multiplied back
+        out.accel[3 * i + k] = quantize(dv[k], s.quantization.accel_quantum_m_s);
+        out.gyro[3 * i + k] = quantize(dth[k], s.quantization.gyro_quantum_rad);
+      }
+    }
+  }
+  for (int j = 0; j < s.steps; ++j) out.T_true_at_prediction.push_back(s.RL_at_prediction[std::size_t(j)] * T_static);
+  return out;
+}
+
+}  // namespace isu

@@ -1,0 +1,45 @@
+#pragma once
+// One Monte Carlo trial's sensor data (Section 5.1.1, Figure 5-1): the quantized interval
+// integrals of g.B (accelerometers, m/s) and w_E.B (gyros, rad) over steps x K intervals,
+// and the true alignment matrix at each window's prediction time (window end + delay).
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "simulate/lab_motion.h"
+#include "simulate/random_stream.h"
+#include "simulate/sim_config.h"
+
+namespace isu {
+
+// Everything about a scenario (orientation, window, quantization, noise kind) that does
+// not change from trial to trial, computed once.
+struct ScenarioSetup {
+  const SimConfig* config = nullptr;
+  Mat3 T0 = Mat3::Identity();
+  Window window;
+  int steps = 1;
+  Quantization quantization;
+  HfNoiseKind noise = HfNoiseKind::kGaussian;
+  double t_first_s = 0.0;                          // start of the first interval
+  std::vector<IntervalMotionIntegrals> motion;     // per interval
+  std::vector<Mat3> RL_at_prediction;              // per window: R_L(window end + delay)
+  std::optional<Eigen::Matrix<double, 6, 6>> calibration_sqrt;
+
+  int intervals() const { return steps * window.K; }
+  double window_end_s(int step) const { return t_first_s + (step + 1) * window.K * window.dt_s; }
+};
+
+ScenarioSetup make_scenario(const SimConfig& config, const Mat3& T0, const Window& window, int steps,
+                            const Quantization& q, HfNoiseKind noise);
+
+struct TrialData {
+  Eigen::VectorXd accel;  // 3 per interval, m/s, quantized
+  Eigen::VectorXd gyro;   // 3 per interval, rad, quantized
+  std::vector<Mat3> T_true_at_prediction;  // per window
+};
+
+TrialData simulate_trial(const ScenarioSetup& setup, RandomStream& rng);
+
+}  // namespace isu
