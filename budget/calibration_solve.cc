@@ -265,11 +265,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
 }
 
 namespace {
-std::string precise(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.15g", v);
-  return buf;
-}
+std::string precise(double v) { return format_number(v, 15); }
 }  // namespace
 
 nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const CalibrationResult& res) {

@@ -129,8 +129,14 @@ std::vector<PublishedRecord> load_published(const std::string& dir) {
       rec.quantity = r.raw("quantity");
       rec.printed = r.get_number("printed");
       rec.printed_text = r.has("printed_text") ? r.get_string("printed_text") : "";
-      rec.tolerance = r.get_number("tolerance");
-      if (rec.tolerance < 0) throw InputError(r.path("tolerance"), "must not be negative");
+      if (r.has("tolerance") && r.raw("tolerance").is_string()) {
+        rec.tolerance_rule = r.get_string("tolerance");
+        if (rec.tolerance_rule != "ten_trial_rms_99")
+          throw InputError(r.path("tolerance"), "\"" + rec.tolerance_rule + "\"; allowed: a number (absolute) or \"ten_trial_rms_99\"");
+      } else {
+        rec.tolerance = r.get_number("tolerance");
+        if (rec.tolerance < 0) throw InputError(r.path("tolerance"), "must not be negative");
+      }
       rec.status = r.get_string("status");
       if (rec.status != "reproduces" && rec.status != "known-discrepancy")
         throw InputError(r.path("status"), "\"" + rec.status + "\"; allowed: reproduces, known-discrepancy");
@@ -284,11 +290,25 @@ double evaluate_published_quantity(const nlohmann::json& quantity, const std::st
                                    "error_coefficient, worst_coefficient, quantization_component, quantization_alignment");
 }
 
-std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records) {
+std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records, const ExtraEvaluator& extra) {
   std::vector<VerifyOutcome> out;
   for (const auto& rec : records) {
     VerifyOutcome o;
     o.record = rec;
+    const std::optional<RangeEvaluation> ranged = extra ? extra(rec) : std::nullopt;
+    if (ranged) {
+      o.ours = ranged->ours;
+      o.ranged = true;
+      o.low = ranged->low;
+      o.high = ranged->high;
+      o.difference = o.ours - rec.printed;
+      o.within = rec.printed >= o.low && rec.printed <= o.high;
+      o.ok = (rec.status == "reproduces") == o.within;
+      out.push_back(o);
+      continue;
+    }
+    if (!rec.tolerance_rule.empty())
+      throw InputError(rec.file + ": " + rec.id + ": tolerance", "\"" + rec.tolerance_rule + "\" needs a quantity this verifier can range (kind simulation_rms)");
     o.ours = evaluate_published_quantity(rec.quantity, rec.file + ": " + rec.id);
     o.difference = o.ours - rec.printed;
     o.within = std::abs(o.difference) <= rec.tolerance;

@@ -3,6 +3,8 @@
 // Each record: id, chart, quantity (what to compute, docs/published-numbers.md), printed
 // (the value as printed, reconstructed where the OCR garbled it), printed_text, tolerance
 // (absolute), status "reproduces" or "known-discrepancy" (with reason).
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,15 +20,27 @@ struct PublishedRecord {
   double printed = 0.0;
   std::string printed_text;
   double tolerance = 0.0;
+  // "" (an absolute tolerance) or "ten_trial_rms_99": the printed value is a 10-trial rms and
+  // must lie in the central 99 % range of 10-trial rms values of our simulation.
+  std::string tolerance_rule;
   std::string status;  // "reproduces" or "known-discrepancy"
   std::string reason;
 };
+
+// Quantities that need more than the budget engine (the simulation) are evaluated by a
+// caller-supplied evaluator: ours and the range the printed value must fall in.
+struct RangeEvaluation {
+  double ours = 0.0, low = 0.0, high = 0.0;
+};
+using ExtraEvaluator = std::function<std::optional<RangeEvaluation>(const PublishedRecord&)>;
 
 struct VerifyOutcome {
   PublishedRecord record;
   double ours = 0.0;
   double difference = 0.0;  // ours - printed
-  bool within = false;      // |difference| <= tolerance
+  bool within = false;      // |difference| <= tolerance, or printed in [low, high]
+  bool ranged = false;      // judged by a range (tolerance_rule)
+  double low = 0.0, high = 0.0;
   bool ok = false;          // reproduces and within, or known-discrepancy and outside
 };
 
@@ -37,6 +51,6 @@ std::vector<PublishedRecord> load_published(const std::string& dir);
 // Omega 15 deg/h). Throws InputError naming the record's field for a malformed quantity.
 double evaluate_published_quantity(const nlohmann::json& quantity, const std::string& where);
 
-std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records);
+std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records, const ExtraEvaluator& extra = {});
 
 }  // namespace isu

@@ -1,23 +1,28 @@
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <string>
 #include <iostream>
 
 #include "budget/published.h"
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "models/units.h"
+#include "simulate/published_simulation.h"
 
 #ifndef ISU_SOURCE_DIR
 #define ISU_SOURCE_DIR "."
 #endif
 
 namespace isu {
-
 int verify_command(int argc, char** argv) {
   const Args args(argc, argv, 2, {"published"}, {"quiet"});
   std::string dir = args.value_or("published", "cases/published");
   if (!args.has("published") && !std::filesystem::is_directory(dir))
     dir = std::string(ISU_SOURCE_DIR) + "/cases/published";
-  const auto outcomes = verify_records(load_published(dir));
+  // The simulation presets sit beside the published records (cases/simulate).
+  SimulationVerifier simulation((std::filesystem::path(dir).parent_path() / "simulate").string());
+  const auto outcomes = verify_records(load_published(dir), std::ref(simulation));
   int failed = 0, reproduced = 0, known = 0;
   if (!args.flag("quiet"))
     std::printf("%-44s %-6s %13s %13s %11s %10s  %s\n", "record", "chart", "printed", "ours", "difference",
@@ -30,8 +35,14 @@ int verify_command(int argc, char** argv) {
     reproduced += o.ok && o.record.status == "reproduces";
     known += o.ok && o.record.status != "reproduces";
     if (!args.flag("quiet") || !o.ok)
-      std::printf("%-44s %-6s %13.6g %13.6g %11.3g %10.3g  %s\n", o.record.id.c_str(), o.record.chart.c_str(),
-                  o.record.printed, o.ours, o.difference, o.record.tolerance, verdict);
+    {
+      // A range for the 10-trial rule, else the absolute tolerance. (Appended, not `"[" + s`:
+      // GCC 12 warns falsely, -Wrestrict, on that operator+.)
+      std::string tolerance = o.ranged ? std::string(1, '[') : format_number(o.record.tolerance, 3);
+      if (o.ranged) tolerance.append(format_number(o.low, 3)).append(",").append(format_number(o.high, 3)).append("]");
+      std::printf("%-44s %-6s %13.6g %13.6g %11.3g %10s  %s\n", o.record.id.c_str(), o.record.chart.c_str(),
+                  o.record.printed, o.ours, o.difference, tolerance.c_str(), verdict);
+    }
   }
   std::printf("\nverify: %zu records from %s: %d reproduce, %d known discrepancies, %d failed\n", outcomes.size(),
               dir.c_str(), reproduced, known, failed);

@@ -179,8 +179,9 @@ class UnitParser {
 
 }  // namespace
 
-std::string format_number(double v) {
+std::string format_number(double v, int significant_digits) {
   std::ostringstream os;
+  os.precision(significant_digits);
   os << v;
   return os.str();
 }

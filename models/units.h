@@ -69,7 +69,7 @@ double parse_quantity(std::string_view text, Dimension expected, const std::stri
 std::string describe_dimension(Dimension d);
 
 // A number for messages: shortest "%g"-style text (100, 0.5, 1.2e-05).
-std::string format_number(double v);
+std::string format_number(double v, int significant_digits = 6);
 
 // Unit constants (SI values of common units), for code and tests.
 namespace unit {

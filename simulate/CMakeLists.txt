@@ -10,6 +10,7 @@ add_library(isu_simulate
   estimator_bank.cc
   simulation.cc
   simulate_json.cc
+  published_simulation.cc
 )
 add_library(isu::simulate ALIAS isu_simulate)
 find_package(Threads REQUIRED)

@@ -22,3 +22,6 @@ add_dependencies(test_cli isu)
 
 # The published numbers, recomputed through the command line as a user runs it.
 add_test(NAME isu_verify_published COMMAND isu verify --published ${PROJECT_SOURCE_DIR}/cases/published)
+
+isu_add_test(test_simulation)
+target_link_libraries(test_simulation PRIVATE isu::simulate)

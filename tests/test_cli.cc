@@ -279,3 +279,59 @@ TEST(Cli, VerifyReproducesThePublishedNumbers) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliSimulate, DefaultRunsTableFiveOneAndWritesTheContractFields) {
+  const std::string path = temp("sim.json");
+  const CommandRun r = run("simulate --trials 20 --out " + path);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("table5-1"), std::string::npos);
+  const auto j = nlohmann::json::parse(read(path));
+  EXPECT_EQ(j["schema"], "isu.simulate/1");
+  EXPECT_EQ(j["inputs"]["trials"], 20);
+  ASSERT_EQ(j["results"].size(), 30u);  // 5 estimators x 2 orientations x 3 windows
+  for (const auto& res : j["results"]) {
+    for (const char* k : {"method", "estimator", "orientation", "K", "dt_s", "quantization", "word_bits", "noise", "trials",
+                          "rms_arcsec", "rms_ci95_arcsec", "per_trial_arcsec"})
+      EXPECT_TRUE(res.contains(k)) << k;
+    EXPECT_EQ(res["per_trial_arcsec"].size(), 20u);
+    EXPECT_TRUE(res["method"] == "level" || res["method"] == "gyrocompass");
+  }
+}
+
+TEST(CliSimulate, ShardsMergeIntoTheSingleRun) {
+  const std::string whole = temp("whole.json"), a = temp("s1.json"), b = temp("s2.json"), merged = temp("merged.json");
+  ASSERT_EQ(run("simulate --preset table5-4 --trials 9 --threads 2 --quiet --out " + whole).status, 0);
+  ASSERT_EQ(run("simulate --preset table5-4 --trials 9 --threads 1 --shard 1/2 --quiet --out " + a).status, 0);
+  ASSERT_EQ(run("simulate --preset table5-4 --trials 9 --shard 2/2 --quiet --out " + b).status, 0);
+  const CommandRun m = run("simulate --merge " + b + " " + a + " --out " + merged);
+  ASSERT_EQ(m.status, 0) << m.out;
+  EXPECT_EQ(nlohmann::json::parse(read(merged)), nlohmann::json::parse(read(whole)));
+}
+
+TEST(CliSimulate, BadInputGetsOneClearMessage) {
+  const std::string unknown_key = temp("sim_unknown.json"), bad_unit = temp("sim_unit.json"), bad_est = temp("sim_est.json"),
+                    neg = temp("sim_neg.json");
+  write(unknown_key, R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5, "dt": "30 s"}]}], "laboratry": {}})");
+  write(bad_unit, R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5, "dt": "30 ft"}]}]})");
+  write(bad_est, R"({"runs": [{"estimators": ["Q"], "windows": [{"K": 5, "dt": "30 s"}]}]})");
+  write(neg, R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5, "dt": "30 s"}]}], "laboratory": {"hf_noise": {"rms": "-1 arcsec"}}})");
+  const std::string a = temp("m1.json"), b = temp("m2.json");
+  ASSERT_EQ(run("simulate --preset table5-4 --trials 4 --shard 1/2 --quiet --out " + a).status, 0);
+  ASSERT_EQ(run("simulate --preset table5-3 --trials 4 --shard 2/2 --quiet --out " + b).status, 0);
+  expect_clear_errors({
+      {"simulate --preset table5-9", 2, "unknown preset \"table5-9\""},
+      {"simulate --config " + unknown_key, 2, "did you mean \"laboratory\""},
+      {"simulate --config " + bad_unit, 2, "windows[0].dt"},
+      {"simulate --config " + bad_est, 2, "unknown estimator \"Q\""},
+      {"simulate --config " + neg, 2, "hf_noise.rms"},
+      {"simulate --trials 0", 2, "--trials"},
+      {"simulate --shard 3/2", 2, "--shard"},
+      {"simulate --shard x", 2, "--shard"},
+      {"simulate --merge " + a, 2, "a shard is missing"},
+      {"simulate --merge " + a + " " + b, 2, "differs"},
+  });
+}
+
+}  // namespace

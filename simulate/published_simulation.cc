@@ -1,0 +1,83 @@
+#include "simulate/published_simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "models/input_error.h"
+#include "models/json_fields.h"
+
+namespace isu {
+
+std::pair<double, double> group_rms_range(const std::vector<double>& e, int group, double central) {
+  std::vector<double> rms;
+  for (std::size_t g = 0; g + std::size_t(group) <= e.size(); g += std::size_t(group)) {
+    double s = 0.0;
+    for (int i = 0; i < group; ++i) s += e[g + std::size_t(i)] * e[g + std::size_t(i)];
+    rms.push_back(std::sqrt(s / group));
+  }
+  if (rms.empty()) return {0.0, 0.0};
+  std::sort(rms.begin(), rms.end());
+  auto quantile = [&](double p) {
+    const double pos = p * double(rms.size() - 1);
+    const std::size_t i = std::size_t(std::floor(pos));
+    const double f = pos - double(i);
+    return i + 1 < rms.size() ? rms[i] * (1.0 - f) + rms[i + 1] * f : rms.back();
+  };
+  const double tail = 0.5 * (1.0 - central);
+  return {quantile(tail), quantile(1.0 - tail)};
+}
+
+const nlohmann::json& SimulationVerifier::run(const std::string& preset, const std::string& where) {
+  auto it = runs_.find(preset);
+  if (it != runs_.end()) return it->second;
+  SimConfig config;
+  try {
+    config = load_sim_config(preset_path(preset, presets_dir_));
+  } catch (const InputError& e) {
+    throw InputError(where + ": quantity.preset", e.what());
+  }
+  config.trials = kVerifyTrials;
+  const SimOutput out = run_simulation(config, 0, config.trials, 0);
+  return runs_[preset] = simulation_to_json(config, preset, out, "");
+}
+
+std::optional<RangeEvaluation> SimulationVerifier::operator()(const PublishedRecord& record) {
+  if (!record.quantity.is_object() || record.quantity.value("kind", "") != "simulation_rms") return std::nullopt;
+  const std::string where = record.file + ": " + record.id;
+  const JsonObject q(record.quantity, where + ": quantity");
+  q.allow_only({"kind", "preset", "select"});
+  if (record.tolerance_rule != "ten_trial_rms_99")
+    throw InputError(where + ": tolerance", "a simulation_rms record takes the tolerance \"ten_trial_rms_99\"");
+  const nlohmann::json& results = run(q.get_string("preset"), where)["results"];
+  const JsonObject sel = q.child("select");
+  sel.allow_only({"estimator", "orientation", "K", "dt_s", "accelerometer_ft_s", "gyro_rad", "word_bits", "noise", "step"});
+  const nlohmann::json* found = nullptr;
+  int matches = 0;
+  for (const auto& r : results) {
+    auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
+    bool ok = true;
+    if (sel.has("estimator")) ok &= r["estimator"] == sel.get_string("estimator");
+    if (sel.has("orientation")) ok &= r["orientation"] == sel.get_string("orientation");
+    if (sel.has("noise")) ok &= r["noise"] == sel.get_string("noise");
+    if (sel.has("K")) ok &= r["K"].get<double>() == sel.get_number("K");
+    if (sel.has("step")) ok &= r["step"].get<double>() == sel.get_number("step");
+    if (sel.has("dt_s")) ok &= close(r["dt_s"].get<double>(), sel.get_number("dt_s"));
+    if (sel.has("accelerometer_ft_s")) ok &= close(r["quantization"]["accelerometer_ft_s"].get<double>(), sel.get_number("accelerometer_ft_s"));
+    if (sel.has("gyro_rad")) ok &= close(r["quantization"]["gyro_rad"].get<double>(), sel.get_number("gyro_rad"));
+    if (sel.has("word_bits")) ok &= !r["word_bits"].is_null() && r["word_bits"].get<double>() == sel.get_number("word_bits");
+    else ok &= r["word_bits"].is_null() || results.size() == 1;
+    if (ok) {
+      found = &r;
+      ++matches;
+    }
+  }
+  if (matches != 1)
+    throw InputError(where + ": quantity.select", std::to_string(matches) + " results of preset \"" + q.get_string("preset") +
+                                                      "\" match; the selection must name exactly one");
+  std::vector<double> e;
+  for (const auto& v : (*found)["per_trial_arcsec"]) e.push_back(v.get<double>());
+  const auto [lo, hi] = group_rms_range(e, 10, 0.99);
+  return RangeEvaluation{(*found)["rms_arcsec"].get<double>(), lo, hi};
+}
+
+}  // namespace isu

@@ -1,0 +1,322 @@
+// The Monte Carlo alignment simulation of Section 5: its pieces against independent
+// references (fine stepping, closed forms, Monte Carlo of the linear-Gaussian model), its
+// determinism, and the source's qualitative findings.
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "models/input_error.h"
+#include "models/units.h"
+#include "simulate/estimator_bank.h"
+#include "simulate/gauss_markov.h"
+#include "simulate/lab_motion.h"
+#include "simulate/posterior_model.h"
+#include "simulate/published_simulation.h"
+#include "simulate/simulate_json.h"
+#include "simulate/simulation.h"
+#include "simulate/word_length.h"
+
+namespace isu {
+namespace {
+
+std::string preset(const std::string& name) { return std::string(ISU_SOURCE_DIR) + "/cases/simulate/" + name + ".json"; }
+
+double rms_of(const SimOutput& out, Estimator e, double dt_s, int bits = 0, double accel_q_ft_s = -1.0, int step = 0) {
+  for (const auto& r : out.results)
+    if (r.estimator == e && std::abs(r.window.dt_s - dt_s) < 1e-9 && r.word_bits == bits && r.step == step &&
+        (accel_q_ft_s < 0 || std::abs(r.quantization.accel_quantum_m_s / unit::kFoot - accel_q_ft_s) < 1e-12)) {
+      double s = 0;
+      for (double x : r.per_trial_rad) s += x * x;
+      return std::sqrt(s / double(r.per_trial_rad.size())) / unit::kArcsec;
+    }
+  ADD_FAILURE() << "no such result";
+  return 0.0;
+}
+
+TEST(GaussMarkov, ExactIntervalSamplingHasTheStationaryIntegralCovariance) {
+  const GaussMarkov p{2.0, 5.0};
+  const double D = 3.0;
+  const GaussMarkovInterval gm(p, D);
+  double var = 0, cov1 = 0;
+  const int n = 200000;
+  RandomStream rng(7, 0);
+  double x = p.stationary_draw(rng), prev = gm.step(x, rng);
+  for (int i = 0; i < n; ++i) {
+    const double I = gm.step(x, rng);
+    var += I * I;
+    cov1 += I * prev;
+    prev = I;
+  }
+  var /= n;
+  cov1 /= n;
+  EXPECT_NEAR(var / gm.integral_covariance(0), 1.0, 0.02);
+  EXPECT_NEAR(cov1, gm.integral_covariance(1), 0.03 * gm.integral_covariance(0));
+}
+
+TEST(GaussMarkov, SeriesAndClosedFormAgreeWhereTheyMeet) {
+  // The Taylor branch (x <= 0.1) and the closed form (x > 0.1) of the same variance.
+  const GaussMarkov p{1.0, 1.0};
+  const GaussMarkovInterval below(p, 0.1 * (1 - 1e-12)), above(p, 0.1 * (1 + 1e-12));
+  EXPECT_NEAR(below.integral_covariance(0) / above.integral_covariance(0), 1.0, 1e-9);
+  // Gyro noise: D / tau ~ 4e-3, where the closed form loses digits; the series keeps D^2 sigma^2.
+  const GaussMarkov gyro{1.0, 7958.0};
+  EXPECT_NEAR(GaussMarkovInterval(gyro, 30.0).integral_covariance(0) / (30.0 * 30.0), 1.0, 3e-3);
+}
+
+TEST(GaussMarkov, ExactIntervalSamplingMatchesFineStepping) {
+  // An independent reference: the integral as a fine Riemann sum of the exact AR(1) sequence.
+  const GaussMarkov p{1.0, 2.0};
+  const double D = 4.0;
+  const int fine = 400, n = 20000;
+  const double h = D / fine, a = std::exp(-h / p.tau_s);
+  RandomStream rng(3, 1);
+  double s2 = 0;
+  for (int t = 0; t < n; ++t) {
+    double x = p.stationary_draw(rng), I = 0;
+    for (int i = 0; i < fine; ++i) {
+      I += h * x;
+      x = a * x + std::sqrt(1 - a * a) * rng.normal();
+    }
+    s2 += I * I;
+  }
+  EXPECT_NEAR(s2 / n / GaussMarkovInterval(p, D).integral_covariance(0), 1.0, 0.03);
+}
+
+TEST(LabMotion, IntervalIntegralsAgreeWithFineTrapezoidAndSmallAngleClosedForm) {
+  LabMotion m;
+  m.harmonics.push_back({1.0 * unit::kArcmin, 2 * unit::kPi / 3600.0, 0.3, Vec3(0, std::sqrt(0.5), std::sqrt(0.5))});
+  const double a = -250.0, b = 350.0;
+  const IntervalMotionIntegrals I = integrate_interval(m, a, b);
+  Mat3 trap = Mat3::Zero();
+  const int n = 20000;
+  for (int i = 0; i <= n; ++i) {
+    const double t = a + (b - a) * i / n;
+    trap += (i == 0 || i == n ? 0.5 : 1.0) * (b - a) / n * m.level_to_earth(t).transpose();
+  }
+  EXPECT_LT((I.RLt - trap).cwiseAbs().maxCoeff(), 1e-9);
+  // Small angle: int R^t dt = (b - a) I - [int phi dt]x + O(phi^2).
+  const auto& h = m.harmonics[0];
+  const double int_theta = h.amplitude_rad / h.omega_rad_s * (std::cos(h.omega_rad_s * a + h.phase_rad) - std::cos(h.omega_rad_s * b + h.phase_rad));
+  const Vec3 g(1, 0, 0);
+  const Vec3 expected = (b - a) * g - (int_theta * h.axis_earth).cross(g);
+  EXPECT_LT((I.RLt * g - expected).norm(), 1e-6 * (b - a) * 1e-1);
+}
+
+TEST(WordLength, TruncationAndRoundingKeepTheirBounds) {
+  const double range = 16.0;
+  for (const int bits : {15, 24, 27}) {
+    const double lsb = std::ldexp(range, 1 - bits);
+    for (const double x : {9.80665, -3.3e-4, 1.234567e-3, -12.5}) {
+      const double t = reduce_to_word(x, range, bits, WordRounding::kTruncate);
+      const double r = reduce_to_word(x, range, bits, WordRounding::kRound);
+      EXPECT_LE(std::abs(t), std::abs(x));  // toward zero
+      EXPECT_LT(std::abs(x - t), lsb);
+      EXPECT_LE(std::abs(x - r), 0.5 * lsb);
+    }
+  }
+  EXPECT_EQ(power_of_two_range(9.9), 16.0);
+  EXPECT_EQ(power_of_two_range(0.5), 0.5);
+}
+
+// A small configuration for the property tests.
+SimConfig quick_config(const std::string& name, int trials) {
+  SimConfig c = load_sim_config(preset(name));
+  c.trials = trials;
+  return c;
+}
+
+TEST(PosteriorModel, PosteriorMeanHasThePredictedErrorCovarianceAndIsOptimal) {
+  // Monte Carlo of the linear-Gaussian model itself (e ~ prior, X = H e + n): the error of
+  // y = M X + b has covariance C (P - G H P) C^t, and any other M does worse.
+  SimConfig c = default_sim_config();
+  c.prior.motion = {{40 * unit::kArcsec, 2 * unit::kPi / 1800.0, 0.3, Vec3(0, 0.6, 0.8)}};
+  const Window w{4, 60.0};
+  const Quantization q{1.27e-2 * unit::kFoot, 1.22e-4};
+  const PosteriorModel model(c, nominal_case(2, c.earth.latitude_rad).T_earth_from_body, w, q);
+  const Eigen::MatrixXd H = model.H(MeasurementSet::kAccel), R = model.R(MeasurementSet::kAccel);
+  const Eigen::MatrixXd Cm = model.C(Target::kInstantaneous, false), P = model.prior_covariance();
+  const LinearEstimate est = model.posterior_mean(MeasurementSet::kAccel, Target::kInstantaneous, false);
+  const Eigen::MatrixXd S = H * P * H.transpose() + R;
+  const Eigen::MatrixXd predicted = Cm * (P - P * H.transpose() * S.ldlt().solve(H * P)) * Cm.transpose();
+  // P is only semidefinite (the static part has rank 3 + magnitudes; the pure-harmonic
+  // noise blocks vanish), so sample through its symmetric square root.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(P);
+  const Eigen::MatrixXd Lp = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  const Eigen::LLT<Eigen::MatrixXd> Lr(R);
+  RandomStream rng(11, 0);
+  Eigen::MatrixXd mse = Eigen::MatrixXd::Zero(3, 3);
+  double worse = 0.0;
+  const Eigen::MatrixXd M2 = est.M * 1.05;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd z1(P.rows()), z2(R.rows());
+    for (auto& v : z1) v = rng.normal();
+    for (auto& v : z2) v = rng.normal();
+    const Eigen::VectorXd e = model.prior_mean() + Lp * z1;
+    const Eigen::VectorXd X = H * e + Eigen::MatrixXd(Lr.matrixL()) * z2;
+    const Eigen::VectorXd err = est.M * X + est.b - Cm * e;
+    mse += err * err.transpose() / n;
+    worse += (M2 * X + est.b - Cm * e).squaredNorm() / n;
+  }
+  EXPECT_NEAR(mse.trace() / predicted.trace(), 1.0, 0.04);
+  EXPECT_GT(worse, mse.trace());
+}
+
+TEST(Simulation, WithoutNoiseThePosteriorMeansRecoverTheMovingTruth) {
+  // The estimators' linear model against the exact simulated data: with no noise and no
+  // quantization, and a prior that knows the harmonic (not its phase), C predicts the
+  // moving frame to first order in the 1 arcmin tilt, while the simple average cannot.
+  SimConfig c = quick_config("table5-1", 5);
+  c.lab.hf.sigma = 0.0;
+  c.sensors.gyro_noise.sigma = 0.0;
+  c.runs[0].quantizations = {{0.0, 0.0}};
+  c.runs[0].windows = {{5, 120.0}};
+  c.runs[0].estimators = {Estimator::kA, Estimator::kC, Estimator::kD, Estimator::kE, Estimator::kCD};
+  for (int cs : {1, 2}) {
+    c.runs[0].orientations = {nominal_case(cs, c.earth.latitude_rad)};
+    const SimOutput out = run_simulation(c, 0, c.trials, 1);
+    EXPECT_GT(rms_of(out, Estimator::kA, 120.0), 25.0);
+    EXPECT_LT(rms_of(out, Estimator::kC, 120.0), 0.05) << cs;
+    EXPECT_GT(rms_of(out, Estimator::kD, 120.0), 25.0);
+    // Instantaneous g with the average earth rate: better than D, but the averaged earth
+    // rate still lags the moving frame (the source: it is not reduced as much as level).
+    EXPECT_LT(rms_of(out, Estimator::kCD, 120.0), 0.9 * rms_of(out, Estimator::kD, 120.0)) << cs;
+  }
+}
+
+TEST(Simulation, SimpleAverageErrorIsTheLfPredictionErrorClosedForm) {
+  // Case I, data centred on the LF zero phase: the level error of the simple average is the
+  // tilt at the prediction time, A sin(w (K dt / 2 + 1 s)) (the average tilt is zero).
+  SimConfig c = quick_config("table5-1", 20);
+  const SimOutput out = run_simulation(c, 0, c.trials, 2);
+  const double A = 60.0, w = 2 * unit::kPi / 3600.0;
+  for (const double dt : {600.0, 120.0, 300.0}) {
+    const double T = dt == 600.0 ? 600.0 : 5 * dt;
+    const double expected = A * std::sin(w * (T / 2 + 1.0));
+    for (const auto& r : out.results)
+      if (r.estimator == Estimator::kA && r.orientation == "case1" && r.window.dt_s == dt) {
+        double s = 0;
+        for (double x : r.per_trial_rad) s += x * x;
+        EXPECT_NEAR(std::sqrt(s / double(r.per_trial_rad.size())) / unit::kArcsec, expected, 0.1) << dt;
+      }
+  }
+}
+
+TEST(Simulation, ResultsDoNotDependOnThreadsAndShardsMergeIntoTheSingleRun) {
+  SimConfig c = quick_config("table5-2", 12);
+  const auto one = simulation_to_json(c, "table5-2", run_simulation(c, 0, 12, 1), "");
+  const auto two = simulation_to_json(c, "table5-2", run_simulation(c, 0, 12, 2), "");
+  EXPECT_EQ(one, two);
+  std::vector<nlohmann::json> parts;
+  std::vector<std::string> names;
+  for (int i = 3; i >= 1; --i) {  // out of order on purpose
+    const auto [b, e] = shard_range(12, i, 3);
+    parts.push_back(simulation_to_json(c, "table5-2", run_simulation(c, b, e, 2), std::to_string(i) + "/3"));
+    names.push_back("shard" + std::to_string(i));
+  }
+  EXPECT_EQ(merge_simulations(parts, names), one);
+  parts.pop_back();
+  EXPECT_THROW(merge_simulations(parts, {"a", "b"}), InputError);
+}
+
+TEST(Simulation, FirstIterativeWindowIsTheNonIterativeEstimate) {
+  SimConfig c = quick_config("fig5-6", 3);
+  const SimOutput out = run_simulation(c, 0, c.trials, 1);
+  std::vector<double> C, Cit, Cas2, Cas;
+  for (const auto& r : out.results) {
+    if (r.step != 0) continue;
+    if (r.estimator == Estimator::kC) C = r.per_trial_rad;
+    if (r.estimator == Estimator::kCIterative) Cit = r.per_trial_rad;
+    if (r.estimator == Estimator::kCAsymptotic) Cas = r.per_trial_rad;
+  }
+  ASSERT_EQ(C.size(), 3u);
+  for (std::size_t i = 0; i < C.size(); ++i) {
+    EXPECT_NEAR(Cit[i], C[i], 1e-9 * unit::kArcsec);
+    EXPECT_NEAR(Cas[i], C[i], 1e-9 * unit::kArcsec);
+  }
+  // Later windows use the carried posterior: the iterative estimate beats the simple average.
+  EXPECT_LT(rms_of(out, Estimator::kCIterative, 30.0, 0, -1, 10), rms_of(out, Estimator::kA, 30.0, 0, -1, 10));
+}
+
+TEST(Findings, InstantaneousEstimateBeatsSimpleAverageForDtOfThirtySecondsAndMore) {
+  SimConfig c = quick_config("table5-3", 40);
+  const SimOutput out = run_simulation(c, 0, c.trials, 2);
+  for (const double dt : {30.0, 300.0})
+    for (const double q : {1.27e-3, 1.27e-2})
+      EXPECT_LT(rms_of(out, Estimator::kC, dt, 0, q), 0.5 * rms_of(out, Estimator::kA, dt, 0, q)) << dt << " " << q;
+}
+
+TEST(Findings, GyrocompassErrorIsDominatedByEastGyroQuantization) {
+  // Case II: every gyro reads earth rate; its quantization sets the azimuth. Without gyro
+  // quantization the gyrocompass error falls to the level error.
+  SimConfig c = quick_config("table5-1", 60);
+  c.runs[0].orientations = {nominal_case(2, c.earth.latitude_rad)};
+  c.runs[0].windows = {{5, 300.0}};
+  c.runs[0].estimators = {Estimator::kA, Estimator::kD};
+  const double with_q = rms_of(run_simulation(c, 0, c.trials, 2), Estimator::kD, 300.0);
+  const double level = rms_of(run_simulation(c, 0, c.trials, 2), Estimator::kA, 300.0);
+  c.runs[0].quantizations = {{1.27e-2 * unit::kFoot, 0.0}};
+  const double without_q = rms_of(run_simulation(c, 0, c.trials, 2), Estimator::kD, 300.0, 0, 1.27e-2);
+  EXPECT_GT(with_q, 2.0 * level);
+  // Without gyro quantization what is left is the level error and the gyro noise, by the
+  // textbook closed form: azimuth error = east gyro error / (Omega cos(latitude)), with the
+  // east gyro error the rms of the noise averaged over the window.
+  const double T = 1500.0;
+  const double east_error = std::sqrt(GaussMarkovInterval(c.sensors.gyro_noise, T).integral_covariance(0)) / T;
+  const double azimuth = east_error / (c.earth.earth_rate_rad_s * std::cos(c.earth.latitude_rad)) / unit::kArcsec;
+  EXPECT_NEAR(without_q, std::hypot(level, azimuth), 0.15 * std::hypot(level, azimuth));
+  EXPECT_LT(without_q, 0.7 * with_q);
+  // Closed form: azimuth error ~ east gyro error / (Omega cos(latitude) T): one quantum
+  // over the 1500 s window is 325 arcsec, so the rms lies below it.
+  const double one_quantum = 1.22e-4 / (1500.0 * c.earth.earth_rate_rad_s * std::cos(c.earth.latitude_rad)) / unit::kArcsec;
+  EXPECT_LT(with_q, one_quantum);
+}
+
+TEST(Findings, FifteenBitWordsDegradeAndTwentyFourAndTwentySevenDoNot) {
+  SimConfig c = quick_config("table5-4", 40);
+  c.runs[0].word_bits = {0, 27, 24, 15};
+  const SimOutput out = run_simulation(c, 0, c.trials, 2);
+  const double free = rms_of(out, Estimator::kC, 30.0, 0);
+  // C extrapolates, so it magnifies the last bits a little (the source: 3.2 at 27 bits, 3.5 at 24).
+  EXPECT_NEAR(rms_of(out, Estimator::kC, 30.0, 27), free, 0.1 * free);
+  EXPECT_NEAR(rms_of(out, Estimator::kC, 30.0, 24), free, 0.2 * free);
+  EXPECT_GT(rms_of(out, Estimator::kC, 30.0, 15), 3.0 * free);
+  // Rounding instead of truncation does no worse.
+  c.word_rounding = WordRounding::kRound;
+  EXPECT_LE(rms_of(run_simulation(c, 0, c.trials, 2), Estimator::kC, 30.0, 15), rms_of(out, Estimator::kC, 30.0, 15) + 1e-9);
+}
+
+TEST(Findings, InstantaneousEstimateIsInsensitiveToTheNoiseDistribution) {
+  SimConfig g = quick_config("table5-1", 30), ng = quick_config("table5-2", 30);
+  const double cg = rms_of(run_simulation(g, 0, g.trials, 2), Estimator::kC, 300.0);
+  const double cng = rms_of(run_simulation(ng, 0, ng.trials, 2), Estimator::kC, 300.0);
+  EXPECT_LT(std::abs(cg - cng), 0.5 * std::max(cg, cng) + 0.5);
+}
+
+TEST(Verification, TenTrialRangeCoversItsOwnGroups) {
+  std::vector<double> e;
+  RandomStream rng(5, 0);
+  for (int i = 0; i < 2000; ++i) e.push_back(std::abs(rng.normal()));
+  const auto [lo, hi] = group_rms_range(e, 10, 0.99);
+  EXPECT_LT(lo, 1.0);
+  EXPECT_GT(hi, 1.0);
+  // A 10-sample rms of |N(0,1)|: its 99 % range is roughly [0.5, 1.5].
+  EXPECT_GT(lo, 0.35);
+  EXPECT_LT(hi, 1.7);
+}
+
+TEST(Summary, RmsAndItsIntervalOnAKnownDistribution) {
+  std::vector<double> e;
+  RandomStream rng(9, 0);
+  for (int i = 0; i < 40000; ++i) e.push_back(2.0 * rng.normal());
+  const RmsSummary s = summarize(e);
+  EXPECT_NEAR(s.rms, 2.0, 0.03);
+  EXPECT_LT(s.ci_low, s.rms);
+  EXPECT_GT(s.ci_high, s.rms);
+  EXPECT_LT(s.ci_low, 2.0 + 0.03);
+  EXPECT_GT(s.ci_high, 2.0 - 0.03);
+}
+
+}  // namespace
+}  // namespace isu
