@@ -5,6 +5,7 @@
 #include <cmath>
 #include <thread>
 
+#include "budget/alignment_geometry.h"
 #include "models/input_error.h"
 #include "simulate/estimator_bank.h"
 #include "simulate/random_stream.h"
@@ -47,6 +48,15 @@ SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end
   const int count = trial_end - trial_begin;
   if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min(threads, count));
+
+  // Refuse degenerate geometry before simulating (a vertical level-alignment mirror,
+  // gyrocompass at a pole), with the budget engine's messages (exit status 3).
+  for (const Run& run : config.runs)
+    for (const Orientation& orientation : run.orientations)
+      for (const Estimator e : run.estimators)
+        make_alignment_geometry(estimator_method(e) == SimMethod::kLevel ? Method::kLevel : Method::kGyrocompass,
+                                orientation.T_earth_from_body, config.earth, AlignmentAids(), config.mirror1_body,
+                                Vec3::UnitY());
 
   for (const Run& run : config.runs)
     for (const Orientation& orientation : run.orientations)

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include "simulate/ar1_sums.h"
 #include "simulate/calibration_errors.h"
 #include "simulate/gauss_markov.h"
 
@@ -19,29 +20,53 @@ struct HfIntegrator {
   GaussMarkovInterval interval;
   int substeps = 1;
   double h = 0.0, a = 0.0, innovation = 0.0;
+  Ar1Runs runs{0.0, 0.0};
 
   HfIntegrator(const SimConfig& c, HfNoiseKind k, double D)
       : config(c), kind(k), interval(c.lab.hf, D) {
     if (kind == HfNoiseKind::kNonGaussian) {
       // The non-Gaussian variant replaces values of the filter's output sequence, so it is
-      // defined on that sequence: stepped at its sample interval.
+      // defined on that sequence, at its sample interval h.
       substeps = std::max(1, int(std::lround(D / c.lab.nongaussian.step_s)));
       h = D / substeps;
       a = std::exp(-h / c.lab.hf.tau_s);
       innovation = c.lab.hf.sigma * std::sqrt(1.0 - a * a);
+      runs = Ar1Runs(a, c.lab.hf.sigma);
     }
   }
 
+  // The integral over one interval; x is the filter's state (the next unsummed value).
   double integrate(double& x, RandomStream& rng) const {
     if (kind == HfNoiseKind::kGaussian) return interval.step(x, rng);
     const auto& ng = config.lab.nongaussian;
     double sum = 0.0;
-    for (int i = 0; i < substeps; ++i) {
-      const double value = rng.uniform() < ng.probability ? ng.mean_rad + ng.sd_rad * rng.normal() : x;
-      sum += h * value;
-      x = a * x + innovation * rng.normal();
+    // Jump from one replaced value to the next: the run of kept values between them is summed
+    // exactly (ar1_sums.h), the replaced value is added in place of the filter's, and the
+    // filter steps on from its own value. Near a = 1 the closed forms lose digits: step.
+    if (1.0 - a < 1e-6 || ng.probability <= 0.0 || ng.probability >= 1.0) {
+      for (int i = 0; i < substeps; ++i) {
+        const double value = rng.uniform() < ng.probability ? ng.mean_rad + ng.sd_rad * rng.normal() : x;
+        sum += value;
+        x = a * x + innovation * rng.normal();
+      }
+      return h * sum;
     }
-    return sum;
+    const double log_keep = std::log1p(-ng.probability);
+    int i = 0;
+    while (i < substeps) {
+      // Kept values before the next replacement: geometric, P(g) = (1 - p)^g p.
+      const double g = std::floor(std::log(1.0 - rng.uniform()) / log_keep);
+      if (g >= double(substeps - i)) {
+        runs.run(substeps - i, x, sum, rng);
+        break;
+      }
+      runs.run(int(g), x, sum, rng);
+      i += int(g);
+      sum += ng.mean_rad + ng.sd_rad * rng.normal();  // the replaced value
+      x = a * x + innovation * rng.normal();           // the filter goes on from its own
+      ++i;
+    }
+    return h * sum;
   }
 };
 

@@ -6,8 +6,10 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "budget/budget.h"
 #include "models/input_error.h"
 #include "models/units.h"
+#include "simulate/ar1_sums.h"
 #include "simulate/estimator_bank.h"
 #include "simulate/gauss_markov.h"
 #include "simulate/lab_motion.h"
@@ -81,6 +83,72 @@ TEST(GaussMarkov, ExactIntervalSamplingMatchesFineStepping) {
     s2 += I * I;
   }
   EXPECT_NEAR(s2 / n / GaussMarkovInterval(p, D).integral_covariance(0), 1.0, 0.03);
+}
+
+TEST(Ar1Runs, JumpingOverARunMatchesSteppingThroughIt) {
+  const double a = 0.94, sigma = 1.5, s = sigma * std::sqrt(1 - a * a);
+  const int m = 37, n = 60000;
+  const Ar1Runs runs(a, sigma);
+  RandomStream r1(21, 0), r2(22, 0);
+  double s1 = 0, s1s = 0, x1s = 0, c1 = 0, s2 = 0, s2s = 0, x2s = 0, c2 = 0;
+  for (int t = 0; t < n; ++t) {
+    double x = 0.7, sum = 0;  // from a fixed start: conditional moments
+    runs.run(m, x, sum, r1);
+    s1 += sum; s1s += sum * sum; x1s += x * x; c1 += sum * x;
+    double y = 0.7, ysum = 0;
+    for (int i = 0; i < m; ++i) { ysum += y; y = a * y + s * r2.normal(); }
+    s2 += ysum; s2s += ysum * ysum; x2s += y * y; c2 += ysum * y;
+  }
+  EXPECT_NEAR(s1 / n, s2 / n, 0.05 * std::abs(s2 / n) + 0.1);
+  EXPECT_NEAR(s1s / n / (s2s / n), 1.0, 0.03);
+  EXPECT_NEAR(x1s / n / (x2s / n), 1.0, 0.03);
+  EXPECT_NEAR(c1 / n / (c2 / n), 1.0, 0.04);
+}
+
+TEST(TrialData, NonGaussianHfIntegralsMatchBruteForceStepping) {
+  // Case I, HF noise only: the east accelerometer reads -g times the integral of the tilt about
+  // north. Its mean (the replaced values' 1.6 arcsec) and variance against stepping every
+  // value of the filter with the source's replacement rule.
+  SimConfig c = default_sim_config();
+  c.lab.motion.harmonics.clear();
+  c.prior.motion.clear();
+  c.sensors.gyro_noise.sigma = 0.0;
+  const double D = 20.0;
+  const ScenarioSetup setup = make_scenario(c, nominal_case(1, c.earth.latitude_rad).T_earth_from_body, {4, D}, 1, {0.0, 0.0},
+                                            HfNoiseKind::kNonGaussian);
+  double m1 = 0, v1 = 0;
+  int n1 = 0;
+  for (int t = 0; t < 6000; ++t) {
+    RandomStream rng(4, std::uint64_t(t));
+    const TrialData d = simulate_trial(setup, rng);
+    for (int k = 0; k < 4; ++k) {
+      const double I = -d.accel[3 * k] / c.earth.gravity_m_s2;
+      m1 += I;
+      v1 += I * I;
+      ++n1;
+    }
+  }
+  m1 /= n1;
+  v1 = v1 / n1 - m1 * m1;
+  const auto& ng = c.lab.nongaussian;
+  const double h = ng.step_s, a = std::exp(-h / c.lab.hf.tau_s), sd = c.lab.hf.sigma * std::sqrt(1 - a * a);
+  RandomStream rng(99, 0);
+  double x = c.lab.hf.sigma * rng.normal(), m2 = 0, v2 = 0;
+  const int n2 = 24000, steps = int(std::lround(D / h));
+  for (int t = 0; t < n2; ++t) {
+    double I = 0;
+    for (int i = 0; i < steps; ++i) {
+      I += h * (rng.uniform() < ng.probability ? ng.mean_rad + ng.sd_rad * rng.normal() : x);
+      x = a * x + sd * rng.normal();
+    }
+    m2 += I;
+    v2 += I * I;
+  }
+  m2 /= n2;
+  v2 = v2 / n2 - m2 * m2;
+  EXPECT_NEAR(m1 / (ng.probability * ng.mean_rad * D), 1.0, 0.05);
+  EXPECT_NEAR(m1 / m2, 1.0, 0.07);
+  EXPECT_NEAR(v1 / v2, 1.0, 0.06);
 }
 
 TEST(LabMotion, IntervalIntegralsAgreeWithFineTrapezoidAndSmallAngleClosedForm) {
@@ -183,6 +251,42 @@ TEST(Simulation, WithoutNoiseThePosteriorMeansRecoverTheMovingTruth) {
     // rate still lags the moving frame (the source: it is not reduced as much as level).
     EXPECT_LT(rms_of(out, Estimator::kCD, 120.0), 0.9 * rms_of(out, Estimator::kD, 120.0)) << cs;
   }
+}
+
+TEST(Simulation, CalibrationErrorsAloneGiveTheBudgetEnginesOneSigma) {
+  // Two engines, one question: with only the Chart 6-10 calibration errors (no motion, noise or
+  // quantization), the Monte Carlo rms of the simple averages is the budget's one-sigma total
+  // rotation, J Sigma J^t (level 3.5 arcsec, gyrocompass 3500 arcsec).
+  SimConfig c = quick_config("table5-1", 3000);
+  c.lab.motion.harmonics.clear();
+  c.prior.motion.clear();
+  c.lab.hf.sigma = 0.0;
+  c.sensors.gyro_noise.sigma = 0.0;
+  c.sensors.calibration_errors = default_instrument_spec();
+  c.runs[0].quantizations = {{0.0, 0.0}};
+  c.runs[0].windows = {{1, 60.0}};
+  c.runs[0].estimators = {Estimator::kA, Estimator::kD};
+  BudgetRequest request;
+  for (int cs : {1, 2}) {
+    const Orientation o = nominal_case(cs, c.earth.latitude_rad);
+    c.runs[0].orientations = {o};
+    const SimOutput out = run_simulation(c, 0, c.trials, 2);
+    const double level = run_budget_case(request, o, Method::kLevel).one_sigma.total / unit::kArcsec;
+    const double gyro = run_budget_case(request, o, Method::kGyrocompass).one_sigma.total / unit::kArcsec;
+    EXPECT_NEAR(rms_of(out, Estimator::kA, 60.0), level, 0.05 * level) << cs;
+    EXPECT_NEAR(rms_of(out, Estimator::kD, 60.0), gyro, 0.05 * gyro) << cs;
+  }
+}
+
+TEST(Simulation, DegenerateGeometryIsRefusedBeforeSimulating) {
+  SimConfig c = quick_config("table5-1", 2);
+  c.earth.latitude_rad = 90.0 * unit::kDeg;  // gyrocompass at the pole
+  c.runs[0].orientations = {nominal_case(1, c.earth.latitude_rad)};
+  EXPECT_THROW(run_simulation(c, 0, c.trials, 1), GeometryError);
+  SimConfig v = quick_config("table5-1", 2);
+  v.mirror1_body = Vec3::UnitZ();  // case 1: B3 is up, a vertical mirror gives no azimuth
+  v.runs[0].orientations = {nominal_case(1, v.earth.latitude_rad)};
+  EXPECT_THROW(run_simulation(v, 0, v.trials, 1), GeometryError);
 }
 
 TEST(Simulation, SimpleAverageErrorIsTheLfPredictionErrorClosedForm) {
