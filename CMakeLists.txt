@@ -23,6 +23,7 @@ target_compile_options(isu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 add_subdirectory(models)
 add_subdirectory(budget)
 add_subdirectory(simulate)
+add_subdirectory(reports)
 add_subdirectory(cli)
 
 if(ISU_BUILD_TESTS)

@@ -9,8 +9,9 @@ add_library(isu_cli STATIC
   caltime_command.cc
   calibration_commands.cc
   simulate_command.cc
+  report_command.cc
 )
-target_link_libraries(isu_cli PUBLIC isu::budget isu::simulate PRIVATE isu_warnings)
+target_link_libraries(isu_cli PUBLIC isu::budget isu::simulate isu::reports PRIVATE isu_warnings)
 target_compile_definitions(isu_cli PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(isu main.cc)

@@ -9,5 +9,6 @@ int caltime_command(int argc, char** argv);
 int simulate_calibration_command(int argc, char** argv);
 int calibrate_command(int argc, char** argv);
 int simulate_command(int argc, char** argv);
+int report_command(int argc, char** argv);
 
 }  // namespace isu

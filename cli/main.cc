@@ -31,6 +31,10 @@ void print_help(std::ostream& os) {
         "      Monte Carlo alignment simulation and the estimators of Section 5 (default preset table5-1).\n"
         "  isu simulate --merge FILE... --out FILE\n"
         "      Merges the shards of one run into the single run.\n"
+        "  isu report [the options of isu budget] [--dir DIR] [--trials N] [--no-simulation] [--spectra FILE]\n"
+        "             [--gnuplot PROGRAM|none] [--quiet]\n"
+        "      Charts (gnuplot: SVG and PNG) and one HTML page in DIR (default report/): budgets, calibration time,\n"
+        "      alignment time, contributors, the simulation and the verification table.\n"
         "  isu verify [--published DIR] [--quiet]\n"
         "      Recomputes every published number in DIR (default cases/published) and compares.\n"
         "  isu help | --help\n\n"
@@ -52,7 +56,8 @@ int main(int argc, char** argv) {
     if (command == "simulate-calibration") return isu::simulate_calibration_command(argc, argv);
     if (command == "calibrate") return isu::calibrate_command(argc, argv);
     if (command == "simulate") return isu::simulate_command(argc, argv);
-    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, simulate-calibration, calibrate, simulate, verify, help\n";
+    if (command == "report") return isu::report_command(argc, argv);
+    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, simulate-calibration, calibrate, simulate, report, verify, help\n";
     return 2;
   } catch (const isu::InputError& e) {
     std::cerr << "isu " << command << ": " << e.what() << "\n";

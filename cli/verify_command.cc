@@ -7,19 +7,14 @@
 #include "budget/published.h"
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "models/cases_dir.h"
 #include "models/units.h"
 #include "simulate/published_simulation.h"
-
-#ifndef ISU_SOURCE_DIR
-#define ISU_SOURCE_DIR "."
-#endif
 
 namespace isu {
 int verify_command(int argc, char** argv) {
   const Args args(argc, argv, 2, {"published"}, {"quiet"});
-  std::string dir = args.value_or("published", "cases/published");
-  if (!args.has("published") && !std::filesystem::is_directory(dir))
-    dir = std::string(ISU_SOURCE_DIR) + "/cases/published";
+  const std::string dir = args.value_or("published", cases_dir("published"));
   // The simulation presets sit beside the published records (cases/simulate).
   SimulationVerifier simulation((std::filesystem::path(dir).parent_path() / "simulate").string());
   const auto outcomes = verify_records(load_published(dir), std::ref(simulation));

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Sets up and builds isu from scratch where needed, then runs every test (GoogleTest
-# through CTest, including `isu verify` against the source's published numbers).
+# through CTest, including `isu verify` against the source's published numbers and the
+# report rendered in headless Chromium).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/setup.sh
+# The suite includes rendering the report page in headless Chromium (Debian's chromium).
+ISU_EXTRA_PACKAGES="chromium" ISU_CMAKE_ARGS="-DISU_BROWSER_TESTS=ON" ./scripts/setup.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 ./build/cli/isu verify --quiet

@@ -4,13 +4,10 @@
 #include <cmath>
 #include <filesystem>
 
+#include "models/cases_dir.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"
-
-#ifndef ISU_SOURCE_DIR
-#define ISU_SOURCE_DIR "."
-#endif
 
 namespace isu {
 namespace fs = std::filesystem;
@@ -373,7 +370,7 @@ SimConfig load_sim_config(const std::string& file) { return parse_sim_config(rea
 namespace {
 std::vector<fs::path> preset_dirs(const std::string& presets_dir) {
   if (!presets_dir.empty()) return {fs::path(presets_dir)};
-  return {fs::path("cases/simulate"), fs::path(ISU_SOURCE_DIR) / "cases/simulate"};
+  return {fs::path(cases_dir("simulate"))};
 }
 }  // namespace
 

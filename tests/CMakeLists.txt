@@ -25,3 +25,15 @@ add_test(NAME isu_verify_published COMMAND isu verify --published ${PROJECT_SOUR
 
 isu_add_test(test_simulation)
 target_link_libraries(test_simulation PRIVATE isu::simulate)
+
+# The report end to end. The browser test renders the page in headless Chromium
+# (Debian's chromium); scripts/test.sh installs it and turns the test on.
+option(ISU_BROWSER_TESTS "Render the report page in headless Chromium in the test suite" OFF)
+isu_add_test(test_report)
+find_package(ZLIB REQUIRED)
+target_link_libraries(test_report PRIVATE ZLIB::ZLIB)
+add_dependencies(test_report isu)
+if(ISU_BROWSER_TESTS)
+  find_program(ISU_CHROMIUM NAMES chromium chromium-browser REQUIRED)
+  target_compile_definitions(test_report PRIVATE ISU_BROWSER_TESTS ISU_CHROMIUM="${ISU_CHROMIUM}")
+endif()

@@ -11,34 +11,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli_run.h"
+
 namespace {
 
-struct CommandRun {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
-
-CommandRun run(const std::string& args) {
-  const std::string cmd = std::string(ISU_BINARY) + " " + args + " 2>&1";
-  CommandRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string temp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
-
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using isu_test::CommandRun;
+using isu_test::read;
+using isu_test::run;
+using isu_test::temp;
+using isu_test::write;
 
 TEST(Cli, DefaultBudgetPrintsAllCasesAndBothMethods) {
   const CommandRun r = run("budget");

@@ -1,0 +1,118 @@
+// isu report: the charts and the report page (docs/report.md).
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <string>
+
+#include "budget/budget_json.h"
+#include "budget/caltime.h"
+#include "cli/args.h"
+#include "cli/atomic_write.h"
+#include "cli/budget_request_args.h"
+#include "cli/commands.h"
+#include "models/cases_dir.h"
+#include "models/input_error.h"
+#include "reports/report_charts.h"
+#include "reports/report_page.h"
+#include "simulate/published_simulation.h"
+
+namespace isu {
+namespace fs = std::filesystem;
+namespace {
+
+// Single-quoted for /bin/sh.
+std::string shell_quoted(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+bool program_exists(const std::string& program) {
+  if (program == "none") return false;
+  return std::system(("command -v " + shell_quoted(program) + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+}  // namespace
+
+int report_command(int argc, char** argv) {
+  std::vector<std::string> valued = budget_valued_options();
+  for (const char* o : {"dir", "trials", "spectra", "gnuplot"}) valued.push_back(o);
+  const Args args(argc, argv, 2, valued, {"quiet", "no-simulation"});
+  const BudgetRequest request = budget_request_from_args(args);
+  const fs::path dir = args.value_or("dir", "report");
+  int trials = 100;
+  if (args.has("trials")) {
+    const double t = parse_number(args.value("trials"), "--trials");
+    if (t != std::floor(t) || t < 1 || t > 100000)
+      throw InputError("--trials", "\"" + args.value("trials") + "\" is not allowed; allowed: a whole number from 1 to 100000");
+    trials = int(t);
+  }
+  if (args.flag("no-simulation")) trials = 0;
+  const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra")) : source_spectra();
+  const std::string gnuplot = args.value_or("gnuplot", "gnuplot");
+
+  ReportContent content;
+  content.request = request;
+  content.budget = run_budget(request);
+  content.simulation_trials = trials;
+  const std::string published_dir = cases_dir("published"), presets_dir = cases_dir("simulate");
+  SimulationVerifier simulation(presets_dir);
+  const auto published = load_published(published_dir);
+  content.verification = verify_records(published, std::ref(simulation));
+
+  CaltimeConditions caltime;
+  caltime.spec = request.spec;
+  caltime.earth = request.earth;
+  content.chart_groups.emplace_back("Calibration-coefficient error against data time (Figures 2-1..2-6)",
+                                    calibration_time_charts(caltime, spectra));
+  content.chart_groups.emplace_back("Alignment error against alignment time",
+                                    alignment_time_charts(request, content.budget, spectra, published));
+  content.chart_groups.emplace_back("One-sigma variance by contributing coefficient", contributor_charts(content.budget, 12));
+  if (trials > 0)
+    content.chart_groups.emplace_back("Monte Carlo alignment simulation (Figures 5-3..5-13, Tables 5-1..5-4)",
+                                      simulation_charts(trials, presets_dir, content.verification));
+
+  ReportFiles files;
+  std::vector<std::string> scripts;
+  for (const auto& [heading, charts] : content.chart_groups)
+    for (const auto& ch : charts) {
+      add_chart_files(ch, files);
+      scripts.push_back("charts/" + ch.name + ".gp");
+    }
+  nlohmann::json budget_json = budget_to_json(request, content.budget);
+  require_finite(budget_json);
+  files.emplace_back("budget.json", budget_json.dump(2) + "\n");
+
+  fs::create_directories(dir / "data");
+  fs::create_directories(dir / "charts");
+  for (const auto& [path, text] : files) write_file_atomically((dir / path).string(), text);
+
+  content.charts_rendered = program_exists(gnuplot);
+  if (content.charts_rendered) {
+    std::string cmd = "cd " + shell_quoted(dir.string()) + " && " + shell_quoted(gnuplot);
+    for (const auto& s : scripts) cmd += " " + shell_quoted(s);
+    cmd += " > gnuplot.log 2>&1";  // its warnings go to the log, not the terminal
+    if (std::system(cmd.c_str()) != 0)
+      throw std::runtime_error("gnuplot failed on the report's scripts; see " + (dir / "gnuplot.log").string());
+    for (const auto& s : scripts) {
+      const fs::path stem = dir / fs::path(s).replace_extension("");
+      for (const char* ext : {".svg", ".png"})
+        if (!fs::exists(stem.string() + ext)) throw std::runtime_error("gnuplot did not write " + stem.string() + ext);
+    }
+  } else {
+    content.note = "gnuplot (Debian package gnuplot-nox) was not found: the chart data and gnuplot scripts are written, the charts are not.";
+  }
+  write_file_atomically((dir / "index.html").string(), report_page(content));
+  if (!args.flag("quiet")) {
+    std::cout << "isu report: " << scripts.size() << " charts, " << content.verification.size() << " verified records\n";
+    if (!content.charts_rendered)
+      std::cout << "gnuplot not found: wrote the chart data (data/) and gnuplot scripts (charts/) without rendering them; "
+                   "install gnuplot-nox, or run gnuplot charts/*.gp in " << dir.string() << "\n";
+    std::cout << "the page: " << (dir / "index.html").string() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace isu

@@ -1,0 +1,9 @@
+# isu::reports: the report charts (data and gnuplot scripts) and the report page.
+add_library(isu_reports
+  chart.cc
+  report_charts.cc
+  simulation_charts.cc
+  report_page.cc
+)
+add_library(isu::reports ALIAS isu_reports)
+target_link_libraries(isu_reports PUBLIC isu::budget isu::simulate PRIVATE isu_warnings)

@@ -1,0 +1,92 @@
+#include "reports/chart.h"
+
+#include <cmath>
+#include <sstream>
+
+
+namespace isu {
+namespace {
+
+// Single quotes delimit gnuplot strings; a quote inside is doubled.
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+bool plottable(const Chart& c, double x, double y) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return false;
+  if (c.logx && x <= 0) return false;
+  if (c.logy && y <= 0) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string chart_data(const Chart& c) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "# " << c.title << "\n# x: " << c.xlabel << "\n# y: " << c.ylabel << "\n";
+  if (c.is_bars()) {
+    os << "# index label value\n";
+    for (std::size_t i = 0; i < c.bar_labels.size(); ++i) os << i << " \"" << c.bar_labels[i] << "\" " << c.bar_values[i] << "\n";
+    return os.str();
+  }
+  for (std::size_t s = 0; s < c.series.size(); ++s) {
+    if (s > 0) os << "\n\n";
+    os << "# series " << s << ": " << c.series[s].title << "\n";
+    bool any = false;
+    for (std::size_t i = 0; i < c.series[s].x.size(); ++i)
+      if (plottable(c, c.series[s].x[i], c.series[s].y[i])) {
+        os << c.series[s].x[i] << " " << c.series[s].y[i] << "\n";
+        any = true;
+      }
+    if (!any) os << "NaN NaN\n";  // keeps the index numbering; gnuplot skips it
+  }
+  return os.str();
+}
+
+std::string gnuplot_script(const Chart& c) {
+  std::ostringstream os;
+  const std::string data = quoted("data/" + c.name + ".dat");
+  os << "# " << c.title << " (written by isu report; run from the report folder: gnuplot charts/" << c.name << ".gp)\n"
+     << "reset\n"
+     << "set encoding utf8\n"
+     << "set title " << quoted(c.title) << " noenhanced\n"
+     << "set xlabel " << quoted(c.xlabel) << " noenhanced\n"
+     << "set ylabel " << quoted(c.ylabel) << " noenhanced\n"
+     << "set grid\n"
+     << "set key below horizontal maxcols 2 noenhanced font ',10'\nset autoscale xfix\n";
+  if (c.x_from_zero) os << "set xrange [0:*]\n";
+  if (c.y_from_zero) os << "set yrange [0:*]\n";
+  if (c.logx) os << "set logscale x\n";
+  if (c.logy) os << "set logscale y\n";
+  std::ostringstream plot;
+  if (c.is_bars()) {
+    os << "set style fill solid 0.7 border -1\nset boxwidth 0.7\nset yrange [0:*]\n"
+       << "set xtics rotate by 45 right noenhanced font ',9'\nset bmargin 12\nset lmargin 18\nset key inside top right\n";
+    plot << "plot " << data << " using 1:3:xtic(2) with boxes lc rgb '#3a6ea5' title " << quoted(c.ylabel) << "\n";
+  } else {
+    plot << "plot ";
+    for (std::size_t s = 0; s < c.series.size(); ++s) {
+      if (s > 0) plot << ", \\\n     ";
+      plot << data << " index " << s << " using 1:2 with " << (c.series[s].points ? "points pt 7 ps 1.2" : "lines lw 2")
+           << " title " << quoted(c.series[s].title);
+    }
+    plot << "\n";
+  }
+  os << "set terminal svg size 900,620 dynamic background rgb 'white' font 'sans,12'\n"
+     << "set output " << quoted("charts/" + c.name + ".svg") << "\n"
+     << plot.str()
+     << "set terminal pngcairo size 900,620 background rgb 'white' font 'sans,10'\n"
+     << "set output " << quoted("charts/" + c.name + ".png") << "\n"
+     << plot.str() << "unset output\n";
+  return os.str();
+}
+
+void add_chart_files(const Chart& c, ReportFiles& files) {
+  files.emplace_back("data/" + c.name + ".dat", chart_data(c));
+  files.emplace_back("charts/" + c.name + ".gp", gnuplot_script(c));
+}
+
+}  // namespace isu

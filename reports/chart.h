@@ -1,0 +1,43 @@
+#pragma once
+// A report chart as data: titled axes with quantities and units, log scales where wanted, and
+// series (lines, or points for the source's published values), or labelled bars. It is
+// written as a data file (data/NAME.dat, one gnuplot index per series) and a gnuplot script
+// (charts/NAME.gp) that draws charts/NAME.svg and charts/NAME.png.
+#include <utility>
+#include <string>
+#include <vector>
+
+namespace isu {
+
+struct Series {
+  std::string title;
+  std::vector<double> x, y;
+  bool points = false;  // markers only: published values
+};
+
+struct Chart {
+  std::string name;  // file stem
+  std::string title, xlabel, ylabel, caption;
+  bool logx = false, logy = false;
+  bool x_from_zero = false, y_from_zero = false;  // linear axes that start at 0, as the source draws them
+  std::vector<Series> series;
+  // Bars (a breakdown): one value per label; `series` is then empty.
+  std::vector<std::string> bar_labels;
+  std::vector<double> bar_values;
+
+  bool is_bars() const { return !bar_labels.empty(); }
+};
+
+// The data file's text: "# title" then "x y" rows per series, two blank lines between
+// series (gnuplot's index). Non-finite or non-positive-on-log points are left out.
+std::string chart_data(const Chart& chart);
+// The gnuplot script, run from the report folder.
+std::string gnuplot_script(const Chart& chart);
+
+// The files of a report, relative path -> contents; the command writes them (atomically).
+using ReportFiles = std::vector<std::pair<std::string, std::string>>;
+
+// Adds data/NAME.dat and charts/NAME.gp.
+void add_chart_files(const Chart& chart, ReportFiles& files);
+
+}  // namespace isu

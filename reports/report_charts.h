@@ -1,0 +1,35 @@
+#pragma once
+// The report's charts, built from the engines (docs/report.md):
+//   - Figures 2-1..2-6: calibration-coefficient error against data time (caltime engine);
+//   - alignment error against alignment time per orientation and method: quantization (worst
+//     case), instrument noise and calibration (one-sigma) and their sum, with the source's
+//     Section 3.3 quantization formulas overlaid;
+//   - the one-sigma variance breakdown by contributing coefficient, as bars;
+//   - Figures 5-3..5-13 from the simulation presets, with the Table 5-1 entries overlaid, and
+//     ours against every printed Table 5 entry.
+#include <string>
+#include <vector>
+
+#include "budget/budget.h"
+#include "budget/caltime.h"
+#include "budget/published.h"
+#include "reports/chart.h"
+
+namespace isu {
+
+std::vector<Chart> calibration_time_charts(const CaltimeConditions& conditions, const CaltimeSpectra& spectra);
+
+// Alignment time grid (s) shared by the alignment charts.
+std::vector<double> alignment_times_s();
+// One-sigma total rotation (rad) of the instrument noise averaged over T, for a geometry.
+double noise_total_rotation(const BudgetResult& r, const CaltimeConditions& conditions, const CaltimeSpectra& spectra, double T_s);
+
+std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std::vector<BudgetResult>& budget,
+                                         const CaltimeSpectra& spectra, const std::vector<PublishedRecord>& published);
+
+std::vector<Chart> contributor_charts(const std::vector<BudgetResult>& budget, std::size_t top);
+
+// Runs the Section 5 presets with `trials` trials each (0: skip).
+std::vector<Chart> simulation_charts(int trials, const std::string& presets_dir, const std::vector<VerifyOutcome>& outcomes);
+
+}  // namespace isu

@@ -1,0 +1,43 @@
+#pragma once
+// Runs the isu program as a user does (ISU_BINARY, set by tests/CMakeLists.txt) and reads
+// and writes the files around it; shared by the command-line tests.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace isu_test {
+
+struct CommandRun {
+  int status = -1;
+  std::string out;  // stdout and stderr together
+};
+
+inline CommandRun run(const std::string& args) {
+  const std::string cmd = std::string(ISU_BINARY) + " " + args + " 2>&1";
+  CommandRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+inline std::string temp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+inline void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+inline std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace isu_test
