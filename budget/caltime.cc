@@ -129,11 +129,11 @@ CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& path) {
   if (root.has("schema") && root.get_string("schema") != "isu.spectra/1")
     throw InputError(root.path("schema"), "unknown schema; allowed: isu.spectra/1");
   CaltimeSpectra s = source_spectra();  // anything not given stays the source's
-  if (root.has("gyro_noise")) s.gyro_noise = read_spectrum(root.child("gyro_noise"), "gyro_noise", dim::kRatePsd, "(deg/h)^2/Hz");
+  if (root.has("gyro_noise")) s.gyro_noise = read_spectrum(root.child("gyro_noise"), path + ": gyro_noise", dim::kRatePsd, "(deg/h)^2/Hz");
   if (root.has("angular_displacement"))
-    s.angular_displacement = read_spectrum(root.child("angular_displacement"), "angular_displacement", dim::kAnglePsd, "rad^2/Hz, arcsec^2/Hz");
+    s.angular_displacement = read_spectrum(root.child("angular_displacement"), path + ": angular_displacement", dim::kAnglePsd, "rad^2/Hz, arcsec^2/Hz");
   if (root.has("environment_acceleration"))
-    s.environment_acceleration = read_spectrum(root.child("environment_acceleration"), "environment_acceleration", dim::kAccelPsd, "g^2/Hz");
+    s.environment_acceleration = read_spectrum(root.child("environment_acceleration"), path + ": environment_acceleration", dim::kAccelPsd, "g^2/Hz");
   if (root.has("sensor_dynamics")) {
     const JsonObject d = root.child("sensor_dynamics");
     d.allow_only({"enabled", "gyro_bandwidth", "accelerometer_bandwidth"});

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "budget/budget_json.h"
 #include "cli/args.h"
 #include "cli/atomic_write.h"
 #include "cli/commands.h"
@@ -72,6 +73,7 @@ int merge_command(int argc, char** argv) {
   std::vector<nlohmann::json> parts;
   for (const auto& f : files) parts.push_back(read_json_file(f, "--merge"));
   const nlohmann::json merged = merge_simulations(parts, files);
+  require_finite(merged);
   write_file_atomically(out, merged.dump(1) + "\n");
   if (!quiet && out != "-") {
     print_table(merged);
@@ -114,6 +116,7 @@ int simulate_command(int argc, char** argv) {
   }
   const SimOutput output = run_simulation(config, begin, end, threads);
   const nlohmann::json j = simulation_to_json(config, preset, output, shard);
+  require_finite(j);  // never a NaN written as if it were a result
   const std::string out = args.value_or("out", "");
   if (!out.empty()) write_file_atomically(out, j.dump(1) + "\n");
   if (!args.flag("quiet") && out != "-") {

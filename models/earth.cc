@@ -20,11 +20,15 @@ void validate(const Earth& earth, const std::string& latitude_field, const std::
   const double lat_deg = earth.latitude_rad / unit::kDeg;
   if (!std::isfinite(lat_deg) || lat_deg < -90.0 || lat_deg > 90.0)
     throw InputError(latitude_field, format_number(lat_deg) + " deg is outside the allowed range -90..90 deg");
-  if (!std::isfinite(earth.gravity_m_s2) || earth.gravity_m_s2 <= 0.0)
-    throw InputError(gravity_field, format_number(earth.gravity_m_s2) + " m/s^2: gravity must be positive");
-  if (!std::isfinite(earth.earth_rate_rad_s) || earth.earth_rate_rad_s <= 0.0)
-    throw InputError(earth_rate_field, format_number(earth.earth_rate_rad_s / unit::kDegPerHour) +
-                                           " deg/h: the earth rate must be positive");
+  // Documented limits (docs/hardening.md): a laboratory's gravity, 0.01 g to 10 g (as g -> 0 the
+  // vertical, and every sensitivity normalised by g, loses its meaning), and an earth rate from
+  // 0.001 to 10000 deg/h (gyrocompass alignment divides by it).
+  const double g_in_g = earth.gravity_m_s2 / unit::kStandardGravity;
+  if (!std::isfinite(g_in_g) || g_in_g < 0.01 || g_in_g > 10.0)
+    throw InputError(gravity_field, format_number(earth.gravity_m_s2) + " m/s^2 is out of range; allowed: 0.01 g to 10 g (0.0981 to 98.1 m/s^2)");
+  const double rate_deg_h = earth.earth_rate_rad_s / unit::kDegPerHour;
+  if (!std::isfinite(rate_deg_h) || rate_deg_h < 1e-3 || rate_deg_h > 1e4)
+    throw InputError(earth_rate_field, format_number(rate_deg_h) + " deg/h is out of range; allowed: 0.001 to 10000 deg/h");
 }
 
 }  // namespace isu

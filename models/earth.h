@@ -27,8 +27,8 @@ struct Earth {
   Vec3 earth_rate_earth() const { return earth_rate_rad_s * earth_rate_unit_earth(); }
 };
 
-// Throws InputError, naming the given field, when the latitude is outside [-90, 90] deg
-// or g or Omega is not positive.
+// Throws InputError, naming the given field, when the latitude is outside [-90, 90] deg,
+// g outside [0.01, 10] g, or Omega outside [0.001, 10000] deg/h.
 void validate(const Earth& earth, const std::string& latitude_field, const std::string& gravity_field,
               const std::string& earth_rate_field);
 

@@ -14,10 +14,18 @@ nlohmann::json read_json_file(const std::string& path, const std::string& what) 
   if (!in) throw InputError(what, "cannot open file \"" + path + "\"");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  return parse_json_text(buffer.str(), path);
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& label) {
   try {
-    return nlohmann::json::parse(buffer.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, std::string("malformed JSON: ") + e.what());
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond a double (found by fuzzing: 7.8786487E2047344) is not a syntax error,
+    // and nlohmann reports it apart; it is still bad input.
+    throw InputError(label, std::string("malformed JSON: ") + e.what() + "; allowed: numbers within the range of a double");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(label, std::string("malformed JSON: ") + e.what());
   }
 }
 

@@ -16,6 +16,8 @@ namespace isu {
 // Reads and parses a JSON file; a missing file or a syntax error is an InputError
 // naming the file (and the byte position of a syntax error).
 nlohmann::json read_json_file(const std::string& path, const std::string& what);
+// The same for JSON text already in memory, labelled `label` in the message.
+nlohmann::json parse_json_text(const std::string& text, const std::string& label);
 
 class JsonObject {
  public:

@@ -37,3 +37,10 @@ if(ISU_BROWSER_TESTS)
   find_program(ISU_CHROMIUM NAMES chromium chromium-browser REQUIRED)
   target_compile_definitions(test_report PRIVATE ISU_BROWSER_TESTS ISU_CHROMIUM="${ISU_CHROMIUM}")
 endif()
+
+# Every input the fuzzers keep (fuzz/regressions, fuzz/seeds) replayed through the readers.
+isu_add_test(test_fuzz_regressions)
+target_link_libraries(test_fuzz_regressions PRIVATE isu_fuzz_readers)
+
+isu_add_test(test_bad_inputs)
+add_dependencies(test_bad_inputs isu)

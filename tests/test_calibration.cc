@@ -130,7 +130,9 @@ TEST(Calibration, TheSmallPlanEstimatesItsGroupsAndHoldsTheRest) {
     const std::string g = coefficient_info(i).group;
     const bool estimated = g == "bias" || g == "scale_factor" || g == "misalignment";
     EXPECT_EQ(res.held[std::size_t(i)], !estimated) << coefficient_name(i);
-    if (estimated) EXPECT_NEAR(res.estimate[i], truth[i], 1e-7 * std::abs(truth[i]) + 1e-12) << coefficient_name(i);
+    if (estimated) {
+      EXPECT_NEAR(res.estimate[i], truth[i], 1e-7 * std::abs(truth[i]) + 1e-12) << coefficient_name(i);
+    }
   }
 }
 
@@ -177,8 +179,9 @@ TEST(Calibration, ReducedEquationsAgreeWithTheFullSolve) {
       }
   }
   for (int i = 0; i < kCoefficientCount; ++i)
-    if (rn.estimated[std::size_t(i)])
+    if (rn.estimated[std::size_t(i)]) {
       EXPECT_LT(std::abs(rn.estimate[i] - fn.estimate[i]), 5.0 * std::sqrt(var[i])) << coefficient_name(i);
+    }
   // A plan without the pairs it needs is refused with the missing positions named.
   const CalibrationReadings other = simulate("large-96.json", NoiseModel::kNone, true, 1);
   try {

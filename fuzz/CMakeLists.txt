@@ -1,0 +1,15 @@
+# The readers under fuzzing, as a library: the libFuzzer targets link it, and so does the
+# regression test of the normal suite (tests/test_fuzz_regressions.cc).
+add_library(isu_fuzz_readers STATIC fuzz_readers.cc)
+target_link_libraries(isu_fuzz_readers PUBLIC isu::simulate PRIVATE isu_warnings)
+
+if(NOT ISU_FUZZ)
+  return()
+endif()
+# libFuzzer targets, one per reader (docs/hardening.md). A tree of its own, built with clang:
+#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DISU_FUZZ=ON; scripts/fuzz.sh runs them.
+foreach(reader spec orientation plan readings spectra caltime_plan sim_config published set merge)
+  add_executable(fuzz_${reader} fuzz_${reader}.cc)
+  target_link_libraries(fuzz_${reader} PRIVATE isu_fuzz_readers)
+  target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
+endforeach()

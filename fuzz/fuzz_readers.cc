@@ -1,0 +1,102 @@
+#include "fuzz/fuzz_readers.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "budget/caltime.h"
+#include "budget/calibration_data.h"
+#include "budget/published.h"
+#include "models/calibration_plan.h"
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/instrument_spec.h"
+#include "models/orientation.h"
+#include "simulate/simulate_json.h"
+#include "simulate/sim_config.h"
+
+namespace isu {
+namespace fs = std::filesystem;
+namespace {
+
+// The readers that take a path get the bytes in a file of this process's own.
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("isu-fuzz-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+fs::path write_scratch(const std::string& name, const std::string& bytes) {
+  const fs::path p = scratch(name);
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+}  // namespace
+
+const std::vector<std::string>& fuzz_reader_names() {
+  static const std::vector<std::string> names = {"spec",         "orientation", "plan",      "readings", "spectra",
+                                                 "caltime_plan", "sim_config",  "published", "set",      "merge"};
+  return names;
+}
+
+int fuzz_reader(const std::string& reader, const std::uint8_t* data, std::size_t size) {
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  try {
+    if (reader == "set") {
+      InstrumentSpec spec = default_instrument_spec();
+      std::istringstream lines(bytes);
+      for (std::string line; std::getline(lines, line);) apply_override(spec, line);
+      return 0;
+    }
+    if (reader == "orientation") {
+      parse_orientation_argument(write_scratch("orientation.json", bytes).string(), 0.785);
+      return 0;
+    }
+    if (reader == "readings") {
+      load_readings(write_scratch("readings.json", bytes).string());
+      return 0;
+    }
+    if (reader == "caltime_plan") {
+      load_caltime_plan(write_scratch("plan.json", bytes).string());
+      return 0;
+    }
+    if (reader == "published") {
+      const fs::path dir = scratch("published");
+      fs::create_directories(dir);
+      std::ofstream(dir / "records.json", std::ios::binary) << bytes;
+      for (const auto& rec : load_published(dir.string())) {
+        // Recompute the budget-engine records (the simulation ones need the presets).
+        if (rec.tolerance_rule.empty()) evaluate_published_quantity(rec.quantity, rec.id);
+      }
+      return 0;
+    }
+    // The JSON readers proper, parsed as read_json_file parses every file.
+    const nlohmann::json j = parse_json_text(bytes, "fuzz.json");
+    if (reader == "spec") parse_instrument_spec(j, "fuzz.json");
+    else if (reader == "plan") parse_calibration_plan(j, "fuzz.json");
+    else if (reader == "spectra") parse_spectra(j, "fuzz.json");
+    else if (reader == "sim_config") {
+      SimConfig c = parse_sim_config(j, write_scratch("config.json", "").string());
+      (void)c;
+    } else if (reader == "merge") {
+      if (!j.is_array()) return 0;
+      std::vector<nlohmann::json> parts(j.begin(), j.end());
+      std::vector<std::string> names;
+      for (std::size_t i = 0; i < parts.size(); ++i) names.push_back("part" + std::to_string(i));
+      merge_simulations(parts, names);
+    } else {
+      throw std::logic_error("unknown fuzz reader " + reader);
+    }
+  } catch (const InputError&) {
+  } catch (const GeometryError&) {
+  }
+  return 0;
+}
+
+}  // namespace isu

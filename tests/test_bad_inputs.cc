@@ -1,0 +1,193 @@
+// Every input reader against every kind of bad input (docs/hardening.md): each gets one
+// message, on one line, naming the file, the field path, the value and what is allowed, and
+// exit status 2 (3 for a geometry that is singular). One TEST per kind of bad input.
+#include <algorithm>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli_run.h"
+
+namespace {
+
+using isu_test::read;
+using isu_test::run;
+using isu_test::temp;
+using isu_test::write;
+
+struct Case {
+  std::string args;
+  std::vector<std::string> must_say;  // the file, the field path, the value, what is allowed
+  int status = 2;
+};
+
+void expect_one_clear_message(const std::vector<Case>& cases) {
+  for (const auto& c : cases) {
+    const auto r = run(c.args);
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
+    for (const auto& s : c.must_say) EXPECT_NE(r.out.find(s), std::string::npos) << c.args << ": no \"" << s << "\" in\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one message, one line: " << c.args << "\n" << r.out;
+  }
+}
+
+std::string file(const std::string& name, const std::string& text) {
+  const std::string p = temp(name);
+  write(p, text);
+  return p;
+}
+
+const std::string kSpecHead = R"({"gyro": {"pulse_weight": "12 arcsec/pulse", "quantization": "1 pulse", "one_sigma": {"bias": )";
+const std::string kSpecTail = R"(}}, "accelerometer": {"pulse_weight": "254 pulses/s/g", "quantization": "2 pulses"}})";
+std::string spec_with_bias(const std::string& bias) { return kSpecHead + bias + kSpecTail; }
+const std::string kRun = R"("runs": [{"estimators": ["A"], "windows": [{"K": 5, "dt": "30 s"}]}])";
+std::string readings_seed() { return read(std::string(ISU_SOURCE_DIR) + "/fuzz/seeds/readings/small.json"); }
+
+TEST(BadInput, MalformedJson) {
+  const std::string bad = "{\"runs\": [";
+  expect_one_clear_message({
+      {"budget --spec " + file("m_spec.json", bad), {"m_spec.json", "malformed JSON"}},
+      {"budget --orientation " + file("m_or.json", bad), {"m_or.json", "malformed JSON"}},
+      {"simulate-calibration --out - --plan " + file("m_plan.json", bad), {"m_plan.json", "malformed JSON"}},
+      {"calibrate --readings " + file("m_read.json", bad), {"m_read.json", "malformed JSON"}},
+      {"caltime --spectra " + file("m_spectra.json", bad), {"m_spectra.json", "malformed JSON"}},
+      {"simulate --config " + file("m_sim.json", bad), {"m_sim.json", "malformed JSON"}},
+      {"simulate --merge " + file("m_merge.json", bad), {"m_merge.json", "malformed JSON"}},
+      // A number beyond a double (found by fuzzing the merge reader).
+      {"budget --spec " + file("m_huge.json", R"({"gyro": 1e99999})"), {"m_huge.json", "number overflow", "range of a double"}},
+  });
+}
+
+TEST(BadInput, UnknownKeyWithDidYouMean) {
+  expect_one_clear_message({
+      {"budget --spec " + file("u_spec.json", R"({"gyro": {"pulse_weight": "12 arcsec/pulse", "quantisation": "1 pulse"}})"),
+       {"u_spec.json", "quantisation", "did you mean \"quantization\""}},
+      {"budget --orientation " + file("u_or.json", R"({"quaternoin": [1, 0, 0, 0]})"), {"u_or.json", "quaternoin", "did you mean \"quaternion\""}},
+      {"caltime --spectra " + file("u_spectra.json", R"({"gyro_nosie": {}})"), {"u_spectra.json", "gyro_nosie", "did you mean \"gyro_noise\""}},
+      {"simulate --config " + file("u_sim.json", "{" + kRun + R"(, "sensers": {}})"), {"u_sim.json", "sensers", "did you mean \"sensors\""}},
+      {"budget --set gyro.bais=1deg/h", {"--set", "bais", "did you mean \"bias\""}},
+  });
+}
+
+TEST(BadInput, MissingField) {
+  expect_one_clear_message({
+      {"budget --spec " + file("f_spec.json", R"({"gyro": {"quantization": "1 pulse"}, "accelerometer": {"pulse_weight": "254 pulses/s/g", "quantization": "2 pulses"}})"),
+       {"f_spec.json", "gyro.pulse_weight", "missing"}},
+      {"simulate --config " + file("f_sim.json", R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5}]}]})"),
+       {"f_sim.json", "runs[0].windows[0].dt", "missing"}},
+      {"simulate --config " + file("f_sim2.json", R"({"trials": 5})"), {"f_sim2.json", "runs", "missing"}},
+  });
+}
+
+TEST(BadInput, WrongType) {
+  expect_one_clear_message({
+      {"budget --orientation " + file("t_or.json", R"({"yaw_pitch_roll_deg": [0, "x", 0]})"), {"t_or.json", "yaw_pitch_roll_deg", "\"x\""}},
+      {"simulate --config " + file("t_sim.json", R"({"runs": [{"estimators": ["A"], "windows": [{"K": "five", "dt": "30 s"}]}]})"),
+       {"t_sim.json", "runs[0].windows[0].K", "\"five\"", "whole number"}},
+      {"simulate --config " + file("t_sim2.json", R"({"runs": [{"estimators": "A", "windows": [{"K": 5, "dt": "30 s"}]}]})"),
+       {"t_sim2.json", "runs[0].estimators", "array"}},
+  });
+}
+
+TEST(BadInput, UnknownUnit) {
+  expect_one_clear_message({
+      {"budget --spec " + file("n_spec.json", spec_with_bias("\"1 furlong/h\"")), {"n_spec.json", "gyro.one_sigma.bias", "furlong", "known units"}},
+      {"simulate --config " + file("n_sim.json", R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5, "dt": "30 jiffies"}]}]})"),
+       {"n_sim.json", "runs[0].windows[0].dt", "jiffies"}},
+  });
+}
+
+TEST(BadInput, MismatchedUnit) {
+  expect_one_clear_message({
+      {"budget --spec " + file("d_spec.json", spec_with_bias("\"1e-5 g\"")), {"d_spec.json", "gyro.one_sigma.bias", "1e-5 g", "angular rate"}},
+      {"simulate --config " + file("d_sim.json", R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5, "dt": "30 ft"}]}]})"),
+       {"d_sim.json", "runs[0].windows[0].dt", "30 ft"}},
+      {"budget --set gyro.bias=0.1g", {"--set", "0.1g", "angular rate"}},
+  });
+}
+
+TEST(BadInput, NegativeSigma) {
+  expect_one_clear_message({
+      {"budget --spec " + file("s_spec.json", spec_with_bias("\"-1 deg/h\"")), {"s_spec.json", "gyro.one_sigma.bias", "-1 deg/h", "zero or more"}},
+      {"budget --set gyro.bias=-1deg/h", {"--set", "-1deg/h", "zero or more"}},
+      {"simulate --config " + file("s_sim.json", "{" + kRun + R"(, "laboratory": {"hf_noise": {"rms": "-0.8 arcsec"}}})"),
+       {"s_sim.json", "laboratory.hf_noise.rms", "-3.87", ">= 0"}},
+  });
+}
+
+TEST(BadInput, NonFiniteValue) {
+  expect_one_clear_message({
+      {"budget --spec " + file("i_spec.json", spec_with_bias("\"nan deg/h\"")), {"i_spec.json", "gyro.one_sigma.bias", "nan deg/h", "finite"}},
+      {"simulate --config " + file("i_sim.json", R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5, "dt": "inf s"}]}]})"),
+       {"i_sim.json", "runs[0].windows[0].dt", "inf s", "finite"}},
+      {"budget --latitude nan", {"--latitude", "nan", "not a number"}},
+  });
+}
+
+TEST(BadInput, MatrixNotOrthonormalOrNotAMatrix) {
+  expect_one_clear_message({
+      {"budget --orientation " + file("o_T.json", R"({"T": [[1,0,0],[0,1,0.01],[0,0,1]]})"), {"o_T.json", "T", "not orthonormal"}},
+      {"budget --orientation " + file("o_T2.json", R"({"T": [[1,0,0],[0,1,0]]})"), {"o_T2.json", "T", "3x3"}},
+      {"budget --orientation " + file("o_q.json", R"({"quaternion": [1, 0, 0, 0.1]})"), {"o_q.json", "quaternion", "1.00499", "unit quaternion"}},
+      {"budget --orientation " + file("o_left.json", R"({"T": [[1,0,0],[0,1,0],[0,0,-1]]})"), {"o_left.json", "T"}},
+  });
+}
+
+TEST(BadInput, OutOfRangeLatitudeGravityEarthRate) {
+  expect_one_clear_message({
+      {"budget --latitude 100", {"--latitude", "100", "-90..90"}},
+      {"simulate --config " + file("l_sim.json", "{" + kRun + R"(, "earth": {"latitude": "95 deg"}})"), {"l_sim.json", "earth.latitude", "95", "-90..90"}},
+      {"budget --gravity 1e-30g", {"--gravity", "9.80665e-30", "0.01 g to 10 g"}},
+      {"budget --earth-rate 1e-9deg/h", {"--earth-rate", "1e-09", "0.001 to 10000 deg/h"}},
+  });
+}
+
+TEST(BadInput, EmptyOrInconsistentReadingsAndPlans) {
+  auto readings = nlohmann::json::parse(readings_seed());
+  auto empty = readings, short_row = readings, clock = readings;
+  empty["positions"] = nlohmann::json::array();
+  short_row["positions"][0]["gyro_pulses"] = {1.0, 2.0};
+  clock["positions"][0]["clock_counts"] = -5;
+  expect_one_clear_message({
+      {"calibrate --readings " + file("r_empty.json", empty.dump()), {"r_empty.json", "positions", "one reading per plan position (12), got 0"}},
+      {"calibrate --readings " + file("r_short.json", short_row.dump()), {"r_short.json", "positions[0].gyro_pulses", "[1.0,2.0]", "3 numbers"}},
+      {"calibrate --readings " + file("r_clock.json", clock.dump()), {"r_clock.json", "positions[0].clock_counts", "-5", "positive"}},
+      {"simulate-calibration --out - --plan " + file("p_empty.json", R"({"positions": []})"), {"p_empty.json", "positions", "non-empty"}},
+      {"simulate --config " + file("e_sim.json", R"({"runs": []})"), {"e_sim.json", "runs", "non-empty"}},
+  });
+}
+
+TEST(BadInput, OutOfRangeCountsAndWindows) {
+  expect_one_clear_message({
+      {"simulate --config " + file("k_sim.json", R"({"runs": [{"estimators": ["A"], "windows": [{"K": 0, "dt": "30 s"}]}]})"),
+       {"k_sim.json", "runs[0].windows[0].K", "0", "1 to 1000"}},
+      {"simulate --trials 0", {"--trials", "\"0\"", "1 to"}},
+      {"simulate --shard 3/2", {"--shard", "3"}},
+      {"budget --dt 0", {"--dt", "\"0\"", "above 0"}},
+      {"caltime --dt 0", {"--dt", "\"0\"", "above 0"}},
+      {"report --trials 0", {"--trials", "\"0\"", "1 to 100000"}},
+  });
+}
+
+TEST(BadInput, SingularGeometryIsExitStatusThree) {
+  expect_one_clear_message({
+      {"budget --latitude 90 --method gyrocompass", {"gyrocompass alignment is singular", "latitude 90"}, 3},
+      {"simulate --config " + file("g_sim.json", R"({"earth": {"latitude": "90 deg"}, "runs": [{"estimators": ["D"], "windows": [{"K": 5, "dt": "30 s"}]}]})"),
+       {"gyrocompass alignment is singular"}, 3},
+  });
+}
+
+TEST(AtomicWrites, AnInterruptedRunLeavesTheOldFileIntact) {
+  // A long simulation killed (SIGKILL) in mid-run: the output file keeps its old contents,
+  // because isu writes a temporary file and renames it only when the whole output is ready.
+  const std::string out = temp("interrupted.json");
+  write(out, "old contents\n");
+  const std::string cmd = "timeout -s KILL 1 " + std::string(ISU_BINARY) + " simulate --preset fig5-3 --trials 1000000 --quiet --out " + out;
+  const int st = std::system(cmd.c_str());
+  EXPECT_NE(st, 0) << "the run should have been killed";
+  EXPECT_EQ(read(out), "old contents\n");
+  // And a run that fails on bad input leaves it too.
+  EXPECT_EQ(run("simulate --trials 0 --out " + out).status, 2);
+  EXPECT_EQ(read(out), "old contents\n");
+}
+
+}  // namespace
