@@ -1,6 +1,7 @@
 #include "simulate/simulate_json.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "models/input_error.h"
 #include "models/units.h"
@@ -58,14 +59,42 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
   return j;
 }
 
+namespace {
+
+// A shard as isu simulate writes it, checked completely before anything is merged (found by
+// fuzzing: a result without per_trial_arcsec escaped as an internal error).
+void check_shard(const nlohmann::json& part, const std::string& file) {
+  auto fail = [&](const std::string& field, const std::string& what) { throw InputError(file + (field.empty() ? "" : ": " + field), what); };
+  if (!part.is_object() || !part.contains("schema") || part["schema"] != "isu.simulate/1")
+    fail("schema", "not an isu.simulate/1 output (its \"schema\" must be \"isu.simulate/1\")");
+  if (!part.contains("inputs") || !part["inputs"].is_object()) fail("inputs", "missing or not an object");
+  const auto& in = part["inputs"];
+  for (const char* k : {"trials", "trial_begin", "trial_end"})
+    if (!in.contains(k) || !in[k].is_number_integer()) fail(std::string("inputs.") + k, "missing or not a whole number");
+  const long long trials = in["trials"].get<long long>(), b = in["trial_begin"].get<long long>(), e = in["trial_end"].get<long long>();
+  if (trials < 1 || trials > 100000000 || b < 0 || b > e || e > trials)
+    fail("inputs", "trial block [" + std::to_string(b) + ", " + std::to_string(e) + ") of " + std::to_string(trials) +
+                       " trials; allowed: 0 <= trial_begin <= trial_end <= trials, 1 <= trials <= 1e8");
+  if (!part.contains("results") || !part["results"].is_array()) fail("results", "missing or not an array");
+  for (std::size_t r = 0; r < part["results"].size(); ++r) {
+    const auto& res = part["results"][r];
+    const std::string field = "results[" + std::to_string(r) + "].per_trial_arcsec";
+    if (!res.is_object() || !res.contains("per_trial_arcsec") || !res["per_trial_arcsec"].is_array()) fail(field, "missing or not an array");
+    const auto& per = res["per_trial_arcsec"];
+    if ((long long)per.size() != e - b)
+      fail(field, std::to_string(per.size()) + " values for the " + std::to_string(e - b) + " trials of the block");
+    for (const auto& v : per)
+      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
+        fail(field, v.dump() + " is not allowed; allowed: finite errors >= 0 (arcsec)");
+  }
+}
+
+}  // namespace
+
 nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const std::vector<std::string>& files) {
   if (parts.empty()) throw InputError("--merge", "give at least one file");
-  auto field = [&](std::size_t i, const char* key) -> const nlohmann::json& {
-    if (!parts[i].is_object() || parts[i].value("schema", "") != "isu.simulate/1")
-      throw InputError(files[i], "not an isu.simulate/1 output (its \"schema\" must be \"isu.simulate/1\")");
-    if (!parts[i].contains(key)) throw InputError(files[i], std::string("missing \"") + key + "\"");
-    return parts[i].at(key);
-  };
+  for (std::size_t i = 0; i < parts.size(); ++i) check_shard(parts[i], files[i]);
+  auto field = [&](std::size_t i, const char* key) -> const nlohmann::json& { return parts[i].at(key); };
   auto comparable_inputs = [&](std::size_t i) {
     nlohmann::json in = field(i, "inputs");
     for (const char* k : {"trial_begin", "trial_end", "shard"}) in.erase(k);
@@ -73,19 +102,16 @@ nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const
   };
   std::vector<std::size_t> order(parts.size());
   for (std::size_t i = 0; i < parts.size(); ++i) order[i] = i;
-  for (std::size_t i = 0; i < parts.size(); ++i)
-    if (!field(i, "inputs").contains("trial_begin") || !field(i, "inputs")["trial_begin"].is_number_integer())
-      throw InputError(files[i] + ": inputs.trial_begin", "missing or not a whole number");
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return parts[a]["inputs"]["trial_begin"].get<int>() < parts[b]["inputs"]["trial_begin"].get<int>();
   });
   const nlohmann::json reference = comparable_inputs(order[0]);
-  const int trials = reference.value("trials", -1);
+  const int trials = reference["trials"].get<int>();
   int expected_begin = 0;
   for (const std::size_t i : order) {
     if (comparable_inputs(i) != reference)
       throw InputError(files[i] + ": inputs", "differs from " + files[order[0]] + "; only shards of one configuration (same config, seed and trials) merge");
-    const int begin = parts[i]["inputs"]["trial_begin"].get<int>(), end = parts[i]["inputs"].value("trial_end", -1);
+    const int begin = parts[i]["inputs"]["trial_begin"].get<int>(), end = parts[i]["inputs"]["trial_end"].get<int>();
     if (begin != expected_begin)
       throw InputError(files[i] + ": inputs.trial_begin", std::to_string(begin) + " leaves a gap or an overlap; expected " +
                                                            std::to_string(expected_begin));

@@ -168,6 +168,22 @@ TEST(BadInput, OutOfRangeCountsAndWindows) {
   });
 }
 
+TEST(BadInput, MergeInputsThatAreNotWholeShards) {
+  // Found by fuzzing the merge reader: shards are checked completely before merging.
+  const std::string a = temp("mg1.json");
+  ASSERT_EQ(run("simulate --preset table5-4 --trials 2 --shard 1/2 --quiet --out " + a).status, 0);
+  auto shard = nlohmann::json::parse(read(a));
+  auto no_trials = shard, bad_block = shard, bad_value = shard;
+  no_trials["results"][0].erase("per_trial_arcsec");
+  bad_block["inputs"]["trial_end"] = 7;
+  bad_value["results"][1]["per_trial_arcsec"][0] = -3.0;
+  expect_one_clear_message({
+      {"simulate --merge " + file("mg_a.json", no_trials.dump()), {"mg_a.json", "results[0].per_trial_arcsec", "missing"}},
+      {"simulate --merge " + file("mg_b.json", bad_block.dump()), {"mg_b.json", "inputs", "[0, 7) of 2 trials"}},
+      {"simulate --merge " + file("mg_c.json", bad_value.dump()), {"mg_c.json", "results[1].per_trial_arcsec", "-3", ">= 0"}},
+  });
+}
+
 TEST(BadInput, SingularGeometryIsExitStatusThree) {
   expect_one_clear_message({
       {"budget --latitude 90 --method gyrocompass", {"gyrocompass alignment is singular", "latitude 90"}, 3},
