@@ -16,6 +16,12 @@ option(ISU_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OF
 if(ISU_SANITIZE OR ISU_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen stops trusting malloc's alignment and allocates through its own aligned
+  # allocator, while the (static, uninstrumented) Ceres library was built trusting it. The linker
+  # merges the two sides' Eigen instantiations, so memory allocated one way was freed the other:
+  # ASan's bad-free in Ceres' covariance SVD. Both sides must agree; ASan's heap returns
+  # 16-byte-aligned blocks on x86-64, as glibc's does.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(ISU_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)

@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <regex>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -86,12 +85,16 @@ TEST(Report, ThePageReferencesOnlyFilesThatExistAndNothingOnTheNetwork) {
     EXPECT_NE(page.find(part), std::string::npos) << part;
   EXPECT_EQ(page.find("http://"), std::string::npos);
   EXPECT_EQ(page.find("https://"), std::string::npos);
-  const std::regex ref(R"((src|href)=\"([^\"#][^\"]*)\")");
+  // Every src="..." and href="..." that is not an anchor (#...).
   int refs = 0;
-  for (std::sregex_iterator it(page.begin(), page.end(), ref), end; it != end; ++it) {
-    ++refs;
-    EXPECT_TRUE(fs::exists(dir / (*it)[2].str())) << (*it)[2].str();
-  }
+  for (const std::string attr : {"src=\"", "href=\""})
+    for (std::size_t at = page.find(attr); at != std::string::npos; at = page.find(attr, at + 1)) {
+      const std::size_t begin = at + attr.size(), end = page.find('"', begin);
+      const std::string target = page.substr(begin, end - begin);
+      if (target.empty() || target[0] == '#') continue;
+      ++refs;
+      EXPECT_TRUE(fs::exists(dir / target)) << target;
+    }
   EXPECT_GT(refs, 100);
 }
 
