@@ -71,6 +71,22 @@ double positive(double x, const std::string& path) {
   return x;
 }
 
+// The shared fields of a harmonic entry (LF motion, translation, prior motion).
+double angular_frequency(const JsonObject& h, std::string_view example) {
+  return 2.0 * unit::kPi / positive(h.get_quantity("period", dim::kTime, example), h.path("period"));
+}
+double phase_or_zero(const JsonObject& h) { return h.has("phase") ? h.get_quantity("phase", dim::kAngle, "\"0 deg\"") : 0.0; }
+// A horizontal axis at "axis_azimuth" from north toward east (default 45 deg, the source's).
+Vec3 horizontal_axis(const JsonObject& h) {
+  const double az = h.has("axis_azimuth") ? h.get_quantity("axis_azimuth", dim::kAngle, "\"45 deg\"") : 45.0 * unit::kDeg;
+  return Vec3(0.0, std::sin(az), std::cos(az));
+}
+const nlohmann::json& array_field(const JsonObject& o, const std::string& key, const std::string& what) {
+  const auto& arr = o.raw(key);
+  if (!arr.is_array()) throw InputError(o.path(key), "expected an array of " + what + " (may be empty)");
+  return arr;
+}
+
 GaussMarkov read_gauss_markov(const JsonObject& o, Dimension rate_dim, std::string_view examples, GaussMarkov g) {
   o.allow_only({"rms", "half_power_frequency"});
   if (o.has("rms")) g.sigma = non_negative(o.get_quantity("rms", rate_dim, examples), o.path("rms"));
@@ -116,17 +132,15 @@ void parse_laboratory(const JsonObject& o, Laboratory& lab) {
     lab.static_azimuth_rad = non_negative(o.get_quantity("static_azimuth", dim::kAngle, "\"1 arcmin\""), o.path("static_azimuth"));
   if (o.has("lf_motion")) {
     lab.motion.harmonics.clear();
-    const auto& arr = o.raw("lf_motion");
-    if (!arr.is_array()) throw InputError(o.path("lf_motion"), "expected an array of harmonic motions (may be empty)");
+    const auto& arr = array_field(o, "lf_motion", "harmonic motions");
     for (std::size_t i = 0; i < arr.size(); ++i) {
       const JsonObject h(arr[i], array_path(o, "lf_motion", i));
       h.allow_only({"amplitude", "period", "axis_azimuth", "phase", "comment"});
       HarmonicMotion m;
       m.amplitude_rad = non_negative(h.get_quantity("amplitude", dim::kAngle, "\"1 arcmin\""), h.path("amplitude"));
-      m.omega_rad_s = 2.0 * unit::kPi / positive(h.get_quantity("period", dim::kTime, "\"1 h\""), h.path("period"));
-      const double az = h.has("axis_azimuth") ? h.get_quantity("axis_azimuth", dim::kAngle, "\"45 deg\"") : 45.0 * unit::kDeg;
-      m.axis_earth = Vec3(0.0, std::sin(az), std::cos(az));  // from north toward east, horizontal
-      m.phase_rad = h.has("phase") ? h.get_quantity("phase", dim::kAngle, "\"0 deg\"") : 0.0;
+      m.omega_rad_s = angular_frequency(h, "\"1 h\"");
+      m.axis_earth = horizontal_axis(h);
+      m.phase_rad = phase_or_zero(h);
       lab.motion.harmonics.push_back(m);
     }
   }
@@ -150,15 +164,14 @@ void parse_laboratory(const JsonObject& o, Laboratory& lab) {
     if (n.has("step")) lab.nongaussian.step_s = positive(n.get_quantity("step", dim::kTime, "\"0.1 s\""), n.path("step"));
   }
   if (o.has("translation")) {
-    const auto& arr = o.raw("translation");
-    if (!arr.is_array()) throw InputError(o.path("translation"), "expected an array of harmonic accelerations");
+    const auto& arr = array_field(o, "translation", "harmonic accelerations");
     for (std::size_t i = 0; i < arr.size(); ++i) {
       const JsonObject t(arr[i], array_path(o, "translation", i));
       t.allow_only({"amplitude", "period", "phase", "direction_earth", "comment"});
       Translation tr;
       tr.amplitude_m_s2 = non_negative(t.get_quantity("amplitude", dim::kAcceleration, "\"1e-4 g\""), t.path("amplitude"));
-      tr.omega_rad_s = 2.0 * unit::kPi / positive(t.get_quantity("period", dim::kTime, "\"10 s\""), t.path("period"));
-      tr.phase_rad = t.has("phase") ? t.get_quantity("phase", dim::kAngle, "\"0 deg\"") : 0.0;
+      tr.omega_rad_s = angular_frequency(t, "\"10 s\"");
+      tr.phase_rad = phase_or_zero(t);
       const Vec3 d = t.get_vector3("direction_earth");
       if (!(d.norm() > 0.0)) throw InputError(t.path("direction_earth"), "must not be the zero vector");
       tr.direction_earth = d.normalized();
@@ -203,8 +216,7 @@ void parse_estimation(const JsonObject& o, SimConfig& c) {
   if (o.has("prior_earth_rate"))
     p.earth_rate_sigma_rad_s = non_negative(o.get_quantity("prior_earth_rate", dim::kAngularRate, "\"0.01 deg/h\""), o.path("prior_earth_rate"));
   if (o.has("prior_motion")) {
-    const auto& arr = o.raw("prior_motion");
-    if (!arr.is_array()) throw InputError(o.path("prior_motion"), "expected an array of motions (may be empty)");
+    const auto& arr = array_field(o, "prior_motion", "motions");
     p.motion.clear();
     p.motion_given = true;
     for (std::size_t i = 0; i < arr.size(); ++i) {
@@ -212,9 +224,8 @@ void parse_estimation(const JsonObject& o, SimConfig& c) {
       m.allow_only({"rms", "period", "axis_azimuth", "damping_ratio", "comment"});
       PriorMotion pm;
       pm.sigma_rad = non_negative(m.get_quantity("rms", dim::kAngle, "\"42 arcsec\""), m.path("rms"));
-      pm.omega_rad_s = 2.0 * unit::kPi / positive(m.get_quantity("period", dim::kTime, "\"1 h\""), m.path("period"));
-      const double az = m.has("axis_azimuth") ? m.get_quantity("axis_azimuth", dim::kAngle, "\"45 deg\"") : 45.0 * unit::kDeg;
-      pm.axis_earth = Vec3(0.0, std::sin(az), std::cos(az));
+      pm.omega_rad_s = angular_frequency(m, "\"1 h\"");
+      pm.axis_earth = horizontal_axis(m);
       if (m.has("damping_ratio")) {
         pm.damping_ratio = m.get_number("damping_ratio");
         if (!(pm.damping_ratio >= 0.0 && pm.damping_ratio < 1.0))
