@@ -36,6 +36,8 @@ PosteriorModel::PosteriorModel(const SimConfig& config, const Mat3& T0, const Wi
     h_body_.push_back(T0.transpose() * h.axis_earth);
     variance_.push_back(h.sigma_rad * h.sigma_rad);
   }
+  if (config.sensors.calibration_errors)
+    calibration_ = component_error_covariance(*config.sensors.calibration_errors, T0, config.earth);
   const int H = harmonic_count(), K = window.K, nb = 2 + 3 * K;
   const int n = 6 + H * nb;
   e0_ = Eigen::VectorXd::Zero(n);
@@ -158,9 +160,7 @@ Eigen::MatrixXd PosteriorModel::R(MeasurementSet set) const {
   const GaussMarkovInterval hf(config_.lab.hf, D), acc(config_.sensors.accel_noise, D), gyr(config_.sensors.gyro_noise, D);
   const bool counter = config_.sensors.quantization_mode == QuantizationMode::kCounter;
   const double qa2 = q_.accel_quantum_m_s * q_.accel_quantum_m_s / 12.0, qw2 = q_.gyro_quantum_rad * q_.gyro_quantum_rad / 12.0;
-  std::optional<Eigen::Matrix<double, 6, 6>> cal;
-  if (config_.sensors.calibration_errors)
-    cal = component_error_covariance(*config_.sensors.calibration_errors, T0_, config_.earth);
+  const auto& cal = calibration_;
   for (int j = 0; j < K; ++j)
     for (int k = 0; k < K; ++k) {
       const int lag = std::abs(j - k);

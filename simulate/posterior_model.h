@@ -21,6 +21,7 @@
 //   G = P0 H^t (H P0 H^t + R)^-1,  M = C G,  b = C (I - G H) e0
 // for target rows C: the window average (B, E) or the value one delay after the window (C).
 // All of it is computed before any data exist.
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -82,6 +83,7 @@ class PosteriorModel {
   std::vector<std::vector<Eigen::MatrixXd>> x_maps_;
   std::vector<std::vector<Eigen::RowVectorXd>> integral_maps_;
   std::vector<Eigen::Matrix3d> q_aug_;  // per harmonic: covariance of eta_k
+  std::optional<Eigen::Matrix<double, 6, 6>> calibration_;  // component-error covariance, once per model
   Eigen::VectorXd e0_;
   Eigen::MatrixXd P0_;
 };
