@@ -110,7 +110,7 @@ class UnitParser {
       }
       auto [v2, d2] = factor();
       value = sign > 0 ? value * v2 : value / v2;
-      d = combine(d, d2, sign);
+      d = checked(combine(d, d2, sign));
     }
     return {value, d};
   }
@@ -124,12 +124,28 @@ class UnitParser {
       while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
       const std::string digits(s_.substr(start, pos_ - start));
       if (digits.empty() || digits == "-" || digits == "+") fail("'^' needs a whole number");
+      // A unit power is small; reading at most two digits keeps the integer arithmetic exact (a
+      // fuzzer found "deg^66666666666h" escaping std::stoi).
+      const std::size_t sign_chars = (digits[0] == '-' || digits[0] == '+') ? 1 : 0;
+      if (digits.size() - sign_chars > 2) fail("the power '" + digits + "' is not between -" +
+                                               std::to_string(kMaxPower) + " and " + std::to_string(kMaxPower));
       const int p = std::stoi(digits);
+      if (p < -kMaxPower || p > kMaxPower)
+        fail("the power '" + digits + "' is not between -" + std::to_string(kMaxPower) + " and " +
+             std::to_string(kMaxPower));
       value = std::pow(value, p);
-      d = scale(d, p);
+      d = checked(scale(d, p));
     }
     return {value, d};
   }
+  // Nested powers multiply; bounding every intermediate dimension keeps the sums of ints far from overflow.
+  Dimension checked(Dimension d) const {
+    for (int e : {d.angle, d.time, d.length, d.pulse})
+      if (e < -kMaxDimension || e > kMaxDimension) fail("the unit's powers exceed " + std::to_string(kMaxDimension / 2));
+    return d;
+  }
+  static constexpr int kMaxPower = 9;
+  static constexpr int kMaxDimension = 64;  // in half powers: units to the 32nd at most
   std::pair<double, Dimension> atom() {
     skip_space();
     if (pos_ >= s_.size()) fail("a unit name is missing");
@@ -236,7 +252,10 @@ ParsedQuantity parse_quantity_text(std::string_view text, const std::string& fie
   if (rest[0] == '/' || rest[0] == '*') rest.insert(0, 1, '1');
   UnitParser parser(rest, field, s);
   const auto [factor, d] = parser.parse();
+  if (!std::isfinite(factor) || factor == 0.0)
+    throw InputError(field, "the unit of \"" + s + "\" has a conversion factor beyond a double");
   q.value_si = number * factor;
+  if (!std::isfinite(q.value_si)) throw InputError(field, "\"" + s + "\" is beyond a double in SI units");
   q.dimension = d;
   q.unit_given = true;
   return q;

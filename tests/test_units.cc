@@ -49,5 +49,21 @@ TEST(Units, WrongDimensionAndUnknownUnitNameTheFieldAndValue) {
   EXPECT_THROW(parse_quantity("nan deg", dim::kAngle, "f", ""), InputError);
 }
 
+// The fuzzer's third finding: a power too long for an int escaped std::stoi as std::out_of_range.
+TEST(Units, PowersAreBoundedAndNamed) {
+  EXPECT_NEAR(parse_quantity("1 m/s^2", dim::kAcceleration, "f", ""), 1.0, 1e-15);
+  for (const char* text : {"0.1 deg^66666666666h", "1 deg^-99999999999", "1 deg^10", "1 deg^+123",
+                           "1 ((((deg^9)^9)^9)^9)", "1 km^9 km^9 km^9 km^9"}) {
+    try {
+      parse_quantity(text, dim::kAngularRate, "gyro.bias", "deg/h");
+      FAIL() << text << " must be refused";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("gyro.bias"), std::string::npos) << m;
+      EXPECT_NE(m.find("cannot read the unit"), std::string::npos) << m;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace isu
