@@ -93,6 +93,7 @@ TEST(BadInput, UnknownUnit) {
       {"budget --spec " + file("n_spec.json", spec_with_bias("\"1 furlong/h\"")), {"n_spec.json", "gyro.one_sigma.bias", "furlong", "known units"}},
       {"simulate --config " + file("n_sim.json", R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5, "dt": "30 jiffies"}]}]})"),
        {"n_sim.json", "runs[0].windows[0].dt", "jiffies"}},
+      {"budget --set 'gyro.bias=0.1 deg^66666666666h'", {"--set", "deg^66666666666h", "between -9 and 9"}},
   });
 }
 
