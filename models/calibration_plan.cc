@@ -23,7 +23,7 @@ std::vector<std::string> read_groups(const JsonObject& o, const std::string& key
   const auto& arr = o.raw(key);
   if (!arr.is_array()) throw InputError(o.path(key), "expected an array of term groups");
   for (const auto& v : arr) {
-    if (!v.is_string()) throw InputError(o.path(key), "expected strings, got " + v.dump());
+    if (!v.is_string()) throw InputError(o.path(key), "expected strings, got " + json_excerpt(v));
     const std::string g = v.get<std::string>();
     if (std::find(allowed.begin(), allowed.end(), g) == allowed.end()) {
       std::string list;

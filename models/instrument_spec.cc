@@ -119,7 +119,7 @@ void parse_kind(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj
   if (!obj.has("instruments")) return;
   const auto& arr = obj.raw("instruments");
   if (!arr.is_array() || arr.size() != 3)
-    throw InputError(obj.path("instruments"), "expected an array of three instruments, got " + arr.dump().substr(0, 80));
+    throw InputError(obj.path("instruments"), "expected an array of three instruments, got " + json_excerpt(arr).substr(0, 80));
   for (int i = 0; i < 3; ++i) {
     const JsonObject inst(arr[std::size_t(i)], obj.path("instruments[" + std::to_string(i) + "]"));
     inst.allow_only({"mounting", "nominal", "one_sigma", "bound", "comment"});
@@ -133,7 +133,7 @@ void parse_kind(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj
       m.allow_only({"input", "cross"});
       const auto& cross = m.raw("cross");
       if (!cross.is_array() || cross.size() != 2)
-        throw InputError(m.path("cross"), "expected two cross axes [[..],[..]], got " + cross.dump());
+        throw InputError(m.path("cross"), "expected two cross axes [[..],[..]], got " + json_excerpt(cross));
       nlohmann::json wrapped = {{"c1", cross[0]}, {"c2", cross[1]}};
       const JsonObject c(wrapped, m.path("cross"));
       spec.mounting.accel[std::size_t(i)] = {m.get_vector3("input"), c.get_vector3("c1"), c.get_vector3("c2")};

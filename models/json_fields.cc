@@ -17,7 +17,42 @@ nlohmann::json read_json_file(const std::string& path, const std::string& what) 
   return parse_json_text(buffer.str(), path);
 }
 
+namespace {
+
+// The nesting depth of a JSON text, counted without recursion; brackets inside strings do not count.
+int nesting_depth(const std::string& text) {
+  int depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+}  // namespace
+
+std::string json_excerpt(const nlohmann::json& v) {
+  const std::string text = v.dump();
+  if (text.size() <= 80) return text;
+  std::size_t cut = 60;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8 characters
+  return text.substr(0, cut) + "...";
+}
+
 nlohmann::json parse_json_text(const std::string& text, const std::string& label) {
+  if (const int depth = nesting_depth(text); depth > kMaxJsonNesting)
+    throw InputError(label, "malformed JSON: arrays and objects nested " + std::to_string(depth) +
+                                " deep; allowed: at most " + std::to_string(kMaxJsonNesting));
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::out_of_range& e) {
@@ -65,13 +100,13 @@ JsonObject JsonObject::child(const std::string& key) const { return JsonObject(r
 
 std::string JsonObject::get_string(const std::string& key) const {
   const auto& v = raw(key);
-  if (!v.is_string()) throw InputError(path(key), "expected a string, got " + v.dump());
+  if (!v.is_string()) throw InputError(path(key), "expected a string, got " + json_excerpt(v));
   return v.get<std::string>();
 }
 
 double JsonObject::get_number(const std::string& key) const {
   const auto& v = raw(key);
-  if (!v.is_number()) throw InputError(path(key), "expected a number, got " + v.dump());
+  if (!v.is_number()) throw InputError(path(key), "expected a number, got " + json_excerpt(v));
   const double d = v.get<double>();
   if (!std::isfinite(d)) throw InputError(path(key), "expected a finite number");
   return d;
@@ -80,10 +115,10 @@ double JsonObject::get_number(const std::string& key) const {
 std::vector<double> JsonObject::get_number_array(const std::string& key, std::size_t size) const {
   const auto& v = raw(key);
   if (!v.is_array() || v.size() != size)
-    throw InputError(path(key), "expected an array of " + std::to_string(size) + " numbers, got " + v.dump());
+    throw InputError(path(key), "expected an array of " + std::to_string(size) + " numbers, got " + json_excerpt(v));
   std::vector<double> out;
   for (const auto& e : v) {
-    if (!e.is_number()) throw InputError(path(key), "expected numbers, got " + e.dump());
+    if (!e.is_number()) throw InputError(path(key), "expected numbers, got " + json_excerpt(e));
     out.push_back(e.get<double>());
   }
   return out;
@@ -97,15 +132,15 @@ Eigen::Vector3d JsonObject::get_vector3(const std::string& key) const {
 Eigen::Matrix3d JsonObject::get_matrix3(const std::string& key) const {
   const auto& v = raw(key);
   if (!v.is_array() || v.size() != 3)
-    throw InputError(path(key), "expected a 3x3 matrix as three rows of three numbers, got " + v.dump());
+    throw InputError(path(key), "expected a 3x3 matrix as three rows of three numbers, got " + json_excerpt(v));
   Eigen::Matrix3d m;
   for (int i = 0; i < 3; ++i) {
     const auto& row = v[std::size_t(i)];
     if (!row.is_array() || row.size() != 3)
-      throw InputError(path(key), "row " + std::to_string(i) + " must have three numbers, got " + row.dump());
+      throw InputError(path(key), "row " + std::to_string(i) + " must have three numbers, got " + json_excerpt(row));
     for (int k = 0; k < 3; ++k) {
       if (!row[std::size_t(k)].is_number())
-        throw InputError(path(key), "expected numbers, got " + row[std::size_t(k)].dump());
+        throw InputError(path(key), "expected numbers, got " + json_excerpt(row[std::size_t(k)]));
       m(i, k) = row[std::size_t(k)].get<double>();
     }
   }
@@ -120,7 +155,7 @@ double JsonObject::get_quantity(const std::string& key, Dimension expected, std:
   }
   if (!v.is_string())
     throw InputError(path(key), "expected a quantity string with its unit (e.g. \"" + std::string(examples) +
-                                    "\"), got " + v.dump());
+                                    "\"), got " + json_excerpt(v));
   const double value = parse_quantity(v.get<std::string>(), expected, path(key), examples);
   return value;
 }

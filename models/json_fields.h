@@ -19,6 +19,13 @@ nlohmann::json read_json_file(const std::string& path, const std::string& what);
 // The same for JSON text already in memory, labelled `label` in the message.
 nlohmann::json parse_json_text(const std::string& text, const std::string& label);
 
+// The deepest nesting of arrays and objects a file may have. Our formats need 6; nlohmann copies and
+// dumps recursively, so a file nested thousands deep (a fuzzer's finding) would overflow the stack.
+inline constexpr int kMaxJsonNesting = 64;
+
+// A JSON value for an error message: its text, cut at 80 characters so the message stays one line.
+std::string json_excerpt(const nlohmann::json& v);
+
 class JsonObject {
  public:
   // `path` is the label of this object: "file.json" or "file.json: gyro.one_sigma".

@@ -92,7 +92,11 @@ class UnitParser {
     while (pos_ < s_.size() && s_[pos_] == ' ') ++pos_;
   }
   [[noreturn]] void fail(const std::string& why) const {
-    throw InputError(field_, "cannot read the unit of \"" + std::string(whole_) + "\" (" + why +
+    // A value longer than a line is quoted by its start: the message stays one line.
+    std::size_t cut = whole_.size() <= 80 ? whole_.size() : 60;
+    while (cut < whole_.size() && cut > 0 && (static_cast<unsigned char>(whole_[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8
+    const std::string shown = std::string(whole_.substr(0, cut)) + (cut < whole_.size() ? "..." : "");
+    throw InputError(field_, "cannot read the unit of \"" + shown + "\" (" + why +
                                  "); known units: " + known_units() +
                                  ", combined with '/', '*', '^' and parentheses");
   }
@@ -147,6 +151,14 @@ class UnitParser {
   static constexpr int kMaxPower = 9;
   static constexpr int kMaxDimension = 64;  // in half powers: units to the 32nd at most
   std::pair<double, Dimension> atom() {
+    // Every recursion passes through here; a bounded depth keeps "((((...deg...))))" off the stack's end
+    // (the fuzzer's fourth finding, a stack overflow).
+    struct DepthGuard {
+      int& depth;
+      explicit DepthGuard(int& d) : depth(++d) {}
+      ~DepthGuard() { --depth; }
+    } guard(depth_);
+    if (depth_ > kMaxNesting) fail("nested deeper than " + std::to_string(kMaxNesting) + " levels");
     skip_space();
     if (pos_ >= s_.size()) fail("a unit name is missing");
     if (s_[pos_] == '(') {
@@ -187,8 +199,10 @@ class UnitParser {
     fail("unknown unit '" + std::string(name) + "'");
   }
 
+  static constexpr int kMaxNesting = 32;
   std::string_view s_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
   const std::string& field_;
   std::string_view whole_;
 };

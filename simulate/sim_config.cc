@@ -48,16 +48,16 @@ const nlohmann::json& require_array(const JsonObject& o, const std::string& key)
 }
 
 std::string element_string(const nlohmann::json& v, const std::string& path) {
-  if (!v.is_string()) throw InputError(path, "expected a string, got " + v.dump());
+  if (!v.is_string()) throw InputError(path, "expected a string, got " + json_excerpt(v));
   return v.get<std::string>();
 }
 
 int element_int(const nlohmann::json& v, const std::string& path, int lo, int hi) {
   if (!v.is_number() || std::floor(v.get<double>()) != v.get<double>())
-    throw InputError(path, "expected a whole number, got " + v.dump());
+    throw InputError(path, "expected a whole number, got " + json_excerpt(v));
   const double x = v.get<double>();
   if (x < lo || x > hi)
-    throw InputError(path, v.dump() + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
+    throw InputError(path, json_excerpt(v) + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
   return int(x);
 }
 
@@ -193,7 +193,7 @@ void parse_sensors(const JsonObject& o, Sensors& s, const fs::path& base) {
   }
   if (o.has("gyro_senses_lab_rotation")) {
     const auto& v = o.raw("gyro_senses_lab_rotation");
-    if (!v.is_boolean()) throw InputError(o.path("gyro_senses_lab_rotation"), "expected true or false, got " + v.dump());
+    if (!v.is_boolean()) throw InputError(o.path("gyro_senses_lab_rotation"), "expected true or false, got " + json_excerpt(v));
     s.gyro_senses_lab_rotation = v.get<bool>();
   }
   if (o.has("calibration_errors")) {
@@ -356,7 +356,7 @@ SimConfig parse_sim_config(const nlohmann::json& j, const std::string& path) {
   if (root.has("trials")) c.trials = element_int(root.raw("trials"), root.path("trials"), 1, 100000000);
   if (root.has("seed")) {
     const auto& s = root.raw("seed");
-    if (!s.is_number_unsigned()) throw InputError(root.path("seed"), "expected a non-negative whole number, got " + s.dump());
+    if (!s.is_number_unsigned()) throw InputError(root.path("seed"), "expected a non-negative whole number, got " + json_excerpt(s));
     c.seed = s.get<std::uint64_t>();
   }
   if (root.has("earth")) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "models/input_error.h"
+#include "models/json_fields.h"
 #include "models/units.h"
 
 namespace isu {
@@ -85,7 +86,7 @@ void check_shard(const nlohmann::json& part, const std::string& file) {
       fail(field, std::to_string(per.size()) + " values for the " + std::to_string(e - b) + " trials of the block");
     for (const auto& v : per)
       if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
-        fail(field, v.dump() + " is not allowed; allowed: finite errors >= 0 (arcsec)");
+        fail(field, json_excerpt(v) + " is not allowed; allowed: finite errors >= 0 (arcsec)");
   }
 }
 

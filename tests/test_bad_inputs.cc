@@ -54,6 +54,10 @@ TEST(BadInput, MalformedJson) {
       {"simulate --merge " + file("m_merge.json", bad), {"m_merge.json", "malformed JSON"}},
       // A number beyond a double (found by fuzzing the merge reader).
       {"budget --spec " + file("m_huge.json", R"({"gyro": 1e99999})"), {"m_huge.json", "number overflow", "range of a double"}},
+      // Nested 100000 deep: the recursive copy and dump of nlohmann would overflow the stack.
+      {"budget --spec " + file("m_deep.json", R"({"gyro": {"one_sigma": {"bias": )" + std::string(100000, '[') +
+                                                  std::string(100000, ']') + "}}}"),
+       {"m_deep.json", "nested 100003 deep", "at most 64"}},
   });
 }
 

@@ -65,5 +65,26 @@ TEST(Units, PowersAreBoundedAndNamed) {
   }
 }
 
+// The fourth: parentheses nested thousands deep overflowed the stack of the recursive parser.
+std::string repeated(const std::string& piece, int times) {
+  std::string r;
+  for (int i = 0; i < times; ++i) r += piece;
+  return r;
+}
+
+TEST(Units, NestingIsBoundedAndNamed) {
+  EXPECT_NEAR(parse_quantity("1 ((((deg))))/((h))", dim::kAngularRate, "f", ""), unit::kDegPerHour, 1e-20);
+  for (const std::string& text : {"1 " + repeated("(", 100000) + "deg",
+                                  "1 " + repeated("(", 50000) + "deg" + repeated(")", 50000),
+                                  "1 " + repeated("sqrt(", 40000) + "h", "1 " + repeated("\xE2\x88\x9A", 40000) + "h"}) {
+    try {
+      parse_quantity(text, dim::kAngularRate, "gyro.bias", "deg/h");
+      FAIL() << "deep nesting must be refused";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("nested deeper than 32"), std::string::npos) << std::string(e.what()).substr(0, 200);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace isu
