@@ -41,7 +41,9 @@ AlignmentAids parse_aids(const std::string& list, const std::string& field) {
 std::string aids_to_string(const AlignmentAids& a) {
   std::string s;
   auto add = [&](bool on, const char* n) {
-    if (on) s += (s.empty() ? "" : ",") + std::string(n);
+    if (!on) return;
+    if (!s.empty()) s += ',';
+    s += n;
   };
   add(a.known_latitude, "latitude");
   add(a.known_gravity, "g");

@@ -4,6 +4,7 @@
 // the offending value and what is allowed; `isu` prints it and exits with status 2.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace isu {
 
@@ -16,6 +17,15 @@ class InputError : public std::runtime_error {
  private:
   std::string field_;
 };
+
+// A value as a message quotes it: up to 80 characters as it is; longer, its first 60 (cut at a whole
+// UTF-8 character) and "...", so that the message stays one line.
+inline std::string excerpt(std::string_view text) {
+  if (text.size() <= 80) return std::string(text);
+  std::size_t cut = 60;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return std::string(text.substr(0, cut)) + "...";
+}
 
 // Numerical trouble that the user can fix by changing the input (a singular
 // geometry, an orientation where a method degenerates): exit status 3.

@@ -41,13 +41,7 @@ int nesting_depth(const std::string& text) {
 
 }  // namespace
 
-std::string json_excerpt(const nlohmann::json& v) {
-  const std::string text = v.dump();
-  if (text.size() <= 80) return text;
-  std::size_t cut = 60;
-  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8 characters
-  return text.substr(0, cut) + "...";
-}
+std::string json_excerpt(const nlohmann::json& v) { return excerpt(v.dump()); }
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& label) {
   if (const int depth = nesting_depth(text); depth > kMaxJsonNesting)

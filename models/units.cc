@@ -92,11 +92,7 @@ class UnitParser {
     while (pos_ < s_.size() && s_[pos_] == ' ') ++pos_;
   }
   [[noreturn]] void fail(const std::string& why) const {
-    // A value longer than a line is quoted by its start: the message stays one line.
-    std::size_t cut = whole_.size() <= 80 ? whole_.size() : 60;
-    while (cut < whole_.size() && cut > 0 && (static_cast<unsigned char>(whole_[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8
-    const std::string shown = std::string(whole_.substr(0, cut)) + (cut < whole_.size() ? "..." : "");
-    throw InputError(field_, "cannot read the unit of \"" + shown + "\" (" + why +
+    throw InputError(field_, "cannot read the unit of \"" + excerpt(whole_) + "\" (" + why +
                                  "); known units: " + known_units() +
                                  ", combined with '/', '*', '^' and parentheses");
   }
@@ -131,11 +127,9 @@ class UnitParser {
       // A unit power is small; reading at most two digits keeps the integer arithmetic exact (a
       // fuzzer found "deg^66666666666h" escaping std::stoi).
       const std::size_t sign_chars = (digits[0] == '-' || digits[0] == '+') ? 1 : 0;
-      if (digits.size() - sign_chars > 2) fail("the power '" + digits + "' is not between -" +
-                                               std::to_string(kMaxPower) + " and " + std::to_string(kMaxPower));
-      const int p = std::stoi(digits);
+      const int p = digits.size() - sign_chars <= 2 ? std::stoi(digits) : kMaxPower + 1;
       if (p < -kMaxPower || p > kMaxPower)
-        fail("the power '" + digits + "' is not between -" + std::to_string(kMaxPower) + " and " +
+        fail("the power '" + excerpt(digits) + "' is not between -" + std::to_string(kMaxPower) + " and " +
              std::to_string(kMaxPower));
       value = std::pow(value, p);
       d = checked(scale(d, p));
@@ -252,8 +246,8 @@ ParsedQuantity parse_quantity_text(std::string_view text, const std::string& fie
   const char* begin = s.c_str();
   char* end = nullptr;
   const double number = std::strtod(begin, &end);
-  if (end == begin) throw InputError(field, "\"" + s + "\" does not start with a number");
-  if (!std::isfinite(number)) throw InputError(field, "\"" + s + "\" is not a finite number");
+  if (end == begin) throw InputError(field, "\"" + excerpt(s) + "\" does not start with a number");
+  if (!std::isfinite(number)) throw InputError(field, "\"" + excerpt(s) + "\" is not a finite number");
   std::string rest(end);
   const auto r0 = rest.find_first_not_of(" \t");
   rest = r0 == std::string::npos ? std::string() : rest.substr(r0);
@@ -267,9 +261,9 @@ ParsedQuantity parse_quantity_text(std::string_view text, const std::string& fie
   UnitParser parser(rest, field, s);
   const auto [factor, d] = parser.parse();
   if (!std::isfinite(factor) || factor == 0.0)
-    throw InputError(field, "the unit of \"" + s + "\" has a conversion factor beyond a double");
+    throw InputError(field, "the unit of \"" + excerpt(s) + "\" has a conversion factor beyond a double");
   q.value_si = number * factor;
-  if (!std::isfinite(q.value_si)) throw InputError(field, "\"" + s + "\" is beyond a double in SI units");
+  if (!std::isfinite(q.value_si)) throw InputError(field, "\"" + excerpt(s) + "\" is beyond a double in SI units");
   q.dimension = d;
   q.unit_given = true;
   return q;
@@ -280,11 +274,11 @@ double parse_quantity(std::string_view text, Dimension expected, const std::stri
   const ParsedQuantity q = parse_quantity_text(text, field);
   if (!q.unit_given) {
     if (expected == dim::kNone || q.value_si == 0.0) return q.value_si;
-    throw InputError(field, "\"" + std::string(text) + "\" has no unit; expected " +
+    throw InputError(field, "\"" + excerpt(text) + "\" has no unit; expected " +
                                 describe_dimension(expected) + " such as " + std::string(examples));
   }
   if (!(q.dimension == expected))
-    throw InputError(field, "\"" + std::string(text) + "\" is " + describe_dimension(q.dimension) +
+    throw InputError(field, "\"" + excerpt(text) + "\" is " + describe_dimension(q.dimension) +
                                 "; expected " + describe_dimension(expected) + " such as " +
                                 std::string(examples));
   return q.value_si;

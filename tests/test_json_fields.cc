@@ -30,6 +30,8 @@ TEST(JsonFields, BracketsInsideStringsDoNotCount) {
 }
 
 TEST(JsonFields, ExcerptsStayShortAndWholeCharacters) {
+  EXPECT_EQ(excerpt(std::string(80, 'x')), std::string(80, 'x'));
+  EXPECT_EQ(excerpt(std::string(81, 'x')), std::string(60, 'x') + "...");
   EXPECT_EQ(json_excerpt(nlohmann::json::parse("[1,2,3]")), "[1,2,3]");
   const auto long_array = nlohmann::json(std::vector<int>(500, 1));
   EXPECT_EQ(json_excerpt(long_array).size(), 63u);
