@@ -119,7 +119,7 @@ void parse_kind(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj
   if (!obj.has("instruments")) return;
   const auto& arr = obj.raw("instruments");
   if (!arr.is_array() || arr.size() != 3)
-    throw InputError(obj.path("instruments"), "expected an array of three instruments, got " + json_excerpt(arr).substr(0, 80));
+    throw InputError(obj.path("instruments"), "expected an array of three instruments, got " + json_excerpt(arr));
   for (int i = 0; i < 3; ++i) {
     const JsonObject inst(arr[std::size_t(i)], obj.path("instruments[" + std::to_string(i) + "]"));
     inst.allow_only({"mounting", "nominal", "one_sigma", "bound", "comment"});

@@ -23,7 +23,7 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& label
 // dumps recursively, so a file nested thousands deep (a fuzzer's finding) would overflow the stack.
 inline constexpr int kMaxJsonNesting = 64;
 
-// A JSON value for an error message: its text, cut at 80 characters so the message stays one line.
+// A JSON value for an error message: its text, shortened as excerpt() (models/input_error.h) shortens.
 std::string json_excerpt(const nlohmann::json& v);
 
 class JsonObject {

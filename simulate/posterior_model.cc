@@ -160,7 +160,6 @@ Eigen::MatrixXd PosteriorModel::R(MeasurementSet set) const {
   const GaussMarkovInterval hf(config_.lab.hf, D), acc(config_.sensors.accel_noise, D), gyr(config_.sensors.gyro_noise, D);
   const bool counter = config_.sensors.quantization_mode == QuantizationMode::kCounter;
   const double qa2 = q_.accel_quantum_m_s * q_.accel_quantum_m_s / 12.0, qw2 = q_.gyro_quantum_rad * q_.gyro_quantum_rad / 12.0;
-  const auto& cal = calibration_;
   for (int j = 0; j < K; ++j)
     for (int k = 0; k < K; ++k) {
       const int lag = std::abs(j - k);
@@ -170,15 +169,15 @@ Eigen::MatrixXd PosteriorModel::R(MeasurementSet set) const {
       const double qshape = counter ? (lag == 0 ? 2.0 : lag == 1 ? -1.0 : 0.0) : (lag == 0 ? 1.0 : 0.0);
       Mat3 gg = chf * Ag * Ag.transpose() + qshape * qa2 * Mat3::Identity();
       if (config_.sensors.accel_noise.active()) gg += acc.integral_covariance(lag) * Mat3::Identity();
-      if (cal) gg += D * D * cal->topLeftCorner<3, 3>();
+      if (calibration_) gg += D * D * calibration_->topLeftCorner<3, 3>();
       Rm.block<3, 3>(3 * j, 3 * k) = gg;
       if (!gyro) continue;
       Mat3 ww = chf * Aw * Aw.transpose() + qshape * qw2 * Mat3::Identity();
       if (config_.sensors.gyro_noise.active()) ww += gyr.integral_covariance(lag) * Mat3::Identity();
       Mat3 gw = chf * Ag * Aw.transpose();
-      if (cal) {
-        ww += D * D * cal->bottomRightCorner<3, 3>();
-        gw += D * D * cal->topRightCorner<3, 3>();
+      if (calibration_) {
+        ww += D * D * calibration_->bottomRightCorner<3, 3>();
+        gw += D * D * calibration_->topRightCorner<3, 3>();
       }
       Rm.block<3, 3>(3 * K + 3 * j, 3 * K + 3 * k) = ww;
       Rm.block<3, 3>(3 * j, 3 * K + 3 * k) = gw;

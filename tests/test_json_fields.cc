@@ -23,10 +23,12 @@ TEST(JsonFields, NestingUpToTheBoundParsesAndBeyondIsNamed) {
 }
 
 TEST(JsonFields, BracketsInsideStringsDoNotCount) {
-  const std::string text = R"({"comment": ")" + std::string(500, '[') + R"(\"{{{{", "x": [1]})";
+  // An escaped quote does not end the string: a count that took it for the end would see 100 braces.
+  const std::string text =
+      R"({"comment": ")" + std::string(500, '[') + R"(\")" + std::string(100, '{') + R"(", "x": [1]})";
   const auto j = parse_json_text(text, "f.json");
   EXPECT_EQ(j.at("x").at(0).get<int>(), 1);
-  EXPECT_EQ(j.at("comment").get<std::string>().size(), 505u);
+  EXPECT_EQ(j.at("comment").get<std::string>().size(), 601u);
 }
 
 TEST(JsonFields, ExcerptsStayShortAndWholeCharacters) {
