@@ -1,7 +1,7 @@
 # The isu program: the command-line front end over isu::budget.
 add_library(isu_cli STATIC
   args.cc
-  atomic_write.cc
+  output_file.cc
   budget_request_args.cc
   budget_table.cc
   budget_command.cc

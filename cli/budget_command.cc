@@ -1,7 +1,7 @@
 #include <iostream>
 
 #include "budget/budget_json.h"
-#include "cli/atomic_write.h"
+#include "cli/output_file.h"
 #include "cli/budget_request_args.h"
 #include "cli/budget_table.h"
 #include "cli/commands.h"
@@ -10,6 +10,7 @@ namespace isu {
 
 int budget_command(int argc, char** argv) {
   const Args args(argc, argv, 2, budget_valued_options(), {"quiet"});
+  if (args.has("out")) check_output_path(args.value("out"), "--out");
   const BudgetRequest req = budget_request_from_args(args);
   const auto results = run_budget(req);
   const bool to_stdout = args.has("out") && args.value("out") == "-";
@@ -17,7 +18,7 @@ int budget_command(int argc, char** argv) {
   if (args.has("out")) {
     const nlohmann::json j = budget_to_json(req, results);
     require_finite(j);
-    write_file_atomically(args.value("out"), j.dump(2) + "\n");
+    write_output(args.value("out"), j.dump(2) + "\n", "--out");
     if (!to_stdout && !args.flag("quiet")) std::cout << "\nwrote " << args.value("out") << "\n";
   }
   return 0;

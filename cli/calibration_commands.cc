@@ -10,7 +10,7 @@
 #include "budget/calibration_solve.h"
 #include "budget/reduced_equations.h"
 #include "cli/args.h"
-#include "cli/atomic_write.h"
+#include "cli/output_file.h"
 #include "cli/commands.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
@@ -21,6 +21,7 @@ int simulate_calibration_command(int argc, char** argv) {
   const Args args(argc, argv, 2, {"plan", "truth", "seed", "noise", "quantization", "spec", "out"}, {"quiet"});
   if (!args.has("plan")) throw InputError("--plan", "missing: give the calibration plan (e.g. cases/plans/standard-24-with-rotations.json)");
   if (!args.has("out")) throw InputError("--out", "missing: give the readings file to write (- for standard output)");
+  check_output_path(args.value("out"), "--out");
   const std::string plan_path = args.value("plan");
   const nlohmann::json plan_json = read_json_file(plan_path, "--plan");
   const InstrumentSpec instrument = args.has("spec") ? load_instrument_spec(args.value("spec")) : default_instrument_spec();
@@ -54,7 +55,7 @@ int simulate_calibration_command(int argc, char** argv) {
   nlohmann::json j = readings_to_json(r);
   j["seed"] = o.seed;
   require_finite(j);
-  write_file_atomically(args.value("out"), j.dump(1) + "\n");
+  write_output(args.value("out"), j.dump(1) + "\n", "--out");
   if (!args.flag("quiet") && args.value("out") != "-")
     std::printf("isu simulate-calibration: %zu positions of \"%s\", noise %s, quantization %s, seed %llu -> %s\n",
                 r.positions.size(), r.plan.name.c_str(), noise.c_str(), q.c_str(), (unsigned long long)o.seed,
@@ -65,6 +66,8 @@ int simulate_calibration_command(int argc, char** argv) {
 int calibrate_command(int argc, char** argv) {
   const Args args(argc, argv, 2, {"readings", "out", "spec-out"}, {"hold-unobservable", "robust", "reduced", "quiet"});
   if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file");
+  for (const char* output : {"out", "spec-out"})
+    if (args.has(output)) check_output_path(args.value(output), std::string("--") + output);
   const std::string path = args.value("readings");
   const CalibrationReadings r = load_readings(path);
   SolveOptions o;
@@ -121,11 +124,11 @@ int calibrate_command(int argc, char** argv) {
     }
   }
   if (args.has("out")) {
-    write_file_atomically(args.value("out"), j.dump(1) + "\n");
+    write_output(args.value("out"), j.dump(1) + "\n", "--out");
     if (table) std::printf("wrote %s\n", args.value("out").c_str());
   }
   if (args.has("spec-out")) {
-    write_file_atomically(args.value("spec-out"), j["spec"].dump(2) + "\n");
+    write_output(args.value("spec-out"), j["spec"].dump(2) + "\n", "--spec-out");
     if (table) std::printf("wrote the instrument spec for isu budget: %s\n", args.value("spec-out").c_str());
   }
   return 0;

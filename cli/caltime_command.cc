@@ -8,7 +8,7 @@
 #include "budget/budget_json.h"
 #include "budget/caltime.h"
 #include "cli/args.h"
-#include "cli/atomic_write.h"
+#include "cli/output_file.h"
 #include "cli/commands.h"
 #include "models/input_error.h"
 #include "models/units.h"
@@ -64,6 +64,7 @@ int caltime_command(int argc, char** argv) {
   const Args args(argc, argv, 2,
                   {"spec", "spectra", "sensor", "axis", "bubble", "kernel", "dt", "target", "out", "latitude", "set", "plan"},
                   {"quiet"});
+  if (args.has("out")) check_output_path(args.value("out"), "--out");
   CaltimeConditions c;
   if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"));
   for (const auto& s : args.values("set")) apply_override(c.spec, s);
@@ -183,7 +184,7 @@ int caltime_command(int argc, char** argv) {
                      {"report_kernel_level", c.report_level}};
     out["curves"] = curves;
     require_finite(out);
-    write_file_atomically(args.value("out"), out.dump(2) + "\n");
+    write_output(args.value("out"), out.dump(2) + "\n", "--out");
     if (table) std::printf("\nwrote %s\n", args.value("out").c_str());
   }
   return 0;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/output_file.h"
 #include "models/input_error.h"
 
 namespace {
@@ -38,27 +39,42 @@ void print_help(std::ostream& os) {
         "  isu verify [--published DIR] [--quiet]\n"
         "      Recomputes every published number in DIR (default cases/published) and compares.\n"
         "  isu help | --help\n\n"
-        "exit status: 0 success, 1 verification failed, 2 bad input, 3 singular geometry, 4 internal error\n";
+        "exit status: 0 success, 1 verification failed, 2 bad input, 3 singular geometry, 4 internal error,\n"
+        "             5 an output could not be written\n";
+}
+
+int run_command(const std::string& command, int argc, char** argv) {
+  if (command == "budget") return isu::budget_command(argc, argv);
+  if (command == "verify") return isu::verify_command(argc, argv);
+  if (command == "caltime") return isu::caltime_command(argc, argv);
+  if (command == "simulate-calibration") return isu::simulate_calibration_command(argc, argv);
+  if (command == "calibrate") return isu::calibrate_command(argc, argv);
+  if (command == "simulate") return isu::simulate_command(argc, argv);
+  if (command == "report") return isu::report_command(argc, argv);
+  std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, simulate-calibration, calibrate, simulate, report, verify, help\n";
+  return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    print_help(std::cout);
-    return argc < 2 ? 2 : 0;
-  }
-  const std::string command = argv[1];
+  isu::install_output_signal_cleanup();
+  const bool help = argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h");
+  const std::string command = help ? "help" : argv[1];
   try {
-    if (command == "budget") return isu::budget_command(argc, argv);
-    if (command == "verify") return isu::verify_command(argc, argv);
-    if (command == "caltime") return isu::caltime_command(argc, argv);
-    if (command == "simulate-calibration") return isu::simulate_calibration_command(argc, argv);
-    if (command == "calibrate") return isu::calibrate_command(argc, argv);
-    if (command == "simulate") return isu::simulate_command(argc, argv);
-    if (command == "report") return isu::report_command(argc, argv);
-    std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, simulate-calibration, calibrate, simulate, report, verify, help\n";
-    return 2;
+    int status = 2;
+    if (help) {
+      print_help(std::cout);
+      status = argc < 2 ? 2 : 0;
+    } else {
+      status = run_command(command, argc, argv);
+    }
+    // Whatever the command printed must have reached standard output (not a full disk, not a closed pipe).
+    isu::flush_standard_output();
+    return status;
+  } catch (const isu::OutputError& e) {
+    std::cerr << "isu " << command << ": " << e.what() << "\n";
+    return 5;
   } catch (const isu::InputError& e) {
     std::cerr << "isu " << command << ": " << e.what() << "\n";
     return 2;

@@ -9,7 +9,7 @@
 #include "budget/budget_json.h"
 #include "budget/caltime.h"
 #include "cli/args.h"
-#include "cli/atomic_write.h"
+#include "cli/output_file.h"
 #include "cli/budget_request_args.h"
 #include "cli/commands.h"
 #include "models/cases_dir.h"
@@ -42,6 +42,7 @@ int report_command(int argc, char** argv) {
   const Args args(argc, argv, 2, valued, {"quiet", "no-simulation"});
   const BudgetRequest request = budget_request_from_args(args);
   const fs::path dir = args.value_or("dir", "report");
+  check_output_directory(dir.string(), "--dir");
   int trials = 100;
   if (args.has("trials")) {
     const double t = parse_number(args.value("trials"), "--trials");
@@ -87,7 +88,7 @@ int report_command(int argc, char** argv) {
 
   fs::create_directories(dir / "data");
   fs::create_directories(dir / "charts");
-  for (const auto& [path, text] : files) write_file_atomically((dir / path).string(), text);
+  for (const auto& [path, text] : files) write_output((dir / path).string(), text);
 
   content.charts_rendered = program_exists(gnuplot);
   if (content.charts_rendered) {
@@ -104,7 +105,7 @@ int report_command(int argc, char** argv) {
   } else {
     content.note = "gnuplot (Debian package gnuplot-nox) was not found: the chart data and gnuplot scripts are written, the charts are not.";
   }
-  write_file_atomically((dir / "index.html").string(), report_page(content));
+  write_output((dir / "index.html").string(), report_page(content));
   if (!args.flag("quiet")) {
     std::cout << "isu report: " << scripts.size() << " charts, " << content.verification.size() << " verified records\n";
     if (!content.charts_rendered)

@@ -8,7 +8,7 @@
 
 #include "budget/budget_json.h"
 #include "cli/args.h"
-#include "cli/atomic_write.h"
+#include "cli/output_file.h"
 #include "cli/commands.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
@@ -70,11 +70,12 @@ int merge_command(int argc, char** argv) {
       files.push_back(a);
     }
   }
+  check_output_path(out, "--out");
   std::vector<nlohmann::json> parts;
   for (const auto& f : files) parts.push_back(read_json_file(f, "--merge"));
   const nlohmann::json merged = merge_simulations(parts, files);
   require_finite(merged);
-  write_file_atomically(out, merged.dump(1) + "\n");
+  write_output(out, merged.dump(1) + "\n", "--out");
   if (!quiet && out != "-") {
     print_table(merged);
     std::cout << "merged " << files.size() << " files into " << out << "\n";
@@ -92,6 +93,7 @@ int simulate_command(int argc, char** argv) {
     for (const auto& n : preset_names()) std::cout << n << "\n";
     return 0;
   }
+  if (args.has("out")) check_output_path(args.value("out"), "--out");
   if (args.has("config") && args.has("preset")) throw InputError("--config", "give --config FILE or --preset NAME, not both");
   std::string preset = args.value_or("preset", args.has("config") ? "" : "table5-1");
   const std::string file = args.has("config") ? args.value("config") : preset_path(preset);
@@ -118,7 +120,7 @@ int simulate_command(int argc, char** argv) {
   const nlohmann::json j = simulation_to_json(config, preset, output, shard);
   require_finite(j);  // never a NaN written as if it were a result
   const std::string out = args.value_or("out", "");
-  if (!out.empty()) write_file_atomically(out, j.dump(1) + "\n");
+  if (!out.empty()) write_output(out, j.dump(1) + "\n", "--out");
   if (!args.flag("quiet") && out != "-") {
     std::cout << config.name << (config.description.empty() ? "" : ": " + config.description) << "\n";
     print_table(j);

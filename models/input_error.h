@@ -34,4 +34,11 @@ class GeometryError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An output that could not be written (a full disk, a closed pipe, a failed rename): exit status 5.
+// Its message names the path and the system's reason.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace isu

@@ -45,3 +45,8 @@ target_link_libraries(test_fuzz_regressions PRIVATE isu_fuzz_readers)
 
 isu_add_test(test_bad_inputs)
 add_dependencies(test_bad_inputs isu)
+
+# What each kind of output path gets: files, links, FIFOs, sockets, devices, lost outputs.
+isu_add_test(test_output_paths)
+target_link_libraries(test_output_paths PRIVATE isu_cli)
+add_dependencies(test_output_paths isu)
