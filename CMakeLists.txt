@@ -38,7 +38,16 @@ target_compile_options(isu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 
 add_subdirectory(models)
 add_subdirectory(budget)
+add_subdirectory(caltime)
+add_subdirectory(calibration)
 add_subdirectory(simulate)
+add_subdirectory(verify)
+
+# isu::isu: every engine part (models, budget, caltime, calibration, simulate, verify).
+add_library(isu_all INTERFACE)
+add_library(isu::isu ALIAS isu_all)
+target_link_libraries(isu_all INTERFACE isu::models isu::budget isu::caltime isu::calibration isu::simulate isu::verify)
+
 add_subdirectory(reports)
 add_subdirectory(cli)
 add_subdirectory(fuzz)

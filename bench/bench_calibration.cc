@@ -2,8 +2,8 @@
 // positions (the first N positions of the 96-position plan, unobservable terms held).
 #include <benchmark/benchmark.h>
 
-#include "budget/calibration_simulation.h"
-#include "budget/calibration_solve.h"
+#include "calibration/calibration_simulation.h"
+#include "calibration/calibration_solve.h"
 #include "models/json_fields.h"
 
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "budget/caltime.h"
+#include "caltime/caltime.h"
 
 namespace {
 

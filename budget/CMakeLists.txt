@@ -1,5 +1,6 @@
-# isu::budget: alignment computations, sensitivities, propagation, budgets, verification.
-# Ceres (ceres::Jet) is included only by sensitivity.cc.
+# isu::budget: the alignment budget (Charts 3-1, 3-6, 4-1..4-14, 6-2..6-12): the alignment
+# computations, their exact sensitivities, propagation of the coefficient one-sigmas, worst
+# cases, and the JSON budget. Ceres' Jet (autodiff) is included only by sensitivity.cc.
 add_library(isu_budget
   alignment_method.cc
   alignment_geometry.cc
@@ -8,13 +9,6 @@ add_library(isu_budget
   propagation.cc
   budget.cc
   budget_json.cc
-  published.cc
-  noise_integral.cc
-  caltime.cc
-  calibration_data.cc
-  calibration_simulation.cc
-  calibration_solve.cc
-  reduced_equations.cc
 )
 add_library(isu::budget ALIAS isu_budget)
 target_link_libraries(isu_budget PUBLIC isu::models PRIVATE Ceres::ceres Boost::headers isu_warnings)

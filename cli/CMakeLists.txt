@@ -11,7 +11,7 @@ add_library(isu_cli STATIC
   simulate_command.cc
   report_command.cc
 )
-target_link_libraries(isu_cli PUBLIC isu::budget isu::simulate isu::reports PRIVATE isu_warnings)
+target_link_libraries(isu_cli PUBLIC isu::isu isu::reports PRIVATE isu_warnings)
 target_compile_definitions(isu_cli PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(isu main.cc)

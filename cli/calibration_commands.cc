@@ -6,9 +6,9 @@
 #include <optional>
 
 #include "budget/budget_json.h"
-#include "budget/calibration_simulation.h"
-#include "budget/calibration_solve.h"
-#include "budget/reduced_equations.h"
+#include "calibration/calibration_simulation.h"
+#include "calibration/calibration_solve.h"
+#include "calibration/reduced_equations.h"
 #include "cli/args.h"
 #include "cli/output_file.h"
 #include "cli/commands.h"

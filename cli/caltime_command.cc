@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "budget/budget_json.h"
-#include "budget/caltime.h"
+#include "caltime/caltime.h"
 #include "cli/args.h"
 #include "cli/output_file.h"
 #include "cli/commands.h"

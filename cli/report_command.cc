@@ -7,7 +7,7 @@
 #include <string>
 
 #include "budget/budget_json.h"
-#include "budget/caltime.h"
+#include "caltime/caltime.h"
 #include "cli/args.h"
 #include "cli/output_file.h"
 #include "cli/budget_request_args.h"
@@ -16,7 +16,7 @@
 #include "models/input_error.h"
 #include "reports/report_charts.h"
 #include "reports/report_page.h"
-#include "simulate/published_simulation.h"
+#include "verify/published_simulation.h"
 
 namespace isu {
 namespace fs = std::filesystem;

@@ -4,12 +4,12 @@
 #include <string>
 #include <iostream>
 
-#include "budget/published.h"
+#include "verify/published.h"
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "models/cases_dir.h"
 #include "models/units.h"
-#include "simulate/published_simulation.h"
+#include "verify/published_simulation.h"
 
 namespace isu {
 int verify_command(int argc, char** argv) {

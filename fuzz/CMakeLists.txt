@@ -1,7 +1,7 @@
 # The readers under fuzzing, as a library: the libFuzzer targets link it, and so does the
 # regression test of the normal suite (tests/test_fuzz_regressions.cc).
 add_library(isu_fuzz_readers STATIC fuzz_readers.cc)
-target_link_libraries(isu_fuzz_readers PUBLIC isu::simulate PRIVATE isu_warnings)
+target_link_libraries(isu_fuzz_readers PUBLIC isu::isu PRIVATE isu_warnings)
 
 if(NOT ISU_FUZZ)
   return()

@@ -9,10 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "budget/caltime.h"
-#include "budget/calibration_data.h"
-#include "budget/published.h"
-#include "models/calibration_plan.h"
+#include "caltime/caltime.h"
+#include "calibration/calibration_data.h"
+#include "verify/published.h"
+#include "calibration/calibration_plan.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/instrument_spec.h"

@@ -10,7 +10,6 @@ add_library(isu_models
   json_fields.cc
   spectrum.cc
   test_table.cc
-  calibration_plan.cc
   cases_dir.cc
 )
 add_library(isu::models ALIAS isu_models)

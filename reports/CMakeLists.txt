@@ -6,4 +6,4 @@ add_library(isu_reports
   report_page.cc
 )
 add_library(isu::reports ALIAS isu_reports)
-target_link_libraries(isu_reports PUBLIC isu::budget isu::simulate PRIVATE isu_warnings)
+target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify PRIVATE isu_warnings)

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "budget/budget.h"
-#include "budget/caltime.h"
-#include "budget/published.h"
+#include "caltime/caltime.h"
+#include "verify/published.h"
 #include "reports/chart.h"
 
 namespace isu {

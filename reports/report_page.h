@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "budget/budget.h"
-#include "budget/published.h"
+#include "verify/published.h"
 #include "reports/chart.h"
 
 namespace isu {

@@ -10,9 +10,7 @@ add_library(isu_simulate
   estimator_bank.cc
   simulation.cc
   simulate_json.cc
-  published_simulation.cc
 )
 add_library(isu::simulate ALIAS isu_simulate)
 find_package(Threads REQUIRED)
 target_link_libraries(isu_simulate PUBLIC isu::budget Threads::Threads PRIVATE Boost::headers isu_warnings)
-target_compile_definitions(isu_simulate PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

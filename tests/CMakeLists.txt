@@ -4,7 +4,7 @@ include(GoogleTest)
 # One helper for every test program: a GoogleTest executable registered with CTest.
 function(isu_add_test name)
   add_executable(${name} ${name}.cc ${ARGN})
-  target_link_libraries(${name} PRIVATE isu::budget GTest::gtest_main isu_warnings)
+  target_link_libraries(${name} PRIVATE isu::isu GTest::gtest_main isu_warnings)
   target_compile_definitions(${name} PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISU_BINARY="$<TARGET_FILE:isu>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -50,3 +50,6 @@ add_dependencies(test_bad_inputs isu)
 isu_add_test(test_output_paths)
 target_link_libraries(test_output_paths PRIVATE isu_cli)
 add_dependencies(test_output_paths isu)
+
+# The dependency rule of docs/architecture.md against the includes of the tree.
+isu_add_test(test_architecture)

@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "budget/budget.h"
-#include "budget/calibration_simulation.h"
-#include "budget/calibration_solve.h"
-#include "budget/reduced_equations.h"
+#include "calibration/calibration_simulation.h"
+#include "calibration/calibration_solve.h"
+#include "calibration/reduced_equations.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/test_table.h"

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "budget/caltime.h"
-#include "budget/noise_integral.h"
+#include "caltime/caltime.h"
+#include "caltime/noise_integral.h"
 #include "models/input_error.h"
 #include "models/units.h"
 

@@ -14,7 +14,7 @@
 #include "simulate/gauss_markov.h"
 #include "simulate/lab_motion.h"
 #include "simulate/posterior_model.h"
-#include "simulate/published_simulation.h"
+#include "verify/published_simulation.h"
 #include "simulate/simulate_json.h"
 #include "simulate/simulation.h"
 #include "simulate/word_length.h"

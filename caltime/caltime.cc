@@ -1,4 +1,4 @@
-#include "budget/caltime.h"
+#include "caltime/caltime.h"
 
 #include <cmath>
 #include <tuple>

@@ -1,4 +1,4 @@
-#include "budget/calibration_data.h"
+#include "calibration/calibration_data.h"
 
 #include "models/input_error.h"
 #include "models/json_fields.h"

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "budget/calibration_data.h"
+#include "calibration/calibration_data.h"
 
 namespace isu {
 

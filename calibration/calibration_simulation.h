@@ -8,8 +8,8 @@
 
 #include <optional>
 
-#include "budget/calibration_data.h"
-#include "budget/caltime.h"
+#include "calibration/calibration_data.h"
+#include "caltime/caltime.h"
 
 namespace isu {
 

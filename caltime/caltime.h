@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "budget/noise_integral.h"
+#include "caltime/noise_integral.h"
 #include "models/earth.h"
 #include "models/instrument_spec.h"
 #include "models/spectrum.h"

@@ -13,7 +13,7 @@
 // zero; it is a second estimator to compare with the full solve.
 #include <Eigen/Core>
 
-#include "budget/calibration_data.h"
+#include "calibration/calibration_data.h"
 
 namespace isu {
 

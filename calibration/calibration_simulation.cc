@@ -1,9 +1,9 @@
-#include "budget/calibration_simulation.h"
+#include "calibration/calibration_simulation.h"
 
 #include <cmath>
 #include <random>
 
-#include "budget/calibration_model.h"
+#include "calibration/calibration_model.h"
 
 namespace isu {
 namespace {

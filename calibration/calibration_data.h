@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "models/calibration_plan.h"
+#include "calibration/calibration_plan.h"
 #include "models/instrument_spec.h"
 
 namespace isu {

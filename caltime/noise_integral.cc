@@ -1,5 +1,5 @@
 // Differentiates the spectrum (ceres::Jet) for the integration-by-parts tail.
-#include "budget/noise_integral.h"
+#include "caltime/noise_integral.h"
 
 #include <algorithm>
 #include <cmath>

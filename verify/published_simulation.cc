@@ -1,4 +1,4 @@
-#include "simulate/published_simulation.h"
+#include "verify/published_simulation.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "models/calibration_plan.h"
+#include "calibration/calibration_plan.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // The one translation unit that solves: Ceres problem, autodiff cost functors, covariance.
-#include "budget/calibration_solve.h"
+#include "calibration/calibration_solve.h"
 
 #include <cmath>
 #include <cstdio>
@@ -9,8 +9,8 @@
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
-#include "budget/calibration_model.h"
-#include "budget/calibration_simulation.h"
+#include "calibration/calibration_model.h"
+#include "calibration/calibration_simulation.h"
 #include "models/input_error.h"
 #include "models/units.h"
 

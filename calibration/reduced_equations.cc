@@ -1,4 +1,4 @@
-#include "budget/reduced_equations.h"
+#include "calibration/reduced_equations.h"
 
 #include <cmath>
 #include <string>

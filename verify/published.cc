@@ -1,4 +1,4 @@
-#include "budget/published.h"
+#include "verify/published.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <map>
 
 #include "budget/budget.h"
-#include "budget/caltime.h"
+#include "caltime/caltime.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"

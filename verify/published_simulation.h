@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "budget/published.h"
+#include "verify/published.h"
 #include "simulate/simulate_json.h"
 
 namespace isu {

@@ -7,7 +7,7 @@
 // polynomials of degree below 24 that the models produce), times the number of turns.
 // The accelerometers sit at the centre of rotation (no centripetal acceleration).
 #include "models/accelerometer_model.h"
-#include "models/calibration_plan.h"
+#include "calibration/calibration_plan.h"
 #include "models/gyro_model.h"
 #include "models/instrument_spec.h"
 
