@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(isu VERSION 0.1.0 LANGUAGES CXX)
+project(isu VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -32,6 +32,8 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): quadrature
 
+include(GNUInstallDirs)
+
 # One place for the warning flags every target shares.
 add_library(isu_warnings INTERFACE)
 target_compile_options(isu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -48,9 +50,18 @@ add_library(isu_all INTERFACE)
 add_library(isu::isu ALIAS isu_all)
 target_link_libraries(isu_all INTERFACE isu::models isu::budget isu::caltime isu::calibration isu::simulate isu::verify)
 
+# The data every build tree carries (build/share/isu/cases, refreshed by every build), as an
+# installed isu does (PREFIX/share/isu/cases): the programs find it beside themselves.
+add_custom_target(isu_data ALL
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${PROJECT_BINARY_DIR}/share/isu/cases
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/cases ${PROJECT_BINARY_DIR}/share/isu/cases
+  COMMENT "Copying cases/ into the build tree's share/isu")
+
 add_subdirectory(reports)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
+
+include(cmake/install.cmake)
 
 if(ISU_BUILD_TESTS)
   enable_testing()

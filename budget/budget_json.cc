@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "models/units.h"
+#include "models/version.h"
 
 namespace isu {
 namespace {
@@ -64,6 +65,7 @@ nlohmann::json error_block_to_json(const ErrorBlock& b, const ComponentErrors& c
 nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<BudgetResult>& results) {
   nlohmann::json j;
   j["schema"] = "isu.budget/1";
+  j["isu_version"] = isu_version();
   nlohmann::json inputs;
   inputs["spec"] = spec_to_json(req.spec);
   inputs["latitude_deg"] = req.earth.latitude_rad / unit::kDeg;

@@ -3,6 +3,7 @@
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"
+#include "models/version.h"
 
 namespace isu {
 
@@ -57,7 +58,7 @@ Eigen::VectorXd example_truth() {
 CalibrationReadings load_readings(const std::string& path) {
   const nlohmann::json j = read_json_file(path, "--readings");
   const JsonObject root(j, path);
-  root.allow_only({"schema", "comment", "plan", "instrument", "noise", "noise_spectra", "quantization", "accel_string_bias", "positions",
+  root.allow_only({"schema", "isu_version", "comment", "plan", "instrument", "noise", "noise_spectra", "quantization", "accel_string_bias", "positions",
                    "truth", "seed"});
   if (root.has("schema") && root.get_string("schema") != "isu.readings/1")
     throw InputError(root.path("schema"), "unknown schema; allowed: isu.readings/1");
@@ -105,6 +106,7 @@ CalibrationReadings load_readings(const std::string& path) {
 nlohmann::json readings_to_json(const CalibrationReadings& r) {
   nlohmann::json j;
   j["schema"] = "isu.readings/1";
+  j["isu_version"] = isu_version();
   j["plan"] = r.plan_json;
   j["instrument"] = spec_to_json(r.instrument);
   j["noise"] = r.noise == NoiseModel::kNone ? "none" : r.noise == NoiseModel::kSource ? "source" : "spectra";

@@ -13,6 +13,7 @@
 #include "calibration/calibration_simulation.h"
 #include "models/input_error.h"
 #include "models/units.h"
+#include "models/version.h"
 
 namespace isu {
 namespace {
@@ -270,6 +271,7 @@ std::string precise(double v) { return format_number(v, 15); }
 
 nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const CalibrationResult& res) {
   nlohmann::json spec = spec_to_json(rd.instrument);
+  spec["isu_version"] = isu_version();
   spec["name"] = "calibrated from " + rd.plan.name;
   for (InstrumentKind kind : {InstrumentKind::kGyro, InstrumentKind::kAccelerometer}) {
     auto& instruments = spec[kind_name(kind)]["instruments"];
@@ -302,6 +304,7 @@ nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const Calibra
 nlohmann::json calibration_to_json(const CalibrationReadings& rd, const CalibrationResult& res) {
   nlohmann::json j;
   j["schema"] = "isu.calibration/1";
+  j["isu_version"] = isu_version();
   j["plan"] = rd.plan.name;
   nlohmann::json params = nlohmann::json::array();
   for (int i = 0; i < kCoefficientCount; ++i) {

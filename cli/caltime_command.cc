@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "models/input_error.h"
 #include "models/units.h"
+#include "models/version.h"
 
 namespace isu {
 namespace {
@@ -174,6 +175,7 @@ int caltime_command(int argc, char** argv) {
     nlohmann::json out;
     if (plan) out["plan"] = plan_json;
     out["schema"] = "isu.caltime/1";
+    out["isu_version"] = isu_version();
     out["inputs"] = {{"spec", spec_to_json(c.spec)},
                      {"spectra", args.value_or("spectra", "the source's Tables A-1, A-2, A-3")},
                      {"sensor_dynamics", spectra.sensor_dynamics},

@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/output_file.h"
 #include "models/input_error.h"
+#include "models/version.h"
 
 namespace {
 
@@ -38,7 +39,7 @@ void print_help(std::ostream& os) {
         "      alignment time, contributors, the simulation and the verification table.\n"
         "  isu verify [--published DIR] [--quiet]\n"
         "      Recomputes every published number in DIR (default cases/published) and compares.\n"
-        "  isu help | --help\n\n"
+        "  isu help | --help | --version\n\n"
         "exit status: 0 success, 1 verification failed, 2 bad input, 3 singular geometry, 4 internal error,\n"
         "             5 an output could not be written\n";
 }
@@ -66,6 +67,9 @@ int main(int argc, char** argv) {
     if (help) {
       print_help(std::cout);
       status = argc < 2 ? 2 : 0;
+    } else if (command == "--version" || command == "version") {
+      std::cout << "isu " << isu::isu_version() << "\n";
+      status = 0;
     } else {
       status = run_command(command, argc, argv);
     }

@@ -11,10 +11,16 @@ add_library(isu_models
   spectrum.cc
   test_table.cc
   cases_dir.cc
+  version.cc
 )
 add_library(isu::models ALIAS isu_models)
-target_include_directories(isu_models PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(isu_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE isu_warnings)
+# Inside the tree headers are included as "part/name.h"; installed they live in include/isu/part/,
+# so both <isu/part/name.h> and "part/name.h" work for a project that links isu::models.
+target_include_directories(isu_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/isu>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(isu_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS} isu_warnings)
 
 # cases_dir.cc falls back to the source tree the program was built from.
 set_source_files_properties(cases_dir.cc PROPERTIES COMPILE_DEFINITIONS ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS ISU_VERSION="${PROJECT_VERSION}")

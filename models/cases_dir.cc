@@ -1,17 +1,54 @@
 #include "models/cases_dir.h"
 
+#include <dlfcn.h>
+
+#include <cstdlib>
 #include <filesystem>
+
+#include "models/input_error.h"
 
 #ifndef ISU_SOURCE_DIR
 #define ISU_SOURCE_DIR "."
 #endif
 
 namespace isu {
+namespace fs = std::filesystem;
+namespace {
 
-std::string cases_dir(const std::string& sub) {
-  const std::filesystem::path here = std::filesystem::path("cases") / sub;
-  if (std::filesystem::is_directory(here)) return here.string();
-  return (std::filesystem::path(ISU_SOURCE_DIR) / "cases" / sub).string();
+bool holds_cases(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir / "cases", ec);
 }
+
+// The file (program or shared library) this function was loaded from.
+fs::path this_binary() {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&this_binary), &info) == 0 || info.dli_fname == nullptr) return {};
+  std::error_code ec;
+  fs::path p = fs::canonical(info.dli_fname, ec);
+  if (ec) p = fs::canonical("/proc/self/exe", ec);  // a program's dli_fname may be its bare argv[0]
+  return ec ? fs::path() : p;
+}
+
+}  // namespace
+
+std::string data_dir() {
+  if (const char* env = std::getenv("ISU_DATA_DIR"); env && *env) {
+    if (!holds_cases(env))
+      throw InputError("ISU_DATA_DIR", "\"" + excerpt(env) + "\" has no cases/ folder; allowed: the folder that holds isu's cases/ "
+                                       "(an installed isu: PREFIX/share/isu)");
+    return env;
+  }
+  const fs::path binary = this_binary();
+  if (!binary.empty()) {
+    fs::path up = binary.parent_path().parent_path();  // PREFIX/bin/isu -> PREFIX
+    for (int level = 0; level < 3 && !up.empty(); ++level, up = up.parent_path())
+      if (holds_cases(up / "share" / "isu")) return (up / "share" / "isu").string();
+  }
+  if (holds_cases(".")) return ".";
+  return ISU_SOURCE_DIR;
+}
+
+std::string cases_dir(const std::string& sub) { return (fs::path(data_dir()) / "cases" / sub).string(); }
 
 }  // namespace isu

@@ -1,10 +1,22 @@
 #pragma once
-// Where the shipped inputs are: ./cases/SUB when run from a checkout's top, otherwise the
-// source tree the program was built from (ISU_SOURCE_DIR).
+// Where the shipped inputs (cases/: instrument specs, presets, published records) are found, in
+// this order:
+//   1. $ISU_DATA_DIR/cases, when ISU_DATA_DIR is set (it must hold cases/);
+//   2. ../share/isu/cases beside the program or library that holds this code: an installed isu
+//      (PREFIX/bin/isu -> PREFIX/share/isu), a build tree (build/cli/isu -> build/share/isu, copied
+//      there by every build), the Python module (two and three levels up are tried as well);
+//   3. ./cases, when run from the top of a checkout;
+//   4. the source tree the program was built from.
+// So a build tree copied elsewhere, or an installed program whose source tree is gone, finds its data.
 #include <string>
 
 namespace isu {
 
+// The folder that holds cases/ (see above); throws InputError naming ISU_DATA_DIR when that is
+// set to a folder without cases/.
+std::string data_dir();
+
+// data_dir()/cases/SUB.
 std::string cases_dir(const std::string& sub);
 
 }  // namespace isu

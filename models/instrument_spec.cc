@@ -245,7 +245,7 @@ InstrumentSpec default_instrument_spec() {
 
 InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string& label) {
   const JsonObject root(j, label);
-  root.allow_only({"schema", "name", "comment", "gyro", "accelerometer", "autocollimator", "mirrors", "correlations"});
+  root.allow_only({"schema", "isu_version", "name", "comment", "gyro", "accelerometer", "autocollimator", "mirrors", "correlations"});
   if (root.has("schema") && root.get_string("schema") != "isu.instrument/1")
     throw InputError(root.path("schema"), "unknown schema \"" + root.get_string("schema") + "\"; allowed: isu.instrument/1");
   InstrumentSpec spec;

@@ -6,6 +6,7 @@
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"
+#include "models/version.h"
 
 namespace isu {
 
@@ -23,6 +24,7 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
                                   const std::string& shard) {
   nlohmann::json j;
   j["schema"] = "isu.simulate/1";
+  j["isu_version"] = isu_version();
   nlohmann::json& in = j["inputs"];
   in["name"] = config.name;
   in["preset"] = preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(preset);
@@ -124,6 +126,7 @@ nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const
     throw InputError("--merge", "the shards cover trials 0 to " + std::to_string(expected_begin) + " of " + std::to_string(trials) +
                                     "; a shard is missing");
   nlohmann::json out = parts[order[0]];
+  out["isu_version"] = isu_version();  // the merge is this version's output
   out["inputs"]["trial_begin"] = 0;
   out["inputs"]["trial_end"] = trials;
   out["inputs"]["shard"] = nullptr;

@@ -53,3 +53,9 @@ add_dependencies(test_output_paths isu)
 
 # The dependency rule of docs/architecture.md against the includes of the tree.
 isu_add_test(test_architecture)
+
+# The installed package: cmake --install, examples/ built against it, the installed and a copied
+# program finding their data.
+add_test(NAME installed_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_installed_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/installed-package)

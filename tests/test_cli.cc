@@ -54,6 +54,26 @@ TEST(Cli, JsonBudgetHasTheContractFields) {
   EXPECT_NE(j["inputs"]["bound_defaults"]["coefficients"].size(), 0u);
 }
 
+TEST(Cli, VersionIsPrintedAndInEveryJsonOutput) {
+  const CommandRun v = run("--version");
+  ASSERT_EQ(v.status, 0) << v.out;
+  ASSERT_EQ(v.out.rfind("isu ", 0), 0u) << v.out;
+  const std::string version = v.out.substr(4, v.out.size() - 5);
+  const std::string src = ISU_SOURCE_DIR, b = temp("v_budget.json"), c = temp("v_caltime.json"), s = temp("v_sim.json"),
+                    rd = temp("v_readings.json"), cal = temp("v_cal.json"), spec = temp("v_spec.json");
+  ASSERT_EQ(run("budget --quiet --orientation case1 --method level --out " + b).status, 0);
+  ASSERT_EQ(run("caltime --quiet --dt 10 --out " + c).status, 0);
+  ASSERT_EQ(run("simulate --quiet --trials 5 --out " + s).status, 0);
+  ASSERT_EQ(run("simulate-calibration --quiet --plan " + src + "/cases/plans/small-bias-scale-misalignment.json --out " + rd).status, 0);
+  ASSERT_EQ(run("calibrate --quiet --readings " + rd + " --out " + cal + " --spec-out " + spec).status, 0);
+  for (const auto& path : {b, c, s, rd, cal, spec})
+    EXPECT_EQ(nlohmann::json::parse(read(path)).value("isu_version", ""), version) << path;
+  // The outputs that are inputs again take the key: the calibrated spec, the readings, a shard.
+  EXPECT_EQ(run("budget --quiet --spec " + spec).status, 0);
+  EXPECT_EQ(run("simulate --merge " + s + " --quiet --out " + temp("v_merged.json")).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(read(temp("v_merged.json"))).value("isu_version", ""), version);
+}
+
 TEST(Cli, WhatIfSpecAndSetChangeTheBudget) {
   const std::string spec = temp("whatif.json");
   std::string text = read(std::string(ISU_SOURCE_DIR) + "/cases/instruments/chart6-10.json");

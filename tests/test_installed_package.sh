@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The installed package as another project uses it: `cmake --install` into a temporary prefix,
+# examples/ configured and built as a separate CMake project against it (find_package(isu)),
+# its output checked; then the installed isu and a copied build tree run without the source tree's
+# data (they find share/isu beside themselves).
+#   test_installed_package.sh BUILD_DIR SOURCE_DIR WORK_DIR
+set -euo pipefail
+build=$1 source=$2 work=$3
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
+for f in bin/isu lib/cmake/isu/isuConfig.cmake lib/cmake/isu/isuConfigVersion.cmake include/isu/budget/budget.h \
+         share/isu/cases/published share/doc/isu/LICENSE share/doc/isu/CITATION.cff; do
+  [ -e "$work/prefix/$f" ] || fail "not installed: $f"
+done
+
+cmake -S "$source/examples" -B "$work/examples" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release > "$work/examples-configure.log" \
+  || { cat "$work/examples-configure.log"; fail "examples do not configure against the installed package"; }
+cmake --build "$work/examples" -j 2 > "$work/examples-build.log" || { cat "$work/examples-build.log"; fail "examples do not build"; }
+out=$("$work/examples/what_if_budget")
+echo "$out"
+# The source's Chart 6-10 instrument (gyro bias 0.1 deg/h): case 1 gyrocompass east cone 3505.84" (README).
+grep -Eq '^gyro bias 0\.1 deg/h .* east +3505\.84 ' <<< "$out" || fail "what_if_budget: the 0.1 deg/h line does not show 3505.84 arcsec east"
+# The bias term alone is bias / (Omega cos 45 deg): 0.1 / (15 x 0.70711) rad = 9.4281e-3 rad = 1944.68 arcsec.
+grep -Eq '^gyro bias 0\.1 deg/h .* bias alone +1944\.68 ' <<< "$out" || fail "what_if_budget: the closed form is not 1944.68 arcsec"
+[ "$(wc -l <<< "$out")" -eq 3 ] || fail "what_if_budget: expected three lines"
+
+# The installed program, run far from the source tree, finds its data beside itself.
+cd "$work"
+"$work/prefix/bin/isu" --version | grep -Eq '^isu [0-9]+\.[0-9]+\.[0-9]+$' || fail "isu --version"
+"$work/prefix/bin/isu" verify | tee "$work/verify.txt" | tail -1
+grep -q "from $work/prefix/share/isu/cases/published: .* 0 failed" "$work/verify.txt" || fail "installed isu verify did not use its own data"
+ISU_DATA_DIR="$work/prefix/share/isu" "$work/prefix/bin/isu" simulate --quiet --trials 20 --out "$work/sim.json"
+grep -q '"isu_version"' "$work/sim.json" || fail "simulate output has no isu_version"
+
+# A build tree copied elsewhere: its program and its share/isu.
+mkdir -p "$work/copied/cli"
+cp "$build/cli/isu" "$work/copied/cli/isu"
+cp -r "$build/share" "$work/copied/share"
+"$work/copied/cli/isu" verify --quiet > "$work/copied-verify.txt"
+grep -q "from $work/copied/share/isu/cases/published" "$work/copied-verify.txt" || fail "a copied build tree did not use its own data"
+"$work/copied/cli/isu" report --no-simulation --gnuplot none --quiet --dir "$work/copied-report"
+[ -s "$work/copied-report/index.html" ] || fail "a copied build tree did not write its report"
+ISU_DATA_DIR="$work/nowhere" "$work/copied/cli/isu" verify > "$work/bad-env.txt" 2>&1 && fail "ISU_DATA_DIR without cases/ was accepted"
+grep -q 'ISU_DATA_DIR.*has no cases/ folder' "$work/bad-env.txt" || fail "ISU_DATA_DIR without cases/: unclear message"
+echo "installed package: 1 passed, 0 failed"
