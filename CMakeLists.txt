@@ -12,6 +12,10 @@ option(ISU_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ISU_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ISU_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISU_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+option(ISU_PYTHON "Build the Python module (pybind11)" OFF)
+
+# The libraries are linked into the Python module and into other projects' shared libraries.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 if(ISU_SANITIZE OR ISU_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -38,6 +42,10 @@ include(GNUInstallDirs)
 add_library(isu_warnings INTERFACE)
 target_compile_options(isu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+if(ISU_BUILD_TESTS)
+  enable_testing()  # before the parts: python/ registers tests of its own
+endif()
+
 add_subdirectory(models)
 add_subdirectory(budget)
 add_subdirectory(caltime)
@@ -59,12 +67,14 @@ add_custom_target(isu_data ALL
 
 add_subdirectory(reports)
 add_subdirectory(cli)
+if(ISU_PYTHON)
+  add_subdirectory(python)
+endif()
 add_subdirectory(fuzz)
 
 include(cmake/install.cmake)
 
 if(ISU_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(ISU_BUILD_BENCHMARKS)

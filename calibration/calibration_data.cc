@@ -55,8 +55,9 @@ Eigen::VectorXd example_truth() {
   return v;
 }
 
-CalibrationReadings load_readings(const std::string& path) {
-  const nlohmann::json j = read_json_file(path, "--readings");
+CalibrationReadings load_readings(const std::string& path) { return parse_readings(read_json_file(path, "--readings"), path); }
+
+CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& path) {
   const JsonObject root(j, path);
   root.allow_only({"schema", "isu_version", "comment", "plan", "instrument", "noise", "noise_spectra", "quantization", "accel_string_bias", "positions",
                    "truth", "seed"});

@@ -43,6 +43,8 @@ nlohmann::json parameters_to_json(const Eigen::VectorXd& display_values, const c
 Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string& label);
 
 CalibrationReadings load_readings(const std::string& path);
+// The same from parsed JSON; `label` names the source in messages.
+CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& label);
 nlohmann::json readings_to_json(const CalibrationReadings& r);
 
 // The built-in example truth: every Chart 6-1 term non-zero (display units).

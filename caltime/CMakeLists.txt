@@ -4,6 +4,7 @@
 add_library(isu_caltime
   noise_integral.cc
   caltime.cc
+  caltime_json.cc
 )
 add_library(isu::caltime ALIAS isu_caltime)
 target_link_libraries(isu_caltime PUBLIC isu::models PRIVATE Ceres::ceres Boost::headers isu_warnings)

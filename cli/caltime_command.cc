@@ -7,6 +7,7 @@
 
 #include "budget/budget_json.h"
 #include "caltime/caltime.h"
+#include "caltime/caltime_json.h"
 #include "cli/args.h"
 #include "cli/output_file.h"
 #include "cli/commands.h"
@@ -40,23 +41,6 @@ std::vector<E> choices(const Args& args, const std::string& name, const std::str
     }
   }
   return out;
-}
-
-nlohmann::json errors_json(const std::vector<CoefficientErrors>& v, Sensor sensor) {
-  nlohmann::json j;
-  std::vector<double> a, b;
-  for (const auto& e : v) {
-    a.push_back(sensor == Sensor::kGyro ? e.beta1_deg_h : e.beta3);
-    b.push_back(sensor == Sensor::kGyro ? e.beta2 : e.beta4_g);
-  }
-  if (sensor == Sensor::kGyro) {
-    j["beta1"] = a;
-    j["beta2"] = b;
-  } else {
-    j["beta3"] = a;
-    j["beta4"] = b;
-  }
-  return j;
 }
 
 }  // namespace
@@ -105,24 +89,11 @@ int caltime_command(int argc, char** argv) {
         const std::vector<double> allan = allan_deviation_curve(c, spectra, s, a, b, dt_s);  // the same for every kernel
         for (KernelChoice k : kernels) {
           const CaltimeCurve curve = caltime_curve(c, spectra, s, a, b, k, dt_s);
-          nlohmann::json j = {{"sensor", sensor_name(s)}, {"axis", axis_name(a)}, {"bubble", bubble_name(b)},
-                              {"kernel", kernel_name(k)}, {"dt_s", dt_s}};
-          j["quantization"] = errors_json(curve.quantization, s);
-          j["noise"] = errors_json(curve.noise, s);
-          nlohmann::json contrib = nlohmann::json::array();
-          for (const auto& v : curve.contributions) contrib.push_back({{"source", v.source}, {"unit", v.unit}, {"variance", v.variance}});
-          j["noise"]["variance_contributions"] = contrib;
-          j["variance_contributions"] = contrib;
-          j["allan_deviation"] = {{"tau_s", dt_s}, {"value", allan}, {"unit", s == Sensor::kGyro ? "deg/h" : "g"}};
-          j["noise"]["units"] = s == Sensor::kGyro ? nlohmann::json{{"beta1", "deg/h"}, {"beta2", "1"}}
-                                                   : nlohmann::json{{"beta3", "1"}, {"beta4", "g"}};
-          if (!target_term.empty()) {
-            const TargetResult t = shortest_dt(c, spectra, s, a, b, k, target_term, target_value);
-            nlohmann::json tj = {{"term", t.term}, {"target", t.target}};
-            tj["dt_quantization_s"] = t.dt_quantization_s ? nlohmann::json(*t.dt_quantization_s) : nlohmann::json(nullptr);
-            tj["dt_noise_s"] = t.dt_noise_s ? nlohmann::json(*t.dt_noise_s) : nlohmann::json(nullptr);
-            tj["dt_s"] = t.dt_s ? nlohmann::json(*t.dt_s) : nlohmann::json(nullptr);
-            j["target"] = tj;
+          std::optional<TargetResult> target;
+          if (!target_term.empty()) target = shortest_dt(c, spectra, s, a, b, k, target_term, target_value);
+          curves.push_back(caltime_curve_to_json(curve, allan, target));
+          if (target) {
+            const TargetResult& t = *target;
             if (table && t.dt_s)
               std::printf("  target %s = %g: shortest dt %.2f min (quantization %.2f min, noise %.2f min) for %s %s\n",
                           t.term.c_str(), t.target, *t.dt_s / 60, *t.dt_quantization_s / 60, *t.dt_noise_s / 60,
@@ -131,7 +102,6 @@ int caltime_command(int argc, char** argv) {
               std::printf("  target %s = %g: not reached by the noise within 1e7 s for %s %s\n", t.term.c_str(), t.target,
                           sensor_name(s), axis_name(a));
           }
-          curves.push_back(j);
           if (table)
             for (std::size_t i = 0; i < dt_s.size(); ++i) {
               const auto& q = curve.quantization[i];
@@ -152,9 +122,7 @@ int caltime_command(int argc, char** argv) {
       const auto& r = p.result;
       nlohmann::json pj = {{"name", p.name}, {"sensor", sensor_name(p.sensor)}, {"axis", axis_name(p.axis)},
                            {"bubble", bubble_name(p.bubble)}, {"term", p.term}, {"target", p.target}, {"count", p.count}};
-      pj["dt_quantization_s"] = r.dt_quantization_s ? nlohmann::json(*r.dt_quantization_s) : nlohmann::json(nullptr);
-      pj["dt_noise_s"] = r.dt_noise_s ? nlohmann::json(*r.dt_noise_s) : nlohmann::json(nullptr);
-      pj["dt_s"] = r.dt_s ? nlohmann::json(*r.dt_s) : nlohmann::json(nullptr);
+      for (const char* k : {"dt_quantization_s", "dt_noise_s", "dt_s"}) pj[k] = target_to_json(r)[k];
       positions.push_back(pj);
       if (table) {
         if (r.dt_s)

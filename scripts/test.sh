@@ -4,7 +4,9 @@
 # report rendered in headless Chromium).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# The suite includes rendering the report page in headless Chromium (Debian's chromium).
-ISU_EXTRA_PACKAGES="chromium" ISU_CMAKE_ARGS="-DISU_BROWSER_TESTS=ON" ./scripts/setup.sh
+# The suite includes rendering the report page in headless Chromium (Debian's chromium) and the
+# Python module's tests (pybind11, Debian's Python 3 and NumPy).
+ISU_EXTRA_PACKAGES="chromium pybind11-dev python3-dev python3-numpy" \
+  ISU_CMAKE_ARGS="-DISU_BROWSER_TESTS=ON -DISU_PYTHON=ON" ./scripts/setup.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 ./build/cli/isu verify --quiet

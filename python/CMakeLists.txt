@@ -1,0 +1,22 @@
+# The Python module `import isu` (pybind11; Debian's pybind11-dev, python3-dev, python3-numpy).
+# Built into build/python/ with -DISU_PYTHON=ON (the test command turns it on), installed into
+# PREFIX/lib/python3/dist-packages. docs/python.md.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, whose NumPy python3-numpy provides
+endif()
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+pybind11_add_module(isu_python MODULE isu_module.cc)
+set_target_properties(isu_python PROPERTIES OUTPUT_NAME isu LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+target_link_libraries(isu_python PRIVATE isu::isu)
+install(TARGETS isu_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+
+if(ISU_BUILD_TESTS)
+  add_test(NAME python_unittest COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -v)
+  set_tests_properties(python_unittest PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISU_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISU_BINARY=$<TARGET_FILE:isu>")
+  add_test(NAME python_example_what_if COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/notebook_what_if.py --no-plot)
+  set_tests_properties(python_example_what_if PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+                       PASS_REGULAR_EXPRESSION "0\\.1 deg/h +3505\\.84")
+endif()

@@ -1,0 +1,174 @@
+"""The Python module as a notebook user drives it: budgets, what-if sweeps, calibration time,
+calibration and simulation, checked against the command line's JSON and against closed forms."""
+import json
+import math
+import os
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import isu
+
+SOURCE = os.environ.get("ISU_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY = os.environ.get("ISU_BINARY")
+ARCSEC = math.pi / 180 / 3600
+
+
+def cli_json(*args):
+    """Runs the isu program with --out into a temporary file and returns its JSON."""
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "out.json")
+        subprocess.run([BINARY, *args, "--quiet", "--out", out], check=True)
+        with open(out) as f:
+            return json.load(f)
+
+
+class Budget(unittest.TestCase):
+    def test_the_issue_example_returns_dicts_and_arrays(self):
+        b = isu.budget(spec="chart6-10", orientation="case2", latitude=45, method="gyrocompass")
+        self.assertEqual(b["schema"], "isu.budget/1")
+        self.assertEqual(b["isu_version"], isu.__version__)
+        (r,) = b["results"]
+        self.assertEqual((r["orientation"], r["method"]), ("case2", "gyrocompass"))
+        self.assertIsInstance(r["sensitivity"]["dT"], np.ndarray)
+        self.assertEqual(r["sensitivity"]["dT"].shape, (9, 6))
+        self.assertEqual(r["sensitivity"]["dTTt"].shape, (9, 6))
+        self.assertEqual(np.asarray(r["T"]).shape, (3, 3))
+        # README: case 2 gyrocompass, one-sigma east 3544.01 arcsec.
+        self.assertAlmostEqual(r["one_sigma"]["cone_angles_arcsec"]["east"], 3544.01, places=2)
+
+    @unittest.skipUnless(BINARY, "ISU_BINARY not set")
+    def test_agrees_with_the_command_line(self):
+        b = isu.budget(orientation=["case1", "case4"], method="all", dt_min=10, set=["gyro.bias=0.02deg/h"])
+        j = cli_json("budget", "--orientation", "case1,case4", "--method", "all", "--dt", "10", "--set", "gyro.bias=0.02deg/h")
+        self.assertEqual(len(b["results"]), len(j["results"]))
+        for p, c in zip(b["results"], j["results"]):
+            np.testing.assert_array_equal(p["sensitivity"]["dT"], np.array(c["sensitivity"]["dT"]))
+            self.assertEqual(p.keys(), c.keys())
+            for block in ("one_sigma", "worst_case", "quantization"):
+                if block in c:
+                    self.assertEqual(p[block]["total_rotation_arcsec"], c[block]["total_rotation_arcsec"])
+
+    def test_a_matrix_orientation(self):
+        T = np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], dtype=float)  # a right-handed rotation
+        r = isu.budget(orientation=T, method="level")["results"][0]
+        np.testing.assert_allclose(r["T"], T, atol=1e-15)
+
+    def test_what_if_sweep_grows_as_the_root_sum_of_squares(self):
+        # Gyrocompass azimuth, case 1: the east gyro's bias term is bias / (Omega cos(latitude)) and
+        # independent of the rest, so east^2 = rest^2 + (bias / (Omega cos 45))^2 for every bias.
+        omega_cos = 15.0 * math.cos(math.radians(45))  # deg/h
+        biases = [0.0, 0.01, 0.03, 0.1, 0.3, 1.0]
+        east = [isu.budget(orientation="case1", method="gyrocompass", set=[f"gyro.bias={s}deg/h"])["results"][0]
+                ["one_sigma"]["cone_angles_arcsec"]["east"] for s in biases]
+        rest = east[0]
+        for s, e in zip(biases, east):
+            term = (s / omega_cos) / ARCSEC  # rad: a rate over a rate
+            self.assertAlmostEqual(e, math.hypot(rest, term), delta=1e-6 * e)
+        self.assertTrue(all(a < b for a, b in zip(east, east[1:])))
+
+    def test_bad_input_raises_value_error_with_the_one_line_message(self):
+        cases = [
+            (dict(set=["gyro.bias=oops"]), "gyro.bias"),
+            (dict(orientation="case5"), "case5"),
+            (dict(method="gyr"), "gyr"),
+            (dict(latitude=90, method="gyrocompass"), "latitude"),
+            (dict(dt_min=-1), "dt_min"),
+            (dict(spec={"gyro": {"bogus": 1}}), "bogus"),
+            (dict(orientation=np.eye(2)), "3 x 3"),
+            (dict(earth_rate="15 m"), "earth_rate"),
+        ]
+        for kwargs, word in cases:
+            with self.subTest(**{k: str(v) for k, v in kwargs.items()}):
+                with self.assertRaises(ValueError) as e:
+                    isu.budget(**kwargs)
+                self.assertIn(word, str(e.exception))
+                self.assertNotIn("\n", str(e.exception))
+
+
+class Caltime(unittest.TestCase):
+    def test_curves_with_arrays(self):
+        c = isu.caltime(sensor="gyro", axis="vertical", dt_min=[5, 10, 20])
+        (curve,) = c["curves"]
+        self.assertEqual(curve["sensor"], "gyro")
+        np.testing.assert_allclose(curve["dt_s"], [300, 600, 1200])
+        q = curve["quantization"]["beta1"]
+        self.assertIsInstance(q, np.ndarray)
+        # Quantization (worst case) falls as 1/dt.
+        np.testing.assert_allclose(q[0] / q, [1, 2, 4], rtol=1e-12)
+
+    @unittest.skipUnless(BINARY, "ISU_BINARY not set")
+    def test_agrees_with_the_command_line(self):
+        c = isu.caltime(sensor="accelerometer", bubble="all", dt_min=[2, 30], target="beta4=5e-6g")
+        j = cli_json("caltime", "--sensor", "accelerometer", "--bubble", "all", "--dt", "2,30", "--target", "beta4=5e-6g")
+        self.assertEqual(len(c["curves"]), len(j["curves"]))
+        for p, q in zip(c["curves"], j["curves"]):
+            np.testing.assert_array_equal(p["noise"]["beta4"], q["noise"]["beta4"])
+            self.assertEqual(p["target"]["dt_s"], q["target"]["dt_s"])
+
+    def test_bad_input(self):
+        with self.assertRaises(ValueError) as e:
+            isu.caltime(sensor="gyroscope")
+        self.assertIn("sensor", str(e.exception))
+
+
+class Calibrate(unittest.TestCase):
+    def test_a_plan_in_estimates_and_covariance_out(self):
+        plan = os.path.join(SOURCE, "cases", "plans", "standard-24-with-rotations.json")
+        c = isu.calibrate(plan=plan, noise="source", seed=3)
+        n = len(c["parameters"])
+        self.assertEqual(c["covariance"].shape, (n, n))
+        np.testing.assert_allclose(np.sqrt(np.diag(c["covariance"])), c["one_sigma"], rtol=1e-9)
+        self.assertTrue(np.allclose(c["covariance"], c["covariance"].T))
+        # The readings were simulated from a known truth: the errors are of the size of the
+        # one-sigmas (nothing beyond five sigma over the 72 coefficients), and their scatter is
+        # neither far below nor far above one.
+        estimated = c["one_sigma"] > 0
+        z = ((c["estimate"] - c["truth"]) / np.where(estimated, c["one_sigma"], 1))[estimated]
+        self.assertGreater(z.size, 40)
+        self.assertLess(np.max(np.abs(z)), 5)
+        self.assertTrue(0.5 < np.sqrt(np.mean(z ** 2)) < 1.6, np.sqrt(np.mean(z ** 2)))
+
+    @unittest.skipUnless(BINARY, "ISU_BINARY not set")
+    def test_readings_file_agrees_with_the_command_line(self):
+        with tempfile.TemporaryDirectory() as d:
+            readings = os.path.join(d, "r.json")
+            plan = os.path.join(SOURCE, "cases", "plans", "small-bias-scale-misalignment.json")
+            subprocess.run([BINARY, "simulate-calibration", "--quiet", "--plan", plan, "--out", readings], check=True)
+            c = isu.calibrate(readings=readings)
+            j = cli_json("calibrate", "--readings", readings)
+            np.testing.assert_allclose(c["estimate"], [p["estimate"] for p in j["parameters"]], rtol=0, atol=0)
+            with open(readings) as f:
+                as_dict = isu.calibrate(readings=json.load(f))
+            np.testing.assert_array_equal(as_dict["estimate"], c["estimate"])
+
+    def test_bad_input(self):
+        with self.assertRaises(ValueError):
+            isu.calibrate()
+        with self.assertRaises(ValueError) as e:
+            isu.calibrate(plan={"positions": []})
+        self.assertNotIn("\n", str(e.exception))
+
+
+class Simulate(unittest.TestCase):
+    def test_a_preset_is_deterministic_for_any_thread_count(self):
+        a = isu.simulate(preset="table5-1", trials=40, seed=7, threads=1)
+        b = isu.simulate(preset="table5-1", trials=40, seed=7, threads=2)
+        self.assertEqual(a["schema"], "isu.simulate/1")
+        self.assertEqual(len(a["results"]), len(b["results"]))
+        for x, y in zip(a["results"], b["results"]):
+            np.testing.assert_array_equal(x["per_trial_arcsec"], y["per_trial_arcsec"])
+            self.assertEqual(x["per_trial_arcsec"].shape, (40,))
+            self.assertAlmostEqual(x["rms_arcsec"], float(np.sqrt(np.mean(x["per_trial_arcsec"] ** 2))), places=9)
+
+    def test_bad_input(self):
+        with self.assertRaises(ValueError):
+            isu.simulate(trials=0)
+        with self.assertRaises(ValueError):
+            isu.simulate(preset="table9-9")
+
+
+if __name__ == "__main__":
+    unittest.main()
