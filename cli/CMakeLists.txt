@@ -1,6 +1,7 @@
 # The isu program: the command-line front end over isu::budget.
 add_library(isu_cli STATIC
   args.cc
+  command_options.cc
   output_file.cc
   budget_request_args.cc
   budget_table.cc
@@ -11,7 +12,8 @@ add_library(isu_cli STATIC
   simulate_command.cc
   report_command.cc
 )
-target_link_libraries(isu_cli PUBLIC isu::isu isu::reports PRIVATE isu_warnings)
+find_package(CLI11 2.1 CONFIG REQUIRED)  # Debian's libcli11-dev; only args.cc includes it
+target_link_libraries(isu_cli PUBLIC isu::isu isu::reports PRIVATE CLI11::CLI11 isu_warnings)
 target_compile_definitions(isu_cli PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(isu main.cc)

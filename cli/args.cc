@@ -1,44 +1,93 @@
 #include "cli/args.h"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdlib>
+#include <CLI/CLI.hpp>
+
+#include <deque>
+#include <memory>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"
+#include "models/units.h"
 
 namespace isu {
+namespace {
 
-Args::Args(int argc, char** argv, int first, const std::vector<std::string>& valued, const std::vector<std::string>& flags) {
-  std::vector<std::string> all;
-  for (const auto& v : valued) all.push_back("--" + v);
-  for (const auto& f : flags) all.push_back("--" + f);
-  for (int i = first; i < argc; ++i) {
-    std::string a = argv[i];
-    std::string inline_value;
-    bool has_inline = false;
-    if (const auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
-      inline_value = a.substr(eq + 1);
-      a = a.substr(0, eq);
-      has_inline = true;
-    }
-    if (a.rfind("--", 0) != 0) throw InputError(a, "unexpected argument; options start with --");
-    const std::string name = a.substr(2);
-    if (std::find(valued.begin(), valued.end(), name) != valued.end()) {
-      if (!has_inline) {
-        if (i + 1 >= argc) throw InputError(a, "needs a value");
-        inline_value = argv[++i];
+constexpr const char* kExitStatus =
+    "exit status: 0 success, 1 verification failed, 2 bad input, 3 singular geometry, 4 internal error, "
+    "5 an output could not be written";
+
+// A CLI11 app for the command; its options write into `strings`, `lists` and `flags`.
+struct Parser {
+  CLI::App app;
+  std::map<std::string, std::string> strings;
+  std::map<std::string, std::vector<std::string>> lists;
+  std::deque<bool> flag_storage;
+  std::map<std::string, CLI::Option*> options;
+  std::map<std::string, bool*> flags;
+
+  explicit Parser(const CommandSpec& spec)
+      : app(spec.usage.empty() ? spec.summary : spec.summary + "\nusage: isu " + spec.name + " " + spec.usage, "isu " + spec.name) {
+    app.set_help_flag("--help,-h", "print this help (every option, its unit and its default) and exit");
+    app.allow_extras(true);  // unknown options are ours to report, with a suggestion
+    app.footer(kExitStatus);
+    for (const auto& o : spec.options) {
+      const std::string flag = "--" + o.name;
+      if (o.value.empty()) {
+        flag_storage.push_back(false);
+        bool* b = &flag_storage.back();
+        options[o.name] = app.add_flag(flag, *b, o.help);
+        flags[o.name] = b;
+      } else if (o.repeatable) {
+        options[o.name] = app.add_option(flag, lists[o.name], o.help)
+                              ->type_name(o.value)
+                              ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+                              ->allow_extra_args(false);
+      } else {
+        options[o.name] = app.add_option(flag, strings[o.name], o.help)->type_name(o.value)->multi_option_policy(
+            CLI::MultiOptionPolicy::TakeLast);
       }
-      values_[name].push_back(inline_value);
-    } else if (std::find(flags.begin(), flags.end(), name) != flags.end()) {
-      if (has_inline) throw InputError(a, "takes no value");
-      flags_[name] = true;
+    }
+  }
+};
+
+}  // namespace
+
+std::string command_help(const CommandSpec& spec) { return Parser(spec).app.help(); }
+
+Args::Args(int argc, char** argv, const CommandSpec& spec) {
+  Parser p(spec);
+  std::vector<std::string> words;
+  for (int i = argc - 1; i >= 2; --i) words.emplace_back(argv[i]);  // CLI11 takes them in reverse
+  try {
+    p.app.parse(words);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(p.app.help().c_str(), stdout);
+    throw HelpShown{};
+  } catch (const CLI::ParseError& e) {
+    // "--out: 1 required FILE|- missing" and the like: one line, naming the option.
+    throw InputError("", e.what());
+  }
+  const std::vector<std::string> extra = p.app.remaining();
+  if (!extra.empty()) {
+    const std::string& a = extra.front();
+    if (a.rfind("--", 0) != 0) throw InputError(excerpt(a), "unexpected argument; options start with --; see isu " + spec.name + " --help");
+    std::vector<std::string> all;
+    for (const auto& o : spec.options) all.push_back("--" + o.name);
+    std::string allowed;
+    for (const auto& o : all) allowed += (allowed.empty() ? "" : ", ") + o;
+    const std::string name = a.substr(0, a.find('='));
+    const std::string guess = did_you_mean(name, all);
+    throw InputError(excerpt(name), "unknown option" + (guess.empty() ? std::string() : " (did you mean " + guess + "?)") +
+                                        "; allowed: " + allowed);
+  }
+  for (const auto& [name, option] : p.options) {
+    if (option->count() == 0) continue;
+    if (auto f = p.flags.find(name); f != p.flags.end()) {
+      if (*f->second) flags_[name] = true;
+    } else if (auto l = p.lists.find(name); l != p.lists.end()) {
+      values_[name] = l->second;
     } else {
-      std::string allowed;
-      for (const auto& o : all) allowed += (allowed.empty() ? "" : ", ") + o;
-      const std::string guess = did_you_mean(a, all);
-      throw InputError(a, "unknown option" + (guess.empty() ? std::string() : " (did you mean " + guess + "?)") +
-                              "; allowed: " + allowed);
+      values_[name] = {p.strings.at(name)};
     }
   }
 }
@@ -55,16 +104,10 @@ std::vector<std::string> Args::values(const std::string& name) const {
 }
 
 double parse_number(const std::string& text, const std::string& option) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v))
-    throw InputError(option, "\"" + text + "\" is not a number");
-  return v;
+  if (const auto v = parse_decimal(text)) return *v;
+  throw InputError(option, "\"" + excerpt(text) + "\" is not a number; allowed: a finite decimal number such as 45, -1.5 or 2e-3 "
+                                                  "(no hexadecimal, no unit, no trailing text)");
 }
-
-}  // namespace isu
-
-namespace isu {
 
 std::vector<std::string> split_commas(const std::string& s) {
   std::vector<std::string> out;

@@ -1,16 +1,23 @@
 #pragma once
-// A small command-line reader: "--name value" and "--name=value", repeatable options,
-// flags; unknown options are an InputError naming the option and listing the allowed.
+// The command-line reader (CLI11 underneath): "--name value" and "--name=value", repeatable
+// options, flags, `--help`. Options come from the command's table (command_options.h). An unknown
+// option is an InputError naming it, suggesting the nearest and listing the allowed; `--help`
+// prints the command's options, with their units and defaults, and ends the command (HelpShown).
 #include <map>
 #include <string>
 #include <vector>
 
+#include "cli/command_options.h"
+
 namespace isu {
+
+// Thrown after `--help` has been printed; main returns 0.
+struct HelpShown {};
 
 class Args {
  public:
-  // `valued` lists options that take a value, `flags` those that do not.
-  Args(int argc, char** argv, int first, const std::vector<std::string>& valued, const std::vector<std::string>& flags);
+  // Reads argv[2..] for the command `spec` (argv[1] is its name).
+  Args(int argc, char** argv, const CommandSpec& spec);
 
   bool has(const std::string& name) const { return values_.count(name) > 0; }
   bool flag(const std::string& name) const { return flags_.count(name) > 0; }
@@ -25,6 +32,11 @@ class Args {
   std::map<std::string, bool> flags_;
 };
 
+// The help of one command, as `isu CMD --help` prints it.
+std::string command_help(const CommandSpec& spec);
+
+// A decimal number, the whole text ("45", "-1.5e3"; not "0x2d", "45deg", " 45", "inf"); throws
+// InputError naming `option` and the value.
 double parse_number(const std::string& text, const std::string& option);
 
 // "a,b,c" -> {"a", "b", "c"} (option values that list several choices).

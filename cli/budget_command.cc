@@ -9,7 +9,7 @@
 namespace isu {
 
 int budget_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, budget_valued_options(), {"quiet"});
+  const Args args(argc, argv, command_spec("budget"));
   if (args.has("out")) check_output_path(args.value("out"), "--out");
   const BudgetRequest req = budget_request_from_args(args);
   const auto results = run_budget(req);

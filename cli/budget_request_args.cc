@@ -5,12 +5,6 @@
 
 namespace isu {
 
-const std::vector<std::string>& budget_valued_options() {
-  static const std::vector<std::string> v = {"spec", "orientation", "latitude", "method", "dt", "set",
-                                             "out", "earth-rate", "gravity", "aids"};
-  return v;
-}
-
 BudgetRequest budget_request_from_args(const Args& args) {
   BudgetRequest req;
   req.spec = args.has("spec") ? load_instrument_spec(args.value("spec")) : default_instrument_spec();

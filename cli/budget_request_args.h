@@ -9,7 +9,6 @@
 
 namespace isu {
 
-const std::vector<std::string>& budget_valued_options();
 BudgetRequest budget_request_from_args(const Args& args);
 
 }  // namespace isu

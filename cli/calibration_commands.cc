@@ -18,7 +18,7 @@
 namespace isu {
 
 int simulate_calibration_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"plan", "truth", "seed", "noise", "quantization", "spec", "out"}, {"quiet"});
+  const Args args(argc, argv, command_spec("simulate-calibration"));
   if (!args.has("plan")) throw InputError("--plan", "missing: give the calibration plan (e.g. cases/plans/standard-24-with-rotations.json)");
   if (!args.has("out")) throw InputError("--out", "missing: give the readings file to write (- for standard output)");
   check_output_path(args.value("out"), "--out");
@@ -64,7 +64,7 @@ int simulate_calibration_command(int argc, char** argv) {
 }
 
 int calibrate_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"readings", "out", "spec-out"}, {"hold-unobservable", "robust", "reduced", "quiet"});
+  const Args args(argc, argv, command_spec("calibrate"));
   if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file");
   for (const char* output : {"out", "spec-out"})
     if (args.has(output)) check_output_path(args.value(output), std::string("--") + output);

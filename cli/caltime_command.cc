@@ -46,9 +46,7 @@ std::vector<E> choices(const Args& args, const std::string& name, const std::str
 }  // namespace
 
 int caltime_command(int argc, char** argv) {
-  const Args args(argc, argv, 2,
-                  {"spec", "spectra", "sensor", "axis", "bubble", "kernel", "dt", "target", "out", "latitude", "set", "plan"},
-                  {"quiet"});
+  const Args args(argc, argv, command_spec("caltime"));
   if (args.has("out")) check_output_path(args.value("out"), "--out");
   CaltimeConditions c;
   if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"));

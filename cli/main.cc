@@ -3,6 +3,8 @@
 #include <cstring>
 #include <iostream>
 
+#include "cli/args.h"
+#include "cli/command_options.h"
 #include "cli/commands.h"
 #include "cli/output_file.h"
 #include "models/input_error.h"
@@ -10,36 +12,18 @@
 
 namespace {
 
+// `isu --help`: every command with its summary, from the one table of commands and options.
 void print_help(std::ostream& os) {
-  os << "isu: alignment error budgets for strapdown inertial sensing units\n\n"
-        "usage:\n"
-        "  isu budget [--spec FILE] [--orientation case1|case2|case3|case4|all|FILE[,...]] [--latitude DEG]\n"
-        "             [--method level|gyrocompass|mirror|all[,...]] [--dt MINUTES] [--set KEY=VALUE]...\n"
-        "             [--earth-rate VALUE] [--gravity VALUE] [--aids latitude,g,omega,zenith|none]\n"
-        "             [--out FILE|-] [--quiet]\n"
-        "      With no options: the source's Chart 6-10 one-sigmas, all four orientation cases, level and\n"
-        "      gyrocompass alignment at latitude 45 deg; a table on the terminal. --out writes the JSON budget.\n"
-        "  isu caltime [--spec FILE] [--spectra FILE] [--sensor gyro|accelerometer|both] [--axis vertical|horizontal|both]\n"
-        "              [--bubble none|model1|model2|all] [--kernel exact|report|both] [--dt MINUTES,...]\n"
-        "              [--target TERM=VALUE] [--plan FILE] [--latitude DEG] [--set KEY=VALUE]... [--out FILE|-] [--quiet]\n"
-        "      Calibration-coefficient errors against data time (Charts 2-1..2-4): quantization and noise.\n"
-        "  isu simulate-calibration --plan FILE [--truth FILE] [--seed N] [--noise none|source|FILE] [--quantization on|off]\n"
-        "              [--spec FILE] --out FILE\n"
-        "      Readings of a multi-position calibration plan from a truth instrument.\n"
-        "  isu calibrate --readings FILE [--out FILE] [--spec-out FILE] [--hold-unobservable] [--robust] [--reduced] [--quiet]\n"
-        "      Calibration constants and their covariance (Ceres), and the instrument spec for isu budget.\n"
-        "  isu simulate [--config FILE | --preset NAME] [--trials N] [--threads N] [--seed N] [--shard i/n]\n"
-        "               [--out FILE|-] [--quiet] [--list-presets]\n"
-        "      Monte Carlo alignment simulation and the estimators of Section 5 (default preset table5-1).\n"
-        "  isu simulate --merge FILE... --out FILE\n"
-        "      Merges the shards of one run into the single run.\n"
-        "  isu report [the options of isu budget] [--dir DIR] [--trials N] [--no-simulation] [--spectra FILE]\n"
-        "             [--gnuplot PROGRAM|none] [--quiet]\n"
-        "      Charts (gnuplot: SVG and PNG) and one HTML page in DIR (default report/): budgets, calibration time,\n"
-        "      alignment time, contributors, the simulation and the verification table.\n"
-        "  isu verify [--published DIR] [--quiet]\n"
-        "      Recomputes every published number in DIR (default cases/published) and compares.\n"
-        "  isu help | --help | --version\n\n"
+  os << "isu " << isu::isu_version() << ": alignment error budgets for strapdown inertial sensing units\n\n"
+        "usage: isu COMMAND [OPTIONS]     (isu COMMAND --help lists the command's options, units and defaults)\n\n"
+        "commands:\n";
+  for (const auto& c : isu::command_specs()) {
+    const auto stop = c.summary.find(". ");
+    const std::string first_sentence = stop == std::string::npos ? c.summary : c.summary.substr(0, stop + 1);
+    os << "  " << c.name << std::string(c.name.size() < 22 ? 22 - c.name.size() : 1, ' ') << first_sentence << "\n";
+  }
+  os << "  help [COMMAND]        this help, or a command's\n"
+        "  --version             isu's version\n\n"
         "exit status: 0 success, 1 verification failed, 2 bad input, 3 singular geometry, 4 internal error,\n"
         "             5 an output could not be written\n";
 }
@@ -64,7 +48,15 @@ int main(int argc, char** argv) {
   const std::string command = help ? "help" : argv[1];
   try {
     int status = 2;
-    if (help) {
+    if (help && argc > 2 && !std::strcmp(argv[1], "help")) {
+      // isu help COMMAND
+      try {
+        std::cout << isu::command_help(isu::command_spec(argv[2]));
+      } catch (const std::out_of_range&) {
+        throw isu::InputError("help", "unknown command \"" + isu::excerpt(argv[2]) + "\"; allowed: budget, caltime, simulate-calibration, calibrate, simulate, report, verify");
+      }
+      status = 0;
+    } else if (help) {
       print_help(std::cout);
       status = argc < 2 ? 2 : 0;
     } else if (command == "--version" || command == "version") {
@@ -76,6 +68,14 @@ int main(int argc, char** argv) {
     // Whatever the command printed must have reached standard output (not a full disk, not a closed pipe).
     isu::flush_standard_output();
     return status;
+  } catch (const isu::HelpShown&) {
+    try {
+      isu::flush_standard_output();
+    } catch (const isu::OutputError& e) {
+      std::cerr << "isu " << command << ": " << e.what() << "\n";
+      return 5;
+    }
+    return 0;
   } catch (const isu::OutputError& e) {
     std::cerr << "isu " << command << ": " << e.what() << "\n";
     return 5;

@@ -37,9 +37,7 @@ bool program_exists(const std::string& program) {
 }  // namespace
 
 int report_command(int argc, char** argv) {
-  std::vector<std::string> valued = budget_valued_options();
-  for (const char* o : {"dir", "trials", "spectra", "gnuplot"}) valued.push_back(o);
-  const Args args(argc, argv, 2, valued, {"quiet", "no-simulation"});
+  const Args args(argc, argv, command_spec("report"));
   const BudgetRequest request = budget_request_from_args(args);
   const fs::path dir = args.value_or("dir", "report");
   check_output_directory(dir.string(), "--dir");

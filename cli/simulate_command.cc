@@ -57,6 +57,10 @@ int merge_command(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--merge") continue;
+    if (a == "--help" || a == "-h") {
+      std::fputs(command_help(command_spec("simulate")).c_str(), stdout);
+      throw HelpShown{};
+    }
     if (a == "--out") {
       if (i + 1 >= argc) throw InputError("--out", "needs a value (a file name, or - for standard output)");
       out = argv[++i];
@@ -88,7 +92,7 @@ int merge_command(int argc, char** argv) {
 int simulate_command(int argc, char** argv) {
   for (int i = 2; i < argc; ++i)
     if (!std::strcmp(argv[i], "--merge") || !std::strncmp(argv[i], "--merge=", 8)) return merge_command(argc, argv);
-  const Args args(argc, argv, 2, {"config", "preset", "trials", "threads", "seed", "shard", "out"}, {"quiet", "list-presets"});
+  const Args args(argc, argv, command_spec("simulate"));
   if (args.flag("list-presets")) {
     for (const auto& n : preset_names()) std::cout << n << "\n";
     return 0;

@@ -13,7 +13,7 @@
 
 namespace isu {
 int verify_command(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"published"}, {"quiet"});
+  const Args args(argc, argv, command_spec("verify"));
   const std::string dir = args.value_or("published", cases_dir("published"));
   // The simulation presets sit beside the published records (cases/simulate).
   SimulationVerifier simulation((std::filesystem::path(dir).parent_path() / "simulate").string());

@@ -237,18 +237,55 @@ std::string describe_dimension(Dimension d) {
   return os.str();
 }
 
+std::size_t decimal_prefix_length(std::string_view t) {
+  auto digits = [&](std::size_t i) {
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9') ++i;
+    return i;
+  };
+  std::size_t i = 0;
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  const std::size_t int_begin = i;
+  i = digits(i);
+  bool any = i > int_begin;
+  if (i < t.size() && t[i] == '.') {
+    const std::size_t frac_begin = i + 1;
+    const std::size_t frac_end = digits(frac_begin);
+    if (!any && frac_end == frac_begin) return 0;  // "." or "-." alone
+    any = true;
+    i = frac_end;
+  }
+  if (!any) return 0;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    std::size_t j = i + 1;
+    if (j < t.size() && (t[j] == '+' || t[j] == '-')) ++j;
+    const std::size_t exp_end = digits(j);
+    if (exp_end > j) i = exp_end;  // "1e" alone keeps the e for the unit ("1 e"? no unit is "e")
+  }
+  return i;
+}
+
+std::optional<double> parse_decimal(std::string_view text) {
+  const std::size_t n = decimal_prefix_length(text);
+  if (n == 0 || n != text.size()) return std::nullopt;
+  const std::string s(text);
+  const double v = std::strtod(s.c_str(), nullptr);
+  if (!std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
 ParsedQuantity parse_quantity_text(std::string_view text, const std::string& field) {
   std::string s(text);
   // trim
   const auto first = s.find_first_not_of(" \t");
   if (first == std::string::npos) throw InputError(field, "empty value; expected a number with its unit");
   s = s.substr(first, s.find_last_not_of(" \t") - first + 1);
-  const char* begin = s.c_str();
-  char* end = nullptr;
-  const double number = std::strtod(begin, &end);
-  if (end == begin) throw InputError(field, "\"" + excerpt(s) + "\" does not start with a number");
+  const std::size_t n = decimal_prefix_length(s);
+  if (n == 0) throw InputError(field, "\"" + excerpt(s) + "\" does not start with a finite decimal number");
+  if (n < s.size() && (s[n] == 'x' || s[n] == 'X') && s.find_first_of("0123456789") == n - 1)
+    throw InputError(field, "\"" + excerpt(s) + "\" is hexadecimal; allowed: decimal numbers such as 16 or 1.6e1, with a unit");
+  const double number = std::strtod(s.substr(0, n).c_str(), nullptr);
   if (!std::isfinite(number)) throw InputError(field, "\"" + excerpt(s) + "\" is not a finite number");
-  std::string rest(end);
+  std::string rest = s.substr(n);
   const auto r0 = rest.find_first_not_of(" \t");
   rest = r0 == std::string::npos ? std::string() : rest.substr(r0);
   ParsedQuantity q;

@@ -4,6 +4,7 @@
 // Each is converted to SI (rad, s, m, pulse) exactly once, here, at parse time.
 // Angles are kept as a dimension of their own so that "deg/h" and "1/h" differ.
 #include <string>
+#include <optional>
 #include <string_view>
 
 namespace isu {
@@ -55,6 +56,14 @@ struct ParsedQuantity {
   Dimension dimension;
   bool unit_given = false;
 };
+
+// The length of the decimal number at the start of `text`: [+-] digits [. digits] [e [+-] digits]
+// (or [+-] . digits ...); 0 when there is none. Hexadecimal ("0x10"), "inf" and "nan" are not
+// decimal numbers.
+std::size_t decimal_prefix_length(std::string_view text);
+
+// The whole of `text` as a finite decimal number, or nothing.
+std::optional<double> parse_decimal(std::string_view text);
 
 // Parses "<number> [unit expression]". Throws InputError(field, ...) on a
 // malformed number or an unknown unit.

@@ -8,7 +8,7 @@ find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
-pybind11_add_module(isu_python MODULE isu_module.cc)
+pybind11_add_module(isu_python MODULE NO_EXTRAS isu_module.cc)  # no LTO: GCC 12 warns falsely under it
 set_target_properties(isu_python PROPERTIES OUTPUT_NAME isu LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(isu_python PRIVATE isu::isu)
 install(TARGETS isu_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -72,6 +73,70 @@ TEST(Cli, VersionIsPrintedAndInEveryJsonOutput) {
   EXPECT_EQ(run("budget --quiet --spec " + spec).status, 0);
   EXPECT_EQ(run("simulate --merge " + s + " --quiet --out " + temp("v_merged.json")).status, 0);
   EXPECT_EQ(nlohmann::json::parse(read(temp("v_merged.json"))).value("isu_version", ""), version);
+}
+
+// The option names every script relies on (a contract: add freely, rename none).
+const std::map<std::string, std::vector<std::string>> kContractOptions = {
+    {"budget", {"spec", "orientation", "latitude", "method", "dt", "set", "earth-rate", "gravity", "aids", "out", "quiet"}},
+    {"caltime", {"spec", "spectra", "sensor", "axis", "bubble", "kernel", "dt", "target", "plan", "latitude", "set", "out", "quiet"}},
+    {"simulate-calibration", {"plan", "truth", "seed", "noise", "quantization", "spec", "out", "quiet"}},
+    {"calibrate", {"readings", "out", "spec-out", "hold-unobservable", "robust", "reduced", "quiet"}},
+    {"simulate", {"config", "preset", "trials", "threads", "seed", "shard", "out", "merge", "quiet", "list-presets"}},
+    {"report", {"spec", "orientation", "latitude", "method", "dt", "set", "earth-rate", "gravity", "aids", "dir", "trials",
+                "spectra", "gnuplot", "no-simulation", "quiet"}},
+    {"verify", {"published", "quiet"}},
+};
+
+TEST(Cli, EveryCommandHasHelpListingEveryOptionWithItsDefault) {
+  const CommandRun top = run("--help");
+  ASSERT_EQ(top.status, 0) << top.out;
+  for (const auto& [command, options] : kContractOptions) {
+    EXPECT_NE(top.out.find("  " + command + " "), std::string::npos) << command;
+    for (const std::string& how : {command + " --help", command + " -h", "help " + command}) {
+      const CommandRun r = run(how);
+      EXPECT_EQ(r.status, 0) << how << "\n" << r.out;
+      for (const auto& o : options) EXPECT_NE(r.out.find("--" + o + " "), std::string::npos) << how << ": --" << o << "\n" << r.out;
+      EXPECT_NE(r.out.find("exit status"), std::string::npos) << how;
+    }
+  }
+  // Units and defaults are in the help, not only the names.
+  const CommandRun b = run("budget --help");
+  for (const char* s : {"--latitude DEG", "degrees", "default: 45", "--dt MINUTES", "--earth-rate VALUE", "default: 15 deg/h"})
+    EXPECT_NE(b.out.find(s), std::string::npos) << s;
+  EXPECT_EQ(run("help no-such-command").status, 2);
+  EXPECT_EQ(run("simulate --merge --help").status, 0);
+}
+
+TEST(Cli, MisspeltOptionsSuggestTheNearestAndUnknownOnesListTheAllowed) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"budget --latitud 3", "--latitude"},       {"caltime --sensr gyro", "--sensor"},
+      {"calibrate --readngs r.json", "--readings"}, {"simulate --trails 5", "--trials"},
+      {"report --no-simulaton", "--no-simulation"}, {"verify --publishd x", "--published"},
+      {"simulate-calibration --pla p.json", "--plan"}};
+  for (const auto& [args, guess] : cases) {
+    const CommandRun r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find("unknown option (did you mean " + guess + "?)"), std::string::npos) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find("allowed: "), std::string::npos) << args;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+  EXPECT_EQ(run("budget stray").status, 2);
+  EXPECT_NE(run("budget --out").out.find("--out"), std::string::npos);
+}
+
+TEST(Cli, NumbersAreStrictDecimals) {
+  for (const std::string& args : {"budget --latitude 0x2d", "budget --latitude 45deg", "budget --latitude ' 45'", "budget --latitude inf",
+                                  "simulate --trials 0x10", "simulate --seed 1e", "budget --dt 1,5", "caltime --dt 10min",
+                                  "budget --set gyro.bias=0x10deg/h", "budget --set 'gyro.bias=0X1p3 deg/h'"}) {
+    const CommandRun r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+  EXPECT_NE(run("budget --latitude 0x2d").out.find("not a number"), std::string::npos);
+  EXPECT_NE(run("budget --set gyro.bias=0x10deg/h").out.find("hexadecimal"), std::string::npos);
+  for (const std::string& args : {"budget --quiet --latitude -45.5", "budget --quiet --latitude=4.5e1", "budget --quiet --latitude +45",
+                                  "budget --quiet --set gyro.bias=.1deg/h --set gyro.bias=1e-1deg/h"})
+    EXPECT_EQ(run(args).status, 0) << args;
 }
 
 TEST(Cli, WhatIfSpecAndSetChangeTheBudget) {

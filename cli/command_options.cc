@@ -1,0 +1,121 @@
+#include "cli/command_options.h"
+
+#include <stdexcept>
+
+namespace isu {
+namespace {
+
+// The options of `isu budget`, shared by `isu report` (the same spec and options).
+std::vector<OptionSpec> budget_options() {
+  return {
+      {"spec", "FILE", "instrument spec (isu.instrument/1, docs/instrument-spec.md); default: the source's Chart 6-10 one-sigmas"},
+      {"orientation", "NAME|FILE", "case1, case2, case3, case4, all, or an orientation file; comma-separated or repeated; default: all", true},
+      {"latitude", "DEG", "geodetic latitude in degrees, -90 to 90; default: 45"},
+      {"method", "METHOD", "level, gyrocompass, mirror or all; comma-separated; default: level,gyrocompass"},
+      {"dt", "MINUTES", "data time in minutes (above 0, at most 1e6): adds the worst-case readout quantization; default: none"},
+      {"set", "KEY=VALUE", "override a spec term with its unit, e.g. gyro.bias=0.01deg/h (repeatable)", true},
+      {"earth-rate", "VALUE", "earth rate with its unit, 0.001 to 10000 deg/h; default: 15 deg/h (the source's)"},
+      {"gravity", "VALUE", "gravity with its unit, 0.01 g to 10 g; default: 1 g = 9.80665 m/s^2"},
+      {"aids", "LIST", "known quantities: latitude, g, omega, zenith (comma-separated) or none; default: none"},
+  };
+}
+
+const OptionSpec kQuiet{"quiet", "", "print nothing but errors"};
+
+std::vector<CommandSpec> make_specs() {
+  std::vector<CommandSpec> v;
+
+  CommandSpec budget{"budget", "",
+                     "Alignment error budget: exact sensitivities, one-sigma and worst case of level, gyrocompass and mirror "
+                     "alignment for each orientation. With no options: the source's Chart 6-10 one-sigmas, all four "
+                     "orientation cases, level and gyrocompass alignment at latitude 45 deg, as a table.",
+                     budget_options()};
+  budget.options.push_back({"out", "FILE|-", "write the JSON budget (isu.budget/1) to FILE, or - for standard output; default: none"});
+  budget.options.push_back(kQuiet);
+  v.push_back(budget);
+
+  v.push_back({"caltime", "",
+               "Calibration-coefficient errors beta1..beta4 against data time (Charts 2-1..2-4): readout quantization "
+               "(worst case) and instrument and laboratory noise (one-sigma).",
+               {{"spec", "FILE", "instrument spec; default: the source's Chart 6-10"},
+                {"spectra", "FILE", "spectra file (isu.spectra/1); default: the source's Appendix A Tables A-1..A-3"},
+                {"sensor", "KIND", "gyro, accelerometer or both; default: both"},
+                {"axis", "AXIS", "vertical, horizontal or both; default: both"},
+                {"bubble", "MODEL", "bubble-level compensation: none, model1, model2 or all; default: none"},
+                {"kernel", "KERNEL", "exact, report or both; default: exact"},
+                {"dt", "MINUTES,...", "data times in minutes (above 0, at most 1e6); default: 2,5,10,15,20,30,40,50"},
+                {"target", "TERM=VALUE", "the shortest data time meeting a target, e.g. beta4=5e-6g or beta1=0.01deg/h"},
+                {"plan", "FILE", "caltime plan (isu.caltime-plan/1): the total data time of its positions"},
+                {"latitude", "DEG", "geodetic latitude in degrees; default: 45"},
+                {"set", "KEY=VALUE", "override a spec term with its unit (repeatable)", true},
+                {"out", "FILE|-", "write the curves (isu.caltime/1) to FILE, or - for standard output"},
+                kQuiet}});
+
+  v.push_back({"simulate-calibration", "",
+               "Readings (isu.readings/1) of a multi-position calibration plan, from a truth instrument.",
+               {{"plan", "FILE", "calibration plan (isu.plan/1); required"},
+                {"truth", "FILE", "the truth coefficients; default: isu's example truth"},
+                {"seed", "N", "random seed, a whole number >= 0; default: 1"},
+                {"noise", "MODEL", "none, source (Appendix A) or a spectra file; default: none"},
+                {"quantization", "on|off", "readout quantization; default: on"},
+                {"spec", "FILE", "instrument spec (pulse weights, mounting); default: the source's Chart 6-10"},
+                {"out", "FILE|-", "the readings file to write, or - for standard output; required"},
+                kQuiet}});
+
+  v.push_back({"calibrate", "",
+               "Calibration constants and their covariance from multi-position readings (Ceres), and the instrument spec "
+               "for isu budget.",
+               {{"readings", "FILE", "readings (isu.readings/1); required"},
+                {"out", "FILE|-", "write the calibration (isu.calibration/1); default: none"},
+                {"spec-out", "FILE|-", "write the calibrated instrument spec (isu.instrument/1) for isu budget --spec"},
+                {"hold-unobservable", "", "hold the coefficients the plan cannot observe at their nominal values"},
+                {"robust", "", "Huber loss (scale 3) on the whitened residuals"},
+                {"reduced", "", "add the source's reduced-equation estimates (Section 2.1.1) for comparison"},
+                kQuiet}});
+
+  v.push_back({"simulate", "[OPTIONS] | --merge FILE... --out FILE",
+               "Monte Carlo alignment simulation and the estimators of Section 5 (default preset table5-1). "
+               "--merge FILE... --out FILE merges the shards of one run into the single run.",
+               {{"config", "FILE", "simulation config (isu.simulate-config/1)"},
+                {"preset", "NAME", "a preset of cases/simulate (--list-presets); default: table5-1"},
+                {"trials", "N", "trials, 1 to 100000000; default: the preset's"},
+                {"threads", "N", "threads, 1 to 1024; default: all cores (results do not depend on it)"},
+                {"seed", "N", "random seed, 0 to 9e15; default: the preset's"},
+                {"shard", "i/n", "run the i-th of n blocks of trials (merge them with --merge)"},
+                {"out", "FILE|-", "write the results (isu.simulate/1) to FILE, or - for standard output"},
+                {"merge", "", "merge shards: isu simulate --merge FILE... --out FILE"},
+                kQuiet,
+                {"list-presets", "", "list the presets and exit"}}});
+
+  CommandSpec report{"report", "",
+                     "Charts (gnuplot: SVG and PNG) and one HTML page: budgets, calibration time, alignment time, "
+                     "contributors, the simulation and the verification table.",
+                     budget_options()};
+  report.options.push_back({"dir", "DIR", "the report's folder; default: report"});
+  report.options.push_back({"trials", "N", "simulation trials per chart, 1 to 100000; default: 100"});
+  report.options.push_back({"spectra", "FILE", "spectra file for the calibration-time charts; default: the source's Appendix A"});
+  report.options.push_back({"gnuplot", "PROGRAM|none", "the gnuplot program, or none to write data and scripts only; default: gnuplot"});
+  report.options.push_back({"no-simulation", "", "leave out the simulation charts"});
+  report.options.push_back(kQuiet);
+  v.push_back(report);
+
+  v.push_back({"verify", "",
+               "Recomputes every published number of the source and compares (exit 1 when one fails).",
+               {{"published", "DIR", "the folder of published records; default: the installed cases/published"}, kQuiet}});
+  return v;
+}
+
+}  // namespace
+
+const std::vector<CommandSpec>& command_specs() {
+  static const std::vector<CommandSpec> specs = make_specs();
+  return specs;
+}
+
+const CommandSpec& command_spec(const std::string& name) {
+  for (const auto& s : command_specs())
+    if (s.name == name) return s;
+  throw std::out_of_range("no command " + name);
+}
+
+}  // namespace isu
