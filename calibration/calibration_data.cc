@@ -55,7 +55,7 @@ Eigen::VectorXd example_truth() {
   return v;
 }
 
-CalibrationReadings load_readings(const std::string& path) { return parse_readings(read_json_file(path, "--readings"), path); }
+CalibrationReadings load_readings(const std::string& path, const std::string& field) { return parse_readings(read_json_file(path, field), path); }
 
 CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& path) {
   const JsonObject root(j, path);

@@ -42,7 +42,7 @@ struct CalibrationReadings {
 nlohmann::json parameters_to_json(const Eigen::VectorXd& display_values, const char* value_key = "value");
 Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string& label);
 
-CalibrationReadings load_readings(const std::string& path);
+CalibrationReadings load_readings(const std::string& path, const std::string& field = "readings");
 // The same from parsed JSON; `label` names the source in messages.
 CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& label);
 nlohmann::json readings_to_json(const CalibrationReadings& r);

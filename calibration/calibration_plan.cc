@@ -110,8 +110,8 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
   return plan;
 }
 
-CalibrationPlan load_calibration_plan(const std::string& path) {
-  return parse_calibration_plan(read_json_file(path, "--plan"), path);
+CalibrationPlan load_calibration_plan(const std::string& path, const std::string& field) {
+  return parse_calibration_plan(read_json_file(path, field), path);
 }
 
 }  // namespace isu

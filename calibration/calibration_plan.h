@@ -35,6 +35,6 @@ struct CalibrationPlan {
 };
 
 CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::string& label);
-CalibrationPlan load_calibration_plan(const std::string& path);
+CalibrationPlan load_calibration_plan(const std::string& path, const std::string& field = "plan");
 
 }  // namespace isu

@@ -7,7 +7,6 @@
 
 #include <Eigen/SVD>
 #include <ceres/ceres.h>
-#include <glog/logging.h>
 
 #include "calibration/calibration_model.h"
 #include "calibration/calibration_simulation.h"
@@ -149,8 +148,21 @@ std::vector<int> unobservable(const Eigen::MatrixXd& J, const std::vector<bool>&
 
 }  // namespace
 
+bool SolveOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& field, const std::string& value, const char* allowed) {
+    if (why) *why = "SolveOptions." + field + ": " + value + " is not allowed; allowed: " + allowed;
+    return false;
+  };
+  if (max_iterations < 1 || max_iterations > 10000) return fail("max_iterations", std::to_string(max_iterations), "1 to 10000");
+  for (const auto& [name, v] : {std::pair<const char*, double>{"function_tolerance", function_tolerance},
+                                {"gradient_tolerance", gradient_tolerance}, {"parameter_tolerance", parameter_tolerance}})
+    if (!(v > 0.0 && v < 1.0)) return fail(name, std::to_string(v), "above 0 and below 1");
+  if (threads < 1 || threads > 1024) return fail("threads", std::to_string(threads), "1 to 1024");
+  return true;
+}
+
 CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& opt) {
-  FLAGS_minloglevel = 3;  // isu reports failures itself, in one message
+  if (std::string why; !opt.IsValid(&why)) throw InputError("", why);
   const auto& plan = rd.plan;
   std::vector<PositionEnvironment> envs;
   std::vector<double> dts;
@@ -198,7 +210,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
       throw GeometryError("the plan \"" + plan.name + "\" does not observe " + std::to_string(bad.size()) +
                           " coefficient(s): " + names +
                           "; add positions that excite them, list only the groups it can estimate in the plan's \"estimate\", "
-                          "or pass --hold-unobservable to hold them at their nominal values");
+                          "or set SolveOptions.hold_unobservable to hold them at their nominal values");
     }
     for (int i : bad) {
       res.held[std::size_t(i)] = true;
@@ -208,16 +220,25 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
 
   // P is the problem of the last (observable) attempt.
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = 100;
-  so.function_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.num_threads = 1;
+  so.linear_solver_type =
+      opt.linear_solver == SolveOptions::LinearSolver::kDenseQr ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = opt.max_iterations;
+  so.function_tolerance = opt.function_tolerance;
+  so.gradient_tolerance = opt.gradient_tolerance;
+  so.parameter_tolerance = opt.parameter_tolerance;
+  so.num_threads = opt.threads;
+  so.logging_type = ceres::SILENT;  // isu reports how the solve ended itself
   ceres::Solver::Summary summary;
   ceres::Solve(so, P.problem.get(), &summary);
   res.solver_report = summary.BriefReport();
   res.iterations = int(summary.iterations.size());
+  if (summary.termination_type != ceres::CONVERGENCE)
+    throw NotConvergedError("the calibration solve of the plan \"" + plan.name + "\" did not converge (" +
+                            (summary.termination_type == ceres::NO_CONVERGENCE ? "no convergence" : "failure") + " after " +
+                            std::to_string(res.iterations) + " iterations: " + excerpt(summary.message) +
+                            "); raise SolveOptions.max_iterations (now " + std::to_string(opt.max_iterations) +
+                            ") or relax its tolerances, or check the readings against their plan");
+  res.termination = "convergence";
   res.estimate = x.cwiseProduct(scale);
 
   // Covariance of the free coefficients (ambient: held ones come out zero).
@@ -329,6 +350,8 @@ nlohmann::json calibration_to_json(const CalibrationReadings& rd, const Calibrat
   j["chi2"] = res.chi2;
   j["residual_count"] = res.residual_count;
   j["solver"] = res.solver_report;
+  j["solver_termination"] = res.termination;
+  j["solver_iterations"] = res.iterations;
   j["spec"] = calibrated_spec_json(rd, res);
   return j;
 }

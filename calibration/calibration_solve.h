@@ -12,13 +12,34 @@
 #include <nlohmann/json.hpp>
 
 #include "calibration/calibration_data.h"
+#include "models/input_error.h"
 
 namespace isu {
 
+// How the solve runs. calibrate() checks IsValid first and refuses invalid options (InputError
+// naming the field).
 struct SolveOptions {
   bool hold_unobservable = false;
   bool robust = false;         // Huber loss on whitened residuals (scale 3)
   bool quantization = true;    // the readings are quantized (sets the whitening)
+
+  // Levenberg-Marquardt (Ceres). A solve that ends without converging within these is an error
+  // (NotConvergedError), never a covariance and a calibrated spec.
+  enum class LinearSolver { kDenseQr, kDenseNormalCholesky };
+  LinearSolver linear_solver = LinearSolver::kDenseQr;
+  int max_iterations = 100;            // 1 to 10000
+  double function_tolerance = 1e-14;   // relative decrease of the cost; (0, 1)
+  double gradient_tolerance = 1e-16;   // (0, 1)
+  double parameter_tolerance = 1e-14;  // relative step; (0, 1)
+  int threads = 1;                     // 1 to 1024
+
+  bool IsValid(std::string* why) const;
+};
+
+// The solve ran out of iterations or failed: exit status 3, with what to change.
+class NotConvergedError : public GeometryError {
+ public:
+  using GeometryError::GeometryError;
 };
 
 struct ResidualEntry {
@@ -37,6 +58,7 @@ struct CalibrationResult {
   double chi2 = 0.0;
   int residual_count = 0;
   int iterations = 0;
+  std::string termination;  // "convergence" (anything else is thrown as NotConvergedError)
   std::string solver_report;
 };
 

@@ -121,7 +121,7 @@ CaltimeSpectra source_spectra() {
   return {source_gyro_noise(), source_angular_displacement(), source_environment_acceleration(), false, 20.0, 1000.0};
 }
 
-CaltimeSpectra load_spectra(const std::string& path) { return parse_spectra(read_json_file(path, "--spectra"), path); }
+CaltimeSpectra load_spectra(const std::string& path, const std::string& field) { return parse_spectra(read_json_file(path, field), path); }
 
 CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& path) {
   const JsonObject root(j, path);
@@ -227,7 +227,7 @@ double term_value(const CoefficientErrors& e, const std::string& term) {
   if (term == "beta2") return e.beta2;
   if (term == "beta3") return e.beta3;
   if (term == "beta4") return e.beta4_g;
-  throw InputError("--target", "unknown term \"" + term + "\"; allowed: beta1 (deg/h), beta2, beta3, beta4 (g)");
+  throw InputError("target", "unknown term \"" + excerpt(term) + "\"; allowed: beta1 (deg/h), beta2, beta3, beta4 (g)");
 }
 
 std::pair<std::string, double> parse_target(const std::string& t, const std::string& field) {
@@ -243,8 +243,8 @@ std::pair<std::string, double> parse_target(const std::string& t, const std::str
   return {term, value};
 }
 
-CaltimePlan load_caltime_plan(const std::string& path) {
-  const nlohmann::json j = read_json_file(path, "--plan");
+CaltimePlan load_caltime_plan(const std::string& path, const std::string& field) {
+  const nlohmann::json j = read_json_file(path, field);
   const JsonObject root(j, path);
   root.allow_only({"schema", "name", "comment", "positions"});
   if (root.has("schema") && root.get_string("schema") != "isu.caltime-plan/1")
@@ -316,7 +316,7 @@ TargetResult shortest_dt(const CaltimeConditions& c, const CaltimeSpectra& s, Se
                          BubbleModel bubble, KernelChoice kernel, const std::string& term, double target) {
   TargetResult r{term, target, {}, {}, {}};
   term_value(CoefficientErrors{}, term);  // validates the name
-  if (!(target > 0.0)) throw InputError("--target", "the target must be positive");
+  if (!(target > 0.0)) throw InputError("target", std::to_string(target) + " is not allowed; allowed: a target above 0");
   const bool gyro_term = term == "beta1" || term == "beta2";
   if (gyro_term != (sensor == Sensor::kGyro)) return r;  // the term belongs to the other sensor
   // Quantization: beta = k / dt exactly.

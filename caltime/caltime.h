@@ -44,7 +44,7 @@ struct CaltimeSpectra {
   double accel_bandwidth_hz = 1000.0;
 };
 CaltimeSpectra source_spectra();
-CaltimeSpectra load_spectra(const std::string& path);
+CaltimeSpectra load_spectra(const std::string& path, const std::string& field = "spectra");
 CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& label);
 
 struct CaltimeConditions {
@@ -129,7 +129,7 @@ struct CaltimePlan {
   std::vector<CaltimePlanPosition> positions;
   double total_s = 0.0;  // sum of count x dt; infinite when a target cannot be met
 };
-CaltimePlan load_caltime_plan(const std::string& path);
+CaltimePlan load_caltime_plan(const std::string& path, const std::string& field = "plan");
 void plan_time(const CaltimeConditions& c, const CaltimeSpectra& s, KernelChoice kernel, CaltimePlan& plan);
 // "beta1=0.01deg/h" -> ("beta1", 0.01); throws InputError naming `field`.
 std::pair<std::string, double> parse_target(const std::string& text, const std::string& field);

@@ -7,8 +7,8 @@ namespace isu {
 
 BudgetRequest budget_request_from_args(const Args& args) {
   BudgetRequest req;
-  req.spec = args.has("spec") ? load_instrument_spec(args.value("spec")) : default_instrument_spec();
-  for (const auto& s : args.values("set")) apply_override(req.spec, s);
+  req.spec = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
+  for (const auto& s : args.values("set")) apply_override(req.spec, s, "--set");
 
   req.earth = Earth::source_default();
   if (args.has("latitude")) req.earth.latitude_rad = parse_number(args.value("latitude"), "--latitude") * unit::kDeg;
@@ -33,7 +33,7 @@ BudgetRequest budget_request_from_args(const Args& args) {
     for (const auto& item : split_commas(o)) orientations.push_back(item);
   if (orientations.empty() || (orientations.size() == 1 && orientations[0] == "all"))
     orientations = {"case1", "case2", "case3", "case4"};
-  for (const auto& o : orientations) req.orientations.push_back(parse_orientation_argument(o, req.earth.latitude_rad));
+  for (const auto& o : orientations) req.orientations.push_back(parse_orientation_argument(o, req.earth.latitude_rad, "--orientation"));
 
   if (args.has("dt")) {
     const double dt_min = parse_number(args.value("dt"), "--dt");

@@ -24,7 +24,7 @@ int simulate_calibration_command(int argc, char** argv) {
   check_output_path(args.value("out"), "--out");
   const std::string plan_path = args.value("plan");
   const nlohmann::json plan_json = read_json_file(plan_path, "--plan");
-  const InstrumentSpec instrument = args.has("spec") ? load_instrument_spec(args.value("spec")) : default_instrument_spec();
+  const InstrumentSpec instrument = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
   Eigen::VectorXd truth = example_truth();
   if (args.has("truth")) {
     const nlohmann::json t = read_json_file(args.value("truth"), "--truth");
@@ -69,7 +69,7 @@ int calibrate_command(int argc, char** argv) {
   for (const char* output : {"out", "spec-out"})
     if (args.has(output)) check_output_path(args.value(output), std::string("--") + output);
   const std::string path = args.value("readings");
-  const CalibrationReadings r = load_readings(path);
+  const CalibrationReadings r = load_readings(path, "--readings");
   SolveOptions o;
   o.hold_unobservable = args.flag("hold-unobservable");
   o.robust = args.flag("robust");

@@ -49,11 +49,11 @@ int caltime_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("caltime"));
   if (args.has("out")) check_output_path(args.value("out"), "--out");
   CaltimeConditions c;
-  if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"));
-  for (const auto& s : args.values("set")) apply_override(c.spec, s);
+  if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"), "--spec");
+  for (const auto& s : args.values("set")) apply_override(c.spec, s, "--set");
   if (args.has("latitude")) c.earth.latitude_rad = parse_number(args.value("latitude"), "--latitude") * unit::kDeg;
   validate(c.earth, "--latitude", "--gravity", "--earth-rate");
-  const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra")) : source_spectra();
+  const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra"), "--spectra") : source_spectra();
   const auto sensors = choices<Sensor>(args, "sensor", "both", {{"gyro", Sensor::kGyro}, {"accelerometer", Sensor::kAccelerometer}});
   const auto axes = choices<SensorAxis>(args, "axis", "both", {{"vertical", SensorAxis::kVertical}, {"horizontal", SensorAxis::kHorizontal}});
   const auto bubbles = choices<BubbleModel>(args, "bubble", "none",
@@ -70,7 +70,7 @@ int caltime_command(int argc, char** argv) {
   if (args.has("target")) std::tie(target_term, target_value) = parse_target(args.value("target"), "--target");
   std::optional<CaltimePlan> plan;
   if (args.has("plan")) {
-    plan = load_caltime_plan(args.value("plan"));
+    plan = load_caltime_plan(args.value("plan"), "--plan");
     plan_time(c, spectra, kernels.front(), *plan);
   }
 

@@ -3,6 +3,8 @@
 #include <cstring>
 #include <iostream>
 
+#include <glog/logging.h>
+
 #include "cli/args.h"
 #include "cli/command_options.h"
 #include "cli/commands.h"
@@ -28,6 +30,18 @@ void print_help(std::ostream& os) {
         "             5 an output could not be written\n";
 }
 
+// The engine names its own fields (SolveOptions.hold_unobservable); the command line says which
+// of its options sets them.
+std::string cli_wording(std::string message) {
+  static const std::pair<const char*, const char*> kOptionOf[] = {
+      {"SolveOptions.hold_unobservable", "--hold-unobservable"},
+      {"SolveOptions.robust", "--robust"},
+  };
+  for (const auto& [field, option] : kOptionOf)
+    for (std::size_t at; (at = message.find(field)) != std::string::npos;) message.replace(at, std::strlen(field), option);
+  return message;
+}
+
 int run_command(const std::string& command, int argc, char** argv) {
   if (command == "budget") return isu::budget_command(argc, argv);
   if (command == "verify") return isu::verify_command(argc, argv);
@@ -44,6 +58,9 @@ int run_command(const std::string& command, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   isu::install_output_signal_cleanup();
+  // The program's choice, not the library's: isu reports failures itself, in one message, so
+  // Ceres' own log lines (glog) are not printed. The libraries leave glog's state alone.
+  FLAGS_minloglevel = 3;
   const bool help = argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h");
   const std::string command = help ? "help" : argv[1];
   try {
@@ -72,21 +89,21 @@ int main(int argc, char** argv) {
     try {
       isu::flush_standard_output();
     } catch (const isu::OutputError& e) {
-      std::cerr << "isu " << command << ": " << e.what() << "\n";
+      std::cerr << "isu " << command << ": " << cli_wording(e.what()) << "\n";
       return 5;
     }
     return 0;
   } catch (const isu::OutputError& e) {
-    std::cerr << "isu " << command << ": " << e.what() << "\n";
+    std::cerr << "isu " << command << ": " << cli_wording(e.what()) << "\n";
     return 5;
   } catch (const isu::InputError& e) {
-    std::cerr << "isu " << command << ": " << e.what() << "\n";
+    std::cerr << "isu " << command << ": " << cli_wording(e.what()) << "\n";
     return 2;
   } catch (const isu::GeometryError& e) {
-    std::cerr << "isu " << command << ": " << e.what() << "\n";
+    std::cerr << "isu " << command << ": " << cli_wording(e.what()) << "\n";
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "isu " << command << ": error: " << e.what() << "\n";
+    std::cerr << "isu " << command << ": error: " << cli_wording(e.what()) << "\n";
     return 4;
   }
 }

@@ -49,7 +49,7 @@ int report_command(int argc, char** argv) {
     trials = int(t);
   }
   if (args.flag("no-simulation")) trials = 0;
-  const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra")) : source_spectra();
+  const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra"), "--spectra") : source_spectra();
   const std::string gnuplot = args.value_or("gnuplot", "gnuplot");
 
   ReportContent content;
@@ -58,7 +58,7 @@ int report_command(int argc, char** argv) {
   content.simulation_trials = trials;
   const std::string published_dir = cases_dir("published"), presets_dir = cases_dir("simulate");
   SimulationVerifier simulation(presets_dir);
-  const auto published = load_published(published_dir);
+  const auto published = load_published(published_dir, "--published");
   content.verification = verify_records(published, std::ref(simulation));
 
   CaltimeConditions caltime;

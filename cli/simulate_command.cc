@@ -100,8 +100,8 @@ int simulate_command(int argc, char** argv) {
   if (args.has("out")) check_output_path(args.value("out"), "--out");
   if (args.has("config") && args.has("preset")) throw InputError("--config", "give --config FILE or --preset NAME, not both");
   std::string preset = args.value_or("preset", args.has("config") ? "" : "table5-1");
-  const std::string file = args.has("config") ? args.value("config") : preset_path(preset);
-  SimConfig config = load_sim_config(file);
+  const std::string file = args.has("config") ? args.value("config") : preset_path(preset, "", "--preset");
+  SimConfig config = load_sim_config(file, "--config");
   if (args.has("trials")) config.trials = parse_count(args.value("trials"), "--trials", 1, 100000000);
   if (args.has("seed")) {
     const double s = parse_number(args.value("seed"), "--seed");

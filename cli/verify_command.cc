@@ -17,7 +17,7 @@ int verify_command(int argc, char** argv) {
   const std::string dir = args.value_or("published", cases_dir("published"));
   // The simulation presets sit beside the published records (cases/simulate).
   SimulationVerifier simulation((std::filesystem::path(dir).parent_path() / "simulate").string());
-  const auto outcomes = verify_records(load_published(dir), std::ref(simulation));
+  const auto outcomes = verify_records(load_published(dir, "--published"), std::ref(simulation));
   int failed = 0, reproduced = 0, known = 0;
   if (!args.flag("quiet"))
     std::printf("%-44s %-6s %13s %13s %11s %10s  %s\n", "record", "chart", "printed", "ours", "difference",

@@ -272,12 +272,12 @@ InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string&
   return spec;
 }
 
-InstrumentSpec load_instrument_spec(const std::string& path) {
-  return parse_instrument_spec(read_json_file(path, "--spec"), path);
+InstrumentSpec load_instrument_spec(const std::string& path, const std::string& field) {
+  return parse_instrument_spec(read_json_file(path, field), path);
 }
 
-void apply_override(InstrumentSpec& spec, const std::string& assignment) {
-  const std::string field = "--set " + assignment;
+void apply_override(InstrumentSpec& spec, const std::string& assignment, const std::string& set_field) {
+  const std::string field = set_field + " " + assignment;
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(field, "expected KIND.TERM=VALUE (e.g. gyro.bias=0.01deg/h)");

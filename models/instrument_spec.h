@@ -62,14 +62,14 @@ InstrumentSpec default_instrument_spec();
 const std::string& default_instrument_spec_json();
 
 InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string& label);
-InstrumentSpec load_instrument_spec(const std::string& path);
+InstrumentSpec load_instrument_spec(const std::string& path, const std::string& field = "spec");
 
 // --set KIND.TERM=VALUE, KIND.TERM.bound=VALUE, KIND.TERM.nominal=VALUE.
 // KIND is gyro, accelerometer (all three) or gyro1..3, accelerometer1..3; TERM a group
 // (bias, scale_factor, unbalance, compliance, dynamic, misalignment; for accelerometers
 // bias, scale_factor, second_order, third_order, misalignment) or a fine term name.
 // Also autocollimator.azimuth=VALUE and autocollimator.zenith=VALUE (with .bound).
-void apply_override(InstrumentSpec& spec, const std::string& assignment);
+void apply_override(InstrumentSpec& spec, const std::string& assignment, const std::string& field = "set");
 
 // The spec as JSON, in the input format (display units), for the budget's "inputs".
 nlohmann::json spec_to_json(const InstrumentSpec& spec);

@@ -102,11 +102,11 @@ Mat3 matrix_from_yaw_pitch_roll(double yaw_rad, double pitch_rad, double roll_ra
   return uen_from_ned * ned_from_body;
 }
 
-Orientation parse_orientation_argument(const std::string& argument, double latitude_rad) {
+Orientation parse_orientation_argument(const std::string& argument, double latitude_rad, const std::string& field) {
   for (int c = 1; c <= 4; ++c)
     if (argument == "case" + std::to_string(c)) return nominal_case(c, latitude_rad);
   const std::string file_label = argument;
-  const nlohmann::json j = read_json_file(argument, "--orientation");
+  const nlohmann::json j = read_json_file(argument, field);
   const JsonObject obj(j, file_label);
   obj.allow_only({"name", "T", "yaw_pitch_roll_deg", "quaternion", "comment"});
   const std::string name = obj.has("name") ? obj.get_string("name") : argument;

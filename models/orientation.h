@@ -38,6 +38,6 @@ Mat3 matrix_from_yaw_pitch_roll(double yaw_rad, double pitch_rad, double roll_ra
 
 // "case1".."case4", or a JSON file {"T": [[..],[..],[..]]}, {"yaw_pitch_roll_deg": [y, p, r]}
 // or {"quaternion": [w, x, y, z]}, with an optional "name".
-Orientation parse_orientation_argument(const std::string& argument, double latitude_rad);
+Orientation parse_orientation_argument(const std::string& argument, double latitude_rad, const std::string& field = "orientation");
 
 }  // namespace isu

@@ -121,7 +121,7 @@ Orientation parse_sim_orientation(const std::string& s, const fs::path& base, do
   if (s.rfind("case", 0) == 0 && s.size() == 5) return parse_orientation_argument(s, latitude);
   fs::path p(s);
   if (p.is_relative() && !fs::exists(p)) p = base / p;
-  Orientation o = parse_orientation_argument(p.string(), latitude);
+  Orientation o = parse_orientation_argument(p.string(), latitude, "orientations");
   return o;
 }
 
@@ -199,7 +199,7 @@ void parse_sensors(const JsonObject& o, Sensors& s, const fs::path& base) {
   if (o.has("calibration_errors")) {
     fs::path p(o.get_string("calibration_errors"));
     if (p.is_relative() && !fs::exists(p)) p = base / p;
-    s.calibration_errors = load_instrument_spec(p.string());
+    s.calibration_errors = load_instrument_spec(p.string(), o.path("calibration_errors"));
     s.calibration_errors_file = p.string();
   }
 }
@@ -376,7 +376,7 @@ SimConfig parse_sim_config(const nlohmann::json& j, const std::string& path) {
   return c;
 }
 
-SimConfig load_sim_config(const std::string& file) { return parse_sim_config(read_json_file(file, "--config"), file); }
+SimConfig load_sim_config(const std::string& file, const std::string& field) { return parse_sim_config(read_json_file(file, field), file); }
 
 namespace {
 std::vector<fs::path> preset_dirs(const std::string& presets_dir) {
@@ -397,7 +397,7 @@ std::vector<std::string> preset_names(const std::string& presets_dir) {
   return names;
 }
 
-std::string preset_path(const std::string& name, const std::string& presets_dir) {
+std::string preset_path(const std::string& name, const std::string& presets_dir, const std::string& field) {
   for (const auto& d : preset_dirs(presets_dir)) {
     const fs::path p = d / (name + ".json");
     if (fs::is_regular_file(p)) return p.string();
@@ -406,7 +406,7 @@ std::string preset_path(const std::string& name, const std::string& presets_dir)
   std::string allowed;
   for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
   const auto d = did_you_mean(name, names);
-  throw InputError("--preset", "unknown preset \"" + name + "\"; allowed: " + (allowed.empty() ? "(none found in cases/simulate)" : allowed) +
+  throw InputError(field, "unknown preset \"" + excerpt(name) + "\"; allowed: " + (allowed.empty() ? "(none found in cases/simulate)" : allowed) +
                                    (d.empty() ? "" : " (did you mean \"" + d + "\"?)"));
 }
 

@@ -129,10 +129,10 @@ SimConfig default_sim_config();
 std::vector<PriorMotion> prior_from_laboratory(const LabMotion& motion);
 
 SimConfig parse_sim_config(const nlohmann::json& j, const std::string& path);
-SimConfig load_sim_config(const std::string& file);
+SimConfig load_sim_config(const std::string& file, const std::string& field = "config");
 
 // cases/simulate/<name>.json, searched in `presets_dir` (or the default places).
-std::string preset_path(const std::string& name, const std::string& presets_dir = "");
+std::string preset_path(const std::string& name, const std::string& presets_dir = "", const std::string& field = "preset");
 std::vector<std::string> preset_names(const std::string& presets_dir = "");
 
 std::string hf_noise_code(HfNoiseKind k);

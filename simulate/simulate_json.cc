@@ -95,7 +95,7 @@ void check_shard(const nlohmann::json& part, const std::string& file) {
 }  // namespace
 
 nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const std::vector<std::string>& files) {
-  if (parts.empty()) throw InputError("--merge", "give at least one file");
+  if (parts.empty()) throw InputError("merge", "no files; allowed: one or more shards of one run");
   for (std::size_t i = 0; i < parts.size(); ++i) check_shard(parts[i], files[i]);
   auto field = [&](std::size_t i, const char* key) -> const nlohmann::json& { return parts[i].at(key); };
   auto comparable_inputs = [&](std::size_t i) {
@@ -123,7 +123,7 @@ nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const
       throw InputError(files[i] + ": results", "has a different number of results from " + files[order[0]]);
   }
   if (expected_begin != trials)
-    throw InputError("--merge", "the shards cover trials 0 to " + std::to_string(expected_begin) + " of " + std::to_string(trials) +
+    throw InputError("merge", "the shards cover trials 0 to " + std::to_string(expected_begin) + " of " + std::to_string(trials) +
                                     "; a shard is missing");
   nlohmann::json out = parts[order[0]];
   out["isu_version"] = isu_version();  // the merge is this version's output

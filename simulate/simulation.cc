@@ -1,13 +1,13 @@
 #include "simulate/simulation.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <thread>
 
 #include "budget/alignment_geometry.h"
 #include "models/input_error.h"
 #include "simulate/estimator_bank.h"
+#include "simulate/parallel_for.h"
 #include "simulate/random_stream.h"
 #include "simulate/trial_data.h"
 
@@ -83,23 +83,16 @@ SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end
                   r.per_trial_rad.assign(std::size_t(count), 0.0);
                   out.results.push_back(std::move(r));
                 }
-            std::atomic<int> next{0};
-            auto worker = [&]() {
-              for (int i; (i = next.fetch_add(1)) < count;) {
-                RandomStream rng(config.seed, std::uint64_t(trial_begin + i));
-                const TrialData data = simulate_trial(setup, rng);
-                std::size_t r = first;
-                for (const Estimator e : run.estimators)
-                  for (const int bits : run.word_bits) {
-                    const std::vector<double> errs = bank.errors(data, e, bits, config.word_rounding);
-                    for (int j = 0; j < run.steps; ++j) out.results[r++].per_trial_rad[std::size_t(i)] = errs[std::size_t(j)];
-                  }
-              }
-            };
-            std::vector<std::thread> pool;
-            for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-            worker();
-            for (auto& t : pool) t.join();
+            parallel_for(count, threads, [&](int i) {
+              RandomStream rng(config.seed, std::uint64_t(trial_begin + i));
+              const TrialData data = simulate_trial(setup, rng);
+              std::size_t r = first;
+              for (const Estimator e : run.estimators)
+                for (const int bits : run.word_bits) {
+                  const std::vector<double> errs = bank.errors(data, e, bits, config.word_rounding);
+                  for (int j = 0; j < run.steps; ++j) out.results[r++].per_trial_rad[std::size_t(i)] = errs[std::size_t(j)];
+                }
+            });
           }
   for (const auto& r : out.results)
     for (const double e : r.per_trial_rad)

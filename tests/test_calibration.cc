@@ -94,6 +94,44 @@ TEST(Calibration, EstimationErrorIsConsistentWithTheCeresCovariance) {
   EXPECT_NEAR(mean, 60.0, 4.0 * sigma);
 }
 
+TEST(Calibration, ASolveThatDoesNotConvergeIsAnErrorNotACovariance) {
+  const CalibrationReadings r = simulate("standard-24-with-rotations.json", NoiseModel::kSource, true, 5);
+  SolveOptions one;
+  one.max_iterations = 1;
+  one.function_tolerance = one.parameter_tolerance = one.gradient_tolerance = 1e-300;  // beyond what one step can meet
+  try {
+    calibrate(r, one);
+    FAIL() << "one iteration at these tolerances cannot converge";
+  } catch (const NotConvergedError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("did not converge"), std::string::npos) << m;
+    EXPECT_NE(m.find("SolveOptions.max_iterations (now 1)"), std::string::npos) << m;
+  }
+  // The default converges, and says so.
+  const CalibrationResult ok = calibrate(r, SolveOptions());
+  EXPECT_EQ(ok.termination, "convergence");
+  EXPECT_GT(ok.iterations, 1);
+}
+
+TEST(Calibration, SolveOptionsValidateThemselvesNamingTheField) {
+  std::string why;
+  EXPECT_TRUE(SolveOptions().IsValid(&why)) << why;
+  SolveOptions o;
+  o.max_iterations = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("SolveOptions.max_iterations: 0"), std::string::npos) << why;
+  o = SolveOptions();
+  o.function_tolerance = 2;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("function_tolerance"), std::string::npos) << why;
+  o = SolveOptions();
+  o.threads = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("threads"), std::string::npos) << why;
+  const CalibrationReadings r = simulate("small-bias-scale-misalignment.json", NoiseModel::kNone, true, 1);
+  EXPECT_THROW(calibrate(r, o), InputError);
+}
+
 TEST(Calibration, AnUnobservablePlanNamesTheCoefficientsOrHoldsThem) {
   const CalibrationReadings r = simulate("source-sections-2-1.json", NoiseModel::kNone, true, 2);
   try {
@@ -103,7 +141,9 @@ TEST(Calibration, AnUnobservablePlanNamesTheCoefficientsOrHoldsThem) {
     const std::string m = e.what();
     EXPECT_NE(m.find("does not observe"), std::string::npos) << m;
     EXPECT_NE(m.find("compliance"), std::string::npos) << m;
-    EXPECT_NE(m.find("--hold-unobservable"), std::string::npos) << m;
+    // The engine names its own field; the command line says --hold-unobservable (Cli.CalibrationBadInput).
+    EXPECT_NE(m.find("SolveOptions.hold_unobservable"), std::string::npos) << m;
+    EXPECT_EQ(m.find("--"), std::string::npos) << "an engine message names a command-line option: " << m;
   }
   SolveOptions hold;
   hold.hold_unobservable = true;

@@ -300,6 +300,7 @@ TEST(Cli, CalibrationBadInput) {
   write(bad_plan, R"({"positions": [{"T": [[1,0,0],[0,1,0],[0,0,1]], "rotation": {"rate": "12 deg/s", "turns": 2.5}}]})");
   const std::vector<BadInput> cases = {
       {"calibrate --readings " + readings, 3, "does not observe"},
+      {"calibrate --readings " + readings, 3, "or set --hold-unobservable to hold them"},
       {"simulate-calibration --plan " + bad_plan + " --out " + temp("x.json"), 2, "whole turns only"},
       {"simulate-calibration --plan " + plan, 2, "--out: missing"},
       {"simulate-calibration --plan " + plan + " --noise loud --out " + temp("x.json"), 2, "allowed: none, source"},

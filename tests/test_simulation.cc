@@ -1,9 +1,11 @@
 // The Monte Carlo alignment simulation of Section 5: its pieces against independent
 // references (fine stepping, closed forms, Monte Carlo of the linear-Gaussian model), its
 // determinism, and the source's qualitative findings.
+#include <atomic>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
+
 #include <gtest/gtest.h>
 
 #include "budget/budget.h"
@@ -16,6 +18,7 @@
 #include "simulate/posterior_model.h"
 #include "verify/published_simulation.h"
 #include "simulate/simulate_json.h"
+#include "simulate/parallel_for.h"
 #include "simulate/simulation.h"
 #include "simulate/word_length.h"
 
@@ -420,6 +423,31 @@ TEST(Summary, RmsAndItsIntervalOnAKnownDistribution) {
   EXPECT_GT(s.ci_high, s.rms);
   EXPECT_LT(s.ci_low, 2.0 + 0.03);
   EXPECT_GT(s.ci_high, 2.0 - 0.03);
+}
+
+TEST(ParallelFor, EveryIndexRunsOnceOnAnyThreadCount) {
+  for (int threads : {1, 2, 7}) {
+    std::vector<std::atomic<int>> hits(1000);
+    parallel_for(1000, threads, [&](int i) { hits[std::size_t(i)]++; });
+    for (const auto& h : hits) EXPECT_EQ(h.load(), 1) << threads << " threads";
+  }
+}
+
+TEST(ParallelFor, AnExceptionInAWorkerThreadReachesTheCaller) {
+  // Index 1 fails on whichever thread takes it: a worker's exception must not end the process.
+  for (int threads : {1, 2, 4}) {
+    std::atomic<int> done{0};
+    try {
+      parallel_for(100000, threads, [&](int i) {
+        if (i == 1) throw InputError("trial", "index 1 failed");
+        ++done;
+      });
+      ADD_FAILURE() << "no exception reached the caller";
+    } catch (const InputError& e) {
+      EXPECT_STREQ(e.what(), "trial: index 1 failed");
+    }
+    EXPECT_LT(done.load(), 100000 - 1) << "the others did not stop taking indices";
+  }
 }
 
 }  // namespace

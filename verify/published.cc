@@ -105,16 +105,16 @@ Eigen::Matrix<double, 18, Eigen::Dynamic> stacked_alignment(const BudgetResult& 
 
 }  // namespace
 
-std::vector<PublishedRecord> load_published(const std::string& dir) {
+std::vector<PublishedRecord> load_published(const std::string& dir, const std::string& field) {
   namespace fs = std::filesystem;
-  if (!fs::is_directory(dir)) throw InputError("--published", "\"" + dir + "\" is not a directory");
+  if (!fs::is_directory(dir)) throw InputError(field, "\"" + excerpt(dir) + "\" is not a directory");
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir))
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   std::vector<PublishedRecord> out;
   for (const auto& f : files) {
-    const nlohmann::json j = read_json_file(f.string(), "--published");
+    const nlohmann::json j = read_json_file(f.string(), field);
     const JsonObject root(j, f.string());
     root.allow_only({"comment", "source", "records"});
     const auto& recs = root.raw("records");

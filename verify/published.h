@@ -45,7 +45,7 @@ struct VerifyOutcome {
 };
 
 // Reads every *.json in `dir` (each {"records": [...]}), strictly.
-std::vector<PublishedRecord> load_published(const std::string& dir);
+std::vector<PublishedRecord> load_published(const std::string& dir, const std::string& field = "published");
 
 // Recomputes one quantity with the source's conditions (Chart 6-10 spec, latitude 45 deg,
 // Omega 15 deg/h). Throws InputError naming the record's field for a malformed quantity.
