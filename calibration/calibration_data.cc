@@ -55,6 +55,12 @@ Eigen::VectorXd example_truth() {
   return v;
 }
 
+std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json) {
+  if (model == NoiseModel::kSource) return source_spectra();
+  if (model == NoiseModel::kSpectra) return parse_spectra(spectra_json, "noise_spectra");
+  return std::nullopt;
+}
+
 CalibrationReadings load_readings(const std::string& path, const std::string& field) { return parse_readings(read_json_file(path, field), path); }
 
 CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& path) {
@@ -75,6 +81,7 @@ CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& p
     else throw InputError(root.path("noise"), "\"" + n + "\"; allowed: none, source, spectra (with noise_spectra)");
   }
   if (r.noise == NoiseModel::kSpectra) r.noise_spectra = root.raw("noise_spectra");
+  r.spectra = noise_spectra(r.noise, r.noise_spectra);
   if (root.has("quantization")) {
     if (!root.raw("quantization").is_boolean()) throw InputError(root.path("quantization"), "expected true or false");
     r.quantized = root.raw("quantization").get<bool>();

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calibration/calibration_plan.h"
+#include "caltime/caltime.h"
 #include "models/instrument_spec.h"
 
 namespace isu {
@@ -32,7 +33,8 @@ struct CalibrationReadings {
   InstrumentSpec instrument;  // pulse weights and mounting (its one-sigmas are not used)
   NoiseModel noise = NoiseModel::kNone;
   bool quantized = true;  // the counts are read to the counters' resolution (sets the whitening)
-  nlohmann::json noise_spectra;  // the isu.spectra/1 object, for kSpectra
+  nlohmann::json noise_spectra;  // the isu.spectra/1 object, for kSpectra (kept to be written back)
+  std::optional<CaltimeSpectra> spectra;  // the noise parsed once, as the solve whitens with it (none for kNone)
   double accel_string_bias_hz = 10000.0;  // each string's frequency at zero input
   std::vector<PositionReadings> positions;
   std::optional<Eigen::VectorXd> truth;  // display units, flat order (models/instrument_terms.h)
@@ -41,6 +43,9 @@ struct CalibrationReadings {
 // Flat parameter list [{"name", "unit", "value"}] in display units, and back.
 nlohmann::json parameters_to_json(const Eigen::VectorXd& display_values, const char* value_key = "value");
 Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string& label);
+
+// The spectra of a noise model: the source's, the given isu.spectra/1 object parsed, or none.
+std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json);
 
 CalibrationReadings load_readings(const std::string& path, const std::string& field = "readings");
 // The same from parsed JSON; `label` names the source in messages.

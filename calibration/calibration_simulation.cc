@@ -1,9 +1,9 @@
 #include "calibration/calibration_simulation.h"
 
 #include <cmath>
-#include <random>
 
 #include "calibration/calibration_model.h"
+#include "models/random_stream.h"
 
 namespace isu {
 namespace {
@@ -25,12 +25,6 @@ double noise_sigma_counts(const CalibrationPlan& plan, const PlanPosition& p, co
 }
 
 }  // namespace
-
-std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json) {
-  if (model == NoiseModel::kSource) return source_spectra();
-  if (model == NoiseModel::kSpectra) return parse_spectra(spectra_json, "noise_spectra");
-  return std::nullopt;
-}
 
 ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst,
                              const CaltimeSpectra* noise, bool quantization, double dt) {
@@ -63,11 +57,12 @@ CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std
   r.quantized = o.quantization;
   r.noise_spectra = o.noise_spectra;
   r.truth = truth_display;
-  const std::optional<CaltimeSpectra> spectra = noise_spectra(o.noise, o.noise_spectra);
+  r.spectra = noise_spectra(o.noise, o.noise_spectra);
+  const std::optional<CaltimeSpectra>& spectra = r.spectra;
   const Eigen::VectorXd truth = display_to_si(truth_display);
-  std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> phase(0.0, 1.0);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  // isu's own stream (models/random_stream.h), not std::normal_distribution, whose numbers differ
+  // between standard libraries: the same seed gives the same readings everywhere.
+  RandomStream rng(o.seed, 0);
   for (const auto& p : r.plan.positions) {
     PositionReadings pr;
     pr.name = p.name;
@@ -79,20 +74,20 @@ CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std
     for (int k = 0; k < 3; ++k) {
       const GyroCoefficients<double> cg = truth.segment<kGyroTermCount>(gyro_index(k, 0));
       double pulses = predicted_gyro_pulses(env, instrument, k, cg, dt);
-      if (spectra) pulses += noise.gyro[std::size_t(k)] * gauss(rng);
+      if (spectra) pulses += noise.gyro[std::size_t(k)] * rng.normal();
       if (o.quantization) {
-        const double phi = phase(rng);
+        const double phi = rng.uniform();
         pulses = std::floor(phi + pulses) - std::floor(phi);
       }
       pr.gyro_pulses[std::size_t(k)] = pulses;
 
       const AccelCoefficients<double> ca = truth.segment<kAccelTermCount>(accel_index(k, 0));
       double diff = predicted_accel_difference(env, instrument, k, ca, dt);
-      if (spectra) diff += noise.accel[std::size_t(k)] * gauss(rng);
+      if (spectra) diff += noise.accel[std::size_t(k)] * rng.normal();
       double n1 = (r.accel_string_bias_hz * dt) - diff / 2.0, n2 = (r.accel_string_bias_hz * dt) + diff / 2.0;
       if (o.quantization) {
-        n1 = std::round(10.0 * n1 + phase(rng) - 0.5) / 10.0;
-        n2 = std::round(10.0 * n2 + phase(rng) - 0.5) / 10.0;
+        n1 = std::round(10.0 * n1 + rng.uniform() - 0.5) / 10.0;
+        n2 = std::round(10.0 * n2 + rng.uniform() - 0.5) / 10.0;
       }
       pr.accel_n1[std::size_t(k)] = n1;
       pr.accel_n2[std::size_t(k)] = n2;

@@ -32,6 +32,6 @@ struct ReadingSigmas {
 ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst,
                              const CaltimeSpectra* noise, bool quantization, double dt_s);
 // The spectra a readings file's noise model stands for (empty for none).
-std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json);
+
 
 }  // namespace isu

@@ -167,7 +167,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   std::vector<PositionEnvironment> envs;
   std::vector<double> dts;
   std::vector<ReadingSigmas> sig;
-  const std::optional<CaltimeSpectra> spectra = noise_spectra(rd.noise, rd.noise_spectra);
+  const std::optional<CaltimeSpectra>& spectra = rd.spectra;  // parsed with the readings: the solve parses nothing
   for (std::size_t i = 0; i < plan.positions.size(); ++i) {
     envs.push_back(position_environment(plan, plan.positions[i]));
     dts.push_back(rd.positions[i].clock_counts / plan.clock_hz);

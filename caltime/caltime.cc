@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <boost/math/tools/roots.hpp>
 
+#include "models/enum_names.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"
@@ -114,6 +115,19 @@ CoefficientErrors errors_from_sigma(const CaltimeConditions& c, Sensor sensor, d
 const char* sensor_name(Sensor s) { return s == Sensor::kGyro ? "gyro" : "accelerometer"; }
 const char* axis_name(SensorAxis a) { return a == SensorAxis::kVertical ? "vertical" : "horizontal"; }
 const char* kernel_name(KernelChoice k) { return k == KernelChoice::kExact ? "exact" : "report"; }
+
+Sensor parse_sensor(const std::string& name, const std::string& field) {
+  return parse_enum<Sensor>(name, field, {Sensor::kGyro, Sensor::kAccelerometer}, sensor_name);
+}
+SensorAxis parse_axis(const std::string& name, const std::string& field) {
+  return parse_enum<SensorAxis>(name, field, {SensorAxis::kVertical, SensorAxis::kHorizontal}, axis_name);
+}
+BubbleModel parse_bubble(const std::string& name, const std::string& field) {
+  return parse_enum<BubbleModel>(name, field, {BubbleModel::kNone, BubbleModel::kModel1, BubbleModel::kModel2}, bubble_name);
+}
+KernelChoice parse_kernel(const std::string& name, const std::string& field) {
+  return parse_enum<KernelChoice>(name, field, {KernelChoice::kExact, KernelChoice::kReport}, kernel_name);
+}
 
 CaltimeConditions::CaltimeConditions() : table_rate_rad_s(43200.0 * unit::kDegPerHour) {}
 
@@ -258,16 +272,10 @@ CaltimePlan load_caltime_plan(const std::string& path, const std::string& field)
     o.allow_only({"name", "sensor", "axis", "bubble", "target", "count", "comment"});
     CaltimePlanPosition p;
     p.name = o.has("name") ? o.get_string("name") : "position " + std::to_string(i + 1);
-    const std::string sensor = o.get_string("sensor"), axis = o.get_string("axis");
-    if (sensor != "gyro" && sensor != "accelerometer") throw InputError(o.path("sensor"), "\"" + sensor + "\"; allowed: gyro, accelerometer");
-    if (axis != "vertical" && axis != "horizontal") throw InputError(o.path("axis"), "\"" + axis + "\"; allowed: vertical, horizontal");
-    p.sensor = sensor == "gyro" ? Sensor::kGyro : Sensor::kAccelerometer;
-    p.axis = axis == "vertical" ? SensorAxis::kVertical : SensorAxis::kHorizontal;
-    const std::string bubble = o.has("bubble") ? o.get_string("bubble") : "none";
-    if (bubble == "none") p.bubble = BubbleModel::kNone;
-    else if (bubble == "model1") p.bubble = BubbleModel::kModel1;
-    else if (bubble == "model2") p.bubble = BubbleModel::kModel2;
-    else throw InputError(o.path("bubble"), "\"" + bubble + "\"; allowed: none, model1, model2");
+    const std::string sensor = o.get_string("sensor");
+    p.sensor = parse_sensor(sensor, o.path("sensor"));
+    p.axis = parse_axis(o.get_string("axis"), o.path("axis"));
+    p.bubble = o.has("bubble") ? parse_bubble(o.get_string("bubble"), o.path("bubble")) : BubbleModel::kNone;
     std::tie(p.term, p.target) = parse_target(o.get_string("target"), o.path("target"));
     const bool gyro_term = p.term == "beta1" || p.term == "beta2";
     if (gyro_term != (p.sensor == Sensor::kGyro))

@@ -34,6 +34,11 @@ enum class KernelChoice { kExact, kReport };
 const char* sensor_name(Sensor s);
 const char* axis_name(SensorAxis a);
 const char* kernel_name(KernelChoice k);
+// The whole name, strictly (models/enum_names.h): an InputError naming `field` otherwise.
+Sensor parse_sensor(const std::string& name, const std::string& field);
+SensorAxis parse_axis(const std::string& name, const std::string& field);
+BubbleModel parse_bubble(const std::string& name, const std::string& field);
+KernelChoice parse_kernel(const std::string& name, const std::string& field);
 
 struct CaltimeSpectra {
   Spectrum gyro_noise;                // (rad/s)^2/Hz

@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "simulate/random_stream.h"
+#include "models/random_stream.h"
 
 namespace isu {
 

@@ -2,8 +2,8 @@
 // Optional calibration errors in the simulation: the coefficient errors of an instrument
 // spec (its one-sigmas and correlations) mapped to errors of the body components of g and
 // w_E (m/s^2, rad/s) at the nominal orientation, through the Chart 6-1 preprocessing
-// (budget/component_estimate.h). Linear in the coefficient errors (central differences
-// of the exact preprocessing); constant over an alignment.
+// (budget/component_estimate.h). Linear in the coefficient errors: the exact first-order
+// sensitivity of the budget engine (component_sensitivity, autodiff); constant over an alignment.
 #include <Eigen/Core>
 
 #include "models/earth.h"

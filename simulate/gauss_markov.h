@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "simulate/random_stream.h"
+#include "models/random_stream.h"
 
 namespace isu {
 

@@ -18,17 +18,17 @@ struct EstimatorInfo {
   Estimator e;
   const char* code;
   const char* name;
-  SimMethod method;
+  Method method;
 };
 constexpr EstimatorInfo kEstimators[] = {
-    {Estimator::kA, "A", "simple average (level)", SimMethod::kLevel},
-    {Estimator::kB, "B", "posterior-mean estimate of the average components (level)", SimMethod::kLevel},
-    {Estimator::kC, "C", "posterior-mean estimate of the instantaneous components (level)", SimMethod::kLevel},
-    {Estimator::kCIterative, "C-iterative", "posterior-mean estimate of the instantaneous components, iterative (level)", SimMethod::kLevel},
-    {Estimator::kCAsymptotic, "C-asymptotic", "posterior-mean estimate of the instantaneous components, iterative with the asymptotic covariance (level)", SimMethod::kLevel},
-    {Estimator::kD, "D", "simple average (gyrocompass)", SimMethod::kGyrocompass},
-    {Estimator::kE, "E", "posterior-mean estimate of the average components (gyrocompass)", SimMethod::kGyrocompass},
-    {Estimator::kCD, "C+D", "instantaneous gravity (C) with the average earth rate (D) (gyrocompass)", SimMethod::kGyrocompass},
+    {Estimator::kA, "A", "simple average (level)", Method::kLevel},
+    {Estimator::kB, "B", "posterior-mean estimate of the average components (level)", Method::kLevel},
+    {Estimator::kC, "C", "posterior-mean estimate of the instantaneous components (level)", Method::kLevel},
+    {Estimator::kCIterative, "C-iterative", "posterior-mean estimate of the instantaneous components, iterative (level)", Method::kLevel},
+    {Estimator::kCAsymptotic, "C-asymptotic", "posterior-mean estimate of the instantaneous components, iterative with the asymptotic covariance (level)", Method::kLevel},
+    {Estimator::kD, "D", "simple average (gyrocompass)", Method::kGyrocompass},
+    {Estimator::kE, "E", "posterior-mean estimate of the average components (gyrocompass)", Method::kGyrocompass},
+    {Estimator::kCD, "C+D", "instantaneous gravity (C) with the average earth rate (D) (gyrocompass)", Method::kGyrocompass},
 };
 
 const EstimatorInfo& info(Estimator e) {
@@ -321,7 +321,7 @@ std::vector<PriorMotion> prior_from_laboratory(const LabMotion& motion) {
 
 std::string estimator_code(Estimator e) { return info(e).code; }
 std::string estimator_name(Estimator e) { return info(e).name; }
-SimMethod estimator_method(Estimator e) { return info(e).method; }
+Method estimator_method(Estimator e) { return info(e).method; }
 bool estimator_is_iterative(Estimator e) { return e == Estimator::kCIterative || e == Estimator::kCAsymptotic; }
 std::string hf_noise_code(HfNoiseKind k) { return k == HfNoiseKind::kGaussian ? "gaussian" : "nongaussian"; }
 

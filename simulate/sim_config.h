@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "budget/alignment_method.h"
 #include "models/earth.h"
 #include "models/instrument_spec.h"
 #include "models/orientation.h"
@@ -16,7 +17,6 @@
 
 namespace isu {
 
-enum class SimMethod { kLevel, kGyrocompass };
 
 // A, B, C as the source names them for level alignment; D, E for gyrocompass; and the
 // iterative forms of C and the combination the source suggests (instantaneous g from C,
@@ -25,7 +25,7 @@ enum class Estimator { kA, kB, kC, kCIterative, kCAsymptotic, kD, kE, kCD };
 
 std::string estimator_code(Estimator e);  // "A", ..., "C-iterative", "C-asymptotic", "C+D"
 std::string estimator_name(Estimator e);  // the long name
-SimMethod estimator_method(Estimator e);
+Method estimator_method(Estimator e);
 bool estimator_is_iterative(Estimator e);
 
 enum class HfNoiseKind { kGaussian, kNonGaussian };

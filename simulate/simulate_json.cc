@@ -38,7 +38,7 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
   nlohmann::json results = nlohmann::json::array();
   for (const auto& r : output.results) {
     nlohmann::json x;
-    x["method"] = r.method == SimMethod::kLevel ? "level" : "gyrocompass";
+    x["method"] = method_name(r.method);
     x["estimator"] = estimator_code(r.estimator);
     x["estimator_name"] = estimator_name(r.estimator);
     x["orientation"] = r.orientation;

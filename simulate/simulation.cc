@@ -8,7 +8,7 @@
 #include "models/input_error.h"
 #include "simulate/estimator_bank.h"
 #include "simulate/parallel_for.h"
-#include "simulate/random_stream.h"
+#include "models/random_stream.h"
 #include "simulate/trial_data.h"
 
 namespace isu {
@@ -54,7 +54,7 @@ SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end
   for (const Run& run : config.runs)
     for (const Orientation& orientation : run.orientations)
       for (const Estimator e : run.estimators)
-        make_alignment_geometry(estimator_method(e) == SimMethod::kLevel ? Method::kLevel : Method::kGyrocompass,
+        make_alignment_geometry(estimator_method(e),
                                 orientation.T_earth_from_body, config.earth, AlignmentAids(), config.mirror1_body,
                                 Vec3::UnitY());
 

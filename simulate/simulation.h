@@ -12,7 +12,7 @@
 namespace isu {
 
 struct SimResult {
-  SimMethod method = SimMethod::kLevel;
+  Method method = Method::kLevel;
   Estimator estimator = Estimator::kA;
   std::string orientation;
   Window window;

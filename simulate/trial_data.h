@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "simulate/lab_motion.h"
-#include "simulate/random_stream.h"
+#include "models/random_stream.h"
 #include "simulate/sim_config.h"
 
 namespace isu {

@@ -242,14 +242,21 @@ TEST(Calibration, TheCalibratedSpecFeedsTheBudget) {
   BudgetRequest req;
   req.spec = spec;
   const BudgetResult b = run_budget_case(req, nominal_case(1, req.earth.latitude_rad), Method::kGyrocompass);
-  // The budget's component one-sigmas are the solve's covariance pushed through the Chart 6-2
-  // sensitivities, J Sigma J^t (the spec keeps correlations down to |rho| = 1e-3, so 1 %).
+  // The budget's component one-sigmas are the spec's covariance pushed through the Chart 6-2
+  // sensitivities, J Sigma J^t, exactly; and the spec's covariance is the solve's with the
+  // correlations below |rho| = 1e-3 dropped, which moves a variance by at most
+  // 1e-3 (sum_a |J_a sigma_a|)^2 (every dropped pair contributes 2 J_a J_b sigma_a sigma_b rho_ab).
   const Eigen::VectorXd u = Eigen::VectorXd::NullaryExpr(kCoefficientCount, [](Eigen::Index i) { return coefficient_info(int(i)).display_unit_si; });
   const Eigen::MatrixXd cov_si = u.asDiagonal() * res.covariance * u.asDiagonal();
-  const Eigen::VectorXd expected = (b.components.J_x_dcoef * cov_si * b.components.J_x_dcoef.transpose()).diagonal().cwiseSqrt();
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(b.one_sigma_components.g[k], expected[k], 0.01 * expected[k]) << "g" << k + 1;
-    EXPECT_NEAR(b.one_sigma_components.w[k], expected[k + 3], 0.01 * expected[k + 3]) << "w" << k + 1;
+  const auto& J = b.components.J_x_dcoef;
+  const Eigen::VectorXd var_solve = (J * cov_si * J.transpose()).diagonal();
+  const Eigen::VectorXd var_spec = (J * spec.coefficient_covariance() * J.transpose()).diagonal();
+  const Eigen::VectorXd sigma_si = cov_si.diagonal().cwiseSqrt();
+  for (int k = 0; k < 6; ++k) {
+    const double got = k < 3 ? b.one_sigma_components.g[k] : b.one_sigma_components.w[k - 3];
+    EXPECT_NEAR(got, std::sqrt(var_spec[k]), 1e-9 * std::sqrt(var_spec[k])) << "component " << k;
+    const double bound = 1e-3 * std::pow(J.row(k).cwiseAbs().dot(sigma_si), 2);
+    EXPECT_LE(std::abs(var_spec[k] - var_solve[k]), bound) << "component " << k;
   }
 }
 

@@ -11,7 +11,9 @@
 #include "budget/budget.h"
 #include "models/input_error.h"
 #include "models/units.h"
+#include "budget/component_estimate.h"
 #include "simulate/ar1_sums.h"
+#include "simulate/calibration_errors.h"
 #include "simulate/estimator_bank.h"
 #include "simulate/gauss_markov.h"
 #include "simulate/lab_motion.h"
@@ -423,6 +425,35 @@ TEST(Summary, RmsAndItsIntervalOnAKnownDistribution) {
   EXPECT_GT(s.ci_high, s.rms);
   EXPECT_LT(s.ci_low, 2.0 + 0.03);
   EXPECT_GT(s.ci_high, 2.0 - 0.03);
+}
+
+TEST(CalibrationErrors, TheExactJacobianAgreesWithCentralDifferencesOfThePreprocessing) {
+  // The simulation's calibration-error Jacobian is the budget engine's autodiff sensitivity; an
+  // independent reference is the central difference of the nonlinear Chart 6-1 preprocessing.
+  const InstrumentSpec spec = default_instrument_spec();
+  const Earth earth = Earth::source_default();
+  for (int c = 1; c <= 4; ++c) {
+    const Mat3 T0 = nominal_case(c, earth.latitude_rad).T_earth_from_body;
+    const auto J = component_error_jacobian(spec, T0, earth);
+    const Vec3 a = T0.transpose() * earth.gravity_earth(), w = T0.transpose() * earth.earth_rate_earth();
+    const TrueReadouts truth = true_readouts(spec, a, w);
+    const Eigen::VectorXd zero_readout = Eigen::VectorXd::Zero(6);
+    Eigen::Matrix<double, 6, 1> scale;
+    scale << Vec3::Constant(earth.gravity_m_s2), Vec3::Constant(earth.earth_rate_rad_s);
+    for (int k = 0; k < kCoefficientCount; ++k) {
+      const double h = std::max(1e-9, 1e-3 * spec.one_sigma[k]);
+      Eigen::VectorXd plus = Eigen::VectorXd::Zero(kCoefficientCount), minus = plus;
+      plus[k] = h;
+      minus[k] = -h;
+      const Eigen::Matrix<double, 6, 1> fd =
+          ((component_errors_from_calibration<double>(spec, truth, a, w, earth, plus, zero_readout) -
+            component_errors_from_calibration<double>(spec, truth, a, w, earth, minus, zero_readout)) / (2 * h))
+              .cwiseProduct(scale);
+      for (int r = 0; r < 6; ++r)
+        EXPECT_NEAR(J(r, k), fd[r], 1e-6 * std::max(1.0, std::abs(fd[r])) * (r < 3 ? earth.gravity_m_s2 : earth.earth_rate_rad_s))
+            << "case " << c << ", coefficient " << coefficient_name(k) << ", row " << r;
+    }
+  }
 }
 
 TEST(ParallelFor, EveryIndexRunsOnceOnAnyThreadCount) {

@@ -148,146 +148,185 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
   return out;
 }
 
+namespace {
+
+double evaluate_t(const JsonObject& q) {
+  q.allow_only({"kind", "orientation", "row", "col"});
+  const auto& r = source_case(q.get_string("orientation"), Method::kLevel, q.path("orientation"));
+  const int e = element_row(q, "dT");
+  return r.orientation.T_earth_from_body(e / 3, e % 3);
+}
+
+// g.B_k / g and w.B_k / W of the nominal orientation
+double evaluate_nominal_component(const JsonObject& q) {
+  q.allow_only({"kind", "orientation", "component"});
+  const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+  const int c = component_index(q.get_string("component"), q.path("component"));
+  return c < 3 ? r.geometry.g_body[c] / r.geometry.earth.gravity_m_s2
+               : r.geometry.w_body[c - 3] / r.geometry.earth.earth_rate_rad_s;
+}
+
+double evaluate_sensitivity(const JsonObject& q) {
+  q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "input"});
+  const Method m = parse_method(q.get_string("method"), q.path("method"));
+  const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+  const int e = element_row(q, matrix_of(q));
+  return stacked_alignment(r)(e, component_index(q.get_string("input"), q.path("input")));
+}
+
+double evaluate_component_sigma(const JsonObject& q) {
+  q.allow_only({"kind", "orientation", "component"});
+  const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+  const int c = component_index(q.get_string("component"), q.path("component"));
+  return c < 3 ? r.one_sigma_components.g[c] : r.one_sigma_components.w[c - 3];
+}
+
+double evaluate_one_sigma(const JsonObject& q) {
+  q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "component_sigma"});
+  const Method m = parse_method(q.get_string("method"), q.path("method"));
+  const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+  const std::string matrix = matrix_of(q);
+  const int e = element_row(q, matrix);
+  if (q.has("component_sigma")) {
+    // Section 4.3 with given (e.g. the source's printed) component one-sigmas.
+    const Eigen::VectorXd sigma = component_values(q.child("component_sigma"));
+    const Eigen::VectorXd row = stacked_alignment(r).row(e).transpose();
+    return std::sqrt(row.cwiseProduct(sigma).squaredNorm());
+  }
+  return (matrix == "dT" ? r.one_sigma.dT : r.one_sigma.dTTt)((e % 9) / 3, e % 3);
+}
+
+double evaluate_error_coefficient(const JsonObject& q) {
+  q.allow_only({"kind", "orientation", "component", "coefficient"});
+  const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+  const int c = component_index(q.get_string("component"), q.path("component"));
+  const int flat = coefficient_index(q.get_string("coefficient"));
+  if (flat < 0) throw InputError(q.path("coefficient"), "unknown coefficient \"" + q.get_string("coefficient") + "\"");
+  return r.components.J_x_dcoef(c, flat) * source_unit(flat).second;
+}
+
+double evaluate_worst_coefficient(const JsonObject& q) {
+  q.allow_only({"kind", "orientation", "group", "component", "method", "matrix", "row", "col", "component_bounds"});
+  const std::string group = q.get_string("group");
+  if (group != "E1" && group != "E2" && group != "E3" && group != "E4")
+    throw InputError(q.path("group"), "\"" + group + "\"; allowed: E1, E2, E3, E4");
+  const bool component = q.has("component");
+  const Method m = component ? Method::kGyrocompass : parse_method(q.get_string("method"), q.path("method"));
+  const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+  if (q.has("component_bounds")) {
+    // Charts 6-8, 6-9 the source's way: sum_k |c_k| x (the Chart 6-7 bound of component k).
+    if (component) throw InputError(q.path("component_bounds"), "applies to a matrix element, not a component");
+    const Eigen::VectorXd b = component_values(q.child("component_bounds"));
+    const Eigen::VectorXd row = stacked_alignment(r).row(element_row(q, matrix_of(q))).transpose();
+    return row.cwiseAbs().dot(b);
+  }
+  // The row of J_out_coef (or of J_x_coef for a component) that the record asks for.
+  const Eigen::VectorXd row =
+      component ? Eigen::VectorXd(r.components.J_x_dcoef.row(component_index(q.get_string("component"), q.path("component"))).transpose())
+                : Eigen::VectorXd((stacked_alignment(r).row(element_row(q, matrix_of(q))) * r.components.J_x_dcoef).transpose());
+  double sum = 0.0;
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    const auto [g, size] = source_unit(i);
+    if (g == group && in_source_worst_case(i)) sum += std::abs(row[i]) * size;
+  }
+  return sum;
+}
+
+double evaluate_quantization_component(const JsonObject& q) {
+  q.allow_only({"kind", "component"});
+  const auto& r = source_case("case1", Method::kGyrocompass, q.path("component"));
+  const std::string c = q.get_string("component");
+  if (c == "w") return r.quantization_components.w.maxCoeff();
+  if (c == "g") return r.quantization_components.g.maxCoeff();
+  throw InputError(q.path("component"), "\"" + c + "\"; allowed: g, w");
+}
+
+double evaluate_quantization_alignment(const JsonObject& q) {
+  const double as = unit::kArcsec;
+  q.allow_only({"kind", "orientation", "method", "measure", "instrument"});
+  const Method m = parse_method(q.get_string("method"), q.path("method"));
+  const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+  // Data time one minute: the value is (error x dt) in arcsec min.
+  ErrorBlock b = *r.quantization;
+  if (q.has("instrument")) {  // one instrument's readout alone, e.g. the east gyro
+    static const std::vector<std::string> names = {"gyro1", "gyro2", "gyro3", "accelerometer1", "accelerometer2", "accelerometer3"};
+    const std::string name = q.get_string("instrument");
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw InputError(q.path("instrument"), "\"" + name + "\"; allowed: gyro1..3, accelerometer1..3");
+    const int k = int(it - names.begin());
+    const InstrumentSpec spec = default_instrument_spec();
+    const double bound = (k < 3 ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses) / unit::kMinute;
+    PropagationInput in;
+    in.name = name;
+    in.size = bound;
+    in.J = stacked_alignment(r) * r.components.J_x_dpulse_rate.col(k);
+    b = propagate_worst_case({in});
+  }
+  const std::string measure = q.get_string("measure");
+  if (measure == "azimuth") return b.dTTt(1, 2) / as;
+  if (measure == "up_cone") return b.cone.up / as;
+  if (measure == "total") return b.total / as;
+  throw InputError(q.path("measure"), "\"" + measure + "\"; allowed: azimuth, up_cone, total");
+}
+
+// Charts 2-1, 2-2: beta x dt, in deg, s, s, g s
+double evaluate_caltime_quantization(const JsonObject& q) {
+  q.allow_only({"kind", "term"});
+  const CoefficientErrors e = quantization_errors(CaltimeConditions(), 1.0);
+  const std::string t = q.get_string("term");
+  if (t == "beta1") return e.beta1_deg_h / 3600.0;
+  return term_value(e, t);
+}
+
+// Appendix A.4: a + b/dt + c/dt^2 + d dt
+double evaluate_caltime_contribution(const JsonObject& q) {
+  q.allow_only({"kind", "sensor", "axis", "bubble", "kernel", "source", "coefficient", "report_level", "dt_range_s"});
+  CaltimeConditions c;
+  if (q.has("report_level")) c.report_level = q.get_number("report_level");
+  const Sensor sensor = parse_sensor(q.get_string("sensor"), q.path("sensor"));
+  const SensorAxis axis = parse_axis(q.get_string("axis"), q.path("axis"));
+  const BubbleModel bubble = q.has("bubble") ? parse_bubble(q.get_string("bubble"), q.path("bubble")) : BubbleModel::kNone;
+  const KernelChoice kernel = q.has("kernel") ? parse_kernel(q.get_string("kernel"), q.path("kernel")) : KernelChoice::kReport;
+  const auto range = q.get_number_array("dt_range_s", 2);
+  const auto k = contribution_coefficients(c, source_spectra(), sensor, axis, bubble, kernel, q.get_string("source"),
+                                           range[0], range[1]);
+  const std::string which = q.get_string("coefficient");
+  if (which == "constant") return k.constant;
+  if (which == "per_dt") return k.per_dt;
+  if (which == "per_dt2") return k.per_dt2;
+  if (which == "dt") return k.dt;
+  throw InputError(q.path("coefficient"), "\"" + which + "\"; allowed: constant, per_dt, per_dt2, dt");
+}
+
+// Every record kind and its evaluator: the one table (docs/published-numbers.md lists the kinds).
+const std::vector<std::pair<std::string, double (*)(const JsonObject&)>>& record_kinds() {
+  static const std::vector<std::pair<std::string, double (*)(const JsonObject&)>> kinds = {
+      {"T", evaluate_t},
+      {"nominal_component", evaluate_nominal_component},
+      {"sensitivity", evaluate_sensitivity},
+      {"component_sigma", evaluate_component_sigma},
+      {"one_sigma", evaluate_one_sigma},
+      {"error_coefficient", evaluate_error_coefficient},
+      {"worst_coefficient", evaluate_worst_coefficient},
+      {"quantization_component", evaluate_quantization_component},
+      {"quantization_alignment", evaluate_quantization_alignment},
+      {"caltime_quantization", evaluate_caltime_quantization},
+      {"caltime_contribution", evaluate_caltime_contribution},
+  };
+  return kinds;
+}
+
+}  // namespace
+
 double evaluate_published_quantity(const nlohmann::json& quantity, const std::string& where) {
   const JsonObject q(quantity, where + ": quantity");
   const std::string kind = q.get_string("kind");
-  const double as = unit::kArcsec;
-  if (kind == "T") {
-    q.allow_only({"kind", "orientation", "row", "col"});
-    const auto& r = source_case(q.get_string("orientation"), Method::kLevel, q.path("orientation"));
-    const int e = element_row(q, "dT");
-    return r.orientation.T_earth_from_body(e / 3, e % 3);
+  std::string allowed;
+  for (const auto& [name, evaluate] : record_kinds()) {
+    if (name == kind) return evaluate(q);
+    allowed += (allowed.empty() ? "" : ", ") + name;
   }
-  if (kind == "nominal_component") {  // g.B_k / g and w.B_k / W of the nominal orientation
-    q.allow_only({"kind", "orientation", "component"});
-    const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
-    const int c = component_index(q.get_string("component"), q.path("component"));
-    return c < 3 ? r.geometry.g_body[c] / r.geometry.earth.gravity_m_s2
-                 : r.geometry.w_body[c - 3] / r.geometry.earth.earth_rate_rad_s;
-  }
-  if (kind == "sensitivity") {
-    q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "input"});
-    const Method m = parse_method(q.get_string("method"), q.path("method"));
-    const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
-    const int e = element_row(q, matrix_of(q));
-    return stacked_alignment(r)(e, component_index(q.get_string("input"), q.path("input")));
-  }
-  if (kind == "component_sigma") {
-    q.allow_only({"kind", "orientation", "component"});
-    const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
-    const int c = component_index(q.get_string("component"), q.path("component"));
-    return c < 3 ? r.one_sigma_components.g[c] : r.one_sigma_components.w[c - 3];
-  }
-  if (kind == "one_sigma") {
-    q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "component_sigma"});
-    const Method m = parse_method(q.get_string("method"), q.path("method"));
-    const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
-    const std::string matrix = matrix_of(q);
-    const int e = element_row(q, matrix);
-    if (q.has("component_sigma")) {
-      // Section 4.3 with given (e.g. the source's printed) component one-sigmas.
-      const Eigen::VectorXd sigma = component_values(q.child("component_sigma"));
-      const Eigen::VectorXd row = stacked_alignment(r).row(e).transpose();
-      return std::sqrt(row.cwiseProduct(sigma).squaredNorm());
-    }
-    return (matrix == "dT" ? r.one_sigma.dT : r.one_sigma.dTTt)((e % 9) / 3, e % 3);
-  }
-  if (kind == "error_coefficient") {
-    q.allow_only({"kind", "orientation", "component", "coefficient"});
-    const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
-    const int c = component_index(q.get_string("component"), q.path("component"));
-    const int flat = coefficient_index(q.get_string("coefficient"));
-    if (flat < 0) throw InputError(q.path("coefficient"), "unknown coefficient \"" + q.get_string("coefficient") + "\"");
-    return r.components.J_x_dcoef(c, flat) * source_unit(flat).second;
-  }
-  if (kind == "worst_coefficient") {
-    q.allow_only({"kind", "orientation", "group", "component", "method", "matrix", "row", "col", "component_bounds"});
-    const std::string group = q.get_string("group");
-    if (group != "E1" && group != "E2" && group != "E3" && group != "E4")
-      throw InputError(q.path("group"), "\"" + group + "\"; allowed: E1, E2, E3, E4");
-    const bool component = q.has("component");
-    const Method m = component ? Method::kGyrocompass : parse_method(q.get_string("method"), q.path("method"));
-    const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
-    if (q.has("component_bounds")) {
-      // Charts 6-8, 6-9 the source's way: sum_k |c_k| x (the Chart 6-7 bound of component k).
-      if (component) throw InputError(q.path("component_bounds"), "applies to a matrix element, not a component");
-      const Eigen::VectorXd b = component_values(q.child("component_bounds"));
-      const Eigen::VectorXd row = stacked_alignment(r).row(element_row(q, matrix_of(q))).transpose();
-      return row.cwiseAbs().dot(b);
-    }
-    // The row of J_out_coef (or of J_x_coef for a component) that the record asks for.
-    const Eigen::VectorXd row =
-        component ? Eigen::VectorXd(r.components.J_x_dcoef.row(component_index(q.get_string("component"), q.path("component"))).transpose())
-                  : Eigen::VectorXd((stacked_alignment(r).row(element_row(q, matrix_of(q))) * r.components.J_x_dcoef).transpose());
-    double sum = 0.0;
-    for (int i = 0; i < kCoefficientCount; ++i) {
-      const auto [g, size] = source_unit(i);
-      if (g == group && in_source_worst_case(i)) sum += std::abs(row[i]) * size;
-    }
-    return sum;
-  }
-  if (kind == "quantization_component") {
-    q.allow_only({"kind", "component"});
-    const auto& r = source_case("case1", Method::kGyrocompass, q.path("component"));
-    const std::string c = q.get_string("component");
-    if (c == "w") return r.quantization_components.w.maxCoeff();
-    if (c == "g") return r.quantization_components.g.maxCoeff();
-    throw InputError(q.path("component"), "\"" + c + "\"; allowed: g, w");
-  }
-  if (kind == "quantization_alignment") {
-    q.allow_only({"kind", "orientation", "method", "measure", "instrument"});
-    const Method m = parse_method(q.get_string("method"), q.path("method"));
-    const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
-    // Data time one minute: the value is (error x dt) in arcsec min.
-    ErrorBlock b = *r.quantization;
-    if (q.has("instrument")) {  // one instrument's readout alone, e.g. the east gyro
-      static const std::vector<std::string> names = {"gyro1", "gyro2", "gyro3", "accelerometer1", "accelerometer2", "accelerometer3"};
-      const std::string name = q.get_string("instrument");
-      const auto it = std::find(names.begin(), names.end(), name);
-      if (it == names.end()) throw InputError(q.path("instrument"), "\"" + name + "\"; allowed: gyro1..3, accelerometer1..3");
-      const int k = int(it - names.begin());
-      const InstrumentSpec spec = default_instrument_spec();
-      const double bound = (k < 3 ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses) / unit::kMinute;
-      PropagationInput in;
-      in.name = name;
-      in.size = bound;
-      in.J = stacked_alignment(r) * r.components.J_x_dpulse_rate.col(k);
-      b = propagate_worst_case({in});
-    }
-    const std::string measure = q.get_string("measure");
-    if (measure == "azimuth") return b.dTTt(1, 2) / as;
-    if (measure == "up_cone") return b.cone.up / as;
-    if (measure == "total") return b.total / as;
-    throw InputError(q.path("measure"), "\"" + measure + "\"; allowed: azimuth, up_cone, total");
-  }
-  if (kind == "caltime_quantization") {  // Charts 2-1, 2-2: beta x dt, in deg, s, s, g s
-    q.allow_only({"kind", "term"});
-    const CoefficientErrors e = quantization_errors(CaltimeConditions(), 1.0);
-    const std::string t = q.get_string("term");
-    if (t == "beta1") return e.beta1_deg_h / 3600.0;
-    return term_value(e, t);
-  }
-  if (kind == "caltime_contribution") {  // Appendix A.4: a + b/dt + c/dt^2 + d dt
-    q.allow_only({"kind", "sensor", "axis", "bubble", "kernel", "source", "coefficient", "report_level", "dt_range_s"});
-    CaltimeConditions c;
-    if (q.has("report_level")) c.report_level = q.get_number("report_level");
-    const Sensor sensor = q.get_string("sensor") == "gyro" ? Sensor::kGyro : Sensor::kAccelerometer;
-    const SensorAxis axis = q.get_string("axis") == "vertical" ? SensorAxis::kVertical : SensorAxis::kHorizontal;
-    const std::string b = q.has("bubble") ? q.get_string("bubble") : "none";
-    const BubbleModel bubble = b == "model1" ? BubbleModel::kModel1 : b == "model2" ? BubbleModel::kModel2 : BubbleModel::kNone;
-    const KernelChoice kernel = q.has("kernel") && q.get_string("kernel") == "exact" ? KernelChoice::kExact : KernelChoice::kReport;
-    const auto range = q.get_number_array("dt_range_s", 2);
-    const auto k = contribution_coefficients(c, source_spectra(), sensor, axis, bubble, kernel, q.get_string("source"),
-                                             range[0], range[1]);
-    const std::string which = q.get_string("coefficient");
-    if (which == "constant") return k.constant;
-    if (which == "per_dt") return k.per_dt;
-    if (which == "per_dt2") return k.per_dt2;
-    if (which == "dt") return k.dt;
-    throw InputError(q.path("coefficient"), "\"" + which + "\"; allowed: constant, per_dt, per_dt2, dt");
-  }
-  throw InputError(q.path("kind"), "unknown kind \"" + kind + "\"; allowed: T, nominal_component, sensitivity, caltime_quantization, caltime_contribution, component_sigma, one_sigma, "
-                                   "error_coefficient, worst_coefficient, quantization_component, quantization_alignment");
+  throw InputError(q.path("kind"), "unknown kind \"" + excerpt(kind) + "\"; allowed: " + allowed);
 }
 
 std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records, const ExtraEvaluator& extra) {
