@@ -56,6 +56,10 @@ isu_add_test(test_architecture)
 
 # The installed package: cmake --install, examples/ built against it, the installed and a copied
 # program finding their data.
-add_test(NAME installed_package
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_installed_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/installed-package)
+# Not in the sanitizer build: the examples project links the installed libraries without the
+# sanitizers' runtime.
+if(NOT ISU_SANITIZE)
+  add_test(NAME installed_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_installed_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/installed-package)
+endif()
