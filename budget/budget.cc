@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "models/input_error.h"
 #include "models/units.h"
 
 namespace isu {
@@ -145,7 +146,37 @@ LinearizationCheck linearization_check(const BudgetResult& r, const ComponentErr
 
 }  // namespace
 
+bool BudgetRequest::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& message) {
+    if (why) *why = message;
+    return false;
+  };
+  try {
+    validate(earth, "BudgetRequest.earth.latitude_rad", "BudgetRequest.earth.gravity_m_s2", "BudgetRequest.earth.earth_rate_rad_s");
+  } catch (const InputError& e) {
+    return fail(e.what());
+  }
+  for (std::size_t i = 0; i < orientations.size(); ++i) {
+    const Mat3& T = orientations[i].T_earth_from_body;
+    const double off = (T * T.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff();
+    if (!T.allFinite() || off > 1e-9 || T.determinant() < 0.0)
+      return fail("BudgetRequest.orientations[" + std::to_string(i) + "] (" + orientations[i].name +
+                  "): T is not a right-handed orthonormal matrix (|T T^t - I| = " + std::to_string(off) +
+                  ", det " + std::to_string(T.determinant()) + "); allowed: a rotation");
+  }
+  for (int c = 0; c < kCoefficientCount; ++c)
+    if (!std::isfinite(spec.nominal[c]) || !(spec.one_sigma[c] >= 0.0) || !std::isfinite(spec.one_sigma[c]) ||
+        !(spec.bound[c] >= 0.0) || !std::isfinite(spec.bound[c]))
+      return fail("BudgetRequest.spec." + coefficient_name(c) + ": nominal " + std::to_string(spec.nominal[c]) + ", one-sigma " +
+                  std::to_string(spec.one_sigma[c]) + ", bound " + std::to_string(spec.bound[c]) +
+                  "; allowed: finite values, one-sigma and bound zero or more");
+  if (dt_s && !(*dt_s > 0.0 && *dt_s <= 1e6 * unit::kMinute))
+    return fail("BudgetRequest.dt_s: " + std::to_string(*dt_s) + " s; allowed: above 0 and at most 6e7 s (1e6 minutes)");
+  return true;
+}
+
 BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
+  if (std::string why; !req.IsValid(&why)) throw InputError("", why);
   BudgetResult r;
   r.orientation = orientation;
   r.method = method;
@@ -196,6 +227,7 @@ BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orient
 }
 
 std::vector<BudgetResult> run_budget(const BudgetRequest& request) {
+  if (std::string why; !request.IsValid(&why)) throw InputError("", why);
   std::vector<BudgetResult> out;
   out.reserve(request.orientations.size() * request.methods.size());
   for (const auto& o : request.orientations)

@@ -21,6 +21,12 @@ struct BudgetRequest {
   Earth earth = Earth::source_default();
   AlignmentAids aids;
   std::optional<double> dt_s;  // data time for the quantization block
+
+  // The earth within its limits (models/earth.h), a right-handed orthonormal T for every
+  // orientation, a non-negative finite one-sigma and bound for every coefficient, a data time
+  // above 0 and at most 1e6 minutes. On failure `why` names the field (BudgetRequest.dt_s, ...).
+  // run_budget and run_budget_case call it first.
+  bool IsValid(std::string* why) const;
 };
 
 // The normalised component errors behind a block: d(g.B_k)/g and d(w.B_k)/W

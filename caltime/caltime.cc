@@ -131,6 +131,34 @@ KernelChoice parse_kernel(const std::string& name, const std::string& field) {
 
 CaltimeConditions::CaltimeConditions() : table_rate_rad_s(43200.0 * unit::kDegPerHour) {}
 
+bool CaltimeConditions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& field, double value, const char* allowed) {
+    if (why) *why = "CaltimeConditions." + field + ": " + std::to_string(value) + " is not allowed; allowed: " + allowed;
+    return false;
+  };
+  try {
+    validate(earth, "CaltimeConditions.earth.latitude_rad", "CaltimeConditions.earth.gravity_m_s2",
+             "CaltimeConditions.earth.earth_rate_rad_s");
+  } catch (const InputError& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+  if (!(table_rate_rad_s >= 0.0) || !std::isfinite(table_rate_rad_s)) return fail("table_rate_rad_s", table_rate_rad_s, "finite, zero or more");
+  if (!(gyro_readout_pulses > 0.0) || !std::isfinite(gyro_readout_pulses)) return fail("gyro_readout_pulses", gyro_readout_pulses, "finite, above 0");
+  if (!(accel_readout_pulses > 0.0) || !std::isfinite(accel_readout_pulses)) return fail("accel_readout_pulses", accel_readout_pulses, "finite, above 0");
+  if (!(report_level > 0.0) || !std::isfinite(report_level)) return fail("report_level", report_level, "finite, above 0");
+  for (int i = 0; i < kCoefficientCount; ++i)
+    if (!(spec.one_sigma[i] >= 0.0) || !std::isfinite(spec.one_sigma[i]))
+      return fail("spec." + coefficient_name(i) + " one-sigma", spec.one_sigma[i], "finite, zero or more");
+  return true;
+}
+
+namespace {
+void require_valid(const CaltimeConditions& c) {
+  if (std::string why; !c.IsValid(&why)) throw InputError("", why);
+}
+}  // namespace
+
 CaltimeSpectra source_spectra() {
   return {source_gyro_noise(), source_angular_displacement(), source_environment_acceleration(), false, 20.0, 1000.0};
 }
@@ -202,6 +230,7 @@ CoefficientErrors noise_errors(const CaltimeConditions& c, const CaltimeSpectra&
 
 CaltimeCurve caltime_curve(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
                            BubbleModel bubble, KernelChoice kernel, const std::vector<double>& dt_s) {
+  require_valid(c);
   CaltimeCurve curve{sensor, axis, bubble, kernel, dt_s, {}, {}, {}};
   const double bw = sensor_bandwidth(s, sensor);
   const auto terms = noise_terms(c, s, sensor, axis, bubble);
@@ -292,6 +321,7 @@ CaltimePlan load_caltime_plan(const std::string& path, const std::string& field)
 }
 
 void plan_time(const CaltimeConditions& c, const CaltimeSpectra& s, KernelChoice kernel, CaltimePlan& plan) {
+  require_valid(c);
   plan.total_s = 0.0;
   for (auto& p : plan.positions) {
     p.result = shortest_dt(c, s, p.sensor, p.axis, p.bubble, kernel, p.term, p.target);
@@ -322,6 +352,7 @@ ContributionCoefficients contribution_coefficients(const CaltimeConditions& c, c
 
 TargetResult shortest_dt(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
                          BubbleModel bubble, KernelChoice kernel, const std::string& term, double target) {
+  require_valid(c);
   TargetResult r{term, target, {}, {}, {}};
   term_value(CoefficientErrors{}, term);  // validates the name
   if (!(target > 0.0)) throw InputError("target", std::to_string(target) + " is not allowed; allowed: a target above 0");

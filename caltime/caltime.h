@@ -60,6 +60,11 @@ struct CaltimeConditions {
   double accel_readout_pulses = 0.2;   // Chart 2-2: dP_A = 0.2 pulse (0.1 on each string)
   double report_level = 0.7;           // Appendix A.4's constant below 1/dt
   CaltimeConditions();
+
+  // The earth within its limits, a finite table rate zero or more, readout resolutions and the
+  // report level above 0, a non-negative finite one-sigma for every coefficient; `why` names the
+  // field (CaltimeConditions.table_rate_rad_s, ...). caltime_curve, shortest_dt and plan_time call it first.
+  bool IsValid(std::string* why) const;
 };
 
 struct CoefficientErrors {

@@ -7,6 +7,9 @@ add_library(isu_models
   mounting.cc
   instrument_terms.cc
   instrument_spec.cc
+  instrument_spec_reader.cc
+  instrument_spec_writer.cc
+  spec_override.cc
   json_fields.cc
   spectrum.cc
   test_table.cc

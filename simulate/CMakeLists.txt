@@ -2,6 +2,7 @@
 # No Ceres here: the estimators are closed-form linear-Gaussian posteriors (Eigen).
 add_library(isu_simulate
   lab_motion.cc
+  estimators.cc
   sim_config.cc
   calibration_errors.cc
   posterior_model.cc

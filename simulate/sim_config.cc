@@ -14,29 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct EstimatorInfo {
-  Estimator e;
-  const char* code;
-  const char* name;
-  Method method;
-};
-constexpr EstimatorInfo kEstimators[] = {
-    {Estimator::kA, "A", "simple average (level)", Method::kLevel},
-    {Estimator::kB, "B", "posterior-mean estimate of the average components (level)", Method::kLevel},
-    {Estimator::kC, "C", "posterior-mean estimate of the instantaneous components (level)", Method::kLevel},
-    {Estimator::kCIterative, "C-iterative", "posterior-mean estimate of the instantaneous components, iterative (level)", Method::kLevel},
-    {Estimator::kCAsymptotic, "C-asymptotic", "posterior-mean estimate of the instantaneous components, iterative with the asymptotic covariance (level)", Method::kLevel},
-    {Estimator::kD, "D", "simple average (gyrocompass)", Method::kGyrocompass},
-    {Estimator::kE, "E", "posterior-mean estimate of the average components (gyrocompass)", Method::kGyrocompass},
-    {Estimator::kCD, "C+D", "instantaneous gravity (C) with the average earth rate (D) (gyrocompass)", Method::kGyrocompass},
-};
-
-const EstimatorInfo& info(Estimator e) {
-  for (const auto& i : kEstimators)
-    if (i.e == e) return i;
-  return kEstimators[0];
-}
-
 std::string array_path(const JsonObject& o, const std::string& key, std::size_t i) {
   return o.path(key) + "[" + std::to_string(i) + "]";
 }
@@ -103,18 +80,6 @@ HfNoiseKind parse_noise(const std::string& s, const std::string& path) {
   if (s == "nongaussian") return HfNoiseKind::kNonGaussian;
   throw InputError(path, "\"" + s + "\"; allowed: gaussian, nongaussian" +
                              [&] { const auto d = did_you_mean(s, {"gaussian", "nongaussian"}); return d.empty() ? std::string() : " (did you mean \"" + d + "\"?)"; }());
-}
-
-Estimator parse_estimator(const std::string& s, const std::string& path) {
-  std::vector<std::string> codes;
-  for (const auto& i : kEstimators) {
-    if (s == i.code) return i.e;
-    codes.push_back(i.code);
-  }
-  std::string allowed;
-  for (const auto& c : codes) allowed += (allowed.empty() ? "" : ", ") + c;
-  const auto d = did_you_mean(s, codes);
-  throw InputError(path, "unknown estimator \"" + s + "\"; allowed: " + allowed + (d.empty() ? "" : " (did you mean \"" + d + "\"?)"));
 }
 
 Orientation parse_sim_orientation(const std::string& s, const fs::path& base, double latitude) {
@@ -319,10 +284,6 @@ std::vector<PriorMotion> prior_from_laboratory(const LabMotion& motion) {
   return out;
 }
 
-std::string estimator_code(Estimator e) { return info(e).code; }
-std::string estimator_name(Estimator e) { return info(e).name; }
-Method estimator_method(Estimator e) { return info(e).method; }
-bool estimator_is_iterative(Estimator e) { return e == Estimator::kCIterative || e == Estimator::kCAsymptotic; }
 std::string hf_noise_code(HfNoiseKind k) { return k == HfNoiseKind::kGaussian ? "gaussian" : "nongaussian"; }
 
 SimConfig default_sim_config() {

@@ -8,25 +8,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "budget/alignment_method.h"
 #include "models/earth.h"
 #include "models/instrument_spec.h"
 #include "models/orientation.h"
 #include "simulate/gauss_markov.h"
+#include "simulate/estimators.h"
 #include "simulate/lab_motion.h"
 
 namespace isu {
 
 
-// A, B, C as the source names them for level alignment; D, E for gyrocompass; and the
-// iterative forms of C and the combination the source suggests (instantaneous g from C,
-// average earth rate from D).
-enum class Estimator { kA, kB, kC, kCIterative, kCAsymptotic, kD, kE, kCD };
-
-std::string estimator_code(Estimator e);  // "A", ..., "C-iterative", "C-asymptotic", "C+D"
-std::string estimator_name(Estimator e);  // the long name
-Method estimator_method(Estimator e);
-bool estimator_is_iterative(Estimator e);
 
 enum class HfNoiseKind { kGaussian, kNonGaussian };
 enum class WordRounding { kTruncate, kRound };

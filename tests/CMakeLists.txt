@@ -63,3 +63,6 @@ if(NOT ISU_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_installed_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/installed-package)
 endif()
+
+# Every options struct validates itself, naming the field, and the engine calls it first.
+isu_add_test(test_options_validation)
