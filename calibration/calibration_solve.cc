@@ -1,6 +1,7 @@
 // The one translation unit that solves: Ceres problem, autodiff cost functors, covariance.
 #include "calibration/calibration_solve.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -127,6 +128,7 @@ std::vector<int> unobservable(const Eigen::MatrixXd& J, const std::vector<bool>&
   std::vector<int> free;
   for (int i = 0; i < kCoefficientCount; ++i)
     if (!held[std::size_t(i)]) free.push_back(i);
+  if (free.empty() || J.rows() == 0) return free;  // nothing left to decompose (an empty SVD crashes)
   Eigen::MatrixXd A(J.rows(), int(free.size()));
   std::vector<int> out;
   for (std::size_t c = 0; c < free.size(); ++c) {
@@ -201,6 +203,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
 
   Problem P;
   for (int attempt = 0;; ++attempt) {
+    if (std::count(res.held.begin(), res.held.end(), false) == 0) break;  // all held: refused below
     P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
     const std::vector<int> bad = unobservable(dense_jacobian(P, res.held), res.held);
     if (bad.empty()) break;
@@ -218,6 +221,10 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
     }
   }
 
+  if (std::count(res.held.begin(), res.held.end(), false) == 0)
+    throw GeometryError("the plan \"" + plan.name + "\" observes none of the coefficients it estimates (" +
+                        std::to_string(plan.positions.size()) +
+                        " position(s)); add positions in other orientations, or rotations, that excite them");
   // P is the problem of the last (observable) attempt.
   ceres::Solver::Options so;
   so.linear_solver_type =

@@ -197,6 +197,21 @@ TEST(BadInput, SingularGeometryIsExitStatusThree) {
   });
 }
 
+TEST(BadInput, APlanThatObservesNothingIsRefusedNotACrash) {
+  // One position, or the same position three times, with --hold-unobservable: every coefficient
+  // is held in turn until none is left (a segmentation fault in the observability search once).
+  const std::string I = R"({"name": "p", "T": [[1,0,0],[0,1,0],[0,0,1]], "data_time": "600 s"})";
+  for (const auto& [name, positions] : std::vector<std::pair<std::string, std::string>>{{"one", I}, {"same", I + ", " + I + ", " + I}}) {
+    const std::string plan = file("nothing_" + name + ".json", R"({"schema": "isu.plan/1", "name": ")" + name + R"(", "positions": [)" + positions + "]}");
+    const std::string readings = temp("nothing_" + name + "_readings.json");
+    ASSERT_EQ(run("simulate-calibration --quiet --plan " + plan + " --out " + readings).status, 0);
+    expect_one_clear_message({
+        {"calibrate --hold-unobservable --readings " + readings, {"observes none of the coefficients", name}, 3},
+        {"calibrate --readings " + readings, {"does not observe", "--hold-unobservable"}, 3},
+    });
+  }
+}
+
 TEST(AtomicWrites, AnInterruptedRunLeavesTheOldFileIntact) {
   // A long simulation killed (SIGKILL) in mid-run: the output file keeps its old contents,
   // because isu writes a temporary file and renames it only when the whole output is ready.
