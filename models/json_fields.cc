@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "models/input_error.h"
@@ -39,6 +40,54 @@ int nesting_depth(const std::string& text) {
   return deepest;
 }
 
+// Refuses a key given twice in one object (nlohmann keeps the last silently: a second "gyro"
+// object replaced the first). Tracks the objects being parsed, with their key paths for the message.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& label) : label_(label) {}
+
+  bool operator()(int, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start: {
+        std::string path;
+        if (!frames_.empty()) path = frames_.back().object ? join(frames_.back().path, last_key_) : frames_.back().path + "[]";
+        frames_.push_back({event == E::object_start, path, {}});
+        break;
+      }
+      case E::key: {
+        last_key_ = parsed.get<std::string>();
+        Frame& f = frames_.back();
+        if (!f.keys.insert(last_key_).second)
+          throw InputError(label_ + ": " + (f.path.empty() ? "(top level)" : f.path),
+                           "duplicate key \"" + excerpt(last_key_) + "\": given twice in this object (the second would silently "
+                           "replace the first); allowed: each key once");
+        break;
+      }
+      case E::object_end:
+      case E::array_end:
+        frames_.pop_back();
+        break;
+      case E::value:
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::string path;
+    std::set<std::string> keys;
+  };
+  static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+  std::string label_;
+  std::vector<Frame> frames_;
+  std::string last_key_;
+};
+
 }  // namespace
 
 std::string json_excerpt(const nlohmann::json& v) { return excerpt(v.dump()); }
@@ -48,7 +97,7 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& label
     throw InputError(label, "malformed JSON: arrays and objects nested " + std::to_string(depth) +
                                 " deep; allowed: at most " + std::to_string(kMaxJsonNesting));
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, DuplicateKeyCheck(label));
   } catch (const nlohmann::json::out_of_range& e) {
     // A number beyond a double (found by fuzzing: 7.8786487E2047344) is not a syntax error,
     // and nlohmann reports it apart; it is still bad input.

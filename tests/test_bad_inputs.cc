@@ -2,6 +2,7 @@
 // message, on one line, naming the file, the field path, the value and what is allowed, and
 // exit status 2 (3 for a geometry that is singular). One TEST per kind of bad input.
 #include <algorithm>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -194,6 +195,41 @@ TEST(BadInput, SingularGeometryIsExitStatusThree) {
       {"budget --latitude 90 --method gyrocompass", {"gyrocompass alignment is singular", "latitude 90"}, 3},
       {"simulate --config " + file("g_sim.json", R"({"earth": {"latitude": "90 deg"}, "runs": [{"estimators": ["D"], "windows": [{"K": 5, "dt": "30 s"}]}]})"),
        {"gyrocompass alignment is singular"}, 3},
+  });
+}
+
+TEST(BadInput, DuplicateKeys) {
+  // nlohmann keeps the last of two equal keys: a second "gyro" object silently replaced the
+  // first and the gyrocompass budget fell from 3505" to 4". Every reader refuses it.
+  expect_one_clear_message({
+      {"budget --spec " + file("d_spec.json", R"({"gyro": {"one_sigma": {"bias": "0.1 deg/h"}}, "gyro": {}})"),
+       {"d_spec.json", "(top level)", "duplicate key \"gyro\"", "allowed: each key once"}},
+      {"budget --spec " + file("d_spec2.json", R"({"gyro": {"one_sigma": {"bias": "0.1 deg/h", "bias": "1 deg/h"}}})"),
+       {"d_spec2.json", "gyro.one_sigma", "duplicate key \"bias\""}},
+      {"simulate --config " + file("d_sim.json", R"({"trials": 5, "trials": 6, )" + kRun + "}"), {"d_sim.json", "duplicate key \"trials\""}},
+      {"simulate-calibration --out - --plan " + file("d_plan.json", R"({"positions": [{"name": "a", "name": "b"}]})"),
+       {"d_plan.json", "positions[]", "duplicate key \"name\""}},
+      {"caltime --spectra " + file("d_spectra.json", R"({"comment": "a", "comment": "b"})"), {"d_spectra.json", "duplicate key"}},
+      {"budget --orientation " + file("d_or.json", R"({"T": [[1,0,0],[0,1,0],[0,0,1]], "T": [[0,1,0],[1,0,0],[0,0,1]]})"),
+       {"d_or.json", "duplicate key \"T\""}},
+  });
+  // The same key in different objects is no duplicate ("pulse_weight" in both instruments).
+  const std::string ok = file("d_ok.json", spec_with_bias(R"("0.1 deg/h", "scale_factor": "1e-5")"));
+  EXPECT_EQ(run("budget --quiet --spec " + ok).status, 0) << run("budget --quiet --spec " + ok).out;
+}
+
+TEST(BadInput, VerifyNeedsRecordsEachWithItsOwnId) {
+  namespace fs = std::filesystem;
+  const fs::path empty = fs::path(temp("v_empty")), twice = fs::path(temp("v_twice"));
+  fs::create_directories(empty);
+  fs::create_directories(twice);
+  const std::string records = R"({"records": [{"id": "x.1", "chart": "2-1", "quantity": {"kind": "caltime_quantization", "term": "beta2"},
+                                  "printed": 1, "tolerance": 1, "status": "known-discrepancy", "reason": "test"}]})";
+  write((twice / "a.json").string(), records);
+  write((twice / "b.json").string(), records);
+  expect_one_clear_message({
+      {"verify --published " + empty.string(), {"--published", "holds no published records", "allowed"}},
+      {"verify --published " + twice.string(), {"b.json", "records[0].id", "\"x.1\" is also the id of a.json: records[0]", "every record id once"}},
   });
 }
 

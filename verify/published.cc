@@ -113,6 +113,7 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   std::vector<PublishedRecord> out;
+  std::map<std::string, std::string> first_place;  // record id -> where it was first given
   for (const auto& f : files) {
     const nlohmann::json j = read_json_file(f.string(), field);
     const JsonObject root(j, f.string());
@@ -125,6 +126,10 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
       PublishedRecord rec;
       rec.file = f.filename().string();
       rec.id = r.get_string("id");
+      if (const auto seen = first_place.find(rec.id); seen != first_place.end())
+        throw InputError(r.path("id"), "\"" + excerpt(rec.id) + "\" is also the id of " + seen->second +
+                                           "; allowed: every record id once");
+      first_place[rec.id] = f.filename().string() + ": records[" + std::to_string(i) + "]";
       rec.chart = r.get_string("chart");
       rec.quantity = r.raw("quantity");
       rec.printed = r.get_number("printed");
@@ -145,6 +150,9 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
       out.push_back(rec);
     }
   }
+  if (out.empty())
+    throw InputError(field, "\"" + excerpt(dir) + "\" holds no published records (" + std::to_string(files.size()) +
+                                " .json files); allowed: a folder of record files such as cases/published");
   return out;
 }
 
