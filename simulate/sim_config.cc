@@ -286,6 +286,52 @@ std::vector<PriorMotion> prior_from_laboratory(const LabMotion& motion) {
 
 std::string hf_noise_code(HfNoiseKind k) { return k == HfNoiseKind::kGaussian ? "gaussian" : "nongaussian"; }
 
+bool SimConfig::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& field, const std::string& what) {
+    if (why) *why = "SimConfig." + field + ": " + what;
+    return false;
+  };
+  try {
+    validate(earth, "SimConfig.earth.latitude_rad", "SimConfig.earth.gravity_m_s2", "SimConfig.earth.earth_rate_rad_s");
+  } catch (const InputError& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+  if (trials < 1 || trials > 100000000) return fail("trials", std::to_string(trials) + "; allowed: 1 to 1e8");
+  if (runs.empty()) return fail("runs", "empty; allowed: at least one run");
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const Run& run = runs[r];
+    const std::string at = "runs[" + std::to_string(r) + "].";
+    if (run.estimators.empty()) return fail(at + "estimators", "empty; allowed: at least one");
+    if (run.orientations.empty()) return fail(at + "orientations", "empty; allowed: at least one");
+    if (run.windows.empty()) return fail(at + "windows", "empty; allowed: at least one");
+    if (run.quantizations.empty()) return fail(at + "quantizations", "empty; allowed: at least one");
+    if (run.word_bits.empty()) return fail(at + "word_bits", "empty; allowed: at least one");
+    if (run.noises.empty()) return fail(at + "noises", "empty; allowed: at least one");
+    if (run.steps < 1 || run.steps > 100000) return fail(at + "steps", std::to_string(run.steps) + "; allowed: 1 to 100000");
+    for (std::size_t i = 0; i < run.orientations.size(); ++i) {
+      const Mat3& T = run.orientations[i].T_earth_from_body;
+      if (!T.allFinite() || (T * T.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || T.determinant() < 0.0)
+        return fail(at + "orientations[" + std::to_string(i) + "]", "T is not a right-handed orthonormal matrix; allowed: a rotation");
+    }
+    for (std::size_t i = 0; i < run.windows.size(); ++i) {
+      const Window& w = run.windows[i];
+      if (w.K < 1 || w.K > 1000) return fail(at + "windows[" + std::to_string(i) + "].K", std::to_string(w.K) + "; allowed: 1 to 1000");
+      if (!(w.dt_s > 0.0) || !std::isfinite(w.dt_s))
+        return fail(at + "windows[" + std::to_string(i) + "].dt_s", std::to_string(w.dt_s) + "; allowed: above 0, finite");
+    }
+    for (std::size_t i = 0; i < run.quantizations.size(); ++i) {
+      const Quantization& q = run.quantizations[i];
+      if (!(q.accel_quantum_m_s >= 0.0) || !(q.gyro_quantum_rad >= 0.0) || !std::isfinite(q.accel_quantum_m_s) || !std::isfinite(q.gyro_quantum_rad))
+        return fail(at + "quantizations[" + std::to_string(i) + "]", "a quantum below 0 or not finite; allowed: 0 (none) or more");
+    }
+    for (std::size_t i = 0; i < run.word_bits.size(); ++i)
+      if (run.word_bits[i] < 0 || run.word_bits[i] == 1 || run.word_bits[i] > 53)
+        return fail(at + "word_bits[" + std::to_string(i) + "]", std::to_string(run.word_bits[i]) + "; allowed: 0 (unrestricted) or 2 to 53");
+  }
+  return true;
+}
+
 SimConfig default_sim_config() {
   SimConfig c;
   c.name = "source-laboratory";

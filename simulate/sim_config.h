@@ -111,6 +111,12 @@ struct SimConfig {
   int trials = 10;
   std::uint64_t seed = 1;
   nlohmann::json source_json;  // the configuration as read, echoed in the output's inputs
+
+  // The earth within its limits, 1 to 1e8 trials, at least one run, and in every run at least
+  // one estimator, orientation (right-handed orthonormal T), window (K 1..1000, dt > 0),
+  // quantization (quanta >= 0), word length (0, or 2 to 53 bits) and noise, and 1 to 100000 steps;
+  // `why` names the field (SimConfig.runs[0].windows[1].dt_s, ...). run_simulation calls it first.
+  bool IsValid(std::string* why) const;
 };
 
 // The source's laboratory and sensors (Section 5.1.1) with the nominal quantization.

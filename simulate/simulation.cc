@@ -41,6 +41,10 @@ RmsSummary summarize(const std::vector<double>& e) {
 }
 
 SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end, int threads) {
+  if (std::string why; !config.IsValid(&why)) throw InputError("", why);
+  if (trial_begin < 0 || trial_begin > trial_end || trial_end > config.trials)
+    throw InputError("trials", "block [" + std::to_string(trial_begin) + ", " + std::to_string(trial_end) + ") of " +
+                                   std::to_string(config.trials) + " trials; allowed: 0 <= begin <= end <= trials");
   SimOutput out;
   out.trials = config.trials;
   out.trial_begin = trial_begin;

@@ -7,6 +7,8 @@
 #include "calibration/calibration_solve.h"
 #include "models/input_error.h"
 #include "models/units.h"
+#include "simulate/sim_config.h"
+#include "simulate/simulation.h"
 
 namespace isu {
 namespace {
@@ -72,6 +74,29 @@ TEST(OptionsValidation, CaltimeConditionsNameTheField) {
     EXPECT_THROW(caltime_curve(c, source_spectra(), Sensor::kGyro, SensorAxis::kVertical, BubbleModel::kNone, KernelChoice::kExact, {600.0}),
                  InputError)
         << field;
+  }
+}
+
+TEST(OptionsValidation, SimConfigNamesTheField) {
+  std::string why;
+  const SimConfig good = load_sim_config(preset_path("table5-1"));
+  EXPECT_TRUE(good.IsValid(&why)) << why;
+  const std::vector<std::pair<std::string, void (*)(SimConfig&)>> cases = {
+      {"SimConfig.trials", [](SimConfig& c) { c.trials = 0; }},
+      {"SimConfig.runs", [](SimConfig& c) { c.runs.clear(); }},
+      {"SimConfig.runs[0].windows[0].dt_s", [](SimConfig& c) { c.runs[0].windows[0].dt_s = -30.0; }},
+      {"SimConfig.runs[0].windows[0].K", [](SimConfig& c) { c.runs[0].windows[0].K = 0; }},
+      {"SimConfig.runs[0].estimators", [](SimConfig& c) { c.runs[0].estimators.clear(); }},
+      {"SimConfig.runs[0].word_bits[0]", [](SimConfig& c) { c.runs[0].word_bits = {1}; }},
+      {"SimConfig.runs[0].orientations[0]", [](SimConfig& c) { c.runs[0].orientations[0].T_earth_from_body *= 2.0; }},
+      {"SimConfig.earth.latitude_rad", [](SimConfig& c) { c.earth.latitude_rad = 2.0; }},
+  };
+  for (const auto& [field, spoil] : cases) {
+    SimConfig c = good;
+    spoil(c);
+    EXPECT_FALSE(c.IsValid(&why)) << field;
+    EXPECT_NE(why.find(field), std::string::npos) << why;
+    EXPECT_THROW(run_simulation(c, 0, std::max(1, std::min(c.trials, 2)), 1), InputError) << field;
   }
 }
 
