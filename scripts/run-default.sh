@@ -4,5 +4,6 @@
 # alignment at latitude 45 deg. Prints the table and writes the JSON budget to budget.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/setup.sh > build-setup.log 2>&1 || { cat build-setup.log; exit 1; }
+./scripts/setup.sh
+echo "running: isu budget --out budget.json $*" >&2
 ./build/cli/isu budget --out budget.json "$@"

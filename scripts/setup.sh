@@ -1,12 +1,38 @@
 #!/usr/bin/env bash
 # Installs what isu needs on Debian 12 (only what is missing), then configures and builds
-# it in ./build. Safe to run again: apt-get runs only when a package is missing.
+# it in ./build. Safe to run again: apt-get runs only when a package is missing, and a build
+# that is up to date takes seconds. Says what it is doing, one line per stage, on standard
+# error; the full output of each stage goes to ISU_SETUP_LOG (default build-setup.log).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+log="${ISU_SETUP_LOG:-build-setup.log}"
+: > "$log"
+say() { echo "setup: $*" >&2; }
 
 # ISU_EXTRA_PACKAGES (more Debian packages) and ISU_CMAKE_ARGS: what scripts/test.sh adds.
-./scripts/install-packages.sh
+say "checking the Debian packages (apt-get installs only what is missing)"
+./scripts/install-packages.sh >> "$log" 2>&1 || { tail -20 "$log" >&2; say "installing packages failed; the log is $log"; exit 1; }
 
 read -r -a cmake_args <<< "${ISU_CMAKE_ARGS:-}"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}"
-cmake --build build -j "$(nproc)"
+say "configuring in build/ (log: $log)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}" >> "$log" 2>&1 \
+  || { tail -20 "$log" >&2; say "configuring failed; the log is $log"; exit 1; }
+
+first=""
+[ -x build/cli/isu ] || first=" (the first build takes about 5 minutes on 2 cores; later ones only rebuild what changed)"
+say "building$first"
+# One line per tenth of the build, from CMake's own percentages.
+set +e
+cmake --build build -j "$(nproc)" 2>&1 | tee -a "$log" | awk '
+  match($0, /^\[ *[0-9]+%\]/) {
+    p = substr($0, RSTART + 1, RLENGTH - 3) + 0
+    if (int(p / 10) > shown) { shown = int(p / 10); printf "setup: building %d%%\n", shown * 10 | "cat 1>&2" }
+  }'
+status=${PIPESTATUS[0]}
+set -e
+if [ "$status" -ne 0 ]; then
+  grep -E "error|Error" "$log" | tail -20 >&2
+  say "building failed; the log is $log"
+  exit "$status"
+fi
+say "built"

@@ -8,5 +8,7 @@ cd "$(dirname "$0")/.."
 # Python module's tests (pybind11, Debian's Python 3 and NumPy).
 ISU_EXTRA_PACKAGES="chromium pybind11-dev python3-dev python3-numpy" \
   ISU_CMAKE_ARGS="-DISU_BROWSER_TESTS=ON -DISU_PYTHON=ON" ./scripts/setup.sh
+echo "running: every test (ctest; about a minute)" >&2
 ctest --test-dir build --output-on-failure -j "$(nproc)"
+echo "running: isu verify (every published number)" >&2
 ./build/cli/isu verify --quiet
