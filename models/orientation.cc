@@ -1,6 +1,7 @@
 #include "models/orientation.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -106,6 +107,14 @@ Orientation parse_orientation_argument(const std::string& argument, double latit
   for (int c = 1; c <= 4; ++c)
     if (argument == "case" + std::to_string(c)) return nominal_case(c, latitude_rad);
   const std::string file_label = argument;
+  // Not a case and no such file: say what is allowed, not only "cannot open file".
+  if (std::error_code ec; !std::filesystem::exists(argument, ec)) {
+    const std::string guess = did_you_mean(argument, {"case1", "case2", "case3", "case4", "all"});
+    throw InputError(field, "\"" + excerpt(argument) + "\" is neither an orientation case nor a file" +
+                                (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)") +
+                                "; allowed: case1, case2, case3, case4, all, or an orientation file (JSON with T, "
+                                "yaw_pitch_roll_deg or quaternion)");
+  }
   const nlohmann::json j = read_json_file(argument, field);
   const JsonObject obj(j, file_label);
   obj.allow_only({"name", "T", "yaw_pitch_roll_deg", "quaternion", "comment"});

@@ -218,6 +218,13 @@ TEST(BadInput, DuplicateKeys) {
   EXPECT_EQ(run("budget --quiet --spec " + ok).status, 0) << run("budget --quiet --spec " + ok).out;
 }
 
+TEST(BadInput, AnUnknownOrientationListsTheAllowed) {
+  expect_one_clear_message({
+      {"budget --orientation case5", {"--orientation", "\"case5\" is neither an orientation case nor a file", "did you mean", "allowed: case1, case2, case3, case4, all"}},
+      {"budget --orientation /no/such/orientation.json", {"--orientation", "/no/such/orientation.json", "allowed: case1"}},
+  });
+}
+
 TEST(BadInput, VerifyNeedsRecordsEachWithItsOwnId) {
   namespace fs = std::filesystem;
   const fs::path empty = fs::path(temp("v_empty")), twice = fs::path(temp("v_twice"));
