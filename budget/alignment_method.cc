@@ -17,7 +17,7 @@ Method parse_method(const std::string& name, const std::string& field) {
   if (name == "level") return Method::kLevel;
   if (name == "gyrocompass") return Method::kGyrocompass;
   if (name == "mirror") return Method::kMirror;
-  throw InputError(field, "unknown method \"" + name + "\"; allowed: level, gyrocompass, mirror, all");
+  throw InputError(field, "unknown method \"" + excerpt(name) + "\"; allowed: level, gyrocompass, mirror, all");
 }
 
 AlignmentAids parse_aids(const std::string& list, const std::string& field) {
@@ -31,7 +31,7 @@ AlignmentAids parse_aids(const std::string& list, const std::string& field) {
     else if (item == "g") aids.known_gravity = true;
     else if (item == "omega") aids.known_earth_rate = true;
     else if (item == "zenith") aids.known_zenith = true;
-    else throw InputError(field, "unknown aid \"" + item + "\"; allowed: latitude, g, omega, zenith (comma-separated) or none");
+    else throw InputError(field, "unknown aid \"" + excerpt(item) + "\"; allowed: latitude, g, omega, zenith (comma-separated) or none");
     if (comma == std::string::npos) break;
     start = comma + 1;
   }

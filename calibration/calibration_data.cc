@@ -25,14 +25,14 @@ Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string&
     p.allow_only({"name", "unit", "value", "estimate", "one_sigma"});
     const std::string name = p.get_string("name");
     const int idx = coefficient_index(name);
-    if (idx < 0) throw InputError(p.path("name"), "unknown coefficient \"" + name + "\"; allowed: names like gyro1.bias");
+    if (idx < 0) throw InputError(p.path("name"), "unknown coefficient \"" + excerpt(name) + "\"; allowed: names like gyro1.bias");
     if (p.has("unit") && p.get_string("unit") != coefficient_info(idx).display_unit)
       throw InputError(p.path("unit"), "\"" + p.get_string("unit") + "\"; " + name + " is given in " + coefficient_info(idx).display_unit);
     v[idx] = p.has("value") ? p.get_number("value") : p.get_number("estimate");
     seen[std::size_t(idx)] = true;
   }
   for (int i = 0; i < kCoefficientCount; ++i)
-    if (!seen[std::size_t(i)]) throw InputError(label, "missing coefficient \"" + coefficient_name(i) + "\"; every coefficient needs a value");
+    if (!seen[std::size_t(i)]) throw InputError(label, "missing coefficient \"" + excerpt(coefficient_name(i)) + "\"; every coefficient needs a value");
   return v;
 }
 
@@ -78,7 +78,7 @@ CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& p
     if (n == "none") r.noise = NoiseModel::kNone;
     else if (n == "source") r.noise = NoiseModel::kSource;
     else if (n == "spectra") r.noise = NoiseModel::kSpectra;
-    else throw InputError(root.path("noise"), "\"" + n + "\"; allowed: none, source, spectra (with noise_spectra)");
+    else throw InputError(root.path("noise"), "\"" + excerpt(n) + "\"; allowed: none, source, spectra (with noise_spectra)");
   }
   if (r.noise == NoiseModel::kSpectra) r.noise_spectra = root.raw("noise_spectra");
   r.spectra = noise_spectra(r.noise, r.noise_spectra);

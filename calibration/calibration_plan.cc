@@ -28,7 +28,7 @@ std::vector<std::string> read_groups(const JsonObject& o, const std::string& key
     if (std::find(allowed.begin(), allowed.end(), g) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(o.path(key), "unknown group \"" + g + "\"; allowed: " + list);
+      throw InputError(o.path(key), "unknown group \"" + excerpt(g) + "\"; allowed: " + list);
     }
     out.push_back(g);
   }

@@ -210,7 +210,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
     if (!opt.hold_unobservable || attempt == kCoefficientCount) {
       std::string names;
       for (int i : bad) names += (names.empty() ? "" : ", ") + coefficient_name(i);
-      throw GeometryError("the plan \"" + plan.name + "\" does not observe " + std::to_string(bad.size()) +
+      throw GeometryError("the plan \"" + excerpt(plan.name) + "\" does not observe " + std::to_string(bad.size()) +
                           " coefficient(s): " + names +
                           "; add positions that excite them, list only the groups it can estimate in the plan's \"estimate\", "
                           "or set SolveOptions.hold_unobservable to hold them at their nominal values");
@@ -222,7 +222,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   }
 
   if (std::count(res.held.begin(), res.held.end(), false) == 0)
-    throw GeometryError("the plan \"" + plan.name + "\" observes none of the coefficients it estimates (" +
+    throw GeometryError("the plan \"" + excerpt(plan.name) + "\" observes none of the coefficients it estimates (" +
                         std::to_string(plan.positions.size()) +
                         " position(s)); add positions in other orientations, or rotations, that excite them");
   // P is the problem of the last (observable) attempt.
@@ -240,7 +240,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   res.solver_report = summary.BriefReport();
   res.iterations = int(summary.iterations.size());
   if (summary.termination_type != ceres::CONVERGENCE)
-    throw NotConvergedError("the calibration solve of the plan \"" + plan.name + "\" did not converge (" +
+    throw NotConvergedError("the calibration solve of the plan \"" + excerpt(plan.name) + "\" did not converge (" +
                             (summary.termination_type == ceres::NO_CONVERGENCE ? "no convergence" : "failure") + " after " +
                             std::to_string(res.iterations) + " iterations: " + excerpt(summary.message) +
                             "); raise SolveOptions.max_iterations (now " + std::to_string(opt.max_iterations) +
@@ -261,7 +261,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
     for (std::size_t j = i; j < free_blocks.size(); ++j) pairs.push_back({free_blocks[i], free_blocks[j]});
   res.covariance = Eigen::MatrixXd::Zero(kCoefficientCount, kCoefficientCount);
   if (!cov.Compute(pairs, P.problem.get()))
-    throw GeometryError("the covariance of the plan \"" + plan.name + "\" could not be computed: its information matrix is singular");
+    throw GeometryError("the covariance of the plan \"" + excerpt(plan.name) + "\" could not be computed: its information matrix is singular");
   auto block_of = [&](const double* b) { return int(b - x.data()); };
   auto block_size = [&](const double* b) { return block_of(b) < kInstrumentsPerKind * kGyroTermCount ? int(kGyroTermCount) : int(kAccelTermCount); };
   for (const auto& [a, b] : pairs) {

@@ -281,8 +281,8 @@ std::pair<std::string, double> parse_target(const std::string& t, const std::str
   if (term == "beta1") value = parse_quantity(v, dim::kAngularRate, field, "0.01 deg/h") / unit::kDegPerHour;
   else if (term == "beta4") value = parse_quantity(v, dim::kAcceleration, field, "5e-6 g") / unit::kStandardGravity;
   else if (term == "beta2" || term == "beta3") value = parse_quantity(v, dim::kNone, field, "1e-6");
-  else throw InputError(field, "unknown term \"" + term + "\"; allowed: beta1, beta2, beta3, beta4");
-  if (!(value > 0.0)) throw InputError(field, "the target must be positive, got \"" + v + "\"");
+  else throw InputError(field, "unknown term \"" + excerpt(term) + "\"; allowed: beta1, beta2, beta3, beta4");
+  if (!(value > 0.0)) throw InputError(field, "the target must be positive, got \"" + excerpt(v) + "\"");
   return {term, value};
 }
 
@@ -336,7 +336,7 @@ ContributionCoefficients contribution_coefficients(const CaltimeConditions& c, c
   const NoiseTerm* term = nullptr;
   for (const auto& t : terms)
     if (t.source == source) term = &t;
-  if (!term) throw InputError("source", "no noise source \"" + source + "\" for this sensor and axis");
+  if (!term) throw InputError("source", "no noise source \"" + excerpt(source) + "\" for this sensor and axis");
   const double bw = sensor_bandwidth(s, sensor);
   const double to_out = sensor == Sensor::kGyro ? unit::kDegPerHour : unit::kStandardGravity;
   Eigen::Matrix4d A;

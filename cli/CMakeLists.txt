@@ -3,6 +3,7 @@ add_library(isu_cli STATIC
   args.cc
   command_options.cc
   output_file.cc
+  command_paths.cc
   budget_request_args.cc
   budget_table.cc
   budget_command.cc

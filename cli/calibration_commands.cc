@@ -10,7 +10,7 @@
 #include "calibration/calibration_solve.h"
 #include "calibration/reduced_equations.h"
 #include "cli/args.h"
-#include "cli/output_file.h"
+#include "cli/command_paths.h"
 #include "cli/commands.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
@@ -21,7 +21,7 @@ int simulate_calibration_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("simulate-calibration"));
   if (!args.has("plan")) throw InputError("--plan", "missing: give the calibration plan (e.g. cases/plans/standard-24-with-rotations.json)");
   if (!args.has("out")) throw InputError("--out", "missing: give the readings file to write (- for standard output)");
-  check_output_path(args.value("out"), "--out");
+  check_command_outputs(args, command_spec("simulate-calibration"));
   const std::string plan_path = args.value("plan");
   const nlohmann::json plan_json = read_json_file(plan_path, "--plan");
   const InstrumentSpec instrument = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
@@ -43,13 +43,13 @@ int simulate_calibration_command(int argc, char** argv) {
   else {
     // A spectra file (isu.spectra/1): checked now, embedded in the readings for the solve.
     if (noise.find(".json") == std::string::npos && noise.find('/') == std::string::npos)
-      throw InputError("--noise", "\"" + noise + "\"; allowed: none, source, or a spectra file (isu.spectra/1)");
+      throw InputError("--noise", "\"" + excerpt(noise) + "\"; allowed: none, source, or a spectra file (isu.spectra/1)");
     o.noise = NoiseModel::kSpectra;
     o.noise_spectra = read_json_file(noise, "--noise");
     parse_spectra(o.noise_spectra, noise);
   }
   const std::string q = args.value_or("quantization", "on");
-  if (q != "on" && q != "off") throw InputError("--quantization", "\"" + q + "\"; allowed: on, off");
+  if (q != "on" && q != "off") throw InputError("--quantization", "\"" + excerpt(q) + "\"; allowed: on, off");
   o.quantization = q == "on";
   const CalibrationReadings r = simulate_readings(plan_json, plan_path, instrument, truth, o);
   nlohmann::json j = readings_to_json(r);
@@ -66,8 +66,7 @@ int simulate_calibration_command(int argc, char** argv) {
 int calibrate_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("calibrate"));
   if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file");
-  for (const char* output : {"out", "spec-out"})
-    if (args.has(output)) check_output_path(args.value(output), std::string("--") + output);
+  check_command_outputs(args, command_spec("calibrate"));
   const std::string path = args.value("readings");
   const CalibrationReadings r = load_readings(path, "--readings");
   SolveOptions o;
@@ -123,14 +122,13 @@ int calibrate_command(int argc, char** argv) {
       std::printf("reduced-equation estimates: largest difference from the full solve %.2f sigma (%s)\n", worst_reduced, name.c_str());
     }
   }
-  if (args.has("out")) {
-    write_output(args.value("out"), j.dump(1) + "\n", "--out");
-    if (table) std::printf("wrote %s\n", args.value("out").c_str());
-  }
-  if (args.has("spec-out")) {
-    write_output(args.value("spec-out"), j["spec"].dump(2) + "\n", "--spec-out");
-    if (table) std::printf("wrote the instrument spec for isu budget: %s\n", args.value("spec-out").c_str());
-  }
+  // Both outputs, or neither: a --spec-out that cannot be written leaves --out as it was.
+  std::vector<OutputItem> outputs;
+  if (args.has("out")) outputs.push_back({args.value("out"), j.dump(1) + "\n", "--out"});
+  if (args.has("spec-out")) outputs.push_back({args.value("spec-out"), j["spec"].dump(2) + "\n", "--spec-out"});
+  write_outputs(outputs);
+  if (table && args.has("out")) std::printf("wrote %s\n", args.value("out").c_str());
+  if (table && args.has("spec-out")) std::printf("wrote the instrument spec for isu budget: %s\n", args.value("spec-out").c_str());
   return 0;
 }
 

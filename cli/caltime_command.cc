@@ -9,7 +9,7 @@
 #include "caltime/caltime.h"
 #include "caltime/caltime_json.h"
 #include "cli/args.h"
-#include "cli/output_file.h"
+#include "cli/command_paths.h"
 #include "cli/commands.h"
 #include "models/input_error.h"
 #include "models/units.h"
@@ -37,7 +37,7 @@ std::vector<E> choices(const Args& args, const std::string& name, const std::str
     if (!found) {
       std::string list;
       for (const auto& [n, e] : allowed) list += (list.empty() ? "" : ", ") + n;
-      throw InputError("--" + name, "\"" + item + "\"; allowed: " + list + (allowed.size() == 2 ? ", both" : ", all"));
+      throw InputError("--" + name, "\"" + excerpt(item) + "\"; allowed: " + list + (allowed.size() == 2 ? ", both" : ", all"));
     }
   }
   return out;
@@ -47,7 +47,7 @@ std::vector<E> choices(const Args& args, const std::string& name, const std::str
 
 int caltime_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("caltime"));
-  if (args.has("out")) check_output_path(args.value("out"), "--out");
+  check_command_outputs(args, command_spec("caltime"));
   CaltimeConditions c;
   if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"), "--spec");
   for (const auto& s : args.values("set")) apply_override(c.spec, s, "--set");
@@ -62,7 +62,7 @@ int caltime_command(int argc, char** argv) {
   std::vector<double> dt_s;
   for (const auto& d : split_commas(args.value_or("dt", "2,5,10,15,20,30,40,50"))) {
     const double m = parse_number(d, "--dt");
-    if (!(m > 0.0) || m > 1e6) throw InputError("--dt", "\"" + d + "\" minutes; allowed: above 0 and at most 1e6");
+    if (!(m > 0.0) || m > 1e6) throw InputError("--dt", "\"" + excerpt(d) + "\" minutes; allowed: above 0 and at most 1e6");
     dt_s.push_back(m * unit::kMinute);
   }
   std::string target_term;

@@ -15,6 +15,7 @@
 #include <random>
 
 #include "models/input_error.h"
+#include "models/units.h"
 
 namespace isu {
 namespace fs = std::filesystem;
@@ -130,54 +131,76 @@ void close_checked(int fd, const std::string& path) {
   if (::close(fd) != 0 && errno != EINTR) fail(path, "close failed", errno);
 }
 
-// --- The temporary file of the write in progress, for the signal handler. ---
-char g_temporary[4096];
-std::atomic<bool> g_has_temporary{false};
+// --- The temporary files of the writes in progress, for the signal handler. ---
+// A run stages all its outputs before renaming any (write_outputs), so there may be several.
+constexpr int kMaxTemporaries = 16;
+char g_temporary[kMaxTemporaries][4096];
+std::atomic<bool> g_has_temporary[kMaxTemporaries];
 
-void forget_temporary() { g_has_temporary.store(false); }
-
-void remember_temporary(const fs::path& tmp) {
+int remember_temporary(const fs::path& tmp) {
   const std::string s = tmp.string();
-  if (s.size() >= sizeof g_temporary) return;  // too long to keep: the handler leaves it
-  std::memcpy(g_temporary, s.c_str(), s.size() + 1);
-  g_has_temporary.store(true);
+  if (s.size() >= sizeof g_temporary[0]) return -1;  // too long to keep: the handler leaves it
+  for (int i = 0; i < kMaxTemporaries; ++i) {
+    if (g_has_temporary[i].load()) continue;
+    std::memcpy(g_temporary[i], s.c_str(), s.size() + 1);
+    g_has_temporary[i].store(true);
+    return i;
+  }
+  return -1;
+}
+
+void forget_temporary(int slot) {
+  if (slot >= 0) g_has_temporary[slot].store(false);
 }
 
 extern "C" void remove_temporary_and_reraise(int sig) {
-  if (g_has_temporary.load()) ::unlink(g_temporary);  // async-signal-safe
+  for (int i = 0; i < kMaxTemporaries; ++i)
+    if (g_has_temporary[i].load()) ::unlink(g_temporary[i]);  // async-signal-safe
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
 
-void write_regular(const Resolved& r, std::string_view contents, const std::string& path) {
+// A complete temporary file beside its target, not yet renamed over it.
+struct Staged {
+  fs::path tmp, target;
+  std::string path;
+  int slot = -1;
+};
+
+void discard(const Staged& s) {
+  ::unlink(s.tmp.c_str());
+  forget_temporary(s.slot);
+}
+
+Staged stage_regular(const Resolved& r, std::string_view contents, const std::string& path) {
   std::random_device rd;
-  fs::path tmp;
+  Staged s{{}, r.target, path, -1};
   int fd = -1;
   for (int attempt = 0; fd < 0; ++attempt) {
-    tmp = folder_of(r.target) / (r.target.filename().string() + ".tmp." + std::to_string(rd()));
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && (errno != EEXIST || attempt == 10)) fail(path, "cannot create the temporary file " + quoted(tmp.string()), errno);
+    s.tmp = folder_of(r.target) / (r.target.filename().string() + ".tmp." + std::to_string(rd()));
+    fd = ::open(s.tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && (errno != EEXIST || attempt == 10)) fail(path, "cannot create the temporary file " + quoted(s.tmp.string()), errno);
   }
-  remember_temporary(tmp);
-  auto discard = [&] {
-    ::unlink(tmp.c_str());
-    forget_temporary();
-  };
+  s.slot = remember_temporary(s.tmp);
   try {
     // A replaced file keeps its permission bits; a new one gets the umask's, as the shell gives.
     if (r.kind == Kind::kRegularFile && ::fchmod(fd, r.st.st_mode & 07777) != 0) fail(path, "cannot set permissions", errno);
     write_all(fd, contents, path);
     close_checked(fd, path);
   } catch (...) {
-    discard();
+    discard(s);
     throw;
   }
-  if (::rename(tmp.c_str(), r.target.c_str()) != 0) {
+  return s;
+}
+
+void commit(const Staged& s) {
+  if (::rename(s.tmp.c_str(), s.target.c_str()) != 0) {
     const int error = errno;
-    discard();
-    fail(path, "cannot rename " + quoted(tmp.string()) + " over it", error);
+    discard(s);
+    fail(s.path, "cannot rename " + quoted(s.tmp.string()) + " over it", error);
   }
-  forget_temporary();
+  forget_temporary(s.slot);
 }
 
 int open_socket(const fs::path& target, const std::string& path) {
@@ -236,21 +259,132 @@ void check_output_directory(const std::string& path, const std::string& option) 
 }
 
 void write_output(const std::string& path, std::string_view contents, const std::string& option) {
-  const Resolved r = resolve(path, option);
-  switch (r.kind) {
-    case Kind::kStandardOutput:
-      std::cout.flush();
-      if (std::fwrite(contents.data(), 1, contents.size(), stdout) != contents.size() || std::fflush(stdout) != 0)
-        fail("standard output", "write failed", errno);
-      return;
-    case Kind::kNewFile:
-    case Kind::kRegularFile:
-      write_regular(r, contents, path);
-      return;
-    case Kind::kStream:
-      write_stream(r, contents, path);
-      return;
+  write_outputs({{path, std::string(contents), option}});
+}
+
+void write_outputs(const std::vector<OutputItem>& items) {
+  std::vector<Resolved> resolved;
+  for (const auto& item : items) resolved.push_back(resolve(item.path, item.option));
+  // Every file first, complete, beside its target; then the streams; then the renames. A failure
+  // before the renames leaves every target as it was.
+  std::vector<Staged> staged;
+  try {
+    for (std::size_t i = 0; i < items.size(); ++i)
+      if (resolved[i].kind == Kind::kNewFile || resolved[i].kind == Kind::kRegularFile)
+        staged.push_back(stage_regular(resolved[i], items[i].contents, items[i].path));
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      if (resolved[i].kind == Kind::kStream) write_stream(resolved[i], items[i].contents, items[i].path);
+      if (resolved[i].kind == Kind::kStandardOutput) {
+        std::cout.flush();
+        const auto& c = items[i].contents;
+        if (std::fwrite(c.data(), 1, c.size(), stdout) != c.size() || std::fflush(stdout) != 0)
+          fail("standard output", "write failed", errno);
+      }
+    }
+  } catch (...) {
+    for (const auto& st : staged) discard(st);
+    throw;
   }
+  for (std::size_t i = 0; i < staged.size(); ++i) {
+    try {
+      commit(staged[i]);
+    } catch (...) {
+      for (std::size_t k = i + 1; k < staged.size(); ++k) discard(staged[k]);
+      throw;
+    }
+  }
+}
+
+namespace {
+// What a path names, as a key that is equal for two paths of the same thing: the device and inode
+// of what exists (links followed), the absolute, normalised path of what does not yet.
+std::string identity_of(const std::string& path) {
+  if (path == "-") return "standard output";
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  return "new " + (ec ? path : p.string());
+}
+}  // namespace
+
+void check_distinct_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const std::string id = identity_of(outputs[i].path);
+    for (std::size_t k = 0; k < i; ++k)
+      if (identity_of(outputs[k].path) == id)
+        throw InputError(field_of(outputs[i].option), quoted(outputs[i].path) + " is also the output of " + outputs[k].option +
+                                                          " " + quoted(outputs[k].path) + "; allowed: a different path for each output");
+    if (outputs[i].path == "-") continue;  // reading standard input is not a thing isu does
+    for (const auto& in : inputs)
+      if (!in.path.empty() && identity_of(in.path) == id)
+        throw InputError(field_of(outputs[i].option), quoted(outputs[i].path) + " is the input of " + in.option + " " +
+                                                          quoted(in.path) + " (it would be replaced); allowed: an output apart from every input");
+  }
+}
+
+namespace {
+// ".NAME" + suffix, built by appending (see quoted()).
+std::string hidden_sibling(const fs::path& target, const char* suffix) {
+  std::string name(1, '.');
+  name += target.filename().string();
+  name += suffix;
+  return name;
+}
+}  // namespace
+
+StagedFolder::StagedFolder(const std::string& target, const std::string& option, const std::string& marker) : option_(option) {
+  check_output_directory(target, option);
+  std::error_code ec;
+  // A link to a folder: the folder it leads to is the one replaced; the link stays.
+  target_ = fs::weakly_canonical(fs::absolute(target), ec);
+  if (ec) target_ = fs::absolute(target);
+  if (fs::is_directory(target_, ec) && !fs::is_empty(target_, ec)) {
+    const bool earlier_report = fs::exists(target_ / marker, ec) ||
+                                (fs::exists(target_ / "index.html", ec) && fs::exists(target_ / "budget.json", ec));
+    if (!earlier_report)
+      throw InputError(field_of(option), quoted(target) + " is a folder with other files in it, not an earlier isu report; "
+                                         "allowed: a new folder, an empty one, or an earlier report (it is replaced whole)");
+    const fs::path cwd = fs::current_path(ec);
+    if (!ec && (cwd == target_ || cwd.string().rfind(target_.string() + "/", 0) == 0))
+      throw InputError(field_of(option), quoted(target) + " is the current folder or holds it; allowed: a folder elsewhere");
+  }
+  const fs::path parent = target_.parent_path();
+  const std::string prefix = hidden_sibling(target_, ".isu-tmp.");
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const auto pid = parse_decimal(name.substr(prefix.size()));
+    if (pid && *pid > 0 && ::kill(pid_t(*pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+  }
+  temporary_ = parent / (prefix + std::to_string(::getpid()));
+  fs::remove_all(temporary_, ec);
+  if (!fs::create_directory(temporary_, ec))
+    throw OutputError("cannot write " + quoted(target) + ": cannot create the folder " + quoted(temporary_.string()) + ": " + ec.message());
+}
+
+StagedFolder::~StagedFolder() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(temporary_, ec);
+}
+
+void StagedFolder::commit() {
+  std::error_code ec;
+  fs::path old;
+  if (fs::exists(fs::symlink_status(target_, ec))) {
+    old = target_.parent_path() / (hidden_sibling(target_, ".isu-old.") + std::to_string(::getpid()));
+    fs::remove_all(old, ec);
+    if (::rename(target_.c_str(), old.c_str()) != 0)
+      fail(target_.string(), "cannot move the earlier folder aside to " + quoted(old.string()), errno);
+  }
+  if (::rename(temporary_.c_str(), target_.c_str()) != 0) {
+    const int error = errno;
+    if (!old.empty()) ::rename(old.c_str(), target_.c_str());  // put the earlier one back
+    fail(target_.string(), "cannot rename " + quoted(temporary_.string()) + " over it", error);
+  }
+  committed_ = true;
+  if (!old.empty()) fs::remove_all(old, ec);
 }
 
 void flush_standard_output() {

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace isu {
 
@@ -28,6 +29,46 @@ void check_output_directory(const std::string& path, const std::string& option);
 // Writes `contents` to `path` by the rules above. Throws InputError for a path that cannot be an
 // output (checked again: the file system may have changed) and OutputError when writing fails.
 void write_output(const std::string& path, std::string_view contents, const std::string& option = "");
+
+// A folder output (isu report --dir) built beside its target, as ".NAME.isu-tmp.PID", and renamed in
+// by commit(): a run that fails midway leaves the old folder as it was. An existing target is replaced
+// only if it is empty or an earlier report (it holds `marker`, or index.html and budget.json); any other
+// folder is refused, so that `--dir .` or `--dir ~` is never removed. Folders left by a run that was
+// killed (their PID no longer runs) are removed when the next one starts. Destroyed without commit(),
+// the temporary folder is removed.
+class StagedFolder {
+ public:
+  StagedFolder(const std::string& target, const std::string& option, const std::string& marker);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+  const std::filesystem::path& path() const { return temporary_; }
+  void commit();
+
+ private:
+  std::filesystem::path target_, temporary_;
+  std::string option_;
+  bool committed_ = false;
+};
+
+// Several outputs of one run, all written or none: every regular file is staged complete beside its
+// target before any is renamed, so `--out A --spec-out B` with B unwritable leaves A as it was.
+// (A device or FIFO, written through, cannot be taken back; it is written after the files are staged.)
+struct OutputItem {
+  std::string path;
+  std::string contents;
+  std::string option;
+};
+void write_outputs(const std::vector<OutputItem>& items);
+
+// One named path of a command line: the option and its value.
+struct NamedPath {
+  std::string option;
+  std::string path;
+};
+// Refuses (InputError, exit 2) two outputs that name the same file, device or standard output, and an
+// output that names one of the inputs (it would replace the file being read). Links are followed.
+void check_distinct_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs);
 
 // Flushes standard output (the tables the commands print) and throws OutputError if anything
 // written to it was lost (a full disk, a closed pipe).

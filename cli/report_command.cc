@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -14,6 +15,7 @@
 #include "cli/commands.h"
 #include "models/cases_dir.h"
 #include "models/input_error.h"
+#include "models/version.h"
 #include "reports/report_charts.h"
 #include "reports/report_page.h"
 #include "verify/published_simulation.h"
@@ -29,6 +31,20 @@ std::string shell_quoted(const std::string& s) {
   return out + "'";
 }
 
+// The report marks its folder so that a later run knows it may replace it (cli/output_file.h).
+constexpr const char* kReportMarker = ".isu-report";
+
+// The last lines of gnuplot's log, for the message: the log goes with the unfinished folder.
+std::string read_log(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  std::vector<std::string> lines;
+  while (std::getline(in, line))
+    if (!line.empty()) lines.push_back(line);
+  for (std::size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i) last += (last.empty() ? "" : " | ") + excerpt(lines[i]);
+  return last.empty() ? "(gnuplot wrote nothing to its log)" : last;
+}
+
 bool program_exists(const std::string& program) {
   if (program == "none") return false;
   return std::system(("command -v " + shell_quoted(program) + " >/dev/null 2>&1").c_str()) == 0;
@@ -41,6 +57,9 @@ int report_command(int argc, char** argv) {
   const BudgetRequest request = budget_request_from_args(args);
   const fs::path dir = args.value_or("dir", "report");
   check_output_directory(dir.string(), "--dir");
+  // Refuses a folder that is not an earlier report before anything is computed.
+  StagedFolder staged(dir.string(), "--dir", kReportMarker);
+  const fs::path& build = staged.path();
   int trials = 100;
   if (args.has("trials")) {
     const double t = parse_number(args.value("trials"), "--trials");
@@ -84,26 +103,28 @@ int report_command(int argc, char** argv) {
   require_finite(budget_json);
   files.emplace_back("budget.json", budget_json.dump(2) + "\n");
 
-  fs::create_directories(dir / "data");
-  fs::create_directories(dir / "charts");
-  for (const auto& [path, text] : files) write_output((dir / path).string(), text);
+  fs::create_directories(build / "data");
+  fs::create_directories(build / "charts");
+  files.emplace_back(kReportMarker, std::string("an isu report, written by isu ") + isu_version() + "; isu report --dir replaces this folder whole\n");
+  for (const auto& [path, text] : files) write_output((build / path).string(), text);
 
   content.charts_rendered = program_exists(gnuplot);
   if (content.charts_rendered) {
-    std::string cmd = "cd " + shell_quoted(dir.string()) + " && " + shell_quoted(gnuplot);
+    std::string cmd = "cd " + shell_quoted(build.string()) + " && " + shell_quoted(gnuplot);
     for (const auto& s : scripts) cmd += " " + shell_quoted(s);
     cmd += " > gnuplot.log 2>&1";  // its warnings go to the log, not the terminal
     if (std::system(cmd.c_str()) != 0)
-      throw std::runtime_error("gnuplot failed on the report's scripts; see " + (dir / "gnuplot.log").string());
+      throw std::runtime_error("gnuplot failed on the report's scripts: " + read_log(build / "gnuplot.log"));
     for (const auto& s : scripts) {
-      const fs::path stem = dir / fs::path(s).replace_extension("");
+      const fs::path stem = build / fs::path(s).replace_extension("");
       for (const char* ext : {".svg", ".png"})
         if (!fs::exists(stem.string() + ext)) throw std::runtime_error("gnuplot did not write " + stem.string() + ext);
     }
   } else {
     content.note = "gnuplot (Debian package gnuplot-nox) was not found: the chart data and gnuplot scripts are written, the charts are not.";
   }
-  write_output((dir / "index.html").string(), report_page(content));
+  write_output((build / "index.html").string(), report_page(content));
+  staged.commit();
   if (!args.flag("quiet")) {
     std::cout << "isu report: " << scripts.size() << " charts, " << content.verification.size() << " verified records\n";
     if (!content.charts_rendered)

@@ -8,7 +8,7 @@
 
 #include "budget/budget_json.h"
 #include "cli/args.h"
-#include "cli/output_file.h"
+#include "cli/command_paths.h"
 #include "cli/commands.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
@@ -21,14 +21,14 @@ namespace {
 int parse_count(const std::string& text, const std::string& option, int lo, int hi) {
   const double x = parse_number(text, option);
   if (x != std::floor(x) || x < lo || x > hi)
-    throw InputError(option, "\"" + text + "\" is not allowed; allowed: a whole number from " + std::to_string(lo) + " to " +
+    throw InputError(option, "\"" + excerpt(text) + "\" is not allowed; allowed: a whole number from " + std::to_string(lo) + " to " +
                                  std::to_string(hi));
   return int(x);
 }
 
 std::pair<int, int> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
-  if (slash == std::string::npos) throw InputError("--shard", "\"" + text + "\"; expected i/n with 1 <= i <= n, e.g. 2/4");
+  if (slash == std::string::npos) throw InputError("--shard", "\"" + excerpt(text) + "\"; expected i/n with 1 <= i <= n, e.g. 2/4");
   const int n = parse_count(text.substr(slash + 1), "--shard", 1, 1000000);
   const int i = parse_count(text.substr(0, slash), "--shard", 1, n);
   return {i, n};
@@ -75,6 +75,9 @@ int merge_command(int argc, char** argv) {
     }
   }
   check_output_path(out, "--out");
+  std::vector<NamedPath> inputs;
+  for (const auto& f : files) inputs.push_back({"--merge", f});
+  check_distinct_paths({{"--out", out}}, inputs);
   std::vector<nlohmann::json> parts;
   for (const auto& f : files) parts.push_back(read_json_file(f, "--merge"));
   const nlohmann::json merged = merge_simulations(parts, files);
@@ -97,7 +100,7 @@ int simulate_command(int argc, char** argv) {
     for (const auto& n : preset_names()) std::cout << n << "\n";
     return 0;
   }
-  if (args.has("out")) check_output_path(args.value("out"), "--out");
+  check_command_outputs(args, command_spec("simulate"));
   if (args.has("config") && args.has("preset")) throw InputError("--config", "give --config FILE or --preset NAME, not both");
   std::string preset = args.value_or("preset", args.has("config") ? "" : "table5-1");
   const std::string file = args.has("config") ? args.value("config") : preset_path(preset, "", "--preset");

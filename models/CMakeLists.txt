@@ -11,6 +11,7 @@ add_library(isu_models
   instrument_spec_writer.cc
   spec_override.cc
   json_fields.cc
+  input_file.cc
   spectrum.cc
   test_table.cc
   cases_dir.cc

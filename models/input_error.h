@@ -27,6 +27,14 @@ inline std::string excerpt(std::string_view text) {
   return std::string(text.substr(0, cut)) + "...";
 }
 
+// The path of `key` inside the field labelled `label`: a label is "file.json" or "file.json: a.b",
+// so the first key follows ": " and the next ones a dot ("file.json: gyro.mounting", never
+// "file.json.gyro"). A label without a file ("--set", "BudgetRequest") works the same way.
+inline std::string join_field(const std::string& label, const std::string& key) {
+  if (label.empty()) return key;
+  return label.find(": ") == std::string::npos ? label + ": " + key : label + "." + key;
+}
+
 // Numerical trouble that the user can fix by changing the input (a singular
 // geometry, an orientation where a method degenerates): exit status 3.
 class GeometryError : public std::runtime_error {

@@ -113,8 +113,8 @@ void parse_correlations(InstrumentSpec& spec, const JsonObject& parent) {
         std::vector<std::string> names;
         for (int k = 0; k < kCoefficientCount; ++k) names.push_back(coefficient_name(k));
         const std::string guess = did_you_mean(name, names);
-        throw InputError(c.path(key), "unknown coefficient \"" + name + "\"" +
-                                          (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)") +
+        throw InputError(c.path(key), "unknown coefficient \"" + excerpt(name) + "\"" +
+                                          (guess.empty() ? "" : " (did you mean \"" + excerpt(guess) + "\"?)") +
                                           "; allowed: names like gyro1.bias, accelerometer2.scale_factor");
       }
       (key[0] == 'a' ? corr.a : corr.b) = idx;

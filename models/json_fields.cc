@@ -2,20 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "models/input_error.h"
+#include "models/input_file.h"
 
 namespace isu {
 
 nlohmann::json read_json_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw InputError(what, "cannot open file \"" + path + "\"");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_json_text(buffer.str(), path);
+  return parse_json_text(read_json_input_file(path, what), path);
 }
 
 namespace {
@@ -111,12 +106,7 @@ JsonObject::JsonObject(const nlohmann::json& j, std::string path) : j_(j), path_
   if (!j_.is_object()) throw InputError(path_, "expected a JSON object, got " + std::string(j_.type_name()));
 }
 
-std::string JsonObject::path(const std::string& key) const {
-  // The first segment (up to ": ") is the file; fields are joined with dots.
-  const auto colon = path_.find(": ");
-  if (colon == std::string::npos) return path_ + ": " + key;
-  return path_ + "." + key;
-}
+std::string JsonObject::path(const std::string& key) const { return join_field(path_, key); }
 
 void JsonObject::allow_only(std::initializer_list<const char*> keys) const {
   allow_only(std::vector<std::string>(keys.begin(), keys.end()));
@@ -125,9 +115,9 @@ void JsonObject::allow_only(std::initializer_list<const char*> keys) const {
 void JsonObject::allow_only(const std::vector<std::string>& allowed) const {
   for (const auto& [key, value] : j_.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    std::string msg = "unknown key \"" + key + "\"";
+    std::string msg = "unknown key \"" + excerpt(key) + "\"";
     const std::string guess = did_you_mean(key, allowed);
-    if (!guess.empty()) msg += " (did you mean \"" + guess + "\"?)";
+    if (!guess.empty()) msg += " (did you mean \"" + excerpt(guess) + "\"?)";
     msg += "; allowed keys: ";
     for (std::size_t i = 0; i < allowed.size(); ++i) msg += (i ? ", " : "") + allowed[i];
     throw InputError(path_, msg);

@@ -35,17 +35,17 @@ void validate(const Mounting& m, const std::string& field) {
   Mat3 g, a;
   for (int k = 0; k < 3; ++k) {
     const auto& ga = m.gyro[std::size_t(k)];
-    check_triad(ga.input, ga.spin, ga.output, field + ".gyro" + std::to_string(k + 1) + ".mounting");
+    check_triad(ga.input, ga.spin, ga.output, join_field(field, "gyro.instruments[" + std::to_string(k) + "].mounting"));
     const auto& aa = m.accel[std::size_t(k)];
-    check_triad(aa.input, aa.cross1, aa.cross2, field + ".accelerometer" + std::to_string(k + 1) + ".mounting");
+    check_triad(aa.input, aa.cross1, aa.cross2, join_field(field, "accelerometer.instruments[" + std::to_string(k) + "].mounting"));
     g.row(k) = ga.input.transpose();
     a.row(k) = aa.input.transpose();
   }
   if (std::abs(g.determinant()) < 1e-3)
-    throw InputError(field + ".gyro", "the three gyro input axes are (nearly) coplanar: det = " +
+    throw InputError(join_field(field, "gyro"), "the three gyro input axes are (nearly) coplanar: det = " +
                                           std::to_string(g.determinant()) + "; allowed: |det| >= 1e-3");
   if (std::abs(a.determinant()) < 1e-3)
-    throw InputError(field + ".accelerometer", "the three accelerometer input axes are (nearly) coplanar: det = " +
+    throw InputError(join_field(field, "accelerometer"), "the three accelerometer input axes are (nearly) coplanar: det = " +
                                                    std::to_string(a.determinant()) + "; allowed: |det| >= 1e-3");
 }
 

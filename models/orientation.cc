@@ -111,7 +111,7 @@ Orientation parse_orientation_argument(const std::string& argument, double latit
   if (std::error_code ec; !std::filesystem::exists(argument, ec)) {
     const std::string guess = did_you_mean(argument, {"case1", "case2", "case3", "case4", "all"});
     throw InputError(field, "\"" + excerpt(argument) + "\" is neither an orientation case nor a file" +
-                                (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)") +
+                                (guess.empty() ? "" : " (did you mean \"" + excerpt(guess) + "\"?)") +
                                 "; allowed: case1, case2, case3, case4, all, or an orientation file (JSON with T, "
                                 "yaw_pitch_roll_deg or quaternion)");
   }

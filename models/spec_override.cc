@@ -12,7 +12,7 @@ namespace isu {
 using namespace spec_fields;
 
 void apply_override(InstrumentSpec& spec, const std::string& assignment, const std::string& set_field) {
-  const std::string field = set_field + " " + assignment;
+  const std::string field = set_field + " " + excerpt(assignment);
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(field, "expected KIND.TERM=VALUE (e.g. gyro.bias=0.01deg/h)");
@@ -31,11 +31,11 @@ void apply_override(InstrumentSpec& spec, const std::string& assignment, const s
     if (parts[2] == "bound") which = Field::kBound;
     else if (parts[2] == "nominal") which = Field::kNominal;
     else if (parts[2] == "one_sigma") which = Field::kSigma;
-    else throw InputError(field, "unknown qualifier \"" + parts[2] + "\"; allowed: bound, nominal, one_sigma");
+    else throw InputError(field, "unknown qualifier \"" + excerpt(parts[2]) + "\"; allowed: bound, nominal, one_sigma");
   }
   if (parts[0] == "autocollimator") {
     const double v = parse_quantity(value, dim::kAngle, field, "1 arcsec");
-    if (v < 0) throw InputError(field, "must not be negative");
+    if (v < 0) throw InputError(field, "\"" + excerpt(value) + "\" is negative; allowed: zero or more");
     if (parts[1] == "azimuth") {
       if (which == Field::kBound) { spec.autocollimator_azimuth_bound_rad = v; spec.autocollimator_azimuth_bound_given = true; }
       else spec.autocollimator_azimuth_sigma_rad = v;
@@ -43,7 +43,7 @@ void apply_override(InstrumentSpec& spec, const std::string& assignment, const s
       if (which == Field::kBound) { spec.autocollimator_zenith_bound_rad = v; spec.autocollimator_zenith_bound_given = true; }
       else spec.autocollimator_zenith_sigma_rad = v;
     } else {
-      throw InputError(field, "unknown autocollimator term \"" + parts[1] + "\"; allowed: azimuth, zenith");
+      throw InputError(field, "unknown autocollimator term \"" + excerpt(parts[1]) + "\"; allowed: azimuth, zenith");
     }
     return;
   }
@@ -56,7 +56,7 @@ void apply_override(InstrumentSpec& spec, const std::string& assignment, const s
   else if (k == "accelerometer") kind = InstrumentKind::kAccelerometer;
   else {
     const std::string guess = did_you_mean(k, {"gyro", "accelerometer", "autocollimator"});
-    throw InputError(field, "unknown kind \"" + parts[0] + "\"" + (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)") +
+    throw InputError(field, "unknown kind \"" + excerpt(parts[0]) + "\"" + (guess.empty() ? "" : " (did you mean \"" + excerpt(guess) + "\"?)") +
                                 "; allowed: gyro, accelerometer, gyro1..3, accelerometer1..3, autocollimator");
   }
   bool matched = false;
@@ -72,8 +72,8 @@ void apply_override(InstrumentSpec& spec, const std::string& assignment, const s
     std::string allowed;
     for (const auto& key : keys) allowed += (allowed.empty() ? "" : ", ") + key;
     const std::string guess = did_you_mean(parts[1], keys);
-    throw InputError(field, "unknown " + std::string(kind_name(kind)) + " term \"" + parts[1] + "\"" +
-                                (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)") + "; allowed: " + allowed);
+    throw InputError(field, "unknown " + std::string(kind_name(kind)) + " term \"" + excerpt(parts[1]) + "\"" +
+                                (guess.empty() ? "" : " (did you mean \"" + excerpt(guess) + "\"?)") + "; allowed: " + allowed);
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <vector>
+#include <utility>
 
 #include "models/input_error.h"
 
@@ -237,6 +238,44 @@ std::string describe_dimension(Dimension d) {
   return os.str();
 }
 
+std::string si_unit(Dimension d) {
+  std::string up, down;
+  auto add = [](std::string& side, const char* name, int doubled) {
+    if (doubled == 0) return;
+    if (!side.empty()) side += "*";
+    side += name;
+    const int a = std::abs(doubled);
+    if (a == 2) return;
+    side += a % 2 == 0 ? "^" + std::to_string(a / 2) : "^(" + std::to_string(a) + "/2)";
+  };
+  for (const auto& [name, e] : {std::pair<const char*, int>{"rad", d.angle}, {"m", d.length}, {"pulse", d.pulse}, {"s", d.time}})
+    add(e > 0 ? up : down, name, e);
+  if (up.empty() && down.empty()) return "";
+  if (down.empty()) return up;
+  return (up.empty() ? "1" : up) + "/" + (down.find('*') == std::string::npos ? down : "(" + down + ")");
+}
+
+std::string format_si(double value_si, Dimension d) {
+  const std::string u = si_unit(d);
+  return format_number(value_si) + (u.empty() ? "" : " " + u);
+}
+
+double max_quantity_magnitude_si(Dimension d) {
+  if (d == dim::kAngle) return 1e4;
+  if (d == dim::kAngularRate) return 1e4;
+  if (d == dim::kAcceleration) return 1e6;
+  if (d == dim::kTime) return 1e10;
+  return 1e12;
+}
+
+void check_quantity_range(double value_si, Dimension d, const std::string& field, std::string_view text) {
+  const double m = std::abs(value_si), hi = max_quantity_magnitude_si(d);
+  if (m == 0.0 || (m >= kMinQuantityMagnitudeSi && m <= hi)) return;
+  throw InputError(field, "\"" + excerpt(text) + "\" (" + format_si(value_si, d) + ") is out of range for " +
+                              describe_dimension(d) + "; allowed: 0, or a magnitude from " +
+                              format_si(kMinQuantityMagnitudeSi, d) + " to " + format_si(hi, d));
+}
+
 std::size_t decimal_prefix_length(std::string_view t) {
   auto digits = [&](std::size_t i) {
     while (i < t.size() && t[i] >= '0' && t[i] <= '9') ++i;
@@ -310,7 +349,11 @@ double parse_quantity(std::string_view text, Dimension expected, const std::stri
                       std::string_view examples) {
   const ParsedQuantity q = parse_quantity_text(text, field);
   if (!q.unit_given) {
-    if (expected == dim::kNone || q.value_si == 0.0) return q.value_si;
+    if (q.value_si == 0.0) return 0.0;
+    if (expected == dim::kNone) {
+      check_quantity_range(q.value_si, expected, field, text);
+      return q.value_si;
+    }
     throw InputError(field, "\"" + excerpt(text) + "\" has no unit; expected " +
                                 describe_dimension(expected) + " such as " + std::string(examples));
   }
@@ -318,6 +361,7 @@ double parse_quantity(std::string_view text, Dimension expected, const std::stri
     throw InputError(field, "\"" + excerpt(text) + "\" is " + describe_dimension(q.dimension) +
                                 "; expected " + describe_dimension(expected) + " such as " +
                                 std::string(examples));
+  check_quantity_range(q.value_si, expected, field, text);
   return q.value_si;
 }
 

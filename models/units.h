@@ -77,6 +77,21 @@ double parse_quantity(std::string_view text, Dimension expected, const std::stri
 
 std::string describe_dimension(Dimension d);
 
+// The SI unit of a dimension as text: "rad/s", "m/s^2", "rad/s^(1/2)", "s^2/m" ("" when dimensionless).
+std::string si_unit(Dimension d);
+// A value in SI with its unit, for messages: "4.8e-07 rad/s".
+std::string format_si(double value_si, Dimension d);
+
+// The range every quantity of a dimension must lie in, at the point where it is read: its magnitude is
+// zero or from kMinQuantityMagnitudeSi to max_quantity_magnitude_si(d). The limits are physical (no
+// rate above 1e4 rad/s, no acceleration above 1e6 m/s^2, no time beyond 1e10 s, no angle beyond 1e4 rad;
+// 1e12 in SI for the other dimensions) and keep every sum of squares isu forms far from overflow.
+// docs/hardening.md lists them.
+inline constexpr double kMinQuantityMagnitudeSi = 1e-30;
+double max_quantity_magnitude_si(Dimension d);
+// Throws InputError(field, ...) naming `text`, the value in SI and the range when `value_si` is out of it.
+void check_quantity_range(double value_si, Dimension d, const std::string& field, std::string_view text);
+
 // A number for messages: shortest "%g"-style text (100, 0.5, 1.2e-05).
 std::string format_number(double v, int significant_digits = 6);
 

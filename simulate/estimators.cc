@@ -47,7 +47,7 @@ Estimator parse_estimator(const std::string& s, const std::string& path) {
   std::string allowed;
   for (const auto& c : codes) allowed += (allowed.empty() ? "" : ", ") + c;
   const auto d = did_you_mean(s, codes);
-  throw InputError(path, "unknown estimator \"" + excerpt(s) + "\"; allowed: " + allowed + (d.empty() ? "" : " (did you mean \"" + d + "\"?)"));
+  throw InputError(path, "unknown estimator \"" + excerpt(s) + "\"; allowed: " + allowed + (d.empty() ? "" : " (did you mean \"" + excerpt(d) + "\"?)"));
 }
 
 }  // namespace isu

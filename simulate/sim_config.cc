@@ -78,8 +78,8 @@ Quantization source_nominal_quantization() { return {1.27e-2 * unit::kFoot, 1.22
 HfNoiseKind parse_noise(const std::string& s, const std::string& path) {
   if (s == "gaussian") return HfNoiseKind::kGaussian;
   if (s == "nongaussian") return HfNoiseKind::kNonGaussian;
-  throw InputError(path, "\"" + s + "\"; allowed: gaussian, nongaussian" +
-                             [&] { const auto d = did_you_mean(s, {"gaussian", "nongaussian"}); return d.empty() ? std::string() : " (did you mean \"" + d + "\"?)"; }());
+  throw InputError(path, "\"" + excerpt(s) + "\"; allowed: gaussian, nongaussian" +
+                             [&] { const auto d = did_you_mean(s, {"gaussian", "nongaussian"}); return d.empty() ? std::string() : " (did you mean \"" + excerpt(d) + "\"?)"; }());
 }
 
 Orientation parse_sim_orientation(const std::string& s, const fs::path& base, double latitude) {
@@ -113,7 +113,7 @@ void parse_laboratory(const JsonObject& o, Laboratory& lab) {
     const std::string p = o.get_string("data_phase");
     if (p == "centred") lab.data_phase = DataPhase::kCentred;
     else if (p == "level_at_start") lab.data_phase = DataPhase::kLevelAtStart;
-    else throw InputError(o.path("data_phase"), "\"" + p + "\"; allowed: centred (the data symmetric about the LF zero phase), level_at_start");
+    else throw InputError(o.path("data_phase"), "\"" + excerpt(p) + "\"; allowed: centred (the data symmetric about the LF zero phase), level_at_start");
   }
   if (o.has("hf_noise")) lab.hf = read_gauss_markov(o.child("hf_noise"), dim::kAngle, "\"0.8 arcsec\"", lab.hf);
   if (o.has("nongaussian")) {
@@ -154,7 +154,7 @@ void parse_sensors(const JsonObject& o, Sensors& s, const fs::path& base) {
     const std::string m = o.get_string("quantization_mode");
     if (m == "per_interval") s.quantization_mode = QuantizationMode::kPerInterval;
     else if (m == "counter") s.quantization_mode = QuantizationMode::kCounter;
-    else throw InputError(o.path("quantization_mode"), "\"" + m + "\"; allowed: per_interval (the source), counter");
+    else throw InputError(o.path("quantization_mode"), "\"" + excerpt(m) + "\"; allowed: per_interval (the source), counter");
   }
   if (o.has("gyro_senses_lab_rotation")) {
     const auto& v = o.raw("gyro_senses_lab_rotation");
@@ -206,7 +206,7 @@ void parse_estimation(const JsonObject& o, SimConfig& c) {
     const std::string r = o.get_string("word_rounding");
     if (r == "truncate") c.word_rounding = WordRounding::kTruncate;
     else if (r == "round") c.word_rounding = WordRounding::kRound;
-    else throw InputError(o.path("word_rounding"), "\"" + r + "\"; allowed: truncate (the source), round");
+    else throw InputError(o.path("word_rounding"), "\"" + excerpt(r) + "\"; allowed: truncate (the source), round");
   }
   if (o.has("mirror1_body")) {
     const Vec3 m = o.get_vector3("mirror1_body");
@@ -414,7 +414,7 @@ std::string preset_path(const std::string& name, const std::string& presets_dir,
   for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
   const auto d = did_you_mean(name, names);
   throw InputError(field, "unknown preset \"" + excerpt(name) + "\"; allowed: " + (allowed.empty() ? "(none found in cases/simulate)" : allowed) +
-                                   (d.empty() ? "" : " (did you mean \"" + d + "\"?)"));
+                                   (d.empty() ? "" : " (did you mean \"" + excerpt(d) + "\"?)"));
 }
 
 }  // namespace isu

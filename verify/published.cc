@@ -35,7 +35,7 @@ const BudgetResult& source_case(const std::string& orientation, Method method, c
   int number = 0;
   for (int c = 1; c <= 4; ++c)
     if (orientation == "case" + std::to_string(c)) number = c;
-  if (number == 0) throw InputError(where + ".orientation", "unknown \"" + orientation + "\"; allowed: case1..case4");
+  if (number == 0) throw InputError(where + ".orientation", "unknown \"" + excerpt(orientation) + "\"; allowed: case1..case4");
   const Orientation o = nominal_case(number, req.earth.latitude_rad);
   return cache.emplace(key, run_budget_case(req, o, method)).first->second;
 }
@@ -71,7 +71,7 @@ bool in_source_worst_case(int flat) {
 int component_index(const std::string& c, const std::string& where) {
   static const std::vector<std::string> names = {"g1", "g2", "g3", "w1", "w2", "w3"};
   const auto it = std::find(names.begin(), names.end(), c);
-  if (it == names.end()) throw InputError(where, "unknown component \"" + c + "\"; allowed: g1, g2, g3, w1, w2, w3");
+  if (it == names.end()) throw InputError(where, "unknown component \"" + excerpt(c) + "\"; allowed: g1, g2, g3, w1, w2, w3");
   return int(it - names.begin());
 }
 
@@ -83,7 +83,7 @@ int element_row(const JsonObject& q, const std::string& matrix) {
 
 std::string matrix_of(const JsonObject& q) {
   const std::string m = q.get_string("matrix");
-  if (m != "dT" && m != "dTTt") throw InputError(q.path("matrix"), "unknown matrix \"" + m + "\"; allowed: dT, dTTt");
+  if (m != "dT" && m != "dTTt") throw InputError(q.path("matrix"), "unknown matrix \"" + excerpt(m) + "\"; allowed: dT, dTTt");
   return m;
 }
 
@@ -137,14 +137,14 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
       if (r.has("tolerance") && r.raw("tolerance").is_string()) {
         rec.tolerance_rule = r.get_string("tolerance");
         if (rec.tolerance_rule != "ten_trial_rms_99")
-          throw InputError(r.path("tolerance"), "\"" + rec.tolerance_rule + "\"; allowed: a number (absolute) or \"ten_trial_rms_99\"");
+          throw InputError(r.path("tolerance"), "\"" + excerpt(rec.tolerance_rule) + "\"; allowed: a number (absolute) or \"ten_trial_rms_99\"");
       } else {
         rec.tolerance = r.get_number("tolerance");
         if (rec.tolerance < 0) throw InputError(r.path("tolerance"), "must not be negative");
       }
       rec.status = r.get_string("status");
       if (rec.status != "reproduces" && rec.status != "known-discrepancy")
-        throw InputError(r.path("status"), "\"" + rec.status + "\"; allowed: reproduces, known-discrepancy");
+        throw InputError(r.path("status"), "\"" + excerpt(rec.status) + "\"; allowed: reproduces, known-discrepancy");
       if (rec.status == "known-discrepancy") rec.reason = r.get_string("reason");
       else if (r.has("reason")) rec.reason = r.get_string("reason");
       out.push_back(rec);
@@ -217,7 +217,7 @@ double evaluate_worst_coefficient(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "group", "component", "method", "matrix", "row", "col", "component_bounds"});
   const std::string group = q.get_string("group");
   if (group != "E1" && group != "E2" && group != "E3" && group != "E4")
-    throw InputError(q.path("group"), "\"" + group + "\"; allowed: E1, E2, E3, E4");
+    throw InputError(q.path("group"), "\"" + excerpt(group) + "\"; allowed: E1, E2, E3, E4");
   const bool component = q.has("component");
   const Method m = component ? Method::kGyrocompass : parse_method(q.get_string("method"), q.path("method"));
   const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
@@ -246,7 +246,7 @@ double evaluate_quantization_component(const JsonObject& q) {
   const std::string c = q.get_string("component");
   if (c == "w") return r.quantization_components.w.maxCoeff();
   if (c == "g") return r.quantization_components.g.maxCoeff();
-  throw InputError(q.path("component"), "\"" + c + "\"; allowed: g, w");
+  throw InputError(q.path("component"), "\"" + excerpt(c) + "\"; allowed: g, w");
 }
 
 double evaluate_quantization_alignment(const JsonObject& q) {
@@ -260,7 +260,7 @@ double evaluate_quantization_alignment(const JsonObject& q) {
     static const std::vector<std::string> names = {"gyro1", "gyro2", "gyro3", "accelerometer1", "accelerometer2", "accelerometer3"};
     const std::string name = q.get_string("instrument");
     const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw InputError(q.path("instrument"), "\"" + name + "\"; allowed: gyro1..3, accelerometer1..3");
+    if (it == names.end()) throw InputError(q.path("instrument"), "\"" + excerpt(name) + "\"; allowed: gyro1..3, accelerometer1..3");
     const int k = int(it - names.begin());
     const InstrumentSpec spec = default_instrument_spec();
     const double bound = (k < 3 ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses) / unit::kMinute;
@@ -274,7 +274,7 @@ double evaluate_quantization_alignment(const JsonObject& q) {
   if (measure == "azimuth") return b.dTTt(1, 2) / as;
   if (measure == "up_cone") return b.cone.up / as;
   if (measure == "total") return b.total / as;
-  throw InputError(q.path("measure"), "\"" + measure + "\"; allowed: azimuth, up_cone, total");
+  throw InputError(q.path("measure"), "\"" + excerpt(measure) + "\"; allowed: azimuth, up_cone, total");
 }
 
 // Charts 2-1, 2-2: beta x dt, in deg, s, s, g s
@@ -303,7 +303,7 @@ double evaluate_caltime_contribution(const JsonObject& q) {
   if (which == "per_dt") return k.per_dt;
   if (which == "per_dt2") return k.per_dt2;
   if (which == "dt") return k.dt;
-  throw InputError(q.path("coefficient"), "\"" + which + "\"; allowed: constant, per_dt, per_dt2, dt");
+  throw InputError(q.path("coefficient"), "\"" + excerpt(which) + "\"; allowed: constant, per_dt, per_dt2, dt");
 }
 
 // Every record kind and its evaluator: the one table (docs/published-numbers.md lists the kinds).
@@ -355,7 +355,7 @@ std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& re
       continue;
     }
     if (!rec.tolerance_rule.empty())
-      throw InputError(rec.file + ": " + rec.id + ": tolerance", "\"" + rec.tolerance_rule + "\" needs a quantity this verifier can range (kind simulation_rms)");
+      throw InputError(rec.file + ": " + rec.id + ": tolerance", "\"" + excerpt(rec.tolerance_rule) + "\" needs a quantity this verifier can range (kind simulation_rms)");
     o.ours = evaluate_published_quantity(rec.quantity, rec.file + ": " + rec.id);
     o.difference = o.ours - rec.printed;
     o.within = std::abs(o.difference) <= rec.tolerance;
