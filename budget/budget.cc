@@ -156,27 +156,20 @@ bool BudgetRequest::IsValid(std::string* why) const {
   } catch (const InputError& e) {
     return fail(e.what());
   }
-  for (std::size_t i = 0; i < orientations.size(); ++i) {
-    const Mat3& T = orientations[i].T_earth_from_body;
-    const double off = (T * T.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff();
-    if (!T.allFinite() || off > 1e-9 || T.determinant() < 0.0)
-      return fail("BudgetRequest.orientations[" + std::to_string(i) + "] (" + orientations[i].name +
-                  "): T is not a right-handed orthonormal matrix (|T T^t - I| = " + std::to_string(off) +
-                  ", det " + std::to_string(T.determinant()) + "); allowed: a rotation");
-  }
-  for (int c = 0; c < kCoefficientCount; ++c)
-    if (!std::isfinite(spec.nominal[c]) || !(spec.one_sigma[c] >= 0.0) || !std::isfinite(spec.one_sigma[c]) ||
-        !(spec.bound[c] >= 0.0) || !std::isfinite(spec.bound[c]))
-      return fail("BudgetRequest.spec." + coefficient_name(c) + ": nominal " + std::to_string(spec.nominal[c]) + ", one-sigma " +
-                  std::to_string(spec.one_sigma[c]) + ", bound " + std::to_string(spec.bound[c]) +
-                  "; allowed: finite values, one-sigma and bound zero or more");
-  if (dt_s && !(*dt_s > 0.0 && *dt_s <= 1e6 * unit::kMinute))
-    return fail("BudgetRequest.dt_s: " + std::to_string(*dt_s) + " s; allowed: above 0 and at most 6e7 s (1e6 minutes)");
+  for (std::size_t i = 0; i < orientations.size(); ++i)
+    if (const std::string bad = rotation_defect(orientations[i].T_earth_from_body); !bad.empty())
+      return fail("BudgetRequest.orientations[" + std::to_string(i) + "] (" + excerpt(orientations[i].name) + "): " + bad);
+  if (!spec.IsValid(why, "BudgetRequest.spec")) return false;
+  if (dt_s && !(*dt_s >= kMinDataTimeS && *dt_s <= kMaxDataTimeS))
+    return fail("BudgetRequest.dt_s: " + format_number(*dt_s) + " s; allowed: from " + format_number(kMinDataTimeS) + " s to " +
+                format_number(kMaxDataTimeS) + " s (0.001 to 1e6 minutes)");
   return true;
 }
 
-BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
-  if (std::string why; !req.IsValid(&why)) throw InputError("", why);
+namespace {
+
+// One case of a request already validated.
+BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
   BudgetResult r;
   r.orientation = orientation;
   r.method = method;
@@ -226,12 +219,21 @@ BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orient
   return r;
 }
 
+}  // namespace
+
+BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
+  if (std::string why; !req.IsValid(&why)) throw InputError("", why);
+  if (const std::string bad = rotation_defect(orientation.T_earth_from_body); !bad.empty())
+    throw InputError("run_budget_case: orientation (" + excerpt(orientation.name) + ")", bad);
+  return compute_budget_case(req, orientation, method);
+}
+
 std::vector<BudgetResult> run_budget(const BudgetRequest& request) {
-  if (std::string why; !request.IsValid(&why)) throw InputError("", why);
+  if (std::string why; !request.IsValid(&why)) throw InputError("", why);  // once, for every case
   std::vector<BudgetResult> out;
   out.reserve(request.orientations.size() * request.methods.size());
   for (const auto& o : request.orientations)
-    for (Method m : request.methods) out.push_back(run_budget_case(request, o, m));
+    for (Method m : request.methods) out.push_back(compute_budget_case(request, o, m));
   return out;
 }
 

@@ -14,6 +14,11 @@
 
 namespace isu {
 
+// The data time of the quantization block: 0.001 to 1e6 minutes. Below, the quantization error
+// (a pulse over the data time) has no meaning as a small error; 1e-320 minutes overflowed.
+inline constexpr double kMinDataTimeS = 0.06;
+inline constexpr double kMaxDataTimeS = 6e7;
+
 struct BudgetRequest {
   InstrumentSpec spec = default_instrument_spec();
   std::vector<Orientation> orientations;
@@ -22,9 +27,9 @@ struct BudgetRequest {
   AlignmentAids aids;
   std::optional<double> dt_s;  // data time for the quantization block
 
-  // The earth within its limits (models/earth.h), a right-handed orthonormal T for every
-  // orientation, a non-negative finite one-sigma and bound for every coefficient, a data time
-  // above 0 and at most 1e6 minutes. On failure `why` names the field (BudgetRequest.dt_s, ...).
+  // The earth within its limits (models/earth.h), a rotation for every orientation
+  // (rotation_defect), a valid spec (InstrumentSpec::IsValid: ranges, mounting, correlations), a data
+  // time from kMinDataTimeS to kMaxDataTimeS. On failure `why` names the field (BudgetRequest.dt_s, ...).
   // run_budget and run_budget_case call it first.
   bool IsValid(std::string* why) const;
 };

@@ -7,6 +7,11 @@
 
 namespace isu {
 
+namespace {
+// Counters and pulse totals: whole numbers a double holds exactly stay below 9e15.
+constexpr double kMaxCount = 1e15;
+}  // namespace
+
 nlohmann::json parameters_to_json(const Eigen::VectorXd& v, const char* value_key) {
   nlohmann::json arr = nlohmann::json::array();
   for (int i = 0; i < kCoefficientCount; ++i)
@@ -21,14 +26,14 @@ Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string&
   Eigen::VectorXd v = Eigen::VectorXd::Zero(kCoefficientCount);
   std::vector<bool> seen(kCoefficientCount, false);
   for (std::size_t i = 0; i < arr->size(); ++i) {
-    const JsonObject p((*arr)[i], label + ": parameters[" + std::to_string(i) + "]");
+    const JsonObject p((*arr)[i], join_field(label, "parameters[" + std::to_string(i) + "]"));
     p.allow_only({"name", "unit", "value", "estimate", "one_sigma"});
     const std::string name = p.get_string("name");
     const int idx = coefficient_index(name);
     if (idx < 0) throw InputError(p.path("name"), "unknown coefficient \"" + excerpt(name) + "\"; allowed: names like gyro1.bias");
     if (p.has("unit") && p.get_string("unit") != coefficient_info(idx).display_unit)
-      throw InputError(p.path("unit"), "\"" + p.get_string("unit") + "\"; " + name + " is given in " + coefficient_info(idx).display_unit);
-    v[idx] = p.has("value") ? p.get_number("value") : p.get_number("estimate");
+      throw InputError(p.path("unit"), "\"" + excerpt(p.get_string("unit")) + "\"; " + name + " is given in " + coefficient_info(idx).display_unit);
+    v[idx] = p.get_number(p.has("value") ? "value" : "estimate", -1e12, 1e12, coefficient_info(idx).display_unit);
     seen[std::size_t(idx)] = true;
   }
   for (int i = 0; i < kCoefficientCount; ++i)
@@ -95,15 +100,28 @@ CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& p
     const JsonObject o(arr[i], root.path("positions[" + std::to_string(i) + "]"));
     o.allow_only({"name", "clock_counts", "gyro_pulses", "accel_N1", "accel_N2"});
     PositionReadings p;
-    p.name = o.has("name") ? o.get_string("name") : r.plan.positions[i].name;
-    p.clock_counts = o.get_number("clock_counts");
-    if (!(p.clock_counts > 0.0)) throw InputError(o.path("clock_counts"), "must be positive, got " + format_number(p.clock_counts));
-    const auto g = o.get_number_array("gyro_pulses", 3), n1 = o.get_number_array("accel_N1", 3), n2 = o.get_number_array("accel_N2", 3);
+    const PlanPosition& planned = r.plan.positions[i];
+    p.name = o.has("name") ? o.get_string("name") : planned.name;
+    // Readings are matched to the plan by their order; a name that differs is a reading of another
+    // position (or of another plan), which the solve would fit to the wrong orientation.
+    if (p.name != planned.name)
+      throw InputError(o.path("name"), "\"" + excerpt(p.name) + "\" but plan position " + std::to_string(i + 1) + " is \"" +
+                                           excerpt(planned.name) + "\"; allowed: one reading per plan position, in the plan's order");
+    p.clock_counts = o.get_number("clock_counts", 1.0, kMaxCount, "counts");
+    // The clock counts the data time: it must be the plan's, to 1 % (a counter gated by the plan's time).
+    const double counted_s = p.clock_counts / r.plan.clock_hz;
+    if (std::abs(counted_s - planned.data_time_s) > 0.01 * planned.data_time_s)
+      throw InputError(o.path("clock_counts"), format_number(p.clock_counts, 10) + " counts of the " + format_number(r.plan.clock_hz) +
+                                                   " Hz clock are " + format_number(counted_s, 6) + " s; the plan's data time for \"" +
+                                                   excerpt(planned.name) + "\" is " + format_number(planned.data_time_s, 6) +
+                                                   " s; allowed: within 1 % of it");
+    const auto g = o.get_number_array("gyro_pulses", 3, -kMaxCount, kMaxCount, "pulses"),
+               n1 = o.get_number_array("accel_N1", 3, 0.0, kMaxCount, "counts"),
+               n2 = o.get_number_array("accel_N2", 3, 0.0, kMaxCount, "counts");
     for (int k = 0; k < 3; ++k) {
       p.gyro_pulses[std::size_t(k)] = g[std::size_t(k)];
       p.accel_n1[std::size_t(k)] = n1[std::size_t(k)];
       p.accel_n2[std::size_t(k)] = n2[std::size_t(k)];
-      if (n1[std::size_t(k)] < 0 || n2[std::size_t(k)] < 0) throw InputError(o.path("accel_N1"), "string counts must not be negative");
     }
     r.positions.push_back(p);
   }

@@ -17,6 +17,8 @@ Mat3 PlanPosition::orientation_at(double t) const {
 }
 
 namespace {
+// A table angle, in degrees: ten turns either way is more than any table is set to.
+constexpr double kMaxTableDeg = 3600.0;
 
 std::vector<std::string> read_groups(const JsonObject& o, const std::string& key, const std::vector<std::string>& allowed) {
   std::vector<std::string> out;
@@ -45,13 +47,12 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
   CalibrationPlan plan;
   plan.name = root.has("name") ? root.get_string("name") : label;
   plan.earth = Earth::source_default();
-  if (root.has("latitude_deg")) plan.earth.latitude_rad = root.get_number("latitude_deg") * unit::kDeg;
+  if (root.has("latitude_deg")) plan.earth.latitude_rad = root.get_number("latitude_deg", -90.0, 90.0, "deg") * unit::kDeg;
   if (root.has("gravity")) plan.earth.gravity_m_s2 = root.get_quantity("gravity", dim::kAcceleration, "1 g, 9.80665 m/s^2");
   if (root.has("earth_rate")) plan.earth.earth_rate_rad_s = root.get_quantity("earth_rate", dim::kAngularRate, "15 deg/h");
   validate(plan.earth, root.path("latitude_deg"), root.path("gravity"), root.path("earth_rate"));
   if (root.has("clock")) {
-    plan.clock_hz = root.get_quantity("clock", dim::kFrequency, "1e6 Hz");
-    if (!(plan.clock_hz > 0.0)) throw InputError(root.path("clock"), "must be positive");
+    plan.clock_hz = root.get_positive_quantity("clock", dim::kFrequency, "1e6 Hz");
   }
   if (root.has("estimate")) {
     const JsonObject e = root.child("estimate");
@@ -76,17 +77,17 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
     if (o.has("table_deg")) {
       const JsonObject t = o.child("table_deg");
       t.allow_only({"trunnion", "rotary", "outer", "inner"});
-      if (t.has("trunnion")) angles.trunnion_rad = t.get_number("trunnion") * unit::kDeg;
-      if (t.has("rotary")) angles.rotary_rad = t.get_number("rotary") * unit::kDeg;
-      if (t.has("outer")) angles.outer_rad = t.get_number("outer") * unit::kDeg;
-      if (t.has("inner")) angles.inner_rad = t.get_number("inner") * unit::kDeg;
+      if (t.has("trunnion")) angles.trunnion_rad = t.get_number("trunnion", -kMaxTableDeg, kMaxTableDeg, "deg") * unit::kDeg;
+      if (t.has("rotary")) angles.rotary_rad = t.get_number("rotary", -kMaxTableDeg, kMaxTableDeg, "deg") * unit::kDeg;
+      if (t.has("outer")) angles.outer_rad = t.get_number("outer", -kMaxTableDeg, kMaxTableDeg, "deg") * unit::kDeg;
+      if (t.has("inner")) angles.inner_rad = t.get_number("inner", -kMaxTableDeg, kMaxTableDeg, "deg") * unit::kDeg;
       p.T_mount = table_orientation(angles, mount);
       p.rotary_axis_body = rotary_axis_body(angles, mount);
     } else if (o.has("T")) {
       p.T_mount = orientation_from_matrix(o.get_matrix3("T"), p.name, o.path("T")).T_earth_from_body;
       p.rotary_axis_body = p.T_mount.transpose() * Vec3::UnitX();  // the rotary axis is up
     } else {
-      const auto v = o.get_number_array("yaw_pitch_roll_deg", 3);
+      const auto v = o.get_number_array("yaw_pitch_roll_deg", 3, -kMaxTableDeg, kMaxTableDeg, "deg");
       p.T_mount = matrix_from_yaw_pitch_roll(v[0] * unit::kDeg, v[1] * unit::kDeg, v[2] * unit::kDeg);
       p.rotary_axis_body = p.T_mount.transpose() * Vec3::UnitX();
     }
@@ -102,9 +103,12 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
       p.data_time_s = p.turns * 2.0 * unit::kPi / std::abs(p.rate_rad_s);
       if (o.has("data_time")) throw InputError(o.path("data_time"), "a turning position's data time follows from its turns; give one of the two");
     } else {
-      p.data_time_s = o.get_quantity("data_time", dim::kTime, "60 s, 10 min");
-      if (!(p.data_time_s > 0.0)) throw InputError(o.path("data_time"), "must be positive");
+      p.data_time_s = o.get_positive_quantity("data_time", dim::kTime, "60 s, 10 min");
     }
+    for (std::size_t k = 0; k < plan.positions.size(); ++k)
+      if (plan.positions[k].name == p.name)
+        throw InputError(o.path("name"), "\"" + excerpt(p.name) + "\" is also the name of positions[" + std::to_string(k) +
+                                             "]; allowed: a name of its own for each position (readings are matched by it)");
     plan.positions.push_back(p);
   }
   return plan;

@@ -290,7 +290,18 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
     res.chi2 += r[i] * r[i];
   }
   res.residual_count = int(r.size());
+  res.degrees_of_freedom = res.residual_count - int(std::count(res.held.begin(), res.held.end(), false));
+  if (const std::string w = chi2_warning(res.chi2, res.degrees_of_freedom); !w.empty()) res.warnings.push_back(w);
   return res;
+}
+
+std::string chi2_warning(double chi2, int dof) {
+  if (dof <= 0) return "";
+  const double sd = std::sqrt(2.0 * dof), limit = dof + 5.0 * sd;
+  if (!(chi2 > limit)) return "";
+  return "the chi-square " + format_number(chi2, 4) + " of the residuals is far beyond its expectation " + std::to_string(dof) +
+         " +- " + format_number(sd, 3) + " (" + std::to_string(dof) + " degrees of freedom; above " + format_number(limit, 4) +
+         " is warned of): the readings do not fit their plan, instrument and noise model; check that they belong together";
 }
 
 namespace {
@@ -356,6 +367,8 @@ nlohmann::json calibration_to_json(const CalibrationReadings& rd, const Calibrat
   j["residuals"] = resid;
   j["chi2"] = res.chi2;
   j["residual_count"] = res.residual_count;
+  j["degrees_of_freedom"] = res.degrees_of_freedom;
+  j["warnings"] = res.warnings;
   j["solver"] = res.solver_report;
   j["solver_termination"] = res.termination;
   j["solver_iterations"] = res.iterations;

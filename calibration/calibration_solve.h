@@ -57,10 +57,19 @@ struct CalibrationResult {
   std::vector<ResidualEntry> residuals;
   double chi2 = 0.0;
   int residual_count = 0;
+  // residual_count less the coefficients estimated: chi2's expectation when the readings fit.
+  int degrees_of_freedom = 0;
+  // Said in the terminal and in the JSON: a chi2 far beyond its expectation (chi2_warning()).
+  std::vector<std::string> warnings;
   int iterations = 0;
   std::string termination;  // "convergence" (anything else is thrown as NotConvergedError)
   std::string solver_report;
 };
+
+// A chi-square of `chi2` on `dof` degrees of freedom far beyond its expectation (more than 5 of its
+// standard deviations, sqrt(2 dof), above dof: readings that do not belong to their plan, instrument or
+// noise model, as the hostile test's 5.7e8 for 144 readings) is a warning, "" otherwise.
+std::string chi2_warning(double chi2, int dof);
 
 // Throws UnobservableError (a GeometryError) naming the coefficients a plan cannot observe.
 CalibrationResult calibrate(const CalibrationReadings& readings, const SolveOptions& options);

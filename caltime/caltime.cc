@@ -39,12 +39,29 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
         p.f_lo_hz = seg.get_quantity("from", dim::kFrequency, "0 Hz");
         const auto& to = seg.raw("to");
         p.f_hi_hz = to.is_string() && to.get<std::string>() == "inf" ? kInf : seg.get_quantity("to", dim::kFrequency, "10 Hz, inf");
-        p.exponent = seg.has("exponent") ? seg.get_number("exponent") : 0.0;
+        // A missing exponent is refused rather than read as 0: white noise is "exponent": 0, said.
+        p.exponent = seg.get_number("exponent", -10.0, 10.0);
         // coefficient in `unit` per Hz^exponent: f in Hz, so only the unit converts.
-        p.coeff = seg.get_number("coefficient") * unit_si;
-        if (!(p.f_hi_hz > p.f_lo_hz) || p.f_lo_hz < 0.0)
-          throw InputError(seg.path("to"), "a segment needs 0 <= from < to");
-        if (p.coeff < 0.0) throw InputError(seg.path("coefficient"), "a power spectral density must not be negative");
+        p.coeff = seg.get_number("coefficient", 0.0, 1e30, unit_text + " per Hz^exponent") * unit_si;
+        if (!(p.f_hi_hz > p.f_lo_hz))
+          throw InputError(seg.path("to"), format_si(p.f_hi_hz, dim::kFrequency) + " is not above \"from\" (" +
+                                               format_si(p.f_lo_hz, dim::kFrequency) + "); allowed: 0 <= from < to");
+        if (p.f_lo_hz < 0.0)
+          throw InputError(seg.path("from"), format_si(p.f_lo_hz, dim::kFrequency) + " is negative; allowed: 0 <= from < to");
+        if (std::isinf(p.f_hi_hz) && p.exponent >= 1.0)
+          throw InputError(seg.path("exponent"), "f^" + format_number(p.exponent) +
+                                                     " up to inf has infinite power; allowed: an exponent below 1 up to inf, or a finite \"to\"");
+        // Segments are pieces of one spectrum: two that overlap would be summed there, which a
+        // table of power laws never means (sums of processes are first_order or datasheet terms).
+        for (std::size_t k = 0; k < s.segments.size(); ++k) {
+          const auto& q = s.segments[k];
+          if (p.f_lo_hz < q.f_hi_hz && q.f_lo_hz < p.f_hi_hz)
+            throw InputError(seg.path("from"), "this segment (" + format_si(p.f_lo_hz, dim::kFrequency) + " to " +
+                                                   format_si(p.f_hi_hz, dim::kFrequency) + ") overlaps segments[" + std::to_string(k) +
+                                                   "] (" + format_si(q.f_lo_hz, dim::kFrequency) + " to " +
+                                                   format_si(q.f_hi_hz, dim::kFrequency) +
+                                                   "); allowed: segments that meet end to end without overlapping");
+        }
         s.segments.push_back(p);
       }
     }
@@ -54,8 +71,9 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
       for (std::size_t i = 0; i < arr.size(); ++i) {
         const JsonObject t(arr[i], o.path("first_order[" + std::to_string(i) + "]"));
         t.allow_only({"level", "corner"});
-        FirstOrderTerm f{t.get_number("level") * unit_si, t.get_quantity("corner", dim::kFrequency, "0.01 Hz")};
-        if (f.level < 0.0 || !(f.corner_hz > 0.0)) throw InputError(t.path("level"), "level must be >= 0 and corner > 0");
+        FirstOrderTerm f{t.get_number("level", 0.0, 1e30, unit_text) * unit_si, t.get_quantity("corner", dim::kFrequency, "0.01 Hz")};
+        if (!(f.corner_hz > 0.0))
+          throw InputError(t.path("corner"), format_si(f.corner_hz, dim::kFrequency) + "; allowed: a corner frequency above 0 Hz");
         s.first_order.push_back(f);
       }
     }
@@ -87,6 +105,13 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
     if (d.has("sample_time")) n.sample_time_s = d.get_quantity("sample_time", dim::kTime, "0.01 s");
     if (n.quantization > 0.0 && !(n.sample_time_s > 0.0))
       throw InputError(d.path("sample_time"), "quantization noise needs a positive sample time");
+    for (const auto& [key, value] : {std::pair<const char*, double>{"random_walk", n.random_walk}, {"bias_instability", n.bias_instability},
+                                     {"rate_random_walk", n.rate_random_walk}, {"quantization", n.quantization},
+                                     {"sample_time", n.sample_time_s}})
+      if (value < 0.0) throw InputError(d.path(key), excerpt(d.raw(key).dump()) + " is negative; allowed: zero or more");
+    for (const char* key : {"bias_instability_corner", "bias_instability_low_corner"})
+      if (d.has(key) && !(d.get_quantity(key, dim::kFrequency, "1 Hz") > 0.0))
+        throw InputError(d.path(key), excerpt(d.raw(key).dump()) + "; allowed: a corner frequency above 0 Hz");
     const Spectrum ds = spectrum_from_datasheet(n, s.name);
     s.segments.insert(s.segments.end(), ds.segments.begin(), ds.segments.end());
   }
@@ -133,7 +158,7 @@ CaltimeConditions::CaltimeConditions() : table_rate_rad_s(43200.0 * unit::kDegPe
 
 bool CaltimeConditions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& field, double value, const char* allowed) {
-    if (why) *why = "CaltimeConditions." + field + ": " + std::to_string(value) + " is not allowed; allowed: " + allowed;
+    if (why) *why = "CaltimeConditions." + field + ": " + format_number(value) + " is not allowed; allowed: " + allowed;
     return false;
   };
   try {
@@ -147,10 +172,7 @@ bool CaltimeConditions::IsValid(std::string* why) const {
   if (!(gyro_readout_pulses > 0.0) || !std::isfinite(gyro_readout_pulses)) return fail("gyro_readout_pulses", gyro_readout_pulses, "finite, above 0");
   if (!(accel_readout_pulses > 0.0) || !std::isfinite(accel_readout_pulses)) return fail("accel_readout_pulses", accel_readout_pulses, "finite, above 0");
   if (!(report_level > 0.0) || !std::isfinite(report_level)) return fail("report_level", report_level, "finite, above 0");
-  for (int i = 0; i < kCoefficientCount; ++i)
-    if (!(spec.one_sigma[i] >= 0.0) || !std::isfinite(spec.one_sigma[i]))
-      return fail("spec." + coefficient_name(i) + " one-sigma", spec.one_sigma[i], "finite, zero or more");
-  return true;
+  return spec.IsValid(why, "CaltimeConditions.spec");
 }
 
 namespace {
@@ -171,11 +193,11 @@ CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& path) {
   if (root.has("schema") && root.get_string("schema") != "isu.spectra/1")
     throw InputError(root.path("schema"), "unknown schema; allowed: isu.spectra/1");
   CaltimeSpectra s = source_spectra();  // anything not given stays the source's
-  if (root.has("gyro_noise")) s.gyro_noise = read_spectrum(root.child("gyro_noise"), path + ": gyro_noise", dim::kRatePsd, "(deg/h)^2/Hz");
+  if (root.has("gyro_noise")) s.gyro_noise = read_spectrum(root.child("gyro_noise"), join_field(path, "gyro_noise"), dim::kRatePsd, "(deg/h)^2/Hz");
   if (root.has("angular_displacement"))
-    s.angular_displacement = read_spectrum(root.child("angular_displacement"), path + ": angular_displacement", dim::kAnglePsd, "rad^2/Hz, arcsec^2/Hz");
+    s.angular_displacement = read_spectrum(root.child("angular_displacement"), join_field(path, "angular_displacement"), dim::kAnglePsd, "rad^2/Hz, arcsec^2/Hz");
   if (root.has("environment_acceleration"))
-    s.environment_acceleration = read_spectrum(root.child("environment_acceleration"), path + ": environment_acceleration", dim::kAccelPsd, "g^2/Hz");
+    s.environment_acceleration = read_spectrum(root.child("environment_acceleration"), join_field(path, "environment_acceleration"), dim::kAccelPsd, "g^2/Hz");
   if (root.has("sensor_dynamics")) {
     const JsonObject d = root.child("sensor_dynamics");
     d.allow_only({"enabled", "gyro_bandwidth", "accelerometer_bandwidth"});
@@ -186,6 +208,13 @@ CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& path) {
     if (d.has("gyro_bandwidth")) s.gyro_bandwidth_hz = d.get_quantity("gyro_bandwidth", dim::kFrequency, "20 Hz");
     if (d.has("accelerometer_bandwidth"))
       s.accel_bandwidth_hz = d.get_quantity("accelerometer_bandwidth", dim::kFrequency, "1000 Hz");
+    // The sensor's response is a first-order lag of this bandwidth: zero would pass nothing.
+    for (const auto& [key, value] : {std::pair<const char*, double>{"gyro_bandwidth", s.gyro_bandwidth_hz},
+                                     {"accelerometer_bandwidth", s.accel_bandwidth_hz}})
+      if (!(value > 0.0))
+        throw InputError(d.path(key), (d.has(key) ? excerpt(d.raw(key).dump()) + " (" + format_si(value, dim::kFrequency) + ")"
+                                                     : format_si(value, dim::kFrequency)) +
+                                          "; allowed: a bandwidth above 0 Hz");
   }
   return s;
 }
@@ -312,7 +341,7 @@ CaltimePlan load_caltime_plan(const std::string& path, const std::string& field)
                                              "; allowed for a " + sensor + ": " + (gyro_term ? "beta3, beta4" : "beta1, beta2"));
     if (o.has("count")) {
       const double n = o.get_number("count");
-      if (n < 1 || n != std::floor(n) || n > 1e6) throw InputError(o.path("count"), "expected a whole number of positions, 1 or more");
+      if (n < 1 || n != std::floor(n) || n > 1e6) throw InputError(o.path("count"), format_number(n) + "; allowed: a whole number of positions from 1 to 1e6");
       p.count = int(n);
     }
     plan.positions.push_back(p);

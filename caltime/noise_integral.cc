@@ -64,12 +64,13 @@ void check_inputs(const Spectrum& P, double t, const char* what, NoiseKernel kin
     // Near f = 0 the boxcar kernel is 1 and the Allan kernel ~ f^2.
     const double limit = kind == NoiseKernel::kBoxcarAverage ? -1.0 : -3.0;
     if (s.f_lo_hz == 0.0 && P.zero_below_hz == 0.0 && s.exponent <= limit)
-      throw GeometryError(P.name + ": a f^" + format_number(s.exponent) +
-                          " segment reaching f = 0 makes the " +
-                          (kind == NoiseKernel::kBoxcarAverage ? "variance of the average" : "Allan variance") +
-                          " infinite; start the segment above zero (a low-frequency corner)");
+      throw InputError(P.name, "a f^" + format_number(s.exponent) + " segment reaching f = 0 makes the " +
+                                   (kind == NoiseKernel::kBoxcarAverage ? "variance of the average" : "Allan variance") +
+                                   " infinite; allowed: an exponent above " + format_number(limit) +
+                                   " there, or a segment that starts above 0 Hz (a low-frequency corner)");
     if (std::isinf(s.f_hi_hz) && s.exponent >= 1.0)
-      throw GeometryError(P.name + ": a f^" + format_number(s.exponent) + " segment without an upper end has infinite power");
+      throw InputError(P.name, "a f^" + format_number(s.exponent) +
+                                   " segment without an upper end has infinite power; allowed: an exponent below 1 up to inf, or a finite \"to\"");
   }
 }
 

@@ -37,8 +37,8 @@ BudgetRequest budget_request_from_args(const Args& args) {
 
   if (args.has("dt")) {
     const double dt_min = parse_number(args.value("dt"), "--dt");
-    if (!(dt_min > 0.0) || dt_min > 1e6)
-      throw InputError("--dt", "\"" + args.value("dt") + "\" minutes is out of range; allowed: a data time above 0 and at most 1e6 minutes");
+    if (!(dt_min * unit::kMinute >= kMinDataTimeS) || dt_min * unit::kMinute > kMaxDataTimeS)
+      throw InputError("--dt", "\"" + excerpt(args.value("dt")) + "\" minutes is out of range; allowed: a data time from 0.001 to 1e6 minutes");
     req.dt_s = dt_min * unit::kMinute;
   }
   return req;

@@ -34,7 +34,9 @@ int simulate_calibration_command(int argc, char** argv) {
   SimulationOptions o;
   if (args.has("seed")) {
     const double s = parse_number(args.value("seed"), "--seed");
-    if (s < 0 || s != std::floor(s)) throw InputError("--seed", "expected a whole number >= 0");
+    // Whole numbers a double holds exactly: beyond 2^53 the seed would not be the one given.
+    if (s < 0 || s != std::floor(s) || s > 9007199254740992.0)
+      throw InputError("--seed", "\"" + excerpt(args.value("seed")) + "\"; allowed: a whole number from 0 to 2^53 (9007199254740992)");
     o.seed = std::uint64_t(s);
   }
   const std::string noise = args.value_or("noise", "none");
@@ -90,6 +92,8 @@ int calibrate_command(int argc, char** argv) {
   }
   require_finite(j);
   const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
+  // A warning reaches the terminal even with --quiet or --out -: standard error is for it.
+  for (const auto& w : res.warnings) std::fprintf(stderr, "isu calibrate: warning: %s\n", w.c_str());
   if (table) {
     std::printf("isu calibrate: %s (%zu positions, %d readings), chi2 %.1f, %s\n", r.plan.name.c_str(), r.positions.size(),
                 res.residual_count, res.chi2, res.solver_report.c_str());

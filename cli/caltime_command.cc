@@ -62,7 +62,7 @@ int caltime_command(int argc, char** argv) {
   std::vector<double> dt_s;
   for (const auto& d : split_commas(args.value_or("dt", "2,5,10,15,20,30,40,50"))) {
     const double m = parse_number(d, "--dt");
-    if (!(m > 0.0) || m > 1e6) throw InputError("--dt", "\"" + excerpt(d) + "\" minutes; allowed: above 0 and at most 1e6");
+    if (!(m >= 1e-3) || m > 1e6) throw InputError("--dt", "\"" + excerpt(d) + "\" minutes; allowed: from 0.001 to 1e6 minutes");
     dt_s.push_back(m * unit::kMinute);
   }
   std::string target_term;

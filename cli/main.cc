@@ -36,6 +36,7 @@ std::string cli_wording(std::string message) {
   static const std::pair<const char*, const char*> kOptionOf[] = {
       {"SolveOptions.hold_unobservable", "--hold-unobservable"},
       {"SolveOptions.robust", "--robust"},
+      {"the trials in blocks (shards)", "the trials in shards (--shard i/n, merged with --merge)"},
   };
   for (const auto& [field, option] : kOptionOf)
     for (std::size_t at; (at = message.find(field)) != std::string::npos;) message.replace(at, std::strlen(field), option);

@@ -64,7 +64,7 @@ int report_command(int argc, char** argv) {
   if (args.has("trials")) {
     const double t = parse_number(args.value("trials"), "--trials");
     if (t != std::floor(t) || t < 1 || t > 100000)
-      throw InputError("--trials", "\"" + args.value("trials") + "\" is not allowed; allowed: a whole number from 1 to 100000");
+      throw InputError("--trials", "\"" + excerpt(args.value("trials")) + "\" is not allowed; allowed: a whole number from 1 to 100000");
     trials = int(t);
   }
   if (args.flag("no-simulation")) trials = 0;

@@ -104,12 +104,13 @@ int simulate_command(int argc, char** argv) {
   if (args.has("config") && args.has("preset")) throw InputError("--config", "give --config FILE or --preset NAME, not both");
   std::string preset = args.value_or("preset", args.has("config") ? "" : "table5-1");
   const std::string file = args.has("config") ? args.value("config") : preset_path(preset, "", "--preset");
-  SimConfig config = load_sim_config(file, "--config");
+  // A preset's errors name --preset: the user gave no --config.
+  SimConfig config = load_sim_config(file, args.has("config") ? "--config" : "--preset");
   if (args.has("trials")) config.trials = parse_count(args.value("trials"), "--trials", 1, 100000000);
   if (args.has("seed")) {
     const double s = parse_number(args.value("seed"), "--seed");
     if (s < 0 || s != double((unsigned long long)s) || s > 9.0e15)
-      throw InputError("--seed", "\"" + args.value("seed") + "\" is not allowed; allowed: a whole number from 0 to 9e15");
+      throw InputError("--seed", "\"" + excerpt(args.value("seed")) + "\" is not allowed; allowed: a whole number from 0 to 9e15");
     config.seed = (unsigned long long)s;
   }
   const int threads = args.has("threads") ? parse_count(args.value("threads"), "--threads", 1, 1024) : 0;
@@ -118,7 +119,7 @@ int simulate_command(int argc, char** argv) {
   if (args.has("shard")) {
     const auto [i, n] = parse_shard(args.value("shard"));
     if (n > config.trials)
-      throw InputError("--shard", "\"" + args.value("shard") + "\": " + std::to_string(n) + " shards of " +
+      throw InputError("--shard", "\"" + excerpt(args.value("shard")) + "\": " + std::to_string(n) + " shards of " +
                                       std::to_string(config.trials) + " trials; allowed: at most one shard per trial");
     std::tie(begin, end) = shard_range(config.trials, i, n);
     shard = std::to_string(i) + "/" + std::to_string(n);

@@ -29,9 +29,10 @@ inline std::string excerpt(std::string_view text) {
 
 // The path of `key` inside the field labelled `label`: a label is "file.json" or "file.json: a.b",
 // so the first key follows ": " and the next ones a dot ("file.json: gyro.mounting", never
-// "file.json.gyro"). A label without a file ("--set", "BudgetRequest") works the same way.
+// "file.json.gyro"). A label without a file ("--set") works the same way; a label that ends in a
+// dot is the engine's struct path ("BudgetRequest.spec.") and takes the key as it is.
 inline std::string join_field(const std::string& label, const std::string& key) {
-  if (label.empty()) return key;
+  if (label.empty() || label.back() == '.') return label + key;
   return label.find(": ") == std::string::npos ? label + ": " + key : label + "." + key;
 }
 

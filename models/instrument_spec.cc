@@ -3,7 +3,14 @@
 // grammar spec_override.cc.
 #include "models/instrument_spec.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
+
+#include "models/input_error.h"
+#include "models/units.h"
 
 namespace isu {
 namespace {
@@ -59,6 +66,65 @@ Eigen::MatrixXd InstrumentSpec::coefficient_covariance() const {
     cov(c.a, c.b) = cov(c.b, c.a) = c.rho * one_sigma[c.a] * one_sigma[c.b];
   }
   return cov;
+}
+
+void check_correlations(const std::vector<Correlation>& correlations, const std::string& field) {
+  std::vector<int> involved;
+  for (std::size_t i = 0; i < correlations.size(); ++i) {
+    const auto& c = correlations[i];
+    const std::string at = join_field(field, "[" + std::to_string(i) + "]");
+    if (!(std::abs(c.rho) <= 1.0) || c.a == c.b)
+      throw InputError(at, "rho " + format_number(c.rho) + " between " + coefficient_name(c.a) + " and " + coefficient_name(c.b) +
+                               "; allowed: -1 to 1, between two different coefficients");
+    for (std::size_t k = 0; k < i; ++k) {
+      const auto& d = correlations[k];
+      if ((d.a == c.a && d.b == c.b) || (d.a == c.b && d.b == c.a))
+        throw InputError(at, coefficient_name(c.a) + " and " + coefficient_name(c.b) + " are also correlated by [" + std::to_string(k) +
+                                 "]; allowed: each pair once");
+    }
+    for (int idx : {c.a, c.b})
+      if (std::find(involved.begin(), involved.end(), idx) == involved.end()) involved.push_back(idx);
+  }
+  if (involved.empty()) return;
+  const int n = int(involved.size());
+  auto pos = [&](int idx) { return int(std::find(involved.begin(), involved.end(), idx) - involved.begin()); };
+  Eigen::MatrixXd R = Eigen::MatrixXd::Identity(n, n);
+  for (const auto& c : correlations) R(pos(c.a), pos(c.b)) = R(pos(c.b), pos(c.a)) = c.rho;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(R);
+  const double smallest = eig.eigenvalues().minCoeff();
+  if (smallest >= -1e-9) return;
+  // The coefficients that carry the negative direction, largest weight first, for the message.
+  const Eigen::VectorXd v = eig.eigenvectors().col(0);
+  std::vector<int> order(std::size_t(n), 0);
+  for (int i = 0; i < n; ++i) order[std::size_t(i)] = i;
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return std::abs(v[x]) > std::abs(v[y]); });
+  std::string names;
+  for (int i = 0; i < std::min(n, 4); ++i) names += (i ? ", " : "") + coefficient_name(involved[std::size_t(order[std::size_t(i)])]);
+  throw InputError(field, "the correlations do not form a correlation matrix: it has the negative eigenvalue " + format_number(smallest, 3) +
+                              " (among " + names + "); allowed: correlations that some random quantities could have "
+                              "(a positive semi-definite matrix with a unit diagonal)");
+}
+
+bool InstrumentSpec::IsValid(std::string* why, const std::string& name) const {
+  const std::string label = name + ".";  // a struct path (join_field)
+  try {
+    for (int c = 0; c < kCoefficientCount; ++c) {
+      const Dimension d = coefficient_info(c).dimension;
+      const double limit = max_quantity_magnitude_si(d);
+      const std::string at = join_field(label, coefficient_name(c));
+      for (const auto& [what, v] : {std::pair<const char*, double>{"nominal", nominal[c]}, {"one_sigma", one_sigma[c]}, {"bound", bound[c]}}) {
+        if (!(std::abs(v) <= limit))
+          throw InputError(at + "." + what, format_si(v, d) + "; allowed: a magnitude up to " + format_si(limit, d));
+        if (v < 0.0 && what[0] != 'n') throw InputError(at + "." + what, format_si(v, d) + "; allowed: zero or more");
+      }
+    }
+    validate(mounting, label);
+    check_correlations(correlations, join_field(label, "correlations"));
+  } catch (const InputError& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+  return true;
 }
 
 std::vector<std::string> InstrumentSpec::defaulted_bounds() const {

@@ -55,9 +55,21 @@ struct InstrumentSpec {
   Eigen::MatrixXd coefficient_covariance() const;
   // Flat names of the coefficients whose bound defaulted to 3 sigma (and is non-zero).
   std::vector<std::string> defaulted_bounds() const;
+
+  // Every nominal, one-sigma and bound finite and within the range of its dimension
+  // (max_quantity_magnitude_si, models/units.h), one-sigmas and bounds zero or more, the mounting
+  // valid, and the correlations a correlation matrix (check_correlations). Names the field after
+  // `label` ("BudgetRequest.spec").
+  bool IsValid(std::string* why, const std::string& label = "InstrumentSpec") const;
 };
 
 // The source's Chart 6-10 one-sigmas with its mounting, pulse weights and D0 = -0.1 g.
+// The correlations must form a correlation matrix: each pair once, |rho| <= 1 and, with the unit
+// diagonal, positive semi-definite (a set such as rho(a,b) = rho(b,c) = 0.9, rho(a,c) = -0.9 is not:
+// no three quantities correlate so). Throws InputError naming `field`, the smallest eigenvalue and the
+// coefficients involved.
+void check_correlations(const std::vector<Correlation>& correlations, const std::string& field);
+
 InstrumentSpec default_instrument_spec();
 const std::string& default_instrument_spec_json();
 

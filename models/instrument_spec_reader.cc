@@ -41,15 +41,11 @@ void parse_kind(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj
   const bool gyro = kind == InstrumentKind::kGyro;
   obj.allow_only({"pulse_weight", "quantization", "nominal", "one_sigma", "bound", "instruments", "comment"});
   if (gyro) {
-    spec.gyro_pulse_weight_rad = obj.get_quantity("pulse_weight", dim::kAnglePerPulse, "12 arcsec/pulse");
-    spec.gyro_quantization_pulses = obj.get_quantity("quantization", dim::kPulse, "1 pulse");
-    if (spec.gyro_pulse_weight_rad <= 0.0) throw InputError(obj.path("pulse_weight"), "must be positive");
-    if (spec.gyro_quantization_pulses < 0.0) throw InputError(obj.path("quantization"), "must not be negative");
+    spec.gyro_pulse_weight_rad = obj.get_positive_quantity("pulse_weight", dim::kAnglePerPulse, "12 arcsec/pulse");
+    spec.gyro_quantization_pulses = obj.get_non_negative_quantity("quantization", dim::kPulse, "1 pulse");
   } else {
-    spec.accel_pulses_per_s_per_mps2 = obj.get_quantity("pulse_weight", dim::kPulsePerSecondPerAccel, "254 pulses/s/g");
-    spec.accel_quantization_pulses = obj.get_quantity("quantization", dim::kPulse, "2 pulses");
-    if (spec.accel_pulses_per_s_per_mps2 <= 0.0) throw InputError(obj.path("pulse_weight"), "must be positive");
-    if (spec.accel_quantization_pulses < 0.0) throw InputError(obj.path("quantization"), "must not be negative");
+    spec.accel_pulses_per_s_per_mps2 = obj.get_positive_quantity("pulse_weight", dim::kPulsePerSecondPerAccel, "254 pulses/s/g");
+    spec.accel_quantization_pulses = obj.get_non_negative_quantity("quantization", dim::kPulse, "2 pulses");
   }
   apply_kind_fields(spec, kind, obj, 0, 2);
   if (!obj.has("instruments")) return;
@@ -84,13 +80,11 @@ void parse_autocollimator(InstrumentSpec& spec, const JsonObject& obj) {
     const JsonObject b = obj.child(block);
     b.allow_only({"azimuth", "zenith"});
     if (b.has("azimuth")) {
-      az = b.get_quantity("azimuth", dim::kAngle, "arcsec, rad");
-      if (az < 0) throw InputError(b.path("azimuth"), "must not be negative");
+      az = b.get_non_negative_quantity("azimuth", dim::kAngle, "arcsec, rad");
       if (az_given) *az_given = true;
     }
     if (b.has("zenith")) {
-      zen = b.get_quantity("zenith", dim::kAngle, "arcsec, rad");
-      if (zen < 0) throw InputError(b.path("zenith"), "must not be negative");
+      zen = b.get_non_negative_quantity("zenith", dim::kAngle, "arcsec, rad");
       if (zen_given) *zen_given = true;
     }
   };
@@ -121,9 +115,11 @@ void parse_correlations(InstrumentSpec& spec, const JsonObject& parent) {
     }
     corr.rho = c.get_number("rho");
     if (corr.rho < -1.0 || corr.rho > 1.0 || corr.a == corr.b)
-      throw InputError(c.path("rho"), "a correlation must lie in [-1, 1] between two different coefficients");
+      throw InputError(c.path("rho"), "rho " + format_number(corr.rho) + " between " + coefficient_name(corr.a) + " and " +
+                                          coefficient_name(corr.b) + "; allowed: -1 to 1, between two different coefficients");
     spec.correlations.push_back(corr);
   }
+  check_correlations(spec.correlations, parent.path("correlations"));
 }
 
 }  // namespace

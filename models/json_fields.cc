@@ -145,6 +145,27 @@ double JsonObject::get_number(const std::string& key) const {
   return d;
 }
 
+namespace {
+void check_number_range(double v, double lo, double hi, const std::string& unit, const std::string& field) {
+  if (v >= lo && v <= hi) return;
+  const std::string u = unit.empty() ? "" : " " + unit;
+  throw InputError(field, "got " + format_number(v) + u + "; allowed: from " + format_number(lo) + " to " + format_number(hi) + u);
+}
+}  // namespace
+
+double JsonObject::get_number(const std::string& key, double lo, double hi, const std::string& unit) const {
+  const double v = get_number(key);
+  check_number_range(v, lo, hi, unit, path(key));
+  return v;
+}
+
+std::vector<double> JsonObject::get_number_array(const std::string& key, std::size_t size, double lo, double hi,
+                                                 const std::string& unit) const {
+  auto v = get_number_array(key, size);
+  for (std::size_t i = 0; i < v.size(); ++i) check_number_range(v[i], lo, hi, unit, path(key) + "[" + std::to_string(i) + "]");
+  return v;
+}
+
 std::vector<double> JsonObject::get_number_array(const std::string& key, std::size_t size) const {
   const auto& v = raw(key);
   if (!v.is_array() || v.size() != size)
@@ -191,6 +212,24 @@ double JsonObject::get_quantity(const std::string& key, Dimension expected, std:
                                     "\"), got " + json_excerpt(v));
   const double value = parse_quantity(v.get<std::string>(), expected, path(key), examples);
   return value;
+}
+
+namespace {
+std::string given_text(const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+}  // namespace
+
+double JsonObject::get_non_negative_quantity(const std::string& key, Dimension expected, std::string_view examples) const {
+  const double v = get_quantity(key, expected, examples);
+  if (v < 0.0)
+    throw InputError(path(key), "\"" + excerpt(given_text(raw(key))) + "\" (" + format_si(v, expected) + ") is negative; allowed: zero or more");
+  return v;
+}
+
+double JsonObject::get_positive_quantity(const std::string& key, Dimension expected, std::string_view examples) const {
+  const double v = get_quantity(key, expected, examples);
+  if (!(v > 0.0))
+    throw InputError(path(key), "\"" + excerpt(given_text(raw(key))) + "\" (" + format_si(v, expected) + "); allowed: above zero");
+  return v;
 }
 
 std::vector<std::string> JsonObject::keys() const {

@@ -41,11 +41,21 @@ class JsonObject {
   JsonObject child(const std::string& key) const;
   std::string get_string(const std::string& key) const;
   double get_number(const std::string& key) const;
+  // A number from `lo` to `hi`; outside, an InputError naming the field, the value and the range
+  // (in `unit`, e.g. "deg", when the number carries one by its key's name).
+  double get_number(const std::string& key, double lo, double hi, const std::string& unit = "") const;
   std::vector<double> get_number_array(const std::string& key, std::size_t size) const;
+  // The same with every element from `lo` to `hi`.
+  std::vector<double> get_number_array(const std::string& key, std::size_t size, double lo, double hi,
+                                       const std::string& unit = "") const;
   Eigen::Matrix3d get_matrix3(const std::string& key) const;
   Eigen::Vector3d get_vector3(const std::string& key) const;
   // A string quantity with its unit ("0.1 deg/h"), converted to SI.
   double get_quantity(const std::string& key, Dimension expected, std::string_view examples) const;
+  // The same, zero or more / above zero; a value outside is refused naming the text given, its SI
+  // value with the SI unit, and what is allowed.
+  double get_non_negative_quantity(const std::string& key, Dimension expected, std::string_view examples) const;
+  double get_positive_quantity(const std::string& key, Dimension expected, std::string_view examples) const;
   std::vector<std::string> keys() const;
 
  private:

@@ -67,20 +67,19 @@ Orientation nominal_case(int case_number, double latitude_rad) {
   return o;
 }
 
-Orientation orientation_from_matrix(const Mat3& T, const std::string& name, const std::string& field) {
-  if (!T.allFinite()) throw InputError(field, "the matrix has a non-finite element");
+std::string rotation_defect(const Mat3& T) {
+  if (!T.allFinite()) return "the matrix has a non-finite element; allowed: a rotation";
   const double defect = (T * T.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff();
-  if (defect > 1e-6) {
-    std::ostringstream os;
-    os << "the matrix is not orthonormal: the largest element of T*Tt - I is " << defect
-       << "; allowed at most 1e-6 (give T to at least 7 significant digits)";
-    throw InputError(field, os.str());
-  }
+  if (defect > kRotationTolerance)
+    return "the matrix is not orthonormal: the largest element of T*Tt - I is " + format_number(defect, 3) +
+           "; allowed at most 1e-6 (give T to at least 7 significant digits)";
   const double det = T.determinant();
-  if (det < 0.0) {
-    throw InputError(field, "the matrix has determinant " + format_number(det) +
-                                ": a left-handed body frame; allowed: a rotation (determinant +1)");
-  }
+  if (det < 0.0) return "the matrix has determinant " + format_number(det) + ": a left-handed body frame; allowed: a rotation (determinant +1)";
+  return "";
+}
+
+Orientation orientation_from_matrix(const Mat3& T, const std::string& name, const std::string& field) {
+  if (const std::string why = rotation_defect(T); !why.empty()) throw InputError(field, why);
   return Orientation{name, T};
 }
 
@@ -128,10 +127,11 @@ Orientation parse_orientation_argument(const std::string& argument, double latit
     return orientation_from_matrix(T, name, obj.path("T"));
   }
   if (obj.has("yaw_pitch_roll_deg")) {
-    const auto v = obj.get_number_array("yaw_pitch_roll_deg", 3);
+    // Ten turns either way: 1e308 degrees would lose every digit of the angle in its sine and cosine.
+    const auto v = obj.get_number_array("yaw_pitch_roll_deg", 3, -3600.0, 3600.0, "deg");
     return Orientation{name, matrix_from_yaw_pitch_roll(v[0] * unit::kDeg, v[1] * unit::kDeg, v[2] * unit::kDeg)};
   }
-  const auto q = obj.get_number_array("quaternion", 4);
+  const auto q = obj.get_number_array("quaternion", 4, -1e6, 1e6);
   return Orientation{name, matrix_from_quaternion(q[0], q[1], q[2], q[3], obj.path("quaternion"))};
 }
 

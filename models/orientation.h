@@ -23,6 +23,15 @@ struct Orientation {
 
 Orientation nominal_case(int case_number, double latitude_rad);
 
+// How far a matrix may be from a rotation: the largest element of |T Tt - I|. Files give T to
+// seven significant digits; the engine's typed options are held to the same.
+inline constexpr double kRotationTolerance = 1e-6;
+
+// "" when T is a rotation (finite, orthonormal within kRotationTolerance, determinant +1); else what
+// is wrong, with the defect or the determinant and what is allowed. The one check of every T, read
+// from a file or given to the engine (BudgetRequest, SimConfig).
+std::string rotation_defect(const Mat3& T);
+
 // Checks orthonormality (|T Tt - I| <= 1e-6) and handedness (det T = +1);
 // throws InputError naming `field` otherwise.
 Orientation orientation_from_matrix(const Mat3& T, const std::string& name, const std::string& field);

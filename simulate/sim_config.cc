@@ -31,26 +31,16 @@ std::string element_string(const nlohmann::json& v, const std::string& path) {
 
 int element_int(const nlohmann::json& v, const std::string& path, int lo, int hi) {
   if (!v.is_number() || std::floor(v.get<double>()) != v.get<double>())
-    throw InputError(path, "expected a whole number, got " + json_excerpt(v));
+    throw InputError(path, "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + json_excerpt(v));
   const double x = v.get<double>();
   if (x < lo || x > hi)
-    throw InputError(path, json_excerpt(v) + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
+    throw InputError(path, json_excerpt(v) + " is out of range; allowed: a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
   return int(x);
-}
-
-double non_negative(double x, const std::string& path) {
-  if (!(x >= 0.0) || !std::isfinite(x)) throw InputError(path, format_number(x) + " is not allowed; allowed: a finite value >= 0");
-  return x;
-}
-
-double positive(double x, const std::string& path) {
-  if (!(x > 0.0) || !std::isfinite(x)) throw InputError(path, format_number(x) + " is not allowed; allowed: a finite value > 0");
-  return x;
 }
 
 // The shared fields of a harmonic entry (LF motion, translation, prior motion).
 double angular_frequency(const JsonObject& h, std::string_view example) {
-  return 2.0 * unit::kPi / positive(h.get_quantity("period", dim::kTime, example), h.path("period"));
+  return 2.0 * unit::kPi / h.get_positive_quantity("period", dim::kTime, example);
 }
 double phase_or_zero(const JsonObject& h) { return h.has("phase") ? h.get_quantity("phase", dim::kAngle, "\"0 deg\"") : 0.0; }
 // A horizontal axis at "axis_azimuth" from north toward east (default 45 deg, the source's).
@@ -66,10 +56,9 @@ const nlohmann::json& array_field(const JsonObject& o, const std::string& key, c
 
 GaussMarkov read_gauss_markov(const JsonObject& o, Dimension rate_dim, std::string_view examples, GaussMarkov g) {
   o.allow_only({"rms", "half_power_frequency"});
-  if (o.has("rms")) g.sigma = non_negative(o.get_quantity("rms", rate_dim, examples), o.path("rms"));
+  if (o.has("rms")) g.sigma = o.get_non_negative_quantity("rms", rate_dim, examples);
   if (o.has("half_power_frequency"))
-    g.tau_s = 1.0 / (2.0 * unit::kPi * positive(o.get_quantity("half_power_frequency", dim::kFrequency, "\"2e-5 Hz\""),
-                                                  o.path("half_power_frequency")));
+    g.tau_s = 1.0 / (2.0 * unit::kPi * o.get_positive_quantity("half_power_frequency", dim::kFrequency, "\"2e-5 Hz\""));
   return g;
 }
 
@@ -92,9 +81,9 @@ Orientation parse_sim_orientation(const std::string& s, const fs::path& base, do
 
 void parse_laboratory(const JsonObject& o, Laboratory& lab) {
   o.allow_only({"lf_motion", "data_phase", "hf_noise", "nongaussian", "translation", "static_tilt", "static_azimuth", "comment"});
-  if (o.has("static_tilt")) lab.static_tilt_rad = non_negative(o.get_quantity("static_tilt", dim::kAngle, "\"1 arcmin\""), o.path("static_tilt"));
+  if (o.has("static_tilt")) lab.static_tilt_rad = o.get_non_negative_quantity("static_tilt", dim::kAngle, "\"1 arcmin\"");
   if (o.has("static_azimuth"))
-    lab.static_azimuth_rad = non_negative(o.get_quantity("static_azimuth", dim::kAngle, "\"1 arcmin\""), o.path("static_azimuth"));
+    lab.static_azimuth_rad = o.get_non_negative_quantity("static_azimuth", dim::kAngle, "\"1 arcmin\"");
   if (o.has("lf_motion")) {
     lab.motion.harmonics.clear();
     const auto& arr = array_field(o, "lf_motion", "harmonic motions");
@@ -102,7 +91,7 @@ void parse_laboratory(const JsonObject& o, Laboratory& lab) {
       const JsonObject h(arr[i], array_path(o, "lf_motion", i));
       h.allow_only({"amplitude", "period", "axis_azimuth", "phase", "comment"});
       HarmonicMotion m;
-      m.amplitude_rad = non_negative(h.get_quantity("amplitude", dim::kAngle, "\"1 arcmin\""), h.path("amplitude"));
+      m.amplitude_rad = h.get_non_negative_quantity("amplitude", dim::kAngle, "\"1 arcmin\"");
       m.omega_rad_s = angular_frequency(h, "\"1 h\"");
       m.axis_earth = horizontal_axis(h);
       m.phase_rad = phase_or_zero(h);
@@ -125,8 +114,8 @@ void parse_laboratory(const JsonObject& o, Laboratory& lab) {
         throw InputError(n.path("probability"), format_number(lab.nongaussian.probability) + " is not allowed; allowed: 0 to 1");
     }
     if (n.has("mean")) lab.nongaussian.mean_rad = n.get_quantity("mean", dim::kAngle, "\"1.6 arcsec\"");
-    if (n.has("sd")) lab.nongaussian.sd_rad = non_negative(n.get_quantity("sd", dim::kAngle, "\"0.8 arcsec\""), n.path("sd"));
-    if (n.has("step")) lab.nongaussian.step_s = positive(n.get_quantity("step", dim::kTime, "\"0.1 s\""), n.path("step"));
+    if (n.has("sd")) lab.nongaussian.sd_rad = n.get_non_negative_quantity("sd", dim::kAngle, "\"0.8 arcsec\"");
+    if (n.has("step")) lab.nongaussian.step_s = n.get_positive_quantity("step", dim::kTime, "\"0.1 s\"");
   }
   if (o.has("translation")) {
     const auto& arr = array_field(o, "translation", "harmonic accelerations");
@@ -134,7 +123,7 @@ void parse_laboratory(const JsonObject& o, Laboratory& lab) {
       const JsonObject t(arr[i], array_path(o, "translation", i));
       t.allow_only({"amplitude", "period", "phase", "direction_earth", "comment"});
       Translation tr;
-      tr.amplitude_m_s2 = non_negative(t.get_quantity("amplitude", dim::kAcceleration, "\"1e-4 g\""), t.path("amplitude"));
+      tr.amplitude_m_s2 = t.get_non_negative_quantity("amplitude", dim::kAcceleration, "\"1e-4 g\"");
       tr.omega_rad_s = angular_frequency(t, "\"10 s\"");
       tr.phase_rad = phase_or_zero(t);
       const Vec3 d = t.get_vector3("direction_earth");
@@ -173,13 +162,13 @@ void parse_estimation(const JsonObject& o, SimConfig& c) {
   o.allow_only({"prior_tilt", "prior_azimuth", "prior_gravity", "prior_earth_rate", "prior_motion",
                 "asymptotic_steps", "prediction_delay", "word_rounding", "mirror1_body", "comment"});
   auto& p = c.prior;
-  if (o.has("prior_tilt")) p.tilt_sigma_rad = non_negative(o.get_quantity("prior_tilt", dim::kAngle, "\"0.1 deg\""), o.path("prior_tilt"));
+  if (o.has("prior_tilt")) p.tilt_sigma_rad = o.get_non_negative_quantity("prior_tilt", dim::kAngle, "\"0.1 deg\"");
   if (o.has("prior_azimuth"))
-    p.azimuth_sigma_rad = non_negative(o.get_quantity("prior_azimuth", dim::kAngle, "\"0.1 deg\""), o.path("prior_azimuth"));
+    p.azimuth_sigma_rad = o.get_non_negative_quantity("prior_azimuth", dim::kAngle, "\"0.1 deg\"");
   if (o.has("prior_gravity"))
-    p.gravity_sigma_m_s2 = non_negative(o.get_quantity("prior_gravity", dim::kAcceleration, "\"1e-4 g\""), o.path("prior_gravity"));
+    p.gravity_sigma_m_s2 = o.get_non_negative_quantity("prior_gravity", dim::kAcceleration, "\"1e-4 g\"");
   if (o.has("prior_earth_rate"))
-    p.earth_rate_sigma_rad_s = non_negative(o.get_quantity("prior_earth_rate", dim::kAngularRate, "\"0.01 deg/h\""), o.path("prior_earth_rate"));
+    p.earth_rate_sigma_rad_s = o.get_non_negative_quantity("prior_earth_rate", dim::kAngularRate, "\"0.01 deg/h\"");
   if (o.has("prior_motion")) {
     const auto& arr = array_field(o, "prior_motion", "motions");
     p.motion.clear();
@@ -188,7 +177,7 @@ void parse_estimation(const JsonObject& o, SimConfig& c) {
       const JsonObject m(arr[i], array_path(o, "prior_motion", i));
       m.allow_only({"rms", "period", "axis_azimuth", "damping_ratio", "comment"});
       PriorMotion pm;
-      pm.sigma_rad = non_negative(m.get_quantity("rms", dim::kAngle, "\"42 arcsec\""), m.path("rms"));
+      pm.sigma_rad = m.get_non_negative_quantity("rms", dim::kAngle, "\"42 arcsec\"");
       pm.omega_rad_s = angular_frequency(m, "\"1 h\"");
       pm.axis_earth = horizontal_axis(m);
       if (m.has("damping_ratio")) {
@@ -201,7 +190,7 @@ void parse_estimation(const JsonObject& o, SimConfig& c) {
   }
   if (o.has("asymptotic_steps")) p.asymptotic_steps = element_int(o.raw("asymptotic_steps"), o.path("asymptotic_steps"), 1, 100000);
   if (o.has("prediction_delay"))
-    c.prediction_delay_s = non_negative(o.get_quantity("prediction_delay", dim::kTime, "\"1 s\""), o.path("prediction_delay"));
+    c.prediction_delay_s = o.get_non_negative_quantity("prediction_delay", dim::kTime, "\"1 s\"");
   if (o.has("word_rounding")) {
     const std::string r = o.get_string("word_rounding");
     if (r == "truncate") c.word_rounding = WordRounding::kTruncate;
@@ -236,7 +225,7 @@ Run parse_run(const JsonObject& o, const SimConfig& c, const fs::path& base) {
     w.allow_only({"K", "dt"});
     Window window;
     window.K = element_int(w.raw("K"), w.path("K"), 1, 1000);
-    window.dt_s = positive(w.get_quantity("dt", dim::kTime, "\"30 s\" or \"5 min\""), w.path("dt"));
+    window.dt_s = w.get_positive_quantity("dt", dim::kTime, "\"30 s\" or \"5 min\"");
     run.windows.push_back(window);
   }
   if (o.has("quantization")) {
@@ -245,8 +234,8 @@ Run parse_run(const JsonObject& o, const SimConfig& c, const fs::path& base) {
       const JsonObject q(arr[i], array_path(o, "quantization", i));
       q.allow_only({"accelerometer", "gyro"});
       Quantization qq;
-      qq.accel_quantum_m_s = non_negative(q.get_quantity("accelerometer", dim::kVelocity, "\"1.27e-2 ft/s\""), q.path("accelerometer"));
-      qq.gyro_quantum_rad = non_negative(q.get_quantity("gyro", dim::kAngle, "\"1.22e-4 rad\""), q.path("gyro"));
+      qq.accel_quantum_m_s = q.get_non_negative_quantity("accelerometer", dim::kVelocity, "\"1.27e-2 ft/s\"");
+      qq.gyro_quantum_rad = q.get_non_negative_quantity("gyro", dim::kAngle, "\"1.22e-4 rad\"");
       run.quantizations.push_back(qq);
     }
   } else {
@@ -310,15 +299,21 @@ bool SimConfig::IsValid(std::string* why) const {
     if (run.noises.empty()) return fail(at + "noises", "empty; allowed: at least one");
     if (run.steps < 1 || run.steps > 100000) return fail(at + "steps", std::to_string(run.steps) + "; allowed: 1 to 100000");
     for (std::size_t i = 0; i < run.orientations.size(); ++i) {
-      const Mat3& T = run.orientations[i].T_earth_from_body;
-      if (!T.allFinite() || (T * T.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || T.determinant() < 0.0)
-        return fail(at + "orientations[" + std::to_string(i) + "]", "T is not a right-handed orthonormal matrix; allowed: a rotation");
+      if (const std::string bad = rotation_defect(run.orientations[i].T_earth_from_body); !bad.empty())
+        return fail(at + "orientations[" + std::to_string(i) + "]", bad);
     }
     for (std::size_t i = 0; i < run.windows.size(); ++i) {
       const Window& w = run.windows[i];
       if (w.K < 1 || w.K > 1000) return fail(at + "windows[" + std::to_string(i) + "].K", std::to_string(w.K) + "; allowed: 1 to 1000");
-      if (!(w.dt_s > 0.0) || !std::isfinite(w.dt_s))
-        return fail(at + "windows[" + std::to_string(i) + "].dt_s", std::to_string(w.dt_s) + "; allowed: above 0, finite");
+      if (!(w.dt_s >= 1e-3 && w.dt_s <= 1e7))
+        return fail(at + "windows[" + std::to_string(i) + "].dt_s", format_number(w.dt_s) + " s; allowed: from 0.001 s to 1e7 s");
+      const bool nongaussian = std::find(run.noises.begin(), run.noises.end(), HfNoiseKind::kNonGaussian) != run.noises.end();
+      if (nongaussian && !(w.dt_s / lab.nongaussian.step_s <= kMaxNongaussianSubsteps))
+        return fail("lab.nongaussian.step_s", format_number(lab.nongaussian.step_s) + " s gives " +
+                                                  format_number(w.dt_s / lab.nongaussian.step_s, 3) + " non-Gaussian substeps in the " +
+                                                  format_number(w.dt_s) + " s interval of " + at + "windows[" + std::to_string(i) +
+                                                  "]; allowed: at most " + format_number(kMaxNongaussianSubsteps) +
+                                                  " (a longer step, or a shorter dt)");
     }
     for (std::size_t i = 0; i < run.quantizations.size(); ++i) {
       const Quantization& q = run.quantizations[i];
@@ -330,6 +325,46 @@ bool SimConfig::IsValid(std::string* why) const {
         return fail(at + "word_bits[" + std::to_string(i) + "]", std::to_string(run.word_bits[i]) + "; allowed: 0 (unrestricted) or 2 to 53");
   }
   return true;
+}
+
+std::string simulation_over_limits(const SimConfig& c, int trials) {
+  const SimEstimate e = estimate_simulation(c, trials);
+  const double max_memory_bytes = c.max_memory_bytes, max_work_units = c.max_work_units;
+  auto fail = [](const std::string& field, const std::string& what) { return field + ": " + what; };
+  if (!(max_memory_bytes > 0.0) || !(max_work_units > 0.0))
+    return fail("SimConfig.max_memory_bytes", "the limits must be positive, got " + format_number(max_memory_bytes) + " bytes and " +
+                                        format_number(max_work_units) + " work units");
+  if (e.memory_bytes > max_memory_bytes)
+    return fail("SimConfig.trials", std::to_string(trials) + " trials of " + format_number(e.result_count, 3) + " result rows need about " +
+                              format_number(e.memory_bytes / (1u << 20), 3) + " MiB; allowed: at most " +
+                              format_number(max_memory_bytes / (1u << 20), 3) +
+                              " MiB (fewer trials, or the trials in blocks (shards), or fewer steps, windows or estimators)");
+  if (e.work_units > max_work_units)
+    return fail("SimConfig.trials", std::to_string(trials) + " trials need about " + format_number(e.work_units, 3) +
+                              " trial-intervals of work (some " + format_number(e.work_units / 1e7 / 3600, 3) +
+                              " core-hours); allowed: at most " + format_number(max_work_units, 3) +
+                              " (fewer trials or steps, shorter windows, a longer non-Gaussian step, or the trials in blocks (shards))");
+  return "";
+}
+
+SimEstimate estimate_simulation(const SimConfig& config, int trials) {
+  SimEstimate e;
+  const double n = trials;
+  for (const Run& run : config.runs) {
+    const double scenarios = double(run.orientations.size()) * double(run.quantizations.size());
+    const double per_scenario_rows = double(run.estimators.size()) * double(run.word_bits.size()) * run.steps;
+    for (const Window& w : run.windows)
+      for (const HfNoiseKind noise : run.noises) {
+        const double intervals = double(run.steps) * w.K;
+        const double substeps = noise == HfNoiseKind::kNonGaussian ? std::max(1.0, w.dt_s / config.lab.nongaussian.step_s) : 1.0;
+        e.largest_substeps = std::max(e.largest_substeps, substeps);
+        e.result_count += scenarios * per_scenario_rows;
+        e.work_units += scenarios * n * intervals * (substeps + double(run.estimators.size()) * double(run.word_bits.size()));
+      }
+  }
+  // Each row keeps one double per trial and about 256 bytes of its own (names, window, vectors).
+  e.memory_bytes = e.result_count * (8.0 * n + 256.0);
+  return e;
 }
 
 SimConfig default_sim_config() {

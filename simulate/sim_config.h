@@ -111,13 +111,36 @@ struct SimConfig {
   int trials = 10;
   std::uint64_t seed = 1;
   nlohmann::json source_json;  // the configuration as read, echoed in the output's inputs
+  // The limits a run's estimate (estimate_simulation) is held to before it starts: the memory of
+  // its results and its work, in trial-intervals (one trial through one interval of one scenario,
+  // each estimator and word length counted; about 1e7 a second on one core of the CI machine).
+  double max_memory_bytes = 8.0 * (1u << 30);
+  double max_work_units = 1e11;
 
   // The earth within its limits, 1 to 1e8 trials, at least one run, and in every run at least
   // one estimator, orientation (right-handed orthonormal T), window (K 1..1000, dt > 0),
   // quantization (quanta >= 0), word length (0, or 2 to 53 bits) and noise, and 1 to 100000 steps;
-  // `why` names the field (SimConfig.runs[0].windows[1].dt_s, ...). run_simulation calls it first.
+  // `why` names the field (SimConfig.runs[0].windows[1].dt_s, ...). Every window's dt is from
+  // 1e-3 s to 1e7 s and gives at most kMaxNongaussianSubsteps non-Gaussian substeps.
+  // run_simulation calls it first, then checks simulation_over_limits for its block of trials.
   bool IsValid(std::string* why) const;
 };
+
+// What a run of `trials` trials will take, counted from the configuration before anything is
+// allocated (docs/hardening.md, "Input limits"): the results' memory and the work in trial-intervals.
+struct SimEstimate {
+  double result_count = 0;   // rows of the output: scenario x estimator x word length x step
+  double memory_bytes = 0;   // of the per-trial errors and the rows
+  double work_units = 0;     // trial-intervals, with the non-Gaussian noise's substeps
+  double largest_substeps = 0;  // non-Gaussian substeps in one interval (dt / step)
+};
+SimEstimate estimate_simulation(const SimConfig& config, int trials);
+// "" when a run of `trials` trials is within the configuration's max_memory_bytes and max_work_units;
+// else the message, naming the estimate, the limit and what to reduce. run_simulation checks it for
+// its block of trials (a shard counts only its own).
+std::string simulation_over_limits(const SimConfig& config, int trials);
+// The most non-Gaussian substeps one interval may have (dt / lab.nongaussian.step_s).
+inline constexpr double kMaxNongaussianSubsteps = 1e6;
 
 // The source's laboratory and sensors (Section 5.1.1) with the nominal quantization.
 SimConfig default_sim_config();

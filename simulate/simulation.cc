@@ -45,6 +45,7 @@ SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end
   if (trial_begin < 0 || trial_begin > trial_end || trial_end > config.trials)
     throw InputError("trials", "block [" + std::to_string(trial_begin) + ", " + std::to_string(trial_end) + ") of " +
                                    std::to_string(config.trials) + " trials; allowed: 0 <= begin <= end <= trials");
+  if (const std::string over = simulation_over_limits(config, trial_end - trial_begin); !over.empty()) throw InputError("", over);
   SimOutput out;
   out.trials = config.trials;
   out.trial_begin = trial_begin;

@@ -116,7 +116,7 @@ TEST(BadInput, NegativeSigma) {
       {"budget --spec " + file("s_spec.json", spec_with_bias("\"-1 deg/h\"")), {"s_spec.json", "gyro.one_sigma.bias", "-1 deg/h", "zero or more"}},
       {"budget --set gyro.bias=-1deg/h", {"--set", "-1deg/h", "zero or more"}},
       {"simulate --config " + file("s_sim.json", "{" + kRun + R"(, "laboratory": {"hf_noise": {"rms": "-0.8 arcsec"}}})"),
-       {"s_sim.json", "laboratory.hf_noise.rms", "-3.87", ">= 0"}},
+       {"s_sim.json", "laboratory.hf_noise.rms", "\"-0.8 arcsec\"", "-3.87851e-06 rad", "zero or more"}},
   });
 }
 
@@ -156,7 +156,7 @@ TEST(BadInput, EmptyOrInconsistentReadingsAndPlans) {
   expect_one_clear_message({
       {"calibrate --readings " + file("r_empty.json", empty.dump()), {"r_empty.json", "positions", "one reading per plan position (12), got 0"}},
       {"calibrate --readings " + file("r_short.json", short_row.dump()), {"r_short.json", "positions[0].gyro_pulses", "[1.0,2.0]", "3 numbers"}},
-      {"calibrate --readings " + file("r_clock.json", clock.dump()), {"r_clock.json", "positions[0].clock_counts", "-5", "positive"}},
+      {"calibrate --readings " + file("r_clock.json", clock.dump()), {"r_clock.json", "positions[0].clock_counts", "-5", "allowed: from 1 to 1e+15"}},
       {"simulate-calibration --out - --plan " + file("p_empty.json", R"({"positions": []})"), {"p_empty.json", "positions", "non-empty"}},
       {"simulate --config " + file("e_sim.json", R"({"runs": []})"), {"e_sim.json", "runs", "non-empty"}},
   });
@@ -168,8 +168,9 @@ TEST(BadInput, OutOfRangeCountsAndWindows) {
        {"k_sim.json", "runs[0].windows[0].K", "0", "1 to 1000"}},
       {"simulate --trials 0", {"--trials", "\"0\"", "1 to"}},
       {"simulate --shard 3/2", {"--shard", "3"}},
-      {"budget --dt 0", {"--dt", "\"0\"", "above 0"}},
-      {"caltime --dt 0", {"--dt", "\"0\"", "above 0"}},
+      {"budget --dt 0", {"--dt", "\"0\"", "from 0.001 to 1e6 minutes"}},
+      {"caltime --dt 0", {"--dt", "\"0\"", "from 0.001 to 1e6 minutes"}},
+      {"budget --dt 1e-320", {"--dt", "\"1e-320\"", "from 0.001 to 1e6 minutes"}},
       {"report --trials 0", {"--trials", "\"0\"", "1 to 100000"}},
   });
 }
@@ -243,8 +244,10 @@ TEST(BadInput, VerifyNeedsRecordsEachWithItsOwnId) {
 TEST(BadInput, APlanThatObservesNothingIsRefusedNotACrash) {
   // One position, or the same position three times, with --hold-unobservable: every coefficient
   // is held in turn until none is left (a segmentation fault in the observability search once).
-  const std::string I = R"({"name": "p", "T": [[1,0,0],[0,1,0],[0,0,1]], "data_time": "600 s"})";
-  for (const auto& [name, positions] : std::vector<std::pair<std::string, std::string>>{{"one", I}, {"same", I + ", " + I + ", " + I}}) {
+  // (Each position has a name of its own: a plan may not give one name twice.)
+  auto I = [](const char* n) { return std::string(R"({"name": ")") + n + R"(", "T": [[1,0,0],[0,1,0],[0,0,1]], "data_time": "600 s"})"; };
+  for (const auto& [name, positions] :
+       std::vector<std::pair<std::string, std::string>>{{"one", I("p")}, {"same", I("p1") + ", " + I("p2") + ", " + I("p3")}}) {
     const std::string plan = file("nothing_" + name + ".json", R"({"schema": "isu.plan/1", "name": ")" + name + R"(", "positions": [)" + positions + "]}");
     const std::string readings = temp("nothing_" + name + "_readings.json");
     ASSERT_EQ(run("simulate-calibration --quiet --plan " + plan + " --out " + readings).status, 0);

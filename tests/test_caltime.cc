@@ -93,10 +93,10 @@ TEST(Datasheet, AllanVarianceOfTheIeeeTerms) {
   const Spectrum bi = spectrum_from_datasheet(b, "bias instability");
   // The flicker floor: sigma(tau) -> sqrt(2 ln 2 / pi) B = 0.664 B for tau >> 1/f0.
   EXPECT_NEAR(std::sqrt(allan_variance(bi, 1000.0)) / b.bias_instability, std::sqrt(2.0 * std::log(2.0) / unit::kPi), 2e-3);
-  // A 1/f or 1/f^2 spectrum down to f = 0 has no finite variance of the average: a clear error.
+  // A 1/f or 1/f^2 spectrum down to f = 0 has no finite variance of the average: bad input (exit 2).
   Spectrum flicker;
   flicker.segments = {{0.0, 1.0, 1.0, -1.0}};
-  EXPECT_THROW(average_variance(flicker, 100.0), GeometryError);
+  EXPECT_THROW(average_variance(flicker, 100.0), InputError);
   EXPECT_TRUE(std::isfinite(average_variance(bi, 100.0)));  // the datasheet form is flat below its low corner
   EXPECT_THROW(average_variance(white(1.0), 0.0), InputError);
 }

@@ -140,7 +140,7 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
           throw InputError(r.path("tolerance"), "\"" + excerpt(rec.tolerance_rule) + "\"; allowed: a number (absolute) or \"ten_trial_rms_99\"");
       } else {
         rec.tolerance = r.get_number("tolerance");
-        if (rec.tolerance < 0) throw InputError(r.path("tolerance"), "must not be negative");
+        if (rec.tolerance < 0) throw InputError(r.path("tolerance"), format_number(rec.tolerance) + " is negative; allowed: zero or more");
       }
       rec.status = r.get_string("status");
       if (rec.status != "reproduces" && rec.status != "known-discrepancy")
