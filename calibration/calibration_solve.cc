@@ -248,32 +248,6 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   res.termination = "convergence";
   res.estimate = x.cwiseProduct(scale);
 
-  // Covariance of the free coefficients (ambient: held ones come out zero).
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = 0;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  std::vector<const double*> free_blocks;
-  for (double* b : P.blocks)
-    if (!P.problem->IsParameterBlockConstant(b)) free_blocks.push_back(b);
-  for (std::size_t i = 0; i < free_blocks.size(); ++i)
-    for (std::size_t j = i; j < free_blocks.size(); ++j) pairs.push_back({free_blocks[i], free_blocks[j]});
-  res.covariance = Eigen::MatrixXd::Zero(kCoefficientCount, kCoefficientCount);
-  if (!cov.Compute(pairs, P.problem.get()))
-    throw GeometryError("the covariance of the plan \"" + excerpt(plan.name) + "\" could not be computed: its information matrix is singular");
-  auto block_of = [&](const double* b) { return int(b - x.data()); };
-  auto block_size = [&](const double* b) { return block_of(b) < kInstrumentsPerKind * kGyroTermCount ? int(kGyroTermCount) : int(kAccelTermCount); };
-  for (const auto& [a, b] : pairs) {
-    const int na = block_size(a), nb = block_size(b);
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(na, nb);
-    cov.GetCovarianceBlock(a, b, m.data());
-    res.covariance.block(block_of(a), block_of(b), na, nb) = m;
-    res.covariance.block(block_of(b), block_of(a), nb, na) = m.transpose();
-  }
-  res.covariance = scale.asDiagonal() * res.covariance * scale.asDiagonal();  // back to display units
-  res.one_sigma = res.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
-
   // Residuals per position and sensor, in counts and normalised.
   double cost = 0.0;
   std::vector<double> r;
@@ -292,6 +266,39 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   res.residual_count = int(r.size());
   res.degrees_of_freedom = res.residual_count - int(std::count(res.held.begin(), res.held.end(), false));
   if (const std::string w = chi2_warning(res.chi2, res.degrees_of_freedom); !w.empty()) res.warnings.push_back(w);
+
+  // Covariance of the free coefficients (ambient: held ones come out zero).
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = 0;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  std::vector<const double*> free_blocks;
+  for (double* b : P.blocks)
+    if (!P.problem->IsParameterBlockConstant(b)) free_blocks.push_back(b);
+  for (std::size_t i = 0; i < free_blocks.size(); ++i)
+    for (std::size_t j = i; j < free_blocks.size(); ++j) pairs.push_back({free_blocks[i], free_blocks[j]});
+  res.covariance = Eigen::MatrixXd::Zero(kCoefficientCount, kCoefficientCount);
+  if (!cov.Compute(pairs, P.problem.get())) {
+    // Readings far from any fit can drive the solve where the information is singular, though the
+    // plan observes every coefficient: that is bad readings (exit 2), not the plan's geometry.
+    if (!res.warnings.empty())
+      throw InputError("readings", "the covariance at the fit could not be computed (its information matrix is singular) and " +
+                                       res.warnings.front() + "; allowed: readings of this plan and instrument");
+    throw GeometryError("the covariance of the plan \"" + excerpt(plan.name) + "\" could not be computed: its information matrix is singular");
+  }
+  auto block_of = [&](const double* b) { return int(b - x.data()); };
+  auto block_size = [&](const double* b) { return block_of(b) < kInstrumentsPerKind * kGyroTermCount ? int(kGyroTermCount) : int(kAccelTermCount); };
+  for (const auto& [a, b] : pairs) {
+    const int na = block_size(a), nb = block_size(b);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(na, nb);
+    cov.GetCovarianceBlock(a, b, m.data());
+    res.covariance.block(block_of(a), block_of(b), na, nb) = m;
+    res.covariance.block(block_of(b), block_of(a), nb, na) = m.transpose();
+  }
+  res.covariance = scale.asDiagonal() * res.covariance * scale.asDiagonal();  // back to display units
+  res.one_sigma = res.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+
   return res;
 }
 

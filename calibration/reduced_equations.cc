@@ -75,12 +75,14 @@ ReducedEstimates reduced_equation_estimates(const CalibrationReadings& r) {
     const double S2 = (gyro_rate(turn[k][0], k) - gyro_rate(turn[k][1], k)) * dtheta / 2.0;  // (wT + W sin phi) / (1 + sf)
     const double one_plus_sf = (rate_turn + W * std::sin(phi)) / S2;
     set(gyro_index(k, kGyroScaleFactor), one_plus_sf - 1.0);
-    const int js = axis_of(m.gyro[std::size_t(k)].spin), jo = axis_of(m.gyro[std::size_t(k)].output);
-    // The source's spin and output axes are positive body axes.
-    for (const auto& [j, term] : {std::pair<int, int>{js, kGyroMisalignmentS}, std::pair<int, int>{jo, kGyroMisalignmentO}}) {
+    // The spin and output axes are body axes, either way along them (gyro 3's output is -B1): the
+    // pair of turns measures G.B_j, which is the misalignment times the axis's sign.
+    for (const auto& [axis, term] : {std::pair<Vec3, int>{m.gyro[std::size_t(k)].spin, kGyroMisalignmentS},
+                                     std::pair<Vec3, int>{m.gyro[std::size_t(k)].output, kGyroMisalignmentO}}) {
+      const int j = axis_of(axis);
       const double rate = std::abs(r.plan.positions[std::size_t(turn[j][0])].rate_rad_s);
       const double d = (gyro_rate(turn[j][0], k) - gyro_rate(turn[j][1], k)) * dtheta * one_plus_sf / 2.0;
-      set(gyro_index(k, term), d / (rate + W * std::sin(phi)));
+      set(gyro_index(k, term), d / (rate + W * std::sin(phi)) / axis[j]);
     }
     // Bias last: the misaligned input axis picks up horizontal earth rate in the static pair,
     // which the up and down positions need not cancel; remove it with the misalignments just found.
@@ -96,10 +98,11 @@ ReducedEstimates reduced_equation_estimates(const CalibrationReadings& r) {
     const double D1eff = (up - down) / (2.0 * g);  // D1 (1 + sf)
     set(accel_index(k, kAccelScaleFactor), D1eff / D1 - 1.0);
     set(accel_index(k, kAccelBias), -(up + down) / (2.0 * D1eff));
-    const int c1 = axis_of(m.accel[std::size_t(k)].cross1), c2 = axis_of(m.accel[std::size_t(k)].cross2);
-    for (const auto& [j, term] : {std::pair<int, int>{c1, kAccelMisalignment1}, std::pair<int, int>{c2, kAccelMisalignment2}}) {
+    for (const auto& [axis, term] : {std::pair<Vec3, int>{m.accel[std::size_t(k)].cross1, kAccelMisalignment1},
+                                     std::pair<Vec3, int>{m.accel[std::size_t(k)].cross2, kAccelMisalignment2}}) {
+      const int j = axis_of(axis);
       const double d = (accel_rate(stat[j][0], k) - accel_rate(stat[j][1], k)) / 2.0;
-      set(accel_index(k, term), d / (D1eff * g));
+      set(accel_index(k, term), d / (D1eff * g) / axis[j]);
     }
   }
   return out;

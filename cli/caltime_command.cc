@@ -74,43 +74,58 @@ int caltime_command(int argc, char** argv) {
     plan_time(c, spectra, kernels.front(), *plan);
   }
 
+  // Every curve is computed before anything is printed: a spectrum that diverges for one sensor is
+  // refused with one message, not after half a table.
+  struct Row {
+    Sensor s;
+    SensorAxis a;
+    BubbleModel b;
+    KernelChoice k;
+    CaltimeCurve curve;
+    std::optional<TargetResult> target;
+  };
+  std::vector<Row> rows;
   nlohmann::json curves = nlohmann::json::array();
-  const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
-  if (table) {
-    std::printf("isu caltime: coefficient errors against data time (Charts 2-1..2-4); quantization worst case, noise one-sigma\n");
-    std::printf("%-13s %-10s %-6s %-6s %6s  %12s %12s   %12s %12s\n", "sensor", "axis", "bubble", "kernel", "dt_min",
-                "quant beta1|3", "quant beta2|4", "noise beta1|3", "noise beta2|4");
-  }
   for (Sensor s : sensors)
     for (SensorAxis a : axes)
       for (BubbleModel b : bubbles) {
         const std::vector<double> allan = allan_deviation_curve(c, spectra, s, a, b, dt_s);  // the same for every kernel
         for (KernelChoice k : kernels) {
-          const CaltimeCurve curve = caltime_curve(c, spectra, s, a, b, k, dt_s);
-          std::optional<TargetResult> target;
-          if (!target_term.empty()) target = shortest_dt(c, spectra, s, a, b, k, target_term, target_value);
-          curves.push_back(caltime_curve_to_json(curve, allan, target));
-          if (target) {
-            const TargetResult& t = *target;
-            if (table && t.dt_s)
-              std::printf("  target %s = %g: shortest dt %.2f min (quantization %.2f min, noise %.2f min) for %s %s\n",
-                          t.term.c_str(), t.target, *t.dt_s / 60, *t.dt_quantization_s / 60, *t.dt_noise_s / 60,
-                          sensor_name(s), axis_name(a));
-            else if (table && t.dt_quantization_s)
-              std::printf("  target %s = %g: not reached by the noise within 1e7 s for %s %s\n", t.term.c_str(), t.target,
-                          sensor_name(s), axis_name(a));
-          }
-          if (table)
-            for (std::size_t i = 0; i < dt_s.size(); ++i) {
-              const auto& q = curve.quantization[i];
-              const auto& n = curve.noise[i];
-              const bool g = s == Sensor::kGyro;
-              std::printf("%-13s %-10s %-6s %-6s %6.1f  %12.4g %12.4g   %12.4g %12.4g\n", sensor_name(s), axis_name(a),
-                          bubble_name(b), kernel_name(k), dt_s[i] / 60, g ? q.beta1_deg_h : q.beta3, g ? q.beta2 : q.beta4_g,
-                          g ? n.beta1_deg_h : n.beta3, g ? n.beta2 : n.beta4_g);
-            }
+          Row row{s, a, b, k, caltime_curve(c, spectra, s, a, b, k, dt_s), std::nullopt};
+          if (!target_term.empty()) row.target = shortest_dt(c, spectra, s, a, b, k, target_term, target_value);
+          curves.push_back(caltime_curve_to_json(row.curve, allan, row.target));
+          require_finite(curves.back());  // checked before the table shows it
+          rows.push_back(std::move(row));
         }
       }
+  const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
+  if (table) {
+    std::printf("isu caltime: coefficient errors against data time (Charts 2-1..2-4); quantization worst case, noise one-sigma\n");
+    std::printf("%-13s %-10s %-6s %-6s %6s  %12s %12s   %12s %12s\n", "sensor", "axis", "bubble", "kernel", "dt_min",
+                "quant beta1|3", "quant beta2|4", "noise beta1|3", "noise beta2|4");
+    for (const Row& row : rows) {
+      const Sensor s = row.s;
+      const SensorAxis a = row.a;
+      if (row.target) {
+        const TargetResult& t = *row.target;
+        if (t.dt_s)
+          std::printf("  target %s = %g: shortest dt %.2f min (quantization %.2f min, noise %.2f min) for %s %s\n",
+                      t.term.c_str(), t.target, *t.dt_s / 60, *t.dt_quantization_s / 60, *t.dt_noise_s / 60,
+                      sensor_name(s), axis_name(a));
+        else if (t.dt_quantization_s)
+          std::printf("  target %s = %g: not reached by the noise within 1e7 s for %s %s\n", t.term.c_str(), t.target,
+                      sensor_name(s), axis_name(a));
+      }
+      for (std::size_t i = 0; i < dt_s.size(); ++i) {
+        const auto& q = row.curve.quantization[i];
+        const auto& n = row.curve.noise[i];
+        const bool g = s == Sensor::kGyro;
+        std::printf("%-13s %-10s %-6s %-6s %6.1f  %12.4g %12.4g   %12.4g %12.4g\n", sensor_name(s), axis_name(a),
+                    bubble_name(row.b), kernel_name(row.k), dt_s[i] / 60, g ? q.beta1_deg_h : q.beta3, g ? q.beta2 : q.beta4_g,
+                    g ? n.beta1_deg_h : n.beta3, g ? n.beta2 : n.beta4_g);
+      }
+    }
+  }
   nlohmann::json plan_json;
   if (plan) {
     plan_json = {{"name", plan->name}, {"kernel", kernel_name(kernels.front())}};

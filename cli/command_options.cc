@@ -55,7 +55,7 @@ std::vector<CommandSpec> make_specs() {
                "Readings (isu.readings/1) of a multi-position calibration plan, from a truth instrument.",
                {{"plan", "FILE", "calibration plan (isu.plan/1); required"},
                 {"truth", "FILE", "the truth coefficients; default: isu's example truth"},
-                {"seed", "N", "random seed, a whole number >= 0; default: 1"},
+                {"seed", "N", "random seed, a whole number from 0 to 2^53; default: 1"},
                 {"noise", "MODEL", "none, source (Appendix A) or a spectra file; default: none"},
                 {"quantization", "on|off", "readout quantization; default: on"},
                 {"spec", "FILE", "instrument spec (pulse weights, mounting); default: the source's Chart 6-10"},

@@ -6,7 +6,7 @@ project(isu_examples LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(isu 0.2 REQUIRED)
+find_package(isu 0.3 REQUIRED)
 
 # A what-if sweep of the gyro-bias one-sigma through the alignment budget.
 add_executable(what_if_budget what_if_budget.cc)

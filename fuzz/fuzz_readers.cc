@@ -82,8 +82,9 @@ int fuzz_reader(const std::string& reader, const std::uint8_t* data, std::size_t
     else if (reader == "plan") parse_calibration_plan(j, "fuzz.json");
     else if (reader == "spectra") parse_spectra(j, "fuzz.json");
     else if (reader == "sim_config") {
-      SimConfig c = parse_sim_config(j, write_scratch("config.json", "").string());
-      (void)c;
+      const SimConfig c = parse_sim_config(j, write_scratch("config.json", "").string());
+      // What run_simulation checks before it starts: the config, then its estimate.
+      if (std::string why; c.IsValid(&why)) (void)simulation_over_limits(c, c.trials);
     } else if (reader == "merge") {
       if (!j.is_array()) return 0;
       std::vector<nlohmann::json> parts(j.begin(), j.end());

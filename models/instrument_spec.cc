@@ -72,7 +72,7 @@ void check_correlations(const std::vector<Correlation>& correlations, const std:
   std::vector<int> involved;
   for (std::size_t i = 0; i < correlations.size(); ++i) {
     const auto& c = correlations[i];
-    const std::string at = join_field(field, "[" + std::to_string(i) + "]");
+    const std::string at = field + "[" + std::to_string(i) + "]";
     if (!(std::abs(c.rho) <= 1.0) || c.a == c.b)
       throw InputError(at, "rho " + format_number(c.rho) + " between " + coefficient_name(c.a) + " and " + coefficient_name(c.b) +
                                "; allowed: -1 to 1, between two different coefficients");

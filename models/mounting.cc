@@ -12,7 +12,7 @@ Mounting source_mounting() {
   Mounting m;
   m.gyro[0] = {b1, b2, b3};
   m.gyro[1] = {b2, b3, b1};
-  m.gyro[2] = {b3, b2, b1};
+  m.gyro[2] = {b3, b2, -b1};  // right-handed: B3 x B2 = -B1 (docs/mounting.md)
   m.accel[0] = {b1, b2, b3};
   m.accel[1] = {b2, b1, b3};
   m.accel[2] = {b3, b1, b2};
@@ -36,6 +36,14 @@ void validate(const Mounting& m, const std::string& field) {
   for (int k = 0; k < 3; ++k) {
     const auto& ga = m.gyro[std::size_t(k)];
     check_triad(ga.input, ga.spin, ga.output, join_field(field, "gyro.instruments[" + std::to_string(k) + "].mounting"));
+    // A gyro's output axis is the gimbal's, along input x spin (the gyroscopic torque of a rate about
+    // the input axis on a rotor spinning along the spin axis); the other sign is a left-handed triad,
+    // which would silently flip the sign of every output-axis coefficient.
+    if (ga.input.cross(ga.spin).dot(ga.output) < 0.0)
+      throw InputError(join_field(field, "gyro.instruments[" + std::to_string(k) + "].mounting"),
+                       "a left-handed triad: input x spin = -output; allowed: a right-handed one, output = input x spin "
+                       "(negate \"output\", and the sign of the output-axis nominals and correlations with it; the source's gyro 3 is "
+                       "input B3, spin B2, output -B1)");
     const auto& aa = m.accel[std::size_t(k)];
     check_triad(aa.input, aa.cross1, aa.cross2, join_field(field, "accelerometer.instruments[" + std::to_string(k) + "].mounting"));
     g.row(k) = ga.input.transpose();

@@ -191,7 +191,7 @@ class UnitParser {
     const std::string_view name = s_.substr(start, pos_ - start);
     for (const auto& u : unit_table())
       if (name == u.name) return {u.si, u.dim};
-    fail("unknown unit '" + std::string(name) + "'");
+    fail("unknown unit '" + excerpt(name) + "'");
   }
 
   static constexpr int kMaxNesting = 32;
@@ -239,6 +239,7 @@ std::string describe_dimension(Dimension d) {
 }
 
 std::string si_unit(Dimension d) {
+  if (d == dim::kFrequency) return "Hz";
   std::string up, down;
   auto add = [](std::string& side, const char* name, int doubled) {
     if (doubled == 0) return;

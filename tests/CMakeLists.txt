@@ -44,6 +44,8 @@ isu_add_test(test_fuzz_regressions)
 target_link_libraries(test_fuzz_regressions PRIVATE isu_fuzz_readers)
 
 isu_add_test(test_bad_inputs)
+isu_add_test(test_bad_inputs_round2)
+add_dependencies(test_bad_inputs_round2 isu)
 add_dependencies(test_bad_inputs isu)
 
 # What each kind of output path gets: files, links, FIFOs, sockets, devices, lost outputs.

@@ -18,8 +18,9 @@ struct CommandRun {
   std::string out;  // stdout and stderr together
 };
 
-inline CommandRun run(const std::string& args) {
-  const std::string cmd = std::string(ISU_BINARY) + " " + args + " 2>&1";
+// `env` ("NAME=value ...") is set for this run only.
+inline CommandRun run_with_env(const std::string& env, const std::string& args) {
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(ISU_BINARY) + " " + args + " 2>&1";
   CommandRun r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -28,6 +29,8 @@ inline CommandRun run(const std::string& args) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+inline CommandRun run(const std::string& args) { return run_with_env("", args); }
 
 inline std::string temp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/bad_input_cases.h"
 #include "tests/cli_run.h"
 
 namespace {
@@ -15,27 +16,9 @@ using isu_test::read;
 using isu_test::run;
 using isu_test::temp;
 using isu_test::write;
-
-struct Case {
-  std::string args;
-  std::vector<std::string> must_say;  // the file, the field path, the value, what is allowed
-  int status = 2;
-};
-
-void expect_one_clear_message(const std::vector<Case>& cases) {
-  for (const auto& c : cases) {
-    const auto r = run(c.args);
-    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.out;
-    for (const auto& s : c.must_say) EXPECT_NE(r.out.find(s), std::string::npos) << c.args << ": no \"" << s << "\" in\n" << r.out;
-    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one message, one line: " << c.args << "\n" << r.out;
-  }
-}
-
-std::string file(const std::string& name, const std::string& text) {
-  const std::string p = temp(name);
-  write(p, text);
-  return p;
-}
+using isu_test::Case;
+using isu_test::expect_one_clear_message;
+using isu_test::file;
 
 const std::string kSpecHead = R"({"gyro": {"pulse_weight": "12 arcsec/pulse", "quantization": "1 pulse", "one_sigma": {"bias": )";
 const std::string kSpecTail = R"(}}, "accelerometer": {"pulse_weight": "254 pulses/s/g", "quantization": "2 pulses"}})";

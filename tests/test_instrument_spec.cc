@@ -98,7 +98,7 @@ TEST(InstrumentSpec, StrictJson) {
     EXPECT_NE(m.find("did you mean \"unbalance\""), std::string::npos) << m;
   }
   std::snprintf(buf, sizeof buf, base, R"("instruments": [{"mounting": {"input": [1,0,0], "spin": [0,1,0], "output": [0,0,1]}},
-      {"mounting": {"input": [1,0,0], "spin": [0,0,1], "output": [0,1,0]}}, {}])");
+      {"mounting": {"input": [1,0,0], "spin": [0,0,1], "output": [0,-1,0]}}, {}])");
   try {
     parse(buf);
     FAIL();

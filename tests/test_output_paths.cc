@@ -15,6 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -272,6 +274,35 @@ TEST(OutputPaths, AFifoWhoseReaderClosesEarlyIsAWriteError) {
   }
   reader.join();
   EXPECT_TRUE(names_fifo(fifo));
+}
+
+TEST(OutputPaths, SeveralOutputsAreAllWrittenOrNone) {
+  // calibrate --out A --spec-out B: B fails (its FIFO's reader leaves), so A must stay as it was,
+  // and no temporary file is left beside it.
+  isu::install_output_signal_cleanup();
+  const fs::path d = fresh_folder("all-or-none");
+  const fs::path a = d / "a.json", fifo = d / "b.fifo";
+  { std::ofstream(a) << "old"; }
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread reader([&] {
+    const int fd = ::open(fifo.c_str(), O_RDONLY);
+    char c;
+    (void)::read(fd, &c, 1);
+    ::close(fd);
+  });
+  EXPECT_THROW(isu::write_outputs({{a.string(), "new", "--out"}, {fifo.string(), std::string(4 << 20, 'x'), "--spec-out"}}),
+               isu::OutputError);
+  reader.join();
+  std::ifstream in(a);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "old");
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  // Both writable: both written.
+  const fs::path b = d / "b.json";
+  isu::write_outputs({{a.string(), "new", "--out"}, {b.string(), "spec", "--spec-out"}});
+  std::ifstream ina(a), inb(b);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(ina)), std::istreambuf_iterator<char>()), "new");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(inb)), std::istreambuf_iterator<char>()), "spec");
 }
 
 TEST(OutputPaths, TheLibraryRefusesWhatCannotBeAnOutput) {
