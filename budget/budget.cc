@@ -159,7 +159,7 @@ bool BudgetRequest::IsValid(std::string* why) const {
   for (std::size_t i = 0; i < orientations.size(); ++i)
     if (const std::string bad = rotation_defect(orientations[i].T_earth_from_body); !bad.empty())
       return fail("BudgetRequest.orientations[" + std::to_string(i) + "] (" + excerpt(orientations[i].name) + "): " + bad);
-  if (!spec.IsValid(why, "BudgetRequest.spec")) return false;
+  if (!spec.IsValid(why, "BudgetRequest.spec.")) return false;
   if (dt_s && !(*dt_s >= kMinDataTimeS && *dt_s <= kMaxDataTimeS))
     return fail("BudgetRequest.dt_s: " + format_number(*dt_s) + " s; allowed: from " + format_number(kMinDataTimeS) + " s to " +
                 format_number(kMaxDataTimeS) + " s (0.001 to 1e6 minutes)");

@@ -172,7 +172,7 @@ bool CaltimeConditions::IsValid(std::string* why) const {
   if (!(gyro_readout_pulses > 0.0) || !std::isfinite(gyro_readout_pulses)) return fail("gyro_readout_pulses", gyro_readout_pulses, "finite, above 0");
   if (!(accel_readout_pulses > 0.0) || !std::isfinite(accel_readout_pulses)) return fail("accel_readout_pulses", accel_readout_pulses, "finite, above 0");
   if (!(report_level > 0.0) || !std::isfinite(report_level)) return fail("report_level", report_level, "finite, above 0");
-  return spec.IsValid(why, "CaltimeConditions.spec");
+  return spec.IsValid(why, "CaltimeConditions.spec.");
 }
 
 namespace {

@@ -36,6 +36,8 @@ std::string cli_wording(std::string message) {
   static const std::pair<const char*, const char*> kOptionOf[] = {
       {"SolveOptions.hold_unobservable", "--hold-unobservable"},
       {"SolveOptions.robust", "--robust"},
+      {"BudgetRequest.spec.", "the spec (with --set): "},
+      {"CaltimeConditions.spec.", "the spec (with --set): "},
       {"the trials in blocks (shards)", "the trials in shards (--shard i/n, merged with --merge)"},
   };
   for (const auto& [field, option] : kOptionOf)

@@ -9,6 +9,8 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "models/accelerometer_model.h"
+#include "models/gyro_model.h"
 #include "models/input_error.h"
 #include "models/units.h"
 
@@ -105,8 +107,7 @@ void check_correlations(const std::vector<Correlation>& correlations, const std:
                               "(a positive semi-definite matrix with a unit diagonal)");
 }
 
-bool InstrumentSpec::IsValid(std::string* why, const std::string& name) const {
-  const std::string label = name + ".";  // a struct path (join_field)
+bool InstrumentSpec::IsValid(std::string* why, const std::string& label) const {
   try {
     for (int c = 0; c < kCoefficientCount; ++c) {
       const Dimension d = coefficient_info(c).dimension;
@@ -116,9 +117,25 @@ bool InstrumentSpec::IsValid(std::string* why, const std::string& name) const {
         if (!(std::abs(v) <= limit))
           throw InputError(at + "." + what, format_si(v, d) + "; allowed: a magnitude up to " + format_si(limit, d));
         if (v < 0.0 && what[0] != 'n') throw InputError(at + "." + what, format_si(v, d) + "; allowed: zero or more");
+        // A misalignment is a small angle of the input axis toward its neighbours (G = normalise(I +
+        // m_S S + m_O O)); a larger turn is a mounting, and 1 rad on every gyro made two axes coincide.
+        if (std::string_view(coefficient_info(c).group) == "misalignment" && std::abs(v) > kMaxMisalignmentRad)
+          throw InputError(at + "." + what, format_si(v, d) + "; allowed: a misalignment up to " + format_si(kMaxMisalignmentRad, d) +
+                                                " (about 5.7 deg; a larger turn is given as the instrument's mounting)");
       }
     }
     validate(mounting, label);
+    // The input axes as misaligned by their nominals must still span space, as the mounting's do.
+    Mat3 G, A;
+    for (int k = 0; k < 3; ++k) {
+      G.row(k) = gyro_input_axis<double>(mounting.gyro[std::size_t(k)], nominal.segment<kGyroTermCount>(gyro_index(k, 0))).transpose();
+      A.row(k) = accel_input_axis<double>(mounting.accel[std::size_t(k)], nominal.segment<kAccelTermCount>(accel_index(k, 0))).transpose();
+    }
+    for (const auto& [what, m] : {std::pair<const char*, const Mat3*>{"gyro", &G}, {"accelerometer", &A}})
+      if (!(std::abs(m->determinant()) >= 1e-3))
+        throw InputError(join_field(label, std::string(what) + ".nominal"),
+                         std::string("with their nominal misalignments the three ") + what + " input axes are (nearly) coplanar: det = " +
+                             format_number(m->determinant(), 3) + "; allowed: |det| >= 1e-3");
     check_correlations(correlations, join_field(label, "correlations"));
   } catch (const InputError& e) {
     if (why) *why = e.what();

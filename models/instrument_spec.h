@@ -57,13 +57,17 @@ struct InstrumentSpec {
   std::vector<std::string> defaulted_bounds() const;
 
   // Every nominal, one-sigma and bound finite and within the range of its dimension
-  // (max_quantity_magnitude_si, models/units.h), one-sigmas and bounds zero or more, the mounting
-  // valid, and the correlations a correlation matrix (check_correlations). Names the field after
-  // `label` ("BudgetRequest.spec").
-  bool IsValid(std::string* why, const std::string& label = "InstrumentSpec") const;
+  // (max_quantity_magnitude_si, models/units.h), misalignments up to kMaxMisalignmentRad, one-sigmas
+  // and bounds zero or more, the mounting valid, and the correlations a correlation matrix
+  // (check_correlations). Names the field after `label`, joined as join_field joins: a file
+  // ("spec.json") or a struct path ending in a dot ("BudgetRequest.spec.").
+  bool IsValid(std::string* why, const std::string& label = "InstrumentSpec.") const;
 };
 
 // The source's Chart 6-10 one-sigmas with its mounting, pulse weights and D0 = -0.1 g.
+// The largest misalignment angle (nominal, one-sigma or bound): 0.1 rad.
+inline constexpr double kMaxMisalignmentRad = 0.1;
+
 // The correlations must form a correlation matrix: each pair once, |rho| <= 1 and, with the unit
 // diagonal, positive semi-definite (a set such as rho(a,b) = rho(b,c) = 0.9, rho(a,c) = -0.9 is not:
 // no three quantities correlate so). Throws InputError naming `field`, the smallest eigenvalue and the

@@ -150,6 +150,8 @@ InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string&
   }
   if (root.has("correlations")) parse_correlations(spec, root);
   validate(spec.mounting, label);
+  // The ranges that need the whole spec (misalignments, the instruments' terms together).
+  if (std::string why; !spec.IsValid(&why, label)) throw InputError("", why);
   return spec;
 }
 

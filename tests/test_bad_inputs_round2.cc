@@ -87,6 +87,8 @@ TEST(BadInput2, QuantitiesOutsideTheirPhysicalRangeAreExitTwoNamingTheField) {
            "accelerometer": {"pulse_weight": "254 pulses/s/g", "quantization": "2 pulses", "nominal": {"bias": "1e300 g"}}})"),
        {"range_nominal.json", "accelerometer.nominal.bias", "\"1e300 g\"", "m/s^2", "allowed"}},
       {"budget --dt 1e-320", {"--dt", "\"1e-320\"", "from 0.001 to 1e6 minutes"}},
+      // Misaligned by 1 rad each, two gyro input axes coincided (exit 4 at the writer).
+      {"budget --set gyro.misalignment.nominal=1rad", {"--set", "gyro1.misalignment_S.nominal", "1 rad", "up to 0.1 rad"}},
       {"simulate-calibration --out - --plan " + plan, {"range_plan.json", "positions[0].data_time", "\"1e300 s\"", "1e+10 s"}},
       {"budget --orientation " + file("range_or.json", R"({"yaw_pitch_roll_deg": [1e308, 0, 0]})"),
        {"range_or.json", "yaw_pitch_roll_deg[0]", "1e+308 deg", "from -3600 to 3600 deg"}},
