@@ -22,6 +22,9 @@ double variance(const Spectrum& P, double dt, KernelChoice k, double bw, double 
   return k == KernelChoice::kExact ? average_variance(P, dt, o) : report_average_variance(P, dt, level, o);
 }
 
+// The largest power spectral density a segment may reach at its ends, in SI.
+constexpr double kMaxSpectralDensitySi = 1e30;
+
 Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension expected, const char* examples) {
   o.allow_only({"unit", "segments", "first_order", "datasheet", "comment"});
   Spectrum s;
@@ -51,6 +54,17 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
         if (std::isinf(p.f_hi_hz) && p.exponent >= 1.0)
           throw InputError(seg.path("exponent"), "f^" + format_number(p.exponent) +
                                                      " up to inf has infinite power; allowed: an exponent below 1 up to inf, or a finite \"to\"");
+        // The density at the segment's finite, non-zero ends is held to the coefficient's own range, so
+        // that the integrals stay finite (f^-10 from 1e-30 Hz overflowed to an infinite Allan deviation).
+        for (const double f : {p.f_lo_hz, p.f_hi_hz})
+          if (f > 0.0 && std::isfinite(f) && p.coeff > 0.0 && !(p.coeff * std::pow(f, p.exponent) <= kMaxSpectralDensitySi))
+            throw InputError(seg.path("coefficient"), "the density at " + format_si(f, dim::kFrequency) + " is " +
+                                                          (std::isfinite(p.coeff * std::pow(f, p.exponent))
+                                                               ? format_number(p.coeff * std::pow(f, p.exponent), 3)
+                                                               : std::string("beyond a double")) +
+                                                          " in SI (" +
+                                                          si_unit(expected) + "); allowed: at most " +
+                                                          format_number(kMaxSpectralDensitySi) + " at each end of a segment");
         // Segments are pieces of one spectrum: two that overlap would be summed there, which a
         // table of power laws never means (sums of processes are first_order or datasheet terms).
         for (std::size_t k = 0; k < s.segments.size(); ++k) {

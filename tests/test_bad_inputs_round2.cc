@@ -178,6 +178,8 @@ TEST(BadInput2, SpectraAreCheckedAndADivergentOneIsExitTwo) {
       {spectra("sp_overlap.json", seg + R"({"from": "0 Hz", "to": "1 Hz", "coefficient": 1e-12, "exponent": 0},
                                            {"from": "0.5 Hz", "to": "2 Hz", "coefficient": 1e-12, "exponent": 0}]})"),
        {"sp_overlap.json", "segments[1].from", "0.5 Hz to 2 Hz", "overlaps segments[0]", "meet end to end"}},
+      {spectra("sp_dense.json", seg + R"({"from": "1e-30 Hz", "to": "1 Hz", "coefficient": 1e30, "exponent": -10}]})"),
+       {"sp_dense.json", "segments[0].coefficient", "the density at 1e-30 Hz", "beyond a double", "at most 1e+30"}},
       {spectra("sp_diverge.json", seg + R"({"from": "0 Hz", "to": "1 Hz", "coefficient": 1e-12, "exponent": -1}]})"),
        {"sp_diverge.json", "angular_displacement", "f^-1", "infinite", "allowed"}},
   });
