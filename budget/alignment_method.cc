@@ -20,6 +20,16 @@ Method parse_method(const std::string& name, const std::string& field) {
   throw InputError(field, "unknown method \"" + excerpt(name) + "\"; allowed: level, gyrocompass, mirror, all");
 }
 
+std::vector<Method> parse_methods(const std::vector<std::string>& words, const std::string& field) {
+  std::vector<Method> out;
+  for (const auto& w : words) {
+    if (w == "all") return {Method::kLevel, Method::kGyrocompass, Method::kMirror};
+    out.push_back(parse_method(w, field));
+  }
+  if (out.empty()) throw InputError(field, "empty; allowed: level, gyrocompass, mirror, all");
+  return out;
+}
+
 AlignmentAids parse_aids(const std::string& list, const std::string& field) {
   AlignmentAids aids;
   if (list == "none" || list.empty()) return aids;

@@ -2,6 +2,7 @@
 // The three alignment methods of Chart 3-1 and their optional aiding inputs
 // (Charts 4-1, 4-2: known latitude, known |g|, known Omega, known mirror zenith angle).
 #include <string>
+#include <vector>
 
 #include "models/earth.h"
 
@@ -20,6 +21,10 @@ struct AlignmentAids {
 };
 
 // "latitude,g,omega,zenith" (any subset; "none" for none).
+// The methods named by `words` ("level", "gyrocompass", "mirror", or "all" for the three), as every
+// front end takes them.
+std::vector<Method> parse_methods(const std::vector<std::string>& words, const std::string& field);
+
 AlignmentAids parse_aids(const std::string& list, const std::string& field);
 std::string aids_to_string(const AlignmentAids& aids);
 

@@ -9,15 +9,11 @@
 #include "budget/alignment_geometry.h"
 #include "budget/propagation.h"
 #include "budget/sensitivity.h"
+#include "models/data_time.h"
 #include "models/instrument_spec.h"
 #include "models/orientation.h"
 
 namespace isu {
-
-// The data time of the quantization block: 0.001 to 1e6 minutes. Below, the quantization error
-// (a pulse over the data time) has no meaning as a small error; 1e-320 minutes overflowed.
-inline constexpr double kMinDataTimeS = 0.06;
-inline constexpr double kMaxDataTimeS = 6e7;
 
 struct BudgetRequest {
   InstrumentSpec spec = default_instrument_spec();

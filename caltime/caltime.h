@@ -34,6 +34,11 @@ enum class KernelChoice { kExact, kReport };
 const char* sensor_name(Sensor s);
 const char* axis_name(SensorAxis a);
 const char* kernel_name(KernelChoice k);
+// Every choice of each, in the order the tables list them ("all" or "both" in a list of choices).
+inline const std::vector<Sensor> kAllSensors{Sensor::kGyro, Sensor::kAccelerometer};
+inline const std::vector<SensorAxis> kAllAxes{SensorAxis::kVertical, SensorAxis::kHorizontal};
+inline const std::vector<BubbleModel> kAllBubbles{BubbleModel::kNone, BubbleModel::kModel1, BubbleModel::kModel2};
+inline const std::vector<KernelChoice> kAllKernels{KernelChoice::kExact, KernelChoice::kReport};
 // The whole name, strictly (models/enum_names.h): an InputError naming `field` otherwise.
 Sensor parse_sensor(const std::string& name, const std::string& field);
 SensorAxis parse_axis(const std::string& name, const std::string& field);

@@ -11,6 +11,8 @@
 #include "cli/args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "models/data_time.h"
+#include "models/enum_names.h"
 #include "models/input_error.h"
 #include "models/units.h"
 #include "models/version.h"
@@ -20,27 +22,9 @@ namespace {
 
 
 template <typename E>
-std::vector<E> choices(const Args& args, const std::string& name, const std::string& fallback,
-                       const std::vector<std::pair<std::string, E>>& allowed) {
-  std::vector<E> out;
-  for (const auto& item : split_commas(args.value_or(name, fallback))) {
-    if (item == "both" || item == "all") {
-      for (const auto& [n, e] : allowed) out.push_back(e);
-      continue;
-    }
-    bool found = false;
-    for (const auto& [n, e] : allowed)
-      if (item == n) {
-        out.push_back(e);
-        found = true;
-      }
-    if (!found) {
-      std::string list;
-      for (const auto& [n, e] : allowed) list += (list.empty() ? "" : ", ") + n;
-      throw InputError("--" + name, "\"" + excerpt(item) + "\"; allowed: " + list + (allowed.size() == 2 ? ", both" : ", all"));
-    }
-  }
-  return out;
+std::vector<E> choices(const Args& args, const std::string& name, const std::string& fallback, const std::vector<E>& all,
+                       const char* (*label)(E)) {
+  return parse_enum_list(split_commas(args.value_or(name, fallback)), "--" + name, all, label);
 }
 
 }  // namespace
@@ -54,16 +38,13 @@ int caltime_command(int argc, char** argv) {
   if (args.has("latitude")) c.earth.latitude_rad = parse_number(args.value("latitude"), "--latitude") * unit::kDeg;
   validate(c.earth, "--latitude", "--gravity", "--earth-rate");
   const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra"), "--spectra") : source_spectra();
-  const auto sensors = choices<Sensor>(args, "sensor", "both", {{"gyro", Sensor::kGyro}, {"accelerometer", Sensor::kAccelerometer}});
-  const auto axes = choices<SensorAxis>(args, "axis", "both", {{"vertical", SensorAxis::kVertical}, {"horizontal", SensorAxis::kHorizontal}});
-  const auto bubbles = choices<BubbleModel>(args, "bubble", "none",
-                                            {{"none", BubbleModel::kNone}, {"model1", BubbleModel::kModel1}, {"model2", BubbleModel::kModel2}});
-  const auto kernels = choices<KernelChoice>(args, "kernel", "exact", {{"exact", KernelChoice::kExact}, {"report", KernelChoice::kReport}});
+  const auto sensors = choices(args, "sensor", "both", kAllSensors, sensor_name);
+  const auto axes = choices(args, "axis", "both", kAllAxes, axis_name);
+  const auto bubbles = choices(args, "bubble", "none", kAllBubbles, bubble_name);
+  const auto kernels = choices(args, "kernel", "exact", kAllKernels, kernel_name);
   std::vector<double> dt_s;
   for (const auto& d : split_commas(args.value_or("dt", "2,5,10,15,20,30,40,50"))) {
-    const double m = parse_number(d, "--dt");
-    if (!(m >= 1e-3) || m > 1e6) throw InputError("--dt", "\"" + excerpt(d) + "\" minutes; allowed: from 0.001 to 1e6 minutes");
-    dt_s.push_back(m * unit::kMinute);
+    dt_s.push_back(data_time_s_from_minutes(parse_number(d, "--dt"), "--dt", d));
   }
   std::string target_term;
   double target_value = 0.0;

@@ -31,4 +31,14 @@ void validate(const Earth& earth, const std::string& latitude_field, const std::
     throw InputError(earth_rate_field, format_number(rate_deg_h) + " deg/h is out of range; allowed: 0.001 to 10000 deg/h");
 }
 
+Earth earth_from_text(double latitude_deg, const std::optional<std::string>& earth_rate, const std::optional<std::string>& gravity,
+                      const EarthFields& fields) {
+  Earth e = Earth::source_default();
+  e.latitude_rad = latitude_deg * unit::kDeg;
+  if (earth_rate) e.earth_rate_rad_s = parse_quantity(*earth_rate, dim::kAngularRate, fields.earth_rate, "15.041 deg/h");
+  if (gravity) e.gravity_m_s2 = parse_quantity(*gravity, dim::kAcceleration, fields.gravity, "9.80665 m/s^2, 1 g");
+  validate(e, fields.latitude, fields.gravity, fields.earth_rate);
+  return e;
+}
+
 }  // namespace isu

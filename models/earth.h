@@ -4,6 +4,9 @@
 //   g points up (the reaction to gravity that accelerometers sense at rest).
 //   omega_E = Omega (sin(phi) U + cos(phi) N) at geodetic latitude phi.
 // The source writes lambda for the colatitude: cos(lambda) = sin(phi).
+#include <optional>
+#include <string>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 
@@ -31,5 +34,13 @@ struct Earth {
 // g outside [0.01, 10] g, or Omega outside [0.001, 10000] deg/h.
 void validate(const Earth& earth, const std::string& latitude_field, const std::string& gravity_field,
               const std::string& earth_rate_field);
+
+// The earth of a front end's options: the source's, at `latitude_deg`, with an earth rate and a
+// gravity given as quantity texts ("15 deg/h", "1 g") when given; validated, naming the fields.
+struct EarthFields {
+  std::string latitude = "latitude", gravity = "gravity", earth_rate = "earth_rate";
+};
+Earth earth_from_text(double latitude_deg, const std::optional<std::string>& earth_rate, const std::optional<std::string>& gravity,
+                      const EarthFields& fields = {});
 
 }  // namespace isu

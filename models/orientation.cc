@@ -135,4 +135,13 @@ Orientation parse_orientation_argument(const std::string& argument, double latit
   return Orientation{name, matrix_from_quaternion(q[0], q[1], q[2], q[3], obj.path("quaternion"))};
 }
 
+std::vector<Orientation> parse_orientation_arguments(const std::vector<std::string>& words, double latitude_rad,
+                                                     const std::string& field) {
+  std::vector<std::string> names = words;
+  if (names.empty() || (names.size() == 1 && names[0] == "all")) names = {"case1", "case2", "case3", "case4"};
+  std::vector<Orientation> out;
+  for (const auto& n : names) out.push_back(parse_orientation_argument(n, latitude_rad, field));
+  return out;
+}
+
 }  // namespace isu

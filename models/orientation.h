@@ -48,5 +48,8 @@ Mat3 matrix_from_yaw_pitch_roll(double yaw_rad, double pitch_rad, double roll_ra
 // "case1".."case4", or a JSON file {"T": [[..],[..],[..]]}, {"yaw_pitch_roll_deg": [y, p, r]}
 // or {"quaternion": [w, x, y, z]}, with an optional "name".
 Orientation parse_orientation_argument(const std::string& argument, double latitude_rad, const std::string& field = "orientation");
+// Each of `words` as parse_orientation_argument reads it; none, or "all" alone, is the four cases.
+std::vector<Orientation> parse_orientation_arguments(const std::vector<std::string>& words, double latitude_rad,
+                                                     const std::string& field = "orientation");
 
 }  // namespace isu

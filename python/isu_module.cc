@@ -21,6 +21,8 @@
 #include "calibration/calibration_solve.h"
 #include "caltime/caltime.h"
 #include "caltime/caltime_json.h"
+#include "models/data_time.h"
+#include "models/enum_names.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/orientation.h"
@@ -75,23 +77,11 @@ InstrumentSpec spec_of(const py::handle& spec, const std::vector<std::string>& s
   return s;
 }
 
-Earth earth_of(double latitude_deg, const std::optional<std::string>& earth_rate, const std::optional<std::string>& gravity) {
-  Earth e = Earth::source_default();
-  e.latitude_rad = latitude_deg * unit::kDeg;
-  if (earth_rate) e.earth_rate_rad_s = parse_quantity(*earth_rate, dim::kAngularRate, "earth_rate", "15.041 deg/h");
-  if (gravity) e.gravity_m_s2 = parse_quantity(*gravity, dim::kAcceleration, "gravity", "9.80665 m/s^2, 1 g");
-  validate(e, "latitude", "gravity", "earth_rate");
-  return e;
-}
-
 std::vector<Orientation> orientations_of(const py::handle& orientation, double latitude_rad) {
   std::vector<Orientation> out;
   if (py::isinstance<py::str>(orientation) ||
       (py::isinstance<py::list>(orientation) && py::len(orientation) > 0 && py::isinstance<py::str>(orientation.cast<py::list>()[0]))) {
-    std::vector<std::string> names = words(orientation, "orientation");
-    if (names.size() == 1 && names[0] == "all") names = {"case1", "case2", "case3", "case4"};
-    for (const auto& n : names) out.push_back(parse_orientation_argument(n, latitude_rad));
-    return out;
+    return parse_orientation_arguments(words(orientation, "orientation"), latitude_rad, "orientation");
   }
   // A matrix T (body to earth, rows U, E, N): anything NumPy reads as 3 x 3.
   py::array_t<double> a;
@@ -110,25 +100,7 @@ std::vector<Orientation> orientations_of(const py::handle& orientation, double l
 
 template <typename E>
 std::vector<E> choices_of(const py::handle& value, const std::string& field, const std::vector<E>& all, const char* (*name)(E)) {
-  std::vector<E> out;
-  for (const auto& w : words(value, field)) {
-    if (w == "both" || w == "all") {
-      out.insert(out.end(), all.begin(), all.end());
-      continue;
-    }
-    bool found = false;
-    for (E e : all)
-      if (w == name(e)) {
-        out.push_back(e);
-        found = true;
-      }
-    if (!found) {
-      std::string list;
-      for (E e : all) list += (list.empty() ? "" : ", ") + std::string(name(e));
-      throw InputError(field, "\"" + excerpt(w) + "\"; allowed: " + list + (all.size() == 2 ? ", both" : ", all"));
-    }
-  }
-  return out;
+  return parse_enum_list(words(value, field), field, all, name);
 }
 
 // --- From the engine's JSON to Python. ---
@@ -198,21 +170,11 @@ py::object py_budget(const py::object& spec, const py::object& orientation, doub
                   std::optional<std::string> gravity, std::optional<std::string> aids) {
   BudgetRequest req;
   req.spec = spec_of(spec, set);
-  req.earth = earth_of(latitude, earth_rate, gravity);
+  req.earth = earth_from_text(latitude, earth_rate, gravity);
   if (aids) req.aids = parse_aids(*aids, "aids");
-  for (const auto& m : words(method, "method")) {
-    if (m == "all") {
-      req.methods = {Method::kLevel, Method::kGyrocompass, Method::kMirror};
-      break;
-    }
-    req.methods.push_back(parse_method(m, "method"));
-  }
+  req.methods = parse_methods(words(method, "method"), "method");
   req.orientations = orientations_of(orientation, req.earth.latitude_rad);
-  if (dt_min) {
-    if (!(*dt_min > 0.0) || *dt_min > 1e6)
-      throw InputError("dt_min", std::to_string(*dt_min) + " minutes is out of range; allowed: above 0 and at most 1e6 minutes");
-    req.dt_s = *dt_min * unit::kMinute;
-  }
+  if (dt_min) req.dt_s = data_time_s_from_minutes(*dt_min, "dt_min", format_number(*dt_min));
   nlohmann::json j = budget_to_json(req, run_budget(req));
   require_finite(j);
   return to_python(j);
@@ -223,18 +185,15 @@ py::object py_caltime(const py::object& spec, std::optional<std::string> spectra
                    std::optional<std::string> target, const std::vector<std::string>& set) {
   CaltimeConditions c;
   c.spec = spec_of(spec, set);
-  c.earth = earth_of(latitude, std::nullopt, std::nullopt);
+  c.earth = earth_from_text(latitude, std::nullopt, std::nullopt);
   const CaltimeSpectra s = spectra ? load_spectra(*spectra) : source_spectra();
-  const auto sensors = choices_of<Sensor>(sensor, "sensor", {Sensor::kGyro, Sensor::kAccelerometer}, sensor_name);
-  const auto axes = choices_of<SensorAxis>(axis, "axis", {SensorAxis::kVertical, SensorAxis::kHorizontal}, axis_name);
-  const auto bubbles = choices_of<BubbleModel>(bubble, "bubble", {BubbleModel::kNone, BubbleModel::kModel1, BubbleModel::kModel2}, bubble_name);
-  const auto kernels = choices_of<KernelChoice>(kernel, "kernel", {KernelChoice::kExact, KernelChoice::kReport}, kernel_name);
-  if (dt_min.empty()) throw InputError("dt_min", "empty; allowed: data times above 0 and at most 1e6 minutes");
+  const auto sensors = choices_of(sensor, "sensor", kAllSensors, sensor_name);
+  const auto axes = choices_of(axis, "axis", kAllAxes, axis_name);
+  const auto bubbles = choices_of(bubble, "bubble", kAllBubbles, bubble_name);
+  const auto kernels = choices_of(kernel, "kernel", kAllKernels, kernel_name);
+  if (dt_min.empty()) throw InputError("dt_min", "empty; allowed: data times from 0.001 to 1e6 minutes");
   std::vector<double> dt_s;
-  for (double m : dt_min) {
-    if (!(m > 0.0) || m > 1e6) throw InputError("dt_min", std::to_string(m) + " minutes; allowed: above 0 and at most 1e6");
-    dt_s.push_back(m * unit::kMinute);
-  }
+  for (double m : dt_min) dt_s.push_back(data_time_s_from_minutes(m, "dt_min", format_number(m)));
   std::optional<std::pair<std::string, double>> goal;
   if (target) goal = parse_target(*target, "target");
   nlohmann::json curves = nlohmann::json::array();
