@@ -123,8 +123,9 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
                                      {"rate_random_walk", n.rate_random_walk}, {"quantization", n.quantization},
                                      {"sample_time", n.sample_time_s}})
       if (value < 0.0) throw InputError(d.path(key), excerpt(d.raw(key).dump()) + " is negative; allowed: zero or more");
-    for (const char* key : {"bias_instability_corner", "bias_instability_low_corner"})
-      if (d.has(key) && !(d.get_quantity(key, dim::kFrequency, "1 Hz") > 0.0))
+    for (const auto& [key, value] : {std::pair<const char*, double>{"bias_instability_corner", n.bias_instability_corner_hz},
+                                     {"bias_instability_low_corner", n.bias_instability_low_corner_hz}})
+      if (d.has(key) && !(value > 0.0))
         throw InputError(d.path(key), excerpt(d.raw(key).dump()) + "; allowed: a corner frequency above 0 Hz");
     const Spectrum ds = spectrum_from_datasheet(n, s.name);
     s.segments.insert(s.segments.end(), ds.segments.begin(), ds.segments.end());

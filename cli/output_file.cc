@@ -309,17 +309,21 @@ std::string identity_of(const std::string& path) {
 }  // namespace
 
 void check_distinct_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  std::vector<std::string> ids;  // each path examined once
+  for (const auto& o : outputs) ids.push_back(identity_of(o.path));
+  std::vector<std::string> input_ids;
+  for (const auto& in : inputs) input_ids.push_back(in.path.empty() ? std::string() : identity_of(in.path));
   for (std::size_t i = 0; i < outputs.size(); ++i) {
-    const std::string id = identity_of(outputs[i].path);
+    const std::string& id = ids[i];
     for (std::size_t k = 0; k < i; ++k)
-      if (identity_of(outputs[k].path) == id)
+      if (ids[k] == id)
         throw InputError(field_of(outputs[i].option), quoted(outputs[i].path) + " is also the output of " + outputs[k].option +
                                                           " " + quoted(outputs[k].path) + "; allowed: a different path for each output");
     if (outputs[i].path == "-") continue;  // reading standard input is not a thing isu does
-    for (const auto& in : inputs)
-      if (!in.path.empty() && identity_of(in.path) == id)
-        throw InputError(field_of(outputs[i].option), quoted(outputs[i].path) + " is the input of " + in.option + " " +
-                                                          quoted(in.path) + " (it would be replaced); allowed: an output apart from every input");
+    for (std::size_t k = 0; k < inputs.size(); ++k)
+      if (!input_ids[k].empty() && input_ids[k] == id)
+        throw InputError(field_of(outputs[i].option), quoted(outputs[i].path) + " is the input of " + inputs[k].option + " " +
+                                                          quoted(inputs[k].path) + " (it would be replaced); allowed: an output apart from every input");
   }
 }
 

@@ -56,8 +56,8 @@ int report_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("report"));
   const BudgetRequest request = budget_request_from_args(args);
   const fs::path dir = args.value_or("dir", "report");
-  check_output_directory(dir.string(), "--dir");
-  // Refuses a folder that is not an earlier report before anything is computed.
+  // Checks the folder (check_output_directory) and refuses one that is not an earlier report,
+  // before anything is computed.
   StagedFolder staged(dir.string(), "--dir", kReportMarker);
   const fs::path& build = staged.path();
   int trials = 100;

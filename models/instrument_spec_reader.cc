@@ -119,7 +119,6 @@ void parse_correlations(InstrumentSpec& spec, const JsonObject& parent) {
                                           coefficient_name(corr.b) + "; allowed: -1 to 1, between two different coefficients");
     spec.correlations.push_back(corr);
   }
-  check_correlations(spec.correlations, parent.path("correlations"));
 }
 
 }  // namespace
@@ -149,8 +148,7 @@ InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string&
       throw InputError(m.path("M2"), "the two mirror normals are (nearly) parallel; allowed: at least 0.06 deg apart");
   }
   if (root.has("correlations")) parse_correlations(spec, root);
-  validate(spec.mounting, label);
-  // The ranges that need the whole spec (misalignments, the instruments' terms together).
+  // The checks that need the whole spec: the mounting, misalignments, the correlation matrix.
   if (std::string why; !spec.IsValid(&why, label)) throw InputError("", why);
   return spec;
 }
