@@ -7,8 +7,9 @@ add_library(isu_budget
   sensitivity.cc
   error_measures.cc
   propagation.cc
+  noise_budget.cc
   budget.cc
   budget_json.cc
 )
 add_library(isu::budget ALIAS isu_budget)
-target_link_libraries(isu_budget PUBLIC isu::models PRIVATE Ceres::ceres Boost::headers isu_warnings)
+target_link_libraries(isu_budget PUBLIC isu::models isu::caltime PRIVATE Ceres::ceres Boost::headers isu_warnings)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "models/enum_names.h"
 #include "models/input_error.h"
 #include "models/units.h"
 
@@ -144,6 +145,19 @@ LinearizationCheck linearization_check(const BudgetResult& r, const ComponentErr
   return best;
 }
 
+ErrorBlock combine_one_sigma(const std::vector<const ErrorBlock*>& parts) {
+  ErrorBlock c;
+  for (const ErrorBlock* b : parts) {
+    c.dT += b->dT.cwiseProduct(b->dT);
+    c.dTTt += b->dTTt.cwiseProduct(b->dTTt);
+  }
+  c.dT = c.dT.cwiseSqrt();
+  c.dTTt = c.dTTt.cwiseSqrt();
+  c.cone = cone_angles(c.dTTt);
+  c.total = total_rotation(c.dTTt);
+  return c;
+}
+
 }  // namespace
 
 bool BudgetRequest::IsValid(std::string* why) const {
@@ -160,6 +174,7 @@ bool BudgetRequest::IsValid(std::string* why) const {
     if (const std::string bad = rotation_defect(orientations[i].T_earth_from_body); !bad.empty())
       return fail("BudgetRequest.orientations[" + std::to_string(i) + "] (" + excerpt(orientations[i].name) + "): " + bad);
   if (!spec.IsValid(why, "BudgetRequest.spec.")) return false;
+  if (const std::string conflict = noise_source_conflict(spec, spectra); !conflict.empty()) return fail("BudgetRequest.spectra: " + conflict);
   if (dt_s && !(*dt_s >= kMinDataTimeS && *dt_s <= kMaxDataTimeS))
     return fail("BudgetRequest.dt_s: " + format_number(*dt_s) + " s; allowed: from " + format_number(kMinDataTimeS) + " s to " +
                 format_number(kMaxDataTimeS) + " s (0.001 to 1e6 minutes)");
@@ -169,7 +184,8 @@ bool BudgetRequest::IsValid(std::string* why) const {
 namespace {
 
 // One case of a request already validated.
-BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
+BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method,
+                                 const NoiseVariances* noise) {
   BudgetResult r;
   r.orientation = orientation;
   r.method = method;
@@ -204,16 +220,7 @@ BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& or
       r.one_sigma_components = comps;
     }
   }
-  if (req.dt_s) {
-    const auto inputs = quantization_inputs(req, r, *req.dt_s);
-    r.quantization = propagate_worst_case(inputs);
-    Eigen::VectorXd sizes(6);
-    sizes << Eigen::Vector3d::Constant(req.spec.gyro_quantization_pulses / *req.dt_s),
-        Eigen::Vector3d::Constant(req.spec.accel_quantization_pulses / *req.dt_s);
-    r.quantization_components = component_errors(r.components.J_x_dpulse_rate, sizes, true, {});
-    if (method == Method::kLevel) r.quantization_components.w.setZero();
-    if (method == Method::kMirror) r.quantization.reset();  // mirror alignment reads no inertial instrument
-  }
+  if (req.dt_s) add_time_parts(req, r, *req.dt_s, noise ? *noise : noise_variances(req, *req.dt_s));
   const double alpha_bound = method == Method::kLevel ? req.spec.autocollimator_azimuth_bound() : 0.0;
   r.check = linearization_check(r, r.worst_case_components, alpha_bound);
   return r;
@@ -221,19 +228,152 @@ BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& or
 
 }  // namespace
 
+bool BudgetResult::linearization_breaks_down() const {
+  const double lin = check.linear_total_rotation_rad, exact = check.exact_total_rotation_rad;
+  return std::abs(exact - lin) > kLinearizationTolerance * std::max(std::abs(lin), std::abs(exact));
+}
+
+void add_time_parts(const BudgetRequest& req, BudgetResult& r, double dt_s, const NoiseVariances& v) {
+  r.quantization.reset();
+  r.quantization_one_sigma.reset();
+  r.noise.reset();
+  r.combined.reset();
+  if (r.method == Method::kMirror) return;  // mirror alignment reads no inertial instrument
+  auto inputs = quantization_inputs(req, r, dt_s);
+  r.quantization = propagate_worst_case(inputs);
+  Eigen::VectorXd sizes(6);
+  sizes << Eigen::Vector3d::Constant(req.spec.gyro_quantization_pulses / dt_s),
+      Eigen::Vector3d::Constant(req.spec.accel_quantization_pulses / dt_s);
+  r.quantization_components = component_errors(r.components.J_x_dpulse_rate, sizes, true, {});
+  if (r.method == Method::kLevel) r.quantization_components.w.setZero();
+  // Each readout error uniform within +-bound: one-sigma bound / sqrt(3), independent.
+  for (auto& p : inputs) p.size /= std::sqrt(3.0);
+  r.quantization_one_sigma = propagate_one_sigma(inputs, {});
+  r.noise = propagate_one_sigma(noise_inputs(req, r, v), {});
+  r.combined = combine_one_sigma({&r.one_sigma, &*r.quantization_one_sigma, &*r.noise});
+}
+
+const NoiseVariances& NoiseVarianceCache::at(double dt_s) {
+  auto it = cache_.find(dt_s);
+  if (it == cache_.end()) it = cache_.emplace(dt_s, noise_variances(request_, dt_s)).first;
+  return it->second;
+}
+
+const char* measure_name(ErrorMeasure m) {
+  switch (m) {
+    case ErrorMeasure::kAzimuth: return "azimuth";
+    case ErrorMeasure::kLevel: return "level";
+    case ErrorMeasure::kUp: return "up";
+    case ErrorMeasure::kEast: return "east";
+    case ErrorMeasure::kNorth: return "north";
+    case ErrorMeasure::kTotal: return "total";
+  }
+  return "?";
+}
+
+ErrorMeasure parse_measure(const std::string& name, const std::string& field) {
+  return parse_enum<ErrorMeasure>(name, field,
+                                  {ErrorMeasure::kAzimuth, ErrorMeasure::kLevel, ErrorMeasure::kUp, ErrorMeasure::kEast,
+                                   ErrorMeasure::kNorth, ErrorMeasure::kTotal},
+                                  measure_name);
+}
+
+BudgetTarget parse_budget_target(const std::string& text, const std::string& field) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError(field, "\"" + excerpt(text) + "\": expected MEASURE=VALUE, e.g. azimuth=1mrad or level=20arcsec; "
+                            "allowed measures: azimuth, level, up, east, north, total");
+  BudgetTarget t;
+  t.text = text;
+  t.measure = parse_measure(text.substr(0, eq), field);
+  t.target_rad = parse_quantity(text.substr(eq + 1), dim::kAngle, field, "1 mrad, 20 arcsec");
+  if (!(t.target_rad > 0.0))
+    throw InputError(field, "\"" + excerpt(text) + "\": the target must be an angle above 0; allowed: e.g. azimuth=1mrad");
+  return t;
+}
+
+double measure_value(const ErrorBlock& b, ErrorMeasure m) {
+  switch (m) {
+    case ErrorMeasure::kAzimuth: return std::abs(b.dTTt(1, 2));  // (dT T^t)23: the rotation about up
+    case ErrorMeasure::kLevel:
+    case ErrorMeasure::kUp: return b.cone.up;
+    case ErrorMeasure::kEast: return b.cone.east;
+    case ErrorMeasure::kNorth: return b.cone.north;
+    case ErrorMeasure::kTotal: return b.total;
+  }
+  return 0.0;
+}
+
+TargetAnswer time_to_target(const BudgetRequest& req, const BudgetResult& base, ErrorMeasure m, double target,
+                            NoiseVarianceCache& cache) {
+  TargetAnswer a;
+  a.measure = m;
+  a.target_rad = target;
+  a.calibration_rad = measure_value(base.one_sigma, m);
+  if (base.method == Method::kMirror) {
+    // No inertial instrument is read: the data time changes nothing.
+    if (a.calibration_rad <= target) a.dt_s = kMinDataTimeS;
+    else a.reason = "mirror alignment reads no inertial instrument, and its autocollimator part alone exceeds the target";
+    a.floor_rad = a.calibration_rad;
+    return a;
+  }
+  if (a.calibration_rad > target) {
+    a.floor_rad = a.calibration_rad;
+    a.reason = "the calibration-error part alone exceeds the target, and no data time lowers it";
+    return a;
+  }
+  BudgetResult r = base;
+  const auto combined = [&](double log_dt) {
+    const double dt = std::exp(log_dt);
+    add_time_parts(req, r, dt, cache.at(dt));
+    return measure_value(*r.combined, m);
+  };
+  const double lo = std::log(kMinDataTimeS), hi = std::log(kMaxDataTimeS);
+  constexpr int kSteps = 160;  // about 7 points per factor of 2.7 in dt
+  a.floor_rad = std::numeric_limits<double>::infinity();
+  double prev = lo;
+  for (int i = 0; i <= kSteps; ++i) {
+    const double x = lo + (hi - lo) * i / kSteps, v = combined(x);
+    if (v < a.floor_rad) {
+      a.floor_rad = v;
+      a.floor_dt_s = std::exp(x);
+    }
+    if (v <= target) {
+      if (i == 0) {
+        a.dt_s = kMinDataTimeS;
+        return a;
+      }
+      double l = prev, h = x;  // combined(l) > target >= combined(h)
+      for (int k = 0; k < 50; ++k) {
+        const double mid = 0.5 * (l + h);
+        (combined(mid) <= target ? h : l) = mid;
+      }
+      a.dt_s = std::exp(h);
+      return a;
+    }
+    prev = x;
+  }
+  a.reason = "the noise and quantization parts never fall far enough: the least combined value is at the data time given as the floor "
+             "(a random walk or bias instability grows with longer data)";
+  return a;
+}
+
 BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
   if (std::string why; !req.IsValid(&why)) throw InputError("", why);
   if (const std::string bad = rotation_defect(orientation.T_earth_from_body); !bad.empty())
     throw InputError("run_budget_case: orientation (" + excerpt(orientation.name) + ")", bad);
-  return compute_budget_case(req, orientation, method);
+  return compute_budget_case(req, orientation, method, nullptr);
 }
 
 std::vector<BudgetResult> run_budget(const BudgetRequest& request) {
   if (std::string why; !request.IsValid(&why)) throw InputError("", why);  // once, for every case
   std::vector<BudgetResult> out;
   out.reserve(request.orientations.size() * request.methods.size());
+  // The noise variances do not depend on the orientation: once for every case.
+  std::optional<NoiseVariances> noise;
+  if (request.dt_s) noise = noise_variances(request, *request.dt_s);
   for (const auto& o : request.orientations)
-    for (Method m : request.methods) out.push_back(compute_budget_case(request, o, m));
+    for (Method m : request.methods) out.push_back(compute_budget_case(request, o, m, noise ? &*noise : nullptr));
   return out;
 }
 

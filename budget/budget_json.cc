@@ -34,6 +34,13 @@ nlohmann::json vec(const Eigen::VectorXd& v) {
 }  // namespace
 
 nlohmann::json error_block_to_json(const ErrorBlock& b, const ComponentErrors& c, Method method) {
+  nlohmann::json j = error_block_to_json(b);
+  j["component_sigma"] = {{"g", vec(c.g)}, {"w", vec(c.w)}};
+  if (method == Method::kMirror) j["component_sigma"]["mirror_rad"] = vec(c.mirror_rad);
+  return j;
+}
+
+nlohmann::json error_block_to_json(const ErrorBlock& b) {
   nlohmann::json j;
   j["dT"] = mat(b.dT);
   j["dTTt"] = mat(b.dTTt);
@@ -42,8 +49,9 @@ nlohmann::json error_block_to_json(const ErrorBlock& b, const ComponentErrors& c
   const double as = unit::kArcsec;
   j["cone_angles_arcsec"] = {{"up", b.cone.up / as}, {"east", b.cone.east / as}, {"north", b.cone.north / as}};
   j["total_rotation_arcsec"] = b.total / as;
-  j["component_sigma"] = {{"g", vec(c.g)}, {"w", vec(c.w)}};
-  if (method == Method::kMirror) j["component_sigma"]["mirror_rad"] = vec(c.mirror_rad);
+  const double azimuth = measure_value(b, ErrorMeasure::kAzimuth);
+  j["azimuth_rad"] = azimuth;
+  j["azimuth_arcsec"] = azimuth / as;
   nlohmann::json contributors = nlohmann::json::array();
   for (const auto& s : b.contributors) {
     contributors.push_back({{"name", s.name},
@@ -72,7 +80,28 @@ nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<Budget
   inputs["gravity_m_s2"] = req.earth.gravity_m_s2;
   inputs["earth_rate_deg_h"] = req.earth.earth_rate_rad_s / unit::kDegPerHour;
   inputs["aids"] = aids_to_string(req.aids);
-  if (req.dt_s) inputs["dt_min"] = *req.dt_s / unit::kMinute;
+  if (req.dt_s) {
+    inputs["dt_min"] = *req.dt_s / unit::kMinute;
+    nlohmann::json noise;
+    for (int k = 0; k < 6; ++k) {
+      const bool gyro = k < 3;
+      const bool own = req.spec.has_instrument_noise(gyro ? InstrumentKind::kGyro : InstrumentKind::kAccelerometer);
+      const Spectrum& file = gyro ? req.spectra.gyro_noise : req.spectra.accelerometer_noise;
+      noise[std::string(gyro ? "gyro" : "accelerometer") + std::to_string(k % 3 + 1)] =
+          own ? std::string("the spec's datasheet terms") : (file.empty() ? std::string("none") : file.name);
+    }
+    inputs["noise"] = {{"instruments", noise},
+                       {"angular_displacement", req.spectra.angular_displacement.name},
+                       {"environment_acceleration", req.spectra.environment_acceleration.name},
+                       {"bubble", bubble_name(req.bubble)},
+                       {"sensor_dynamics", req.spectra.sensor_dynamics},
+                       {"rule", "noise: the one-sigma of each averaged output over dt (caltime's integrals); quantization one-sigma: "
+                                "each readout error uniform within its bound (bound / sqrt(3)); combined: the root sum of squares "
+                                "of calibration, quantization and noise, element by element"}};
+  }
+  if (const auto held = req.spec.held_names(); !held.empty())
+    inputs["held"] = {{"rule", "held at the prior value by the calibration, not estimated; the one-sigma is the prior's"},
+                      {"coefficients", held}};
   nlohmann::json methods = nlohmann::json::array(), orientations = nlohmann::json::array();
   for (Method m : req.methods) methods.push_back(method_name(m));
   for (const auto& o : req.orientations) orientations.push_back({{"name", o.name}, {"T", mat(o.T_earth_from_body)}});
@@ -113,14 +142,58 @@ nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<Budget
     e["one_sigma"] = error_block_to_json(r.one_sigma, r.one_sigma_components, r.method);
     e["worst_case"] = error_block_to_json(r.worst_case, r.worst_case_components, r.method);
     if (r.quantization) e["quantization"] = error_block_to_json(*r.quantization, r.quantization_components, r.method);
+    if (r.combined) {
+      e["quantization_one_sigma"] = error_block_to_json(*r.quantization_one_sigma);
+      e["noise"] = error_block_to_json(*r.noise);
+      e["combined"] = error_block_to_json(*r.combined);
+      nlohmann::json parts;
+      for (ErrorMeasure m : {ErrorMeasure::kUp, ErrorMeasure::kEast, ErrorMeasure::kNorth, ErrorMeasure::kAzimuth, ErrorMeasure::kTotal})
+        parts[measure_name(m)] = {{"calibration_rad", measure_value(r.one_sigma, m)},
+                                  {"quantization_rad", measure_value(*r.quantization_one_sigma, m)},
+                                  {"noise_rad", measure_value(*r.noise, m)},
+                                  {"combined_rad", measure_value(*r.combined, m)},
+                                  {"combined_arcsec", measure_value(*r.combined, m) / unit::kArcsec}};
+      e["parts"] = parts;
+    }
+    const double lin = r.check.linear_total_rotation_rad, exact = r.check.exact_total_rotation_rad;
     e["linearization_check"] = {{"x", vec(r.check.x)},
                                 {"dalpha_rad", r.check.dalpha_rad},
-                                {"linear_total_rotation_rad", r.check.linear_total_rotation_rad},
-                                {"exact_total_rotation_rad", r.check.exact_total_rotation_rad}};
+                                {"linear_total_rotation_rad", lin},
+                                {"exact_total_rotation_rad", exact},
+                                {"relative_difference", std::max(lin, exact) > 0.0 ? std::abs(exact - lin) / std::max(lin, exact) : 0.0},
+                                {"tolerance", kLinearizationTolerance},
+                                {"breaks_down", r.linearization_breaks_down()}};
     out.push_back(e);
   }
   j["results"] = out;
   return j;
+}
+
+nlohmann::json target_answers_to_json(const BudgetTarget& t, const std::vector<BudgetResult>& results,
+                                      const std::vector<TargetAnswer>& answers) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < results.size() && i < answers.size(); ++i) {
+    const auto& a = answers[i];
+    nlohmann::json e = {{"orientation", results[i].orientation.name},
+                        {"method", method_name(results[i].method)},
+                        {"met", a.dt_s.has_value()},
+                        {"calibration_rad", a.calibration_rad},
+                        {"floor_rad", a.floor_rad}};
+    if (a.dt_s) {
+      e["dt_s"] = *a.dt_s;
+      e["dt_min"] = *a.dt_s / unit::kMinute;
+    } else {
+      e["reason"] = a.reason;
+      if (a.floor_dt_s > 0.0) e["floor_dt_s"] = a.floor_dt_s;
+    }
+    out.push_back(e);
+  }
+  return {{"target", t.text},
+          {"measure", measure_name(t.measure)},
+          {"target_rad", t.target_rad},
+          {"target_arcsec", t.target_rad / unit::kArcsec},
+          {"basis", "the combined one-sigma (calibration, quantization, noise) at the data time"},
+          {"results", out}};
 }
 
 void require_finite(const nlohmann::json& j, const std::string& path) {

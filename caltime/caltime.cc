@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <boost/math/tools/roots.hpp>
 
+#include "models/datasheet_noise.h"
 #include "models/enum_names.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
@@ -94,41 +95,15 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
   }
   if (o.has("datasheet")) {
     const JsonObject d = o.child("datasheet");
-    d.allow_only({"random_walk", "bias_instability", "bias_instability_corner", "bias_instability_low_corner",
-                  "rate_random_walk", "quantization", "sample_time"});
     const bool rate = expected == dim::kRatePsd;
     if (!rate && expected != dim::kAccelPsd)
       throw InputError(o.path("datasheet"), "datasheet terms describe a gyro or an accelerometer noise, not an angular displacement");
-    DatasheetNoise n;
-    const Dimension base = rate ? dim::kAngularRate : dim::kAcceleration;
-    if (d.has("random_walk"))
-      n.random_walk = d.get_quantity("random_walk", rate ? dim::kAngleRandomWalk : dim::kVelocityRandomWalk,
-                                     rate ? "0.005 deg/sqrt(h)" : "0.02 m/s/sqrt(h)");
-    if (d.has("bias_instability")) n.bias_instability = d.get_quantity("bias_instability", base, rate ? "0.003 deg/h" : "10 ug");
-    if (d.has("bias_instability_corner"))
-      n.bias_instability_corner_hz = d.get_quantity("bias_instability_corner", dim::kFrequency, "1 Hz");
-    if (d.has("bias_instability_low_corner"))
-      n.bias_instability_low_corner_hz = d.get_quantity("bias_instability_low_corner", dim::kFrequency, "1e-5 Hz");
-    if (n.bias_instability_low_corner_hz >= n.bias_instability_corner_hz)
-      throw InputError(d.path("bias_instability_low_corner"), "must lie below bias_instability_corner");
-    if (d.has("rate_random_walk"))
-      n.rate_random_walk = d.get_quantity("rate_random_walk", rate ? dim::kRateRandomWalk : dim::kAccelRandomWalk,
-                                          rate ? "0.001 deg/h/sqrt(h)" : "1 ug/sqrt(h)");
-    if (d.has("quantization"))
-      n.quantization = d.get_quantity("quantization", rate ? dim::kAngle : Dimension{0, -2, 2, 0}, rate ? "1 arcsec" : "1e-4 m/s");
-    if (d.has("sample_time")) n.sample_time_s = d.get_quantity("sample_time", dim::kTime, "0.01 s");
-    if (n.quantization > 0.0 && !(n.sample_time_s > 0.0))
-      throw InputError(d.path("sample_time"), "quantization noise needs a positive sample time");
-    for (const auto& [key, value] : {std::pair<const char*, double>{"random_walk", n.random_walk}, {"bias_instability", n.bias_instability},
-                                     {"rate_random_walk", n.rate_random_walk}, {"quantization", n.quantization},
-                                     {"sample_time", n.sample_time_s}})
-      if (value < 0.0) throw InputError(d.path(key), excerpt(d.raw(key).dump()) + " is negative; allowed: zero or more");
-    for (const auto& [key, value] : {std::pair<const char*, double>{"bias_instability_corner", n.bias_instability_corner_hz},
-                                     {"bias_instability_low_corner", n.bias_instability_low_corner_hz}})
-      if (d.has(key) && !(value > 0.0))
-        throw InputError(d.path(key), excerpt(d.raw(key).dump()) + "; allowed: a corner frequency above 0 Hz");
+    d.allow_only(datasheet_noise_keys(rate));
+    const DatasheetNoise n = read_datasheet_noise(d, rate);
     const Spectrum ds = spectrum_from_datasheet(n, s.name);
     s.segments.insert(s.segments.end(), ds.segments.begin(), ds.segments.end());
+    s.first_order.insert(s.first_order.end(), ds.first_order.begin(), ds.first_order.end());
+    s.random_walk = ds.random_walk;
   }
   return s;
 }
@@ -204,11 +179,20 @@ CaltimeSpectra load_spectra(const std::string& path, const std::string& field) {
 
 CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& path) {
   const JsonObject root(j, path);
-  root.allow_only({"schema", "comment", "gyro_noise", "angular_displacement", "environment_acceleration", "sensor_dynamics"});
+  root.allow_only({"schema", "comment", "gyro_noise", "accelerometer_noise", "angular_displacement", "environment_acceleration",
+                   "sensor_dynamics"});
   if (root.has("schema") && root.get_string("schema") != "isu.spectra/1")
     throw InputError(root.path("schema"), "unknown schema; allowed: isu.spectra/1");
   CaltimeSpectra s = source_spectra();  // anything not given stays the source's
-  if (root.has("gyro_noise")) s.gyro_noise = read_spectrum(root.child("gyro_noise"), join_field(path, "gyro_noise"), dim::kRatePsd, "(deg/h)^2/Hz");
+  if (root.has("gyro_noise")) {
+    s.gyro_noise = read_spectrum(root.child("gyro_noise"), join_field(path, "gyro_noise"), dim::kRatePsd, "(deg/h)^2/Hz");
+    s.gyro_noise_given = true;
+  }
+  if (root.has("accelerometer_noise")) {
+    s.accelerometer_noise =
+        read_spectrum(root.child("accelerometer_noise"), join_field(path, "accelerometer_noise"), dim::kAccelPsd, "g^2/Hz, (m/s^2)^2/Hz");
+    s.accelerometer_noise_given = true;
+  }
   if (root.has("angular_displacement"))
     s.angular_displacement = read_spectrum(root.child("angular_displacement"), join_field(path, "angular_displacement"), dim::kAnglePsd, "rad^2/Hz, arcsec^2/Hz");
   if (root.has("environment_acceleration"))
@@ -234,6 +218,24 @@ CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& path) {
   return s;
 }
 
+std::string noise_source_conflict(const InstrumentSpec& spec, const CaltimeSpectra& s) {
+  for (const InstrumentKind kind : {InstrumentKind::kGyro, InstrumentKind::kAccelerometer}) {
+    const bool gyro = kind == InstrumentKind::kGyro;
+    if (spec.has_instrument_noise(kind) && (gyro ? s.gyro_noise_given : s.accelerometer_noise_given))
+      return std::string("the ") + kind_name(kind) + "s' own noise is given twice: by the spec (" + kind_name(kind) +
+             ".datasheet noise terms) and by the spectra file (" + (gyro ? "gyro_noise" : "accelerometer_noise") +
+             "); allowed: one of them (the spectra file then describes the laboratory only)";
+  }
+  return "";
+}
+
+Spectrum instrument_noise(const InstrumentSpec& spec, const CaltimeSpectra& s, int sensor) {
+  if (const std::string why = noise_source_conflict(spec, s); !why.empty()) throw InputError("", why);
+  const bool gyro = sensor < 3;
+  if (spec.has_instrument_noise(gyro ? InstrumentKind::kGyro : InstrumentKind::kAccelerometer)) return spec.instrument_noise(sensor);
+  return gyro ? s.gyro_noise : s.accelerometer_noise;
+}
+
 std::vector<NoiseTerm> noise_terms(const CaltimeConditions& c, const CaltimeSpectra& s, Sensor sensor, SensorAxis axis,
                                    BubbleModel bubble) {
   const Spectrum tilt = apply_bubble(s.angular_displacement, bubble);
@@ -241,11 +243,13 @@ std::vector<NoiseTerm> noise_terms(const CaltimeConditions& c, const CaltimeSpec
   if (sensor == Sensor::kGyro) {
     const double sin_theta0 = axis == SensorAxis::kVertical ? std::cos(phi) : std::sin(phi);
     const double w = c.earth.earth_rate_rad_s * sin_theta0;
-    std::vector<NoiseTerm> t = {{"sensor_noise", s.gyro_noise}, {"angular_displacement", tilt.scaled(w * w)}};
+    // Instrument 1 of the kind stands for all three (a spec may give each its own noise: the budget uses each).
+    std::vector<NoiseTerm> t = {{"sensor_noise", instrument_noise(c.spec, s, 0)}, {"angular_displacement", tilt.scaled(w * w)}};
     if (axis == SensorAxis::kHorizontal) t.push_back({"angular_velocity", s.angular_displacement.differentiated()});
     return t;
   }
   std::vector<NoiseTerm> t = {{"environment_acceleration", s.environment_acceleration}};
+  if (const Spectrum own = instrument_noise(c.spec, s, 3); !own.empty()) t.insert(t.begin(), {"sensor_noise", own});
   if (axis == SensorAxis::kHorizontal) {
     const double g = c.earth.gravity_m_s2;
     t.push_back({"g_pickup", tilt.scaled(g * g)});
@@ -255,10 +259,11 @@ std::vector<NoiseTerm> noise_terms(const CaltimeConditions& c, const CaltimeSpec
 
 CoefficientErrors quantization_errors(const CaltimeConditions& c, double dt) {
   CoefficientErrors e;
-  const double rate = c.spec.gyro_pulse_weight_rad * c.gyro_readout_pulses / dt;  // rad/s
+  const double rate = c.spec.gyro_pulse_output ? c.spec.gyro_pulse_weight_rad * c.gyro_readout_pulses / dt : 0.0;  // rad/s
   e.beta1_deg_h = rate / unit::kDegPerHour;
   e.beta2 = rate / c.table_rate_rad_s;
-  const double accel = c.accel_readout_pulses / (c.spec.accel_pulses_per_s_per_mps2 * dt);  // m/s^2
+  // Without a pulse output there is no readout quantization (its weight is bookkeeping only).
+  const double accel = c.spec.accel_pulse_output ? c.accel_readout_pulses / (c.spec.accel_pulses_per_s_per_mps2 * dt) : 0.0;  // m/s^2
   e.beta4_g = accel / unit::kStandardGravity;
   e.beta3 = accel / c.earth.gravity_m_s2;
   return e;

@@ -48,12 +48,25 @@ KernelChoice parse_kernel(const std::string& name, const std::string& field);
 struct CaltimeSpectra {
   Spectrum gyro_noise;                // (rad/s)^2/Hz
   Spectrum angular_displacement;      // rad^2/Hz
-  Spectrum environment_acceleration;  // (m/s^2)^2/Hz
+  Spectrum environment_acceleration;  // (m/s^2)^2/Hz: the laboratory's vibration
   bool sensor_dynamics = false;       // the source's curves: |Ts|^2 = 1
   double gyro_bandwidth_hz = 20.0;
   double accel_bandwidth_hz = 1000.0;
+  // The accelerometer's own noise, (m/s^2)^2/Hz (the source has none): it adds to the laboratory's
+  // environment_acceleration.
+  Spectrum accelerometer_noise;
+  // Whether the file gave the instrument noise (gyro_noise, accelerometer_noise) itself, rather
+  // than leaving the source's: a spec with its own noise terms may not be combined with those.
+  bool gyro_noise_given = false, accelerometer_noise_given = false;
 };
 CaltimeSpectra source_spectra();
+
+// Sensor k's own noise (0..2 gyros, 3..5 accelerometers): the spec's datasheet terms when the
+// spec has any for that kind, else the spectra's gyro_noise (the source's Table A-1 by default) or
+// accelerometer_noise. Both given is an InputError naming both, rather than a silent choice.
+Spectrum instrument_noise(const InstrumentSpec& spec, const CaltimeSpectra& s, int sensor);
+// The same check alone: "" when the instrument noise has one source per kind, else the message.
+std::string noise_source_conflict(const InstrumentSpec& spec, const CaltimeSpectra& s);
 CaltimeSpectra load_spectra(const std::string& path, const std::string& field = "spectra");
 CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& label);
 

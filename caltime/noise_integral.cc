@@ -67,7 +67,8 @@ void check_inputs(const Spectrum& P, double t, const char* what, NoiseKernel kin
       throw InputError(P.name, "a f^" + format_number(s.exponent) + " segment reaching f = 0 makes the " +
                                    (kind == NoiseKernel::kBoxcarAverage ? "variance of the average" : "Allan variance") +
                                    " infinite; allowed: an exponent above " + format_number(limit) +
-                                   " there, or a segment that starts above 0 Hz (a low-frequency corner)");
+                                   " there, a segment that starts above 0 Hz (a low-frequency corner), or, for a random walk, the datasheet term "
+                                   "rate_random_walk (its error taken from the end of the data)");
     if (std::isinf(s.f_hi_hz) && s.exponent >= 1.0)
       throw InputError(P.name, "a f^" + format_number(s.exponent) +
                                    " segment without an upper end has infinite power; allowed: an exponent below 1 up to inf, or a finite \"to\"");
@@ -157,18 +158,23 @@ double kernel_integral(const Spectrum& P, const Kernel& K, const NoiseIntegralOp
 
 }  // namespace
 
+double random_walk_variance(const Spectrum& P, double t_s) { return P.random_walk * P.random_walk * t_s / 3.0; }
+
 double average_variance(const Spectrum& P, double dt_s, const NoiseIntegralOptions& options) {
   check_inputs(P, dt_s, "dt", NoiseKernel::kBoxcarAverage);
-  return kernel_integral(P, make_kernel(NoiseKernel::kBoxcarAverage, dt_s), options);
+  return kernel_integral(P.stationary_part(), make_kernel(NoiseKernel::kBoxcarAverage, dt_s), options) +
+         random_walk_variance(P, dt_s);
 }
 
 double allan_variance(const Spectrum& P, double tau_s, const NoiseIntegralOptions& options) {
   check_inputs(P, tau_s, "tau", NoiseKernel::kAllan);
-  return kernel_integral(P, make_kernel(NoiseKernel::kAllan, tau_s), options);
+  return kernel_integral(P.stationary_part(), make_kernel(NoiseKernel::kAllan, tau_s), options) +
+         random_walk_variance(P, tau_s);
 }
 
-double report_average_variance(const Spectrum& P, double dt_s, double level, const NoiseIntegralOptions& options) {
-  check_inputs(P, dt_s, "dt", NoiseKernel::kBoxcarAverage);
+double report_average_variance(const Spectrum& P_all, double dt_s, double level, const NoiseIntegralOptions& options) {
+  check_inputs(P_all, dt_s, "dt", NoiseKernel::kBoxcarAverage);
+  const Spectrum P = P_all.stationary_part();
   const double bw = options.sensor_bandwidth_hz, fb = 1.0 / dt_s;
   const double end = P.support_end_hz();
   double low = 0.0, high = 0.0;
@@ -182,11 +188,12 @@ double report_average_variance(const Spectrum& P, double dt_s, double level, con
                         : P.integral_over_f2(hc[i], hc[i + 1])) /
               (kPi * kPi * dt_s * dt_s);
   }
-  return level * low + high;
+  return level * low + high + random_walk_variance(P_all, dt_s);
 }
 
-double average_variance_reference(const Spectrum& P, double dt_s, double f_max_hz, const NoiseIntegralOptions& options) {
-  check_inputs(P, dt_s, "dt", NoiseKernel::kBoxcarAverage);
+double average_variance_reference(const Spectrum& P_all, double dt_s, double f_max_hz, const NoiseIntegralOptions& options) {
+  check_inputs(P_all, dt_s, "dt", NoiseKernel::kBoxcarAverage);
+  const Spectrum P = P_all.stationary_part();
   const Kernel K = make_kernel(NoiseKernel::kBoxcarAverage, dt_s);
   const double bw = options.sensor_bandwidth_hz;
   const double end = std::min(P.support_end_hz(), f_max_hz);
@@ -206,7 +213,7 @@ double average_variance_reference(const Spectrum& P, double dt_s, double f_max_h
     for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
       sum += smooth_integral([&](double f) { return seen(P, f, bw) / (2.0 * kPi * kPi * f * f * dt_s * dt_s); }, cuts[i], cuts[i + 1]);
   }
-  return sum;
+  return sum + random_walk_variance(P_all, dt_s);
 }
 
 }  // namespace isu

@@ -13,6 +13,15 @@
 //   int_a^b g cos(w f) df = [g sin(w f)/w + g' cos(w f)/w^2]_a^b + O(|g'| / w^2),
 // which is below 1e-9 of the total for N = 64 (tests check 1e-6 against an independent
 // brute-force reference and the closed forms).
+//
+// A random walk (Spectrum::random_walk, K) is not stationary, and the boxcar integral of its
+// K^2 / (2 pi^2 f^2) diverges at f = 0: the average has no finite variance about a mean. What a
+// calibration or an alignment uses is the average as the value from the end of the data on, and the
+// error of that is finite: the average of K W(t) over [0, dt] minus its value at dt has the variance
+// K^2 dt / 3 (the same referred to the start), whose kernel |(1 - e^{-i w})/(i w) - 1|^2, w = 2 pi f dt,
+// goes as w^2 / 4 at f = 0. That equals the Allan variance K^2 tau / 3 at tau = dt. Both closed forms
+// are added to the quadrature of the rest (the sensor loop is taken as flat there: a random walk's
+// power lies far below its bandwidth).
 #include "models/spectrum.h"
 
 namespace isu {

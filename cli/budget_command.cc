@@ -1,9 +1,9 @@
 #include <iostream>
 
 #include "budget/budget_json.h"
-#include "cli/command_paths.h"
 #include "cli/budget_request_args.h"
 #include "cli/budget_table.h"
+#include "cli/command_paths.h"
 #include "cli/commands.h"
 
 namespace isu {
@@ -11,13 +11,20 @@ namespace isu {
 int budget_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("budget"));
   check_command_outputs(args, command_spec("budget"));
+  const AngleUnit unit = args.has("units") ? parse_angle_unit(args.value("units"), "--units") : AngleUnit{};
+  std::vector<BudgetTargetAnswers> targets;
+  for (const auto& t : args.values("target")) targets.push_back({parse_budget_target(t, "--target"), {}});
   const BudgetRequest req = budget_request_from_args(args);
   const auto results = run_budget(req);
+  NoiseVarianceCache cache(req);
+  for (auto& t : targets)
+    for (const auto& r : results) t.answers.push_back(time_to_target(req, r, t.target.measure, t.target.target_rad, cache));
   const bool to_stdout = args.has("out") && args.value("out") == "-";
   // Checked before anything is printed, so that neither the table nor the file shows a NaN as a result.
-  const nlohmann::json j = budget_to_json(req, results);
+  nlohmann::json j = budget_to_json(req, results);
+  for (const auto& t : targets) j["targets"].push_back(target_answers_to_json(t.target, results, t.answers));
   require_finite(j);
-  if (!args.flag("quiet") && !to_stdout) print_budget_table(std::cout, req, results);
+  if (!args.flag("quiet") && !to_stdout) print_budget_table(std::cout, req, results, unit, targets);
   if (args.has("out")) {
     write_output(args.value("out"), j.dump(2) + "\n", "--out");
     if (!to_stdout && !args.flag("quiet")) std::cout << "\nwrote " << args.value("out") << "\n";

@@ -1,48 +1,150 @@
 #include "cli/budget_table.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "models/input_error.h"
 #include "models/units.h"
 
 namespace isu {
 namespace {
+
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
+
+// Rows of cells; the first `left` columns are left-aligned, the rest right-aligned, each as wide as
+// its widest cell, so that a number above 9,999 arcsec keeps its column.
+void print_columns(std::ostream& os, const std::vector<std::vector<std::string>>& rows, int left) {
+  std::vector<std::size_t> width;
+  for (const auto& r : rows)
+    for (std::size_t c = 0; c < r.size(); ++c) {
+      if (width.size() <= c) width.push_back(0);
+      width[c] = std::max(width[c], r[c].size());
+    }
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < r.size(); ++c) {
+      const std::string pad(width[c] - r[c].size(), ' ');
+      line += (c ? "  " : "") + (int(c) < left ? r[c] + pad : pad + r[c]);
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    os << line << "\n";
+  }
+}
+
+std::string angle(double rad, const AngleUnit& u) {
+  const double v = rad / u.rad;
+  return fmt(u.name == "deg" ? "%.5f" : (u.name == "mrad" ? "%.4f" : "%.2f"), v);
+}
+
+std::string minutes(double s) {
+  return fmt(s < 60.0 ? "%.3g min" : "%.4g min", s / unit::kMinute);
+}
+
 }  // namespace
 
-void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::vector<BudgetResult>& results) {
-  const double as = unit::kArcsec;
+AngleUnit parse_angle_unit(const std::string& text, const std::string& field) {
+  if (text == "arcsec") return {"arcsec", unit::kArcsec};
+  if (text == "mrad") return {"mrad", 1e-3};
+  if (text == "deg") return {"deg", unit::kDeg};
+  throw InputError(field, "\"" + excerpt(text) + "\" is not an angle unit of the table; allowed: arcsec, mrad, deg");
+}
+
+void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::vector<BudgetResult>& results, const AngleUnit& u,
+                        const std::vector<BudgetTargetAnswers>& targets) {
   os << "isu budget: " << req.spec.name << "\n"
      << "latitude " << fmt("%.4g", req.earth.latitude_rad / unit::kDeg) << " deg, earth rate "
      << fmt("%.5g", req.earth.earth_rate_rad_s / unit::kDegPerHour) << " deg/h, g "
      << fmt("%.6g", req.earth.gravity_m_s2) << " m/s^2, aids " << aids_to_string(req.aids);
-  if (req.dt_s) os << ", quantization over " << fmt("%.4g", *req.dt_s / unit::kMinute) << " min";
-  os << "\n\n";
-  os << "                          one-sigma (arcsec)                 worst case (arcsec)";
-  if (req.dt_s) os << "        quant.";
-  os << "\n";
-  os << "orientation method       up    east   north   total     up    east   north   total";
-  if (req.dt_s) os << "     total";
-  os << "\n";
-  for (const auto& r : results) {
-    char line[256];
-    std::snprintf(line, sizeof line, "%-11s %-11s %6.2f %7.2f %7.2f %7.2f %6.2f %7.2f %7.2f %7.2f",
-                  r.orientation.name.c_str(), method_name(r.method), r.one_sigma.cone.up / as,
-                  r.one_sigma.cone.east / as, r.one_sigma.cone.north / as, r.one_sigma.total / as,
-                  r.worst_case.cone.up / as, r.worst_case.cone.east / as, r.worst_case.cone.north / as,
-                  r.worst_case.total / as);
-    os << line;
-    if (req.dt_s) os << (r.quantization ? fmt(" %9.1f", r.quantization->total / as) : std::string("         -"));
-    os << "\n";
+  if (req.dt_s) os << ", data time " << minutes(*req.dt_s);
+  os << "\nangles in " << u.name << "\n\n";
+
+  std::vector<std::vector<std::string>> rows = {
+      {"", "", "one-sigma", "", "", "", "worst case", "", "", ""},
+      {"orientation", "method", "up", "east", "north", "total", "up", "east", "north", "total"}};
+  if (req.dt_s) {
+    rows[0].push_back("quant.");
+    rows[1].push_back("total");
   }
+  for (const auto& r : results) {
+    std::vector<std::string> row = {r.orientation.name, method_name(r.method),
+                                    angle(r.one_sigma.cone.up, u), angle(r.one_sigma.cone.east, u),
+                                    angle(r.one_sigma.cone.north, u), angle(r.one_sigma.total, u),
+                                    angle(r.worst_case.cone.up, u), angle(r.worst_case.cone.east, u),
+                                    angle(r.worst_case.cone.north, u), angle(r.worst_case.total, u)};
+    if (req.dt_s) row.push_back(r.quantization ? angle(r.quantization->total, u) : "-");
+    rows.push_back(row);
+  }
+  print_columns(os, rows, 2);
   const auto defaulted = req.spec.defaulted_bounds();
   if (!defaulted.empty())
     os << "(worst case: " << defaulted.size() << " coefficients have no bound in the spec and use 3 x their one-sigma)\n";
-  os << "\nlargest contributors to the one-sigma total rotation (share of its variance):\n";
+
+  if (req.dt_s) {
+    os << "\nparts over the data time of " << minutes(*req.dt_s) << " (one-sigma; quantization as a uniform error within its bound, "
+       << "bound / sqrt(3); combined = root sum of squares of the three parts):\n";
+    std::vector<std::vector<std::string>> parts = {{"orientation", "method", "part", "up", "east", "north", "azimuth", "total"}};
+    auto part_row = [&](const BudgetResult& r, const char* name, const ErrorBlock& b, bool first) {
+      parts.push_back({first ? r.orientation.name : "", first ? method_name(r.method) : "", name, angle(b.cone.up, u),
+                       angle(b.cone.east, u), angle(b.cone.north, u), angle(measure_value(b, ErrorMeasure::kAzimuth), u),
+                       angle(b.total, u)});
+    };
+    for (const auto& r : results) {
+      part_row(r, "calibration", r.one_sigma, true);
+      if (!r.combined) {
+        parts.push_back({"", "", "(mirror alignment reads no inertial instrument: no quantization or noise part)"});
+        continue;
+      }
+      part_row(r, "quantization", *r.quantization_one_sigma, false);
+      part_row(r, "noise", *r.noise, false);
+      part_row(r, "combined", *r.combined, false);
+    }
+    print_columns(os, parts, 3);
+    os << "largest contributors to the noise part's total rotation:\n";
+    for (const auto& r : results) {
+      if (!r.noise) continue;
+      os << "  " << r.orientation.name << " " << method_name(r.method) << ":";
+      int shown = 0;
+      for (const auto& c : r.noise->contributors) {
+        if (shown == 3 || c.total < 0.005) break;
+        os << (shown ? "," : "") << " " << c.name << " " << fmt("%.0f%%", 100.0 * c.total);
+        ++shown;
+      }
+      os << (shown ? "\n" : " none (no noise)\n");
+    }
+    if (!req.spec.gyro_pulse_output || !req.spec.accel_pulse_output)
+      os << "(no quantization part for the " << (!req.spec.gyro_pulse_output && !req.spec.accel_pulse_output ? "gyros and accelerometers"
+                                                 : !req.spec.gyro_pulse_output ? "gyros" : "accelerometers")
+         << ": the spec gives no pulse weight or resolution)\n";
+  }
+
+  for (const auto& t : targets) {
+    os << "\ntime to " << measure_name(t.target.measure) << " <= " << angle(t.target.target_rad, u) << " " << u.name
+       << " (combined one-sigma):\n";
+    for (std::size_t i = 0; i < results.size() && i < t.answers.size(); ++i) {
+      const auto& r = results[i];
+      const auto& a = t.answers[i];
+      os << "  " << r.orientation.name << " " << method_name(r.method) << ": ";
+      if (a.dt_s && *a.dt_s <= kMinDataTimeS) {
+        os << "met already at the shortest data time searched, " << fmt("%.4g s", *a.dt_s) << "\n";
+      } else if (a.dt_s) {
+        os << minutes(*a.dt_s) << " (" << fmt("%.4g s", *a.dt_s) << ")\n";
+      } else {
+        os << "never: " << a.reason << "; calibration part " << angle(a.calibration_rad, u) << " " << u.name << ", least combined "
+           << angle(a.floor_rad, u) << " " << u.name;
+        if (a.floor_dt_s > 0.0) os << " at " << minutes(a.floor_dt_s);
+        os << "\n";
+      }
+    }
+  }
+
+  os << "\nlargest contributors to the one-sigma total rotation (share of its variance; with correlated coefficients the "
+        "correlation terms' share, which may be negative, makes the shares add up to 100%):\n";
   for (const auto& r : results) {
     os << "  " << r.orientation.name << " " << method_name(r.method) << ":";
     int shown = 0;
@@ -52,8 +154,25 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
       ++shown;
     }
     if (shown == 0) os << " none (all one-sigmas are zero)";
+    if (!req.spec.correlations.empty() && std::abs(r.one_sigma.correlation_share_total) >= 0.005)
+      os << "; correlation terms " << fmt("%+.0f%%", 100.0 * r.one_sigma.correlation_share_total);
     os << "\n";
   }
+
+  if (const auto held = req.spec.held_names(); !held.empty()) {
+    os << "\nheld: " << held.size() << " coefficients were held at their prior value by the calibration (not estimated); their "
+       << "one-sigma is the prior's:";
+    for (std::size_t i = 0; i < held.size() && i < 8; ++i) os << " " << held[i];
+    if (held.size() > 8) os << " and " << held.size() - 8 << " more";
+    os << "\n";
+  }
+  for (const auto& r : results)
+    if (r.linearization_breaks_down())
+      os << "\nwarning: " << r.orientation.name << " " << method_name(r.method)
+         << ": the first-order analysis breaks down here: at the worst-case inputs the exact total rotation is "
+         << fmt("%.3g rad", r.check.exact_total_rotation_rad) << " against the linear " << fmt("%.3g rad", r.check.linear_total_rotation_rad)
+         << " (they differ by more than " << fmt("%.0f%%", 100.0 * kLinearizationTolerance)
+         << "); the worst-case numbers are first-order only\n";
 }
 
 }  // namespace isu

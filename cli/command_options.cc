@@ -12,7 +12,11 @@ std::vector<OptionSpec> budget_options() {
       {"orientation", "NAME|FILE", "case1, case2, case3, case4, all, or an orientation file; comma-separated or repeated; default: all", true},
       {"latitude", "DEG", "geodetic latitude in degrees, -90 to 90; default: 45"},
       {"method", "METHOD", "level, gyrocompass, mirror or all; comma-separated; default: level,gyrocompass"},
-      {"dt", "MINUTES", "data time in minutes (0.001 to 1e6): adds the worst-case readout quantization; default: none"},
+      {"dt", "MINUTES", "data time in minutes (0.001 to 1e6): adds the readout quantization and the noise parts and their combined "
+                        "one-sigma; default: none"},
+      {"spectra", "FILE", "spectra file (isu.spectra/1) of the laboratory (and of the instruments' noise when the spec has none), "
+                          "for the noise part; default: the source's Appendix A Tables A-1..A-3"},
+      {"bubble", "MODEL", "bubble-level compensation of the laboratory tilt in the noise part: none, model1 or model2; default: none"},
       {"set", "KEY=VALUE", "override a spec term with its unit, e.g. gyro.bias=0.01deg/h (repeatable)", true},
       {"earth-rate", "VALUE", "earth rate with its unit, 0.001 to 10000 deg/h; default: 15 deg/h (the source's)"},
       {"gravity", "VALUE", "gravity with its unit, 0.01 g to 10 g; default: 1 g = 9.80665 m/s^2"},
@@ -30,6 +34,11 @@ std::vector<CommandSpec> make_specs() {
                      "alignment for each orientation. With no options: the source's Chart 6-10 one-sigmas, all four "
                      "orientation cases, level and gyrocompass alignment at latitude 45 deg, as a table.",
                      budget_options()};
+  budget.options.push_back({"target", "MEASURE=VALUE",
+                            "the shortest data time at which the combined one-sigma meets a target, for each case and method: "
+                            "azimuth, level, up, east, north or total, e.g. azimuth=1mrad (repeatable)",
+                            true});
+  budget.options.push_back({"units", "UNIT", "angles in the table: arcsec, mrad or deg (the JSON keeps rad and arcsec); default: arcsec"});
   budget.options.push_back({"out", "FILE|-", "write the JSON budget (isu.budget/1) to FILE, or - for standard output; default: none"});
   budget.options.push_back(kQuiet);
   v.push_back(budget);
@@ -93,7 +102,6 @@ std::vector<CommandSpec> make_specs() {
                      budget_options()};
   report.options.push_back({"dir", "DIR", "the report's folder; default: report"});
   report.options.push_back({"trials", "N", "simulation trials per chart, 1 to 100000; default: 100"});
-  report.options.push_back({"spectra", "FILE", "spectra file for the calibration-time charts; default: the source's Appendix A"});
   report.options.push_back({"gnuplot", "PROGRAM|none", "the gnuplot program, or none to write data and scripts only; default: gnuplot"});
   report.options.push_back({"no-simulation", "", "leave out the simulation charts"});
   report.options.push_back(kQuiet);

@@ -68,7 +68,7 @@ int report_command(int argc, char** argv) {
     trials = int(t);
   }
   if (args.flag("no-simulation")) trials = 0;
-  const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra"), "--spectra") : source_spectra();
+  const CaltimeSpectra& spectra = request.spectra;  // --spectra, read with the budget options
   const std::string gnuplot = args.value_or("gnuplot", "gnuplot");
 
   ReportContent content;

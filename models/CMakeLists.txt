@@ -6,7 +6,9 @@ add_library(isu_models
   orientation.cc
   mounting.cc
   instrument_terms.cc
+  datasheet_noise.cc
   instrument_spec.cc
+  instrument_spec_datasheet.cc
   instrument_spec_reader.cc
   instrument_spec_writer.cc
   spec_override.cc

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "models/accelerometer_model.h"
+#include "models/datasheet_noise.h"
 #include "models/gyro_model.h"
 #include "models/input_error.h"
 #include "models/units.h"
@@ -60,6 +61,28 @@ double InstrumentSpec::autocollimator_azimuth_bound() const {
 }
 double InstrumentSpec::autocollimator_zenith_bound() const {
   return autocollimator_zenith_bound_given ? autocollimator_zenith_bound_rad : 3.0 * autocollimator_zenith_sigma_rad;
+}
+
+std::vector<std::string> InstrumentSpec::held_names() const {
+  std::vector<std::string> out;
+  for (int i = 0; i < kCoefficientCount; ++i)
+    if (held[std::size_t(i)]) out.push_back(coefficient_name(i));
+  return out;
+}
+
+bool InstrumentSpec::has_instrument_noise(InstrumentKind kind) const {
+  const int first = kind == InstrumentKind::kGyro ? 0 : 3;
+  for (int k = first; k < first + 3; ++k)
+    if (has_noise(noise[std::size_t(k)])) return true;
+  return false;
+}
+bool InstrumentSpec::has_instrument_noise() const {
+  return has_instrument_noise(InstrumentKind::kGyro) || has_instrument_noise(InstrumentKind::kAccelerometer);
+}
+
+Spectrum InstrumentSpec::instrument_noise(int sensor) const {
+  const std::string name = (sensor < 3 ? "gyro" : "accelerometer") + std::to_string(sensor % 3 + 1) + " noise (datasheet)";
+  return spectrum_from_datasheet(noise[std::size_t(sensor)], name);
 }
 
 Eigen::MatrixXd InstrumentSpec::coefficient_covariance() const {

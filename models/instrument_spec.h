@@ -4,6 +4,7 @@
 // coefficient, the pulse weights and readout quantization, the mounting, and
 // the autocollimator and mirrors used by level and mirror alignment.
 // All values SI; JSON inputs carry their units (docs/instrument-spec.md).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 
 #include "models/instrument_terms.h"
 #include "models/mounting.h"
+#include "models/spectrum.h"
 
 namespace isu {
 
@@ -28,6 +30,14 @@ struct InstrumentSpec {
   double gyro_quantization_pulses = 0.0;     // worst-case readout error, pulses
   double accel_pulses_per_s_per_mps2 = 0.0;  // D1
   double accel_quantization_pulses = 0.0;    // worst-case readout error, pulses
+  // Whether the instruments have a pulse (or LSB) output. Without one (a MEMS part with no
+  // resolution given) the pulse weight is kNominalGyroPulseWeightRad / kNominalAccelPulsesPerSPerMps2,
+  // a bookkeeping unit of the models that cancels from every budget, and the quantization is 0.
+  bool gyro_pulse_output = true, accel_pulse_output = true;
+
+  // The instruments' own noise (datasheet terms, IEEE Std 952 / 1293): gyros 1..3, then
+  // accelerometers 1..3. Empty terms: the noise comes from the spectra file (or the source's Table A-1).
+  std::array<DatasheetNoise, 6> noise{};
 
   Eigen::VectorXd nominal = Eigen::VectorXd::Zero(kCoefficientCount);
   Eigen::VectorXd one_sigma = Eigen::VectorXd::Zero(kCoefficientCount);
@@ -55,6 +65,15 @@ struct InstrumentSpec {
   Eigen::MatrixXd coefficient_covariance() const;
   // Flat names of the coefficients whose bound defaulted to 3 sigma (and is non-zero).
   std::vector<std::string> defaulted_bounds() const;
+  // Coefficients a calibration held at their prior value rather than estimating: their one-sigma
+  // is the prior's (what the value is known to), and outputs mark them held.
+  std::vector<bool> held = std::vector<bool>(kCoefficientCount, false);
+  std::vector<std::string> held_names() const;
+  // Whether any instrument has noise terms, and sensor k's noise spectrum (0..2 gyros in
+  // (rad/s)^2/Hz, 3..5 accelerometers in (m/s^2)^2/Hz).
+  bool has_instrument_noise() const;
+  bool has_instrument_noise(InstrumentKind kind) const;
+  Spectrum instrument_noise(int sensor) const;
 
   // Every nominal, one-sigma and bound finite and within the range of its dimension
   // (max_quantity_magnitude_si, models/units.h), misalignments up to kMaxMisalignmentRad, one-sigmas
@@ -63,6 +82,10 @@ struct InstrumentSpec {
   // ("spec.json") or a struct path ending in a dot ("BudgetRequest.spec.").
   bool IsValid(std::string* why, const std::string& label = "InstrumentSpec.") const;
 };
+
+// The bookkeeping pulse weights of instruments without a pulse output (see gyro_pulse_output).
+inline constexpr double kNominalGyroPulseWeightRad = 4.84813681109536e-06;  // 1 arcsec per pulse
+inline constexpr double kNominalAccelPulsesPerSPerMps2 = 1000.0 / 9.80665;  // 1000 pulses/s/g
 
 // The source's Chart 6-10 one-sigmas with its mounting, pulse weights and D0 = -0.1 g.
 // The largest misalignment angle (nominal, one-sigma or bound): 0.1 rad.

@@ -15,7 +15,7 @@ namespace {
 // Applies a term map ({"bias": "0.1 deg/h", "unbalance": ...}) to the given instruments:
 // groups first, then fine names, so a fine name overrides its group.
 void apply_term_map(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj, Field field,
-                    int first_instrument, int last_instrument) {
+                    int first_instrument, int last_instrument, std::vector<std::string>& set_by) {
   obj.allow_only(term_keys(kind));
   for (int pass = 0; pass < 2; ++pass) {
     for (int t = 0; t < term_count(kind); ++t) {
@@ -26,36 +26,79 @@ void apply_term_map(InstrumentSpec& spec, InstrumentKind kind, const JsonObject&
       const double v = obj.get_quantity(key, info.dimension, info.examples);
       const auto& raw = obj.raw(key);
       const std::string text = raw.is_string() ? raw.get<std::string>() : raw.dump();
-      for (int i = first_instrument; i <= last_instrument; ++i) store(spec, field, flat_index(kind, i, t), v, obj.path(key), text);
+      for (int i = first_instrument; i <= last_instrument; ++i) {
+        store(spec, field, flat_index(kind, i, t), v, obj.path(key), text);
+        if (field == Field::kSigma) set_by[std::size_t(flat_index(kind, i, t))] = obj.path(key);
+      }
     }
   }
 }
 
-void apply_kind_fields(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj, int first, int last) {
-  if (obj.has("nominal")) apply_term_map(spec, kind, obj.child("nominal"), Field::kNominal, first, last);
-  if (obj.has("one_sigma")) apply_term_map(spec, kind, obj.child("one_sigma"), Field::kSigma, first, last);
-  if (obj.has("bound")) apply_term_map(spec, kind, obj.child("bound"), Field::kBound, first, last);
+void apply_kind_fields(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj, int first, int last,
+                       std::vector<std::string>& set_by) {
+  if (obj.has("nominal")) apply_term_map(spec, kind, obj.child("nominal"), Field::kNominal, first, last, set_by);
+  if (obj.has("one_sigma")) apply_term_map(spec, kind, obj.child("one_sigma"), Field::kSigma, first, last, set_by);
+  if (obj.has("bound")) apply_term_map(spec, kind, obj.child("bound"), Field::kBound, first, last, set_by);
+}
+
+// The pulse weight and readout quantization: given, from the datasheet's resolution (one pulse is
+// one least significant bit), or absent (no pulse output: a bookkeeping weight, no quantization).
+void parse_pulse_output(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj) {
+  const bool gyro = kind == InstrumentKind::kGyro;
+  double& weight = gyro ? spec.gyro_pulse_weight_rad : spec.accel_pulses_per_s_per_mps2;
+  double& quantization = gyro ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses;
+  bool& output = gyro ? spec.gyro_pulse_output : spec.accel_pulse_output;
+  const bool resolution = obj.has("datasheet") && obj.child("datasheet").has("resolution");
+  if (obj.has("pulse_weight") && resolution)
+    throw InputError(obj.child("datasheet").path("resolution"),
+                     "the pulse weight is given twice, by pulse_weight and by datasheet.resolution; allowed: one of them");
+  if (obj.has("pulse_weight")) {
+    weight = gyro ? obj.get_positive_quantity("pulse_weight", dim::kAnglePerPulse, "12 arcsec/pulse")
+                  : obj.get_positive_quantity("pulse_weight", dim::kPulsePerSecondPerAccel, "254 pulses/s/g");
+  } else if (resolution) {
+    const JsonObject d = obj.child("datasheet");
+    // One least significant bit: an angle (gyro) or a velocity increment (accelerometer).
+    const double lsb = gyro ? d.get_positive_quantity("resolution", dim::kAngle, "0.01 arcsec, 1e-7 rad")
+                            : d.get_positive_quantity("resolution", dim::kVelocity, "1e-5 m/s");
+    weight = gyro ? lsb : 1.0 / lsb;
+  } else {
+    output = false;
+    weight = gyro ? kNominalGyroPulseWeightRad : kNominalAccelPulsesPerSPerMps2;
+    if (obj.has("quantization"))
+      throw InputError(obj.path("quantization"), "a readout quantization needs a pulse output; allowed: with \"pulse_weight\" or "
+                                                 "\"datasheet\": {\"resolution\": ...}, or no quantization");
+    quantization = 0.0;
+    return;
+  }
+  output = true;
+  // One pulse (one LSB) when not given.
+  quantization = obj.has("quantization") ? obj.get_non_negative_quantity("quantization", dim::kPulse, gyro ? "1 pulse" : "2 pulses") : 1.0;
 }
 
 void parse_kind(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj) {
   const bool gyro = kind == InstrumentKind::kGyro;
-  obj.allow_only({"pulse_weight", "quantization", "nominal", "one_sigma", "bound", "instruments", "comment"});
-  if (gyro) {
-    spec.gyro_pulse_weight_rad = obj.get_positive_quantity("pulse_weight", dim::kAnglePerPulse, "12 arcsec/pulse");
-    spec.gyro_quantization_pulses = obj.get_non_negative_quantity("quantization", dim::kPulse, "1 pulse");
-  } else {
-    spec.accel_pulses_per_s_per_mps2 = obj.get_positive_quantity("pulse_weight", dim::kPulsePerSecondPerAccel, "254 pulses/s/g");
-    spec.accel_quantization_pulses = obj.get_non_negative_quantity("quantization", dim::kPulse, "2 pulses");
-  }
-  apply_kind_fields(spec, kind, obj, 0, 2);
-  if (!obj.has("instruments")) return;
+  obj.allow_only({"pulse_weight", "quantization", "datasheet", "nominal", "one_sigma", "bound", "instruments", "comment"});
+  parse_pulse_output(spec, kind, obj);
+  std::vector<std::string> sigma_set_by(kCoefficientCount);
+  apply_kind_fields(spec, kind, obj, 0, 2, sigma_set_by);
+  // The datasheets come after the mountings (a g-sensitivity in body axes needs them): kind level
+  // first, then each instrument's own, which overrides it.
+  const auto datasheets = [&] {
+    if (obj.has("datasheet")) apply_datasheet(spec, kind, obj.child("datasheet"), 0, 2, sigma_set_by);
+    if (!obj.has("instruments")) return;
+    for (int i = 0; i < 3; ++i) {
+      const JsonObject inst(obj.raw("instruments")[std::size_t(i)], obj.path("instruments[" + std::to_string(i) + "]"));
+      if (inst.has("datasheet")) apply_datasheet(spec, kind, inst.child("datasheet"), i, i, sigma_set_by);
+    }
+  };
+  if (!obj.has("instruments")) return datasheets();
   const auto& arr = obj.raw("instruments");
   if (!arr.is_array() || arr.size() != 3)
     throw InputError(obj.path("instruments"), "expected an array of three instruments, got " + json_excerpt(arr));
   for (int i = 0; i < 3; ++i) {
     const JsonObject inst(arr[std::size_t(i)], obj.path("instruments[" + std::to_string(i) + "]"));
-    inst.allow_only({"mounting", "nominal", "one_sigma", "bound", "comment"});
-    apply_kind_fields(spec, kind, inst, i, i);
+    inst.allow_only({"mounting", "datasheet", "nominal", "one_sigma", "bound", "comment"});
+    apply_kind_fields(spec, kind, inst, i, i, sigma_set_by);
     if (!inst.has("mounting")) continue;
     const JsonObject m = inst.child("mounting");
     if (gyro) {
@@ -71,6 +114,7 @@ void parse_kind(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& obj
       spec.mounting.accel[std::size_t(i)] = {m.get_vector3("input"), c.get_vector3("c1"), c.get_vector3("c2")};
     }
   }
+  datasheets();
 }
 
 void parse_autocollimator(InstrumentSpec& spec, const JsonObject& obj) {
@@ -125,7 +169,8 @@ void parse_correlations(InstrumentSpec& spec, const JsonObject& parent) {
 
 InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string& label) {
   const JsonObject root(j, label);
-  root.allow_only({"schema", "isu_version", "name", "comment", "gyro", "accelerometer", "autocollimator", "mirrors", "correlations"});
+  root.allow_only({"schema", "isu_version", "name", "comment", "gyro", "accelerometer", "autocollimator", "mirrors", "correlations",
+                   "held"});
   if (root.has("schema") && root.get_string("schema") != "isu.instrument/1")
     throw InputError(root.path("schema"), "unknown schema \"" + root.get_string("schema") + "\"; allowed: isu.instrument/1");
   InstrumentSpec spec;
@@ -148,6 +193,18 @@ InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string&
       throw InputError(m.path("M2"), "the two mirror normals are (nearly) parallel; allowed: at least 0.06 deg apart");
   }
   if (root.has("correlations")) parse_correlations(spec, root);
+  if (root.has("held")) {
+    // Coefficients a calibration held at their prior value (calibrate --spec-out writes them).
+    const auto& arr = root.raw("held");
+    if (!arr.is_array()) throw InputError(root.path("held"), "expected an array of coefficient names, e.g. [\"gyro1.unbalance_I\"]");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const std::string at = root.path("held[" + std::to_string(i) + "]");
+      if (!arr[i].is_string()) throw InputError(at, "expected a coefficient name, got " + json_excerpt(arr[i]));
+      const int idx = coefficient_index(arr[i].get<std::string>());
+      if (idx < 0) throw InputError(at, "unknown coefficient \"" + excerpt(arr[i].get<std::string>()) + "\"; allowed: names like gyro1.bias");
+      spec.held[std::size_t(idx)] = true;
+    }
+  }
   // The checks that need the whole spec: the mounting, misalignments, the correlation matrix.
   if (std::string why; !spec.IsValid(&why, label)) throw InputError("", why);
   return spec;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <string>
 
+#include "models/datasheet_noise.h"
 #include "models/instrument_spec.h"
 #include "models/spec_fields.h"
 #include "models/units.h"
@@ -35,17 +36,21 @@ nlohmann::json spec_to_json(const InstrumentSpec& spec) {
   for (InstrumentKind kind : {InstrumentKind::kGyro, InstrumentKind::kAccelerometer}) {
     nlohmann::json block;
     char buf[64];
-    if (kind == InstrumentKind::kGyro) {
+    const bool gyro = kind == InstrumentKind::kGyro;
+    // Without a pulse output the weight is bookkeeping (kNominal...) and is not written.
+    if (gyro && spec.gyro_pulse_output) {
       std::snprintf(buf, sizeof buf, "%.10g arcsec/pulse", spec.gyro_pulse_weight_rad / unit::kArcsec);
       block["pulse_weight"] = buf;
       std::snprintf(buf, sizeof buf, "%.10g pulse", spec.gyro_quantization_pulses);
       block["quantization"] = buf;
-    } else {
+    } else if (!gyro && spec.accel_pulse_output) {
       std::snprintf(buf, sizeof buf, "%.10g pulses/s/g", spec.accel_pulses_per_s_per_mps2 * unit::kStandardGravity);
       block["pulse_weight"] = buf;
       std::snprintf(buf, sizeof buf, "%.10g pulses", spec.accel_quantization_pulses);
       block["quantization"] = buf;
     }
+    // The noise terms, each instrument's own (the calibration terms of a datasheet are one-sigmas below).
+    const int offset = gyro ? 0 : 3;
     nlohmann::json instruments = nlohmann::json::array();
     for (int i = 0; i < 3; ++i) {
       nlohmann::json inst, nominal, sigma, bound;
@@ -63,6 +68,8 @@ nlohmann::json spec_to_json(const InstrumentSpec& spec) {
         const auto& a = spec.mounting.accel[std::size_t(i)];
         inst["mounting"] = {{"input", vec(a.input)}, {"cross", {vec(a.cross1), vec(a.cross2)}}};
       }
+      if (has_noise(spec.noise[std::size_t(offset + i)]))
+        inst["datasheet"] = datasheet_noise_to_json(spec.noise[std::size_t(offset + i)], gyro);
       inst["nominal"] = nominal;
       inst["one_sigma"] = sigma;
       inst["bound"] = bound;
@@ -77,6 +84,7 @@ nlohmann::json spec_to_json(const InstrumentSpec& spec) {
       {"bound", {{"azimuth", format_angle_arcsec(spec.autocollimator_azimuth_bound())},
                  {"zenith", format_angle_arcsec(spec.autocollimator_zenith_bound())}}}};
   j["mirrors"] = {{"M1", vec(spec.mirror1_body)}, {"M2", vec(spec.mirror2_body)}};
+  if (const auto held = spec.held_names(); !held.empty()) j["held"] = held;
   if (!spec.correlations.empty()) {
     nlohmann::json c = nlohmann::json::array();
     for (const auto& corr : spec.correlations)

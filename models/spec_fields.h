@@ -9,6 +9,7 @@
 
 #include "models/input_error.h"
 #include "models/instrument_spec.h"
+#include "models/json_fields.h"
 
 namespace isu::spec_fields {
 
@@ -44,5 +45,12 @@ inline void store(InstrumentSpec& spec, Field field, int flat, double value, con
       break;
   }
 }
+
+// Applies a "datasheet" block (instrument_spec_datasheet.cc, docs/instrument-spec.md) to
+// instruments first..last: its noise terms to spec.noise, its calibration terms (bias_repeatability,
+// scale_factor, misalignment, g_sensitivity, g2_sensitivity) to the Chart 6-1 one-sigmas. A
+// one-sigma already set by a one_sigma map (set_by[flat] names where) is refused as given twice.
+void apply_datasheet(InstrumentSpec& spec, InstrumentKind kind, const JsonObject& d, int first, int last,
+                     const std::vector<std::string>& set_by);
 
 }  // namespace isu::spec_fields

@@ -33,8 +33,16 @@ std::vector<double> Spectrum::breakpoints() const {
   return b;
 }
 
+double Spectrum::random_walk_level() const { return random_walk * random_walk / (2.0 * unit::kPi * unit::kPi); }
+
+Spectrum Spectrum::stationary_part() const {
+  Spectrum s = *this;
+  s.random_walk = 0.0;
+  return s;
+}
+
 double Spectrum::support_end_hz() const {
-  if (!first_order.empty()) return kInf;
+  if (!first_order.empty() || random_walk > 0.0) return kInf;
   double end = 0.0;
   for (const auto& s : segments)
     if (s.coeff != 0.0) end = std::max(end, s.f_hi_hz);
@@ -50,7 +58,8 @@ double Spectrum::integral(double a, double b) const {
     const double hi = std::isinf(b) ? unit::kPi / 2 : std::atan(b / t.corner_hz);
     sum += t.level * t.corner_hz * (hi - std::atan(a / t.corner_hz));
   }
-  return sum;
+  if (random_walk > 0.0 && a == 0.0) return kInf;  // a random walk's power is infinite
+  return sum + power_integral(random_walk_level(), -2.0, a, b);
 }
 
 double Spectrum::integral_over_f2(double a, double b) const {
@@ -66,6 +75,7 @@ double Spectrum::integral_over_f2(double a, double b) const {
     };
     sum += t.level * (F(b) - F(a));
   }
+  sum += power_integral(random_walk_level(), -4.0, a, b);
   return sum;
 }
 
@@ -73,6 +83,7 @@ Spectrum Spectrum::scaled(double k) const {
   Spectrum s = *this;
   for (auto& seg : s.segments) seg.coeff *= k;
   for (auto& t : s.first_order) t.level *= k;
+  s.random_walk *= std::sqrt(k);
   return s;
 }
 
@@ -91,12 +102,20 @@ Spectrum Spectrum::differentiated() const {
     s.segments.push_back({0.0, kInf, c, 0.0});
     s.first_order.push_back({-c, t.corner_hz});
   }
+  // The derivative of a random walk is white: (2 pi f)^2 K^2 / (2 pi^2 f^2) = 2 K^2.
+  if (random_walk > 0.0) s.segments.push_back({0.0, kInf, 2.0 * random_walk * random_walk, 0.0});
+  s.random_walk = 0.0;
   return s;
 }
 
 Spectrum Spectrum::cut_below(double f_hz) const {
   Spectrum s = *this;
   s.zero_below_hz = std::max(s.zero_below_hz, f_hz);
+  // Cut below f_hz the random walk is stationary: an ordinary f^-2 segment.
+  if (s.random_walk > 0.0 && s.zero_below_hz > 0.0) {
+    s.segments.push_back({0.0, kInf, random_walk_level(), -2.0});
+    s.random_walk = 0.0;
+  }
   return s;
 }
 
@@ -105,13 +124,16 @@ Spectrum spectrum_from_datasheet(const DatasheetNoise& d, const std::string& nam
   s.name = name;
   const double pi = unit::kPi;
   if (d.random_walk > 0.0) s.segments.push_back({0.0, kInf, 2.0 * d.random_walk * d.random_walk, 0.0});
-  if (d.bias_instability > 0.0) {
+  if (d.bias_instability > 0.0 && d.bias_instability_correlation_time_s > 0.0) {
+    const double sigma = kMarkovSigmaPerBiasInstability * d.bias_instability;
+    const double fc = 1.0 / (2.0 * pi * d.bias_instability_correlation_time_s);
+    s.first_order.push_back({2.0 * sigma * sigma / (pi * fc), fc});
+  } else if (d.bias_instability > 0.0) {
     const double c = d.bias_instability * d.bias_instability / pi, lo = d.bias_instability_low_corner_hz;
     s.segments.push_back({lo, d.bias_instability_corner_hz, c, -1.0});
     if (lo > 0.0) s.segments.push_back({0.0, lo, c / lo, 0.0});
   }
-  if (d.rate_random_walk > 0.0)
-    s.segments.push_back({0.0, kInf, 2.0 * std::pow(d.rate_random_walk / (2.0 * pi), 2), -2.0});
+  s.random_walk = d.rate_random_walk;  // 2 (K / (2 pi))^2 / f^2, taken by closed forms
   if (d.quantization > 0.0 && d.sample_time_s > 0.0)
     s.segments.push_back({0.0, 0.5 / d.sample_time_s,
                           2.0 * 4.0 * pi * pi * d.quantization * d.quantization * d.sample_time_s, 2.0});

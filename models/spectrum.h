@@ -30,6 +30,14 @@ class Spectrum {
   std::vector<PowerLawSegment> segments;
   std::vector<FirstOrderTerm> first_order;
   double zero_below_hz = 0.0;
+  // A rate (or acceleration) random walk K, in SI per sqrt(s) (rad/s/sqrt(s), m/s^2/sqrt(s)):
+  // P = K^2 / (2 pi^2 f^2) for every f > 0 (one-sided; IEEE Std 952's two-sided K^2 / (2 pi f)^2,
+  // doubled). The process is not stationary: its average over dt has no finite variance about a
+  // mean (the boxcar kernel is 1 at f = 0 and the integral of 1/f^2 diverges there). The noise
+  // integrals (caltime/noise_integral.h) therefore take this term by its closed forms, the error of
+  // the average referred to the value at the end of the data (K^2 dt / 3) and the Allan variance
+  // (K^2 tau / 3), and the rest of the spectrum by quadrature.
+  double random_walk = 0.0;
 
   template <typename T>
   T value(const T& f) const {
@@ -45,6 +53,7 @@ class Spectrum {
       const T r = f / T(t.corner_hz);
       p += T(t.level) / (T(1.0) + r * r);
     }
+    if (random_walk > 0.0 && f > T(0.0)) p += T(random_walk_level()) / (f * f);
     return p;
   }
   double operator()(double f) const { return value(f); }
@@ -64,7 +73,11 @@ class Spectrum {
   // Defined for power-law segments only (a first-order term would not be integrable).
   Spectrum differentiated() const;
   Spectrum cut_below(double f_hz) const;
-  bool empty() const { return segments.empty() && first_order.empty(); }
+  bool empty() const { return segments.empty() && first_order.empty() && random_walk == 0.0; }
+  // K^2 / (2 pi^2): the coefficient of 1/f^2 of the random-walk term.
+  double random_walk_level() const;
+  // The spectrum without its random-walk term (what the quadratures integrate).
+  Spectrum stationary_part() const;
 };
 
 // Today's datasheet parameters (IEEE Std 952 / 1293), as a one-sided rate (or
@@ -74,13 +87,21 @@ class Spectrum {
 //                                     flat at its f_low value below f_low (default 1e-5 Hz, about a
 //                                     day: a 1/f law down to f = 0 would make the variance of any
 //                                     average infinite)
-//   rate random walk K (rad/s/sqrt(s)): P = 2 (K / (2 pi))^2 / f^2
+//   rate random walk K (rad/s/sqrt(s)): P = 2 (K / (2 pi))^2 / f^2, kept as Spectrum::random_walk
 //   quantization Q (rad) at sample time ts: P = 2 (2 pi f)^2 Q^2 ts for f < 1/(2 ts)
+// With a correlation time Tc the bias instability is instead a first-order Markov process,
+//   P = P0 / (1 + (f/fc)^2), fc = 1 / (2 pi Tc), sigma^2 = P0 fc pi / 2,
+// whose Allan deviation peaks (0.6174 sigma at tau = 1.893 Tc) at the flicker floor that B
+// stands for, B sqrt(2 ln 2 / pi) = 0.6643 B: sigma = kMarkovSigmaPerBiasInstability B.
+inline constexpr double kMarkovAllanPeakPerSigma = 0.6173642831;  // max over tau of sigma_A / sigma
+inline constexpr double kFlickerFloorPerBiasInstability = 0.6642824703;  // sqrt(2 ln 2 / pi)
+inline constexpr double kMarkovSigmaPerBiasInstability = kFlickerFloorPerBiasInstability / kMarkovAllanPeakPerSigma;
 struct DatasheetNoise {
   double random_walk = 0.0;
   double bias_instability = 0.0;
   double bias_instability_corner_hz = 1.0;
   double bias_instability_low_corner_hz = 1e-5;
+  double bias_instability_correlation_time_s = 0.0;  // > 0: first-order Markov instead of flicker
   double rate_random_walk = 0.0;
   double quantization = 0.0;
   double sample_time_s = 0.0;

@@ -58,8 +58,11 @@ TEST(BadInput, UnknownKeyWithDidYouMean) {
 
 TEST(BadInput, MissingField) {
   expect_one_clear_message({
-      {"budget --spec " + file("f_spec.json", R"({"gyro": {"quantization": "1 pulse"}, "accelerometer": {"pulse_weight": "254 pulses/s/g", "quantization": "2 pulses"}})"),
-       {"f_spec.json", "gyro.pulse_weight", "missing"}},
+      {"budget --spec " + file("f_spec.json", R"({"gyro": {}, "accelerometer": {}, "correlations": [{"a": "gyro1.bias", "b": "gyro2.bias"}]})"),
+       {"f_spec.json", "correlations[0].rho", "missing"}},
+      // A pulse weight is optional (a MEMS part may have none), but a readout quantization needs one.
+      {"budget --spec " + file("f_spec2.json", R"({"gyro": {"quantization": "1 pulse"}, "accelerometer": {}})"),
+       {"f_spec2.json", "gyro.quantization", "needs a pulse output", "pulse_weight", "resolution"}},
       {"simulate --config " + file("f_sim.json", R"({"runs": [{"estimators": ["A"], "windows": [{"K": 5}]}]})"),
        {"f_sim.json", "runs[0].windows[0].dt", "missing"}},
       {"simulate --config " + file("f_sim2.json", R"({"trials": 5})"), {"f_sim2.json", "runs", "missing"}},
