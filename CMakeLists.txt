@@ -38,6 +38,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): quadrature
+find_package(yaml-cpp 0.7 REQUIRED)  # Kalibr / allan_variance_ros imu.yaml (models/noise_yaml.cc)
 
 include(GNUInstallDirs)
 

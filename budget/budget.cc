@@ -233,6 +233,8 @@ bool BudgetResult::linearization_breaks_down() const {
   return std::abs(exact - lin) > kLinearizationTolerance * std::max(std::abs(lin), std::abs(exact));
 }
 
+bool BudgetResult::beyond_first_order() const { return (combined ? combined->total : one_sigma.total) > kFirstOrderLimitRad; }
+
 void add_time_parts(const BudgetRequest& req, BudgetResult& r, double dt_s, const NoiseVariances& v) {
   r.quantization.reset();
   r.quantization_one_sigma.reset();

@@ -75,7 +75,13 @@ struct BudgetResult {
   // The first-order analysis breaks down (docs/budget-json.md): the exact total rotation at the
   // worst-case inputs differs from the linear one by more than kLinearizationTolerance of it.
   bool linearization_breaks_down() const;
+  // The combined one-sigma total rotation (or, without a data time, the calibration one-sigma)
+  // beyond kFirstOrderLimitRad: a first-order budget then only says that the method cannot align.
+  bool beyond_first_order() const;
 };
+
+// 0.1 rad (5.7 deg): where the second-order terms of the alignment reach 5 % of the first-order ones.
+inline constexpr double kFirstOrderLimitRad = 0.1;
 
 // Relative disagreement between the exact and the linear worst-case total rotation beyond which
 // the budget says the first-order analysis breaks down. Second-order terms grow with the angle: the

@@ -162,7 +162,9 @@ nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<Budget
                                 {"exact_total_rotation_rad", exact},
                                 {"relative_difference", std::max(lin, exact) > 0.0 ? std::abs(exact - lin) / std::max(lin, exact) : 0.0},
                                 {"tolerance", kLinearizationTolerance},
-                                {"breaks_down", r.linearization_breaks_down()}};
+                                {"breaks_down", r.linearization_breaks_down()},
+                                {"one_sigma_beyond_first_order", r.beyond_first_order()},
+                                {"first_order_limit_rad", kFirstOrderLimitRad}};
     out.push_back(e);
   }
   j["results"] = out;

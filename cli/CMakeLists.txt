@@ -12,6 +12,7 @@ add_library(isu_cli STATIC
   calibration_commands.cc
   simulate_command.cc
   report_command.cc
+  import_noise_command.cc
 )
 find_package(CLI11 2.1 CONFIG REQUIRED)  # Debian's libcli11-dev; only args.cc includes it
 target_link_libraries(isu_cli PUBLIC isu::isu isu::reports PRIVATE CLI11::CLI11 isu_warnings)

@@ -173,6 +173,12 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
          << fmt("%.3g rad", r.check.exact_total_rotation_rad) << " against the linear " << fmt("%.3g rad", r.check.linear_total_rotation_rad)
          << " (they differ by more than " << fmt("%.0f%%", 100.0 * kLinearizationTolerance)
          << "); the worst-case numbers are first-order only\n";
+  for (const auto& r : results)
+    if (r.beyond_first_order())
+      os << "\nwarning: " << r.orientation.name << " " << method_name(r.method) << ": the " << (r.combined ? "combined" : "calibration")
+         << " one-sigma total rotation, " << fmt("%.3g rad", r.combined ? r.combined->total : r.one_sigma.total) << ", is beyond "
+         << fmt("%.2g rad", kFirstOrderLimitRad) << ", where a first-order budget holds: it says only that this method cannot align "
+         << "with these instruments, not how large the error is\n";
 }
 
 }  // namespace isu

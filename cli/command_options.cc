@@ -60,6 +60,16 @@ std::vector<CommandSpec> make_specs() {
                 {"out", "FILE|-", "write the curves (isu.caltime/1) to FILE, or - for standard output"},
                 kQuiet}});
 
+  v.push_back({"import-noise", "FILE.yaml --out FILE|- [OPTIONS]",
+               "An instrument spec (isu.instrument/1) from the imu.yaml of Kalibr or allan_variance_ros: gyroscope and "
+               "accelerometer noise density and random walk become angle/velocity random walk and rate/acceleration random "
+               "walk (docs/instrument-spec.md). isu budget --spec FILE.yaml reads the YAML directly.",
+               {{"yaml", "FILE", "the imu.yaml (or give it as the first argument)"},
+                {"base", "FILE", "the spec whose noise terms the YAML's replace; default: a spec with no calibration terms"},
+                {"name", "TEXT", "the spec's name; default: the base's, or the YAML's path"},
+                {"out", "FILE|-", "the spec to write, or - for standard output; required"},
+                kQuiet}});
+
   v.push_back({"simulate-calibration", "",
                "Readings (isu.readings/1) of a multi-position calibration plan, from a truth instrument.",
                {{"plan", "FILE", "calibration plan (isu.plan/1); required"},

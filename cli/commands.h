@@ -10,5 +10,6 @@ int simulate_calibration_command(int argc, char** argv);
 int calibrate_command(int argc, char** argv);
 int simulate_command(int argc, char** argv);
 int report_command(int argc, char** argv);
+int import_noise_command(int argc, char** argv);
 
 }  // namespace isu

@@ -45,6 +45,13 @@ std::string cli_wording(std::string message) {
   return message;
 }
 
+// Every command's name, in the order of the help, for the messages that list them.
+std::string command_names() {
+  std::string names;
+  for (const auto& c : isu::command_specs()) names += (names.empty() ? "" : ", ") + c.name;
+  return names;
+}
+
 int run_command(const std::string& command, int argc, char** argv) {
   if (command == "budget") return isu::budget_command(argc, argv);
   if (command == "verify") return isu::verify_command(argc, argv);
@@ -53,7 +60,8 @@ int run_command(const std::string& command, int argc, char** argv) {
   if (command == "calibrate") return isu::calibrate_command(argc, argv);
   if (command == "simulate") return isu::simulate_command(argc, argv);
   if (command == "report") return isu::report_command(argc, argv);
-  std::cerr << "isu: unknown command \"" << command << "\"; allowed: budget, caltime, simulate-calibration, calibrate, simulate, report, verify, help\n";
+  if (command == "import-noise") return isu::import_noise_command(argc, argv);
+  std::cerr << "isu: unknown command \"" << command << "\"; allowed: " << command_names() << ", help\n";
   return 2;
 }
 
@@ -73,7 +81,7 @@ int main(int argc, char** argv) {
       try {
         std::cout << isu::command_help(isu::command_spec(argv[2]));
       } catch (const std::out_of_range&) {
-        throw isu::InputError("help", "unknown command \"" + isu::excerpt(argv[2]) + "\"; allowed: budget, caltime, simulate-calibration, calibrate, simulate, report, verify");
+        throw isu::InputError("help", "unknown command \"" + isu::excerpt(argv[2]) + "\"; allowed: " + command_names());
       }
       status = 0;
     } else if (help) {

@@ -13,6 +13,7 @@ add_library(isu_models
   instrument_spec_writer.cc
   spec_override.cc
   json_fields.cc
+  noise_yaml.cc
   input_file.cc
   spectrum.cc
   test_table.cc
@@ -25,7 +26,7 @@ add_library(isu::models ALIAS isu_models)
 target_include_directories(isu_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/isu>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(isu_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS} isu_warnings)
+target_link_libraries(isu_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE yaml-cpp ${CMAKE_DL_LIBS} isu_warnings)
 
 # cases_dir.cc falls back to the source tree the program was built from.
 set_source_files_properties(cases_dir.cc PROPERTIES COMPILE_DEFINITIONS ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -41,13 +41,16 @@ std::size_t max_input_bytes() {
   return static_cast<std::size_t>(*mb) * kMiB;
 }
 
-std::string read_json_input_file(const std::string& path, const std::string& field) {
+namespace {
+
+std::string read_limited(const std::string& path, const std::string& field, bool json) {
+  const char* format = json ? "JSON" : "YAML";
   const std::size_t limit = max_input_bytes();
   FileDescriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
   if (file.fd < 0) throw InputError(field, "cannot open file \"" + excerpt(path) + "\": " + std::strerror(errno));
   struct stat st {};
   if (::fstat(file.fd, &st) == 0 && S_ISDIR(st.st_mode))
-    throw InputError(field, "\"" + excerpt(path) + "\" is a folder; allowed: a JSON file");
+    throw InputError(field, "\"" + excerpt(path) + "\" is a folder; allowed: a " + format + " file");
   if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > limit)
     throw InputError(field, "file \"" + excerpt(path) + "\" is " + format_number(double(st.st_size) / kMiB, 4) +
                                 " MiB; allowed: at most " + std::to_string(limit / kMiB) +
@@ -69,9 +72,10 @@ std::string read_json_input_file(const std::string& path, const std::string& fie
       // JSON allows only these four blanks outside strings, and no raw control character inside one.
       const bool blank = c == ' ' || c == '\t' || c == '\n' || c == '\r';
       if (c < 0x20 && !blank)
-        throw InputError(excerpt(path), "malformed JSON: control byte " + describe_byte(c) + " at byte " + std::to_string(at) +
-                                    "; allowed: JSON text (control characters only as escapes inside strings)");
-      if (!seen_start && !blank) {
+        throw InputError(excerpt(path), std::string("malformed ") + format + ": control byte " + describe_byte(c) + " at byte " +
+                                            std::to_string(at) + "; allowed: " + format +
+                                            " text (control characters only as escapes inside strings)");
+      if (json && !seen_start && !blank) {
         if (c != '{' && c != '[')
           throw InputError(excerpt(path), "malformed JSON: the text starts with byte " + describe_byte(c) + " at byte " +
                                       std::to_string(at) + "; allowed: a JSON object, starting with '{'");
@@ -86,5 +90,10 @@ std::string read_json_input_file(const std::string& path, const std::string& fie
   }
   return text;
 }
+
+}  // namespace
+
+std::string read_json_input_file(const std::string& path, const std::string& field) { return read_limited(path, field, true); }
+std::string read_yaml_input_file(const std::string& path, const std::string& field) { return read_limited(path, field, false); }
 
 }  // namespace isu

@@ -20,5 +20,8 @@ std::size_t max_input_bytes();
 // hold: a control character other than tab, line feed and carriage return (a NUL of /dev/zero), or a
 // first non-blank byte other than '{' or '['. Reading stops at the first such byte.
 std::string read_json_input_file(const std::string& path, const std::string& field);
+// The same limits and control-byte check for a YAML text (a Kalibr imu.yaml), which may start with any
+// printable byte.
+std::string read_yaml_input_file(const std::string& path, const std::string& field);
 
 }  // namespace isu

@@ -6,6 +6,7 @@
 #include "models/input_error.h"
 #include "models/instrument_spec.h"
 #include "models/json_fields.h"
+#include "models/noise_yaml.h"
 #include "models/spec_fields.h"
 
 namespace isu {
@@ -211,6 +212,7 @@ InstrumentSpec parse_instrument_spec(const nlohmann::json& j, const std::string&
 }
 
 InstrumentSpec load_instrument_spec(const std::string& path, const std::string& field) {
+  if (is_yaml_path(path)) return noise_only_spec_from_yaml(path, field);  // a Kalibr / allan_variance_ros imu.yaml
   return parse_instrument_spec(read_json_file(path, field), path);
 }
 
