@@ -315,7 +315,11 @@ namespace {
 std::string precise(double v) { return format_number(v, 15); }
 }  // namespace
 
-nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const CalibrationResult& res) {
+double prior_one_sigma(const CalibrationReadings& rd, int i, const InstrumentSpec* prior) {
+  return (prior ? prior->one_sigma[i] : rd.instrument.one_sigma[i]) / coefficient_info(i).display_unit_si;
+}
+
+nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const CalibrationResult& res, const InstrumentSpec* prior) {
   nlohmann::json spec = spec_to_json(rd.instrument);
   spec["isu_version"] = isu_version();
   spec["name"] = "calibrated from " + rd.plan.name;
@@ -328,7 +332,7 @@ nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const Calibra
         const TermInfo& info = coefficient_info(i);
         const std::string u = std::string(info.display_unit) == "1" ? "" : std::string(" ") + info.display_unit;
         nominal[info.name] = precise(res.estimate[i]) + u;
-        sigma[info.name] = precise(res.one_sigma[i]) + u;
+        sigma[info.name] = precise(res.held[std::size_t(i)] ? prior_one_sigma(rd, i, prior) : res.one_sigma[i]) + u;
       }
       instruments[std::size_t(k)]["nominal"] = nominal;
       instruments[std::size_t(k)]["one_sigma"] = sigma;
@@ -344,10 +348,15 @@ nlohmann::json calibrated_spec_json(const CalibrationReadings& rd, const Calibra
       if (std::abs(rho) >= 1e-3) corr.push_back({{"a", coefficient_name(a)}, {"b", coefficient_name(b)}, {"rho", rho}});
     }
   spec["correlations"] = corr;
+  nlohmann::json held = nlohmann::json::array();
+  for (int i = 0; i < kCoefficientCount; ++i)
+    if (res.held[std::size_t(i)]) held.push_back(coefficient_name(i));
+  if (held.empty()) spec.erase("held");
+  else spec["held"] = held;
   return spec;
 }
 
-nlohmann::json calibration_to_json(const CalibrationReadings& rd, const CalibrationResult& res) {
+nlohmann::json calibration_to_json(const CalibrationReadings& rd, const CalibrationResult& res, const InstrumentSpec* prior) {
   nlohmann::json j;
   j["schema"] = "isu.calibration/1";
   j["isu_version"] = isu_version();
@@ -356,7 +365,10 @@ nlohmann::json calibration_to_json(const CalibrationReadings& rd, const Calibrat
   for (int i = 0; i < kCoefficientCount; ++i) {
     nlohmann::json p = {{"name", coefficient_name(i)}, {"unit", coefficient_info(i).display_unit},
                         {"estimate", res.estimate[i]}, {"one_sigma", res.one_sigma[i]}, {"held", bool(res.held[std::size_t(i)])}};
-    if (res.held[std::size_t(i)]) p["held_because"] = res.held_reason[std::size_t(i)];
+    if (res.held[std::size_t(i)]) {
+      p["held_because"] = res.held_reason[std::size_t(i)];
+      p["prior_one_sigma"] = prior_one_sigma(rd, i, prior);  // what the calibrated spec carries for it
+    }
     if (rd.truth) p["truth"] = (*rd.truth)[i];
     params.push_back(p);
   }
@@ -379,7 +391,7 @@ nlohmann::json calibration_to_json(const CalibrationReadings& rd, const Calibrat
   j["solver"] = res.solver_report;
   j["solver_termination"] = res.termination;
   j["solver_iterations"] = res.iterations;
-  j["spec"] = calibrated_spec_json(rd, res);
+  j["spec"] = calibrated_spec_json(rd, res, prior);
   return j;
 }
 

@@ -75,8 +75,14 @@ std::string chi2_warning(double chi2, int dof);
 CalibrationResult calibrate(const CalibrationReadings& readings, const SolveOptions& options);
 
 // The instrument spec for `isu budget`: nominal = estimates, one-sigma = posterior one-sigmas,
-// correlations from the covariance (|rho| >= 1e-3).
-nlohmann::json calibrated_spec_json(const CalibrationReadings& readings, const CalibrationResult& result);
-nlohmann::json calibration_to_json(const CalibrationReadings& readings, const CalibrationResult& result);
+// correlations from the covariance (|rho| >= 1e-3). A held coefficient was not estimated: it keeps
+// its prior one-sigma (from `prior`, else from the spec the readings were made with), not the 0 of
+// a value held fixed, and the spec lists it under "held" so that the budget says so.
+nlohmann::json calibrated_spec_json(const CalibrationReadings& readings, const CalibrationResult& result,
+                                    const InstrumentSpec* prior = nullptr);
+nlohmann::json calibration_to_json(const CalibrationReadings& readings, const CalibrationResult& result,
+                                   const InstrumentSpec* prior = nullptr);
+// The prior one-sigma of coefficient i in display units: `prior`'s, else the readings' spec's.
+double prior_one_sigma(const CalibrationReadings& readings, int i, const InstrumentSpec* prior = nullptr);
 
 }  // namespace isu

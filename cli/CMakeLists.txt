@@ -5,6 +5,7 @@ add_library(isu_cli STATIC
   output_file.cc
   command_paths.cc
   budget_request_args.cc
+  text_table.cc
   budget_table.cc
   budget_command.cc
   verify_command.cc

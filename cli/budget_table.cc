@@ -1,4 +1,5 @@
 #include "cli/budget_table.h"
+#include "cli/text_table.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,31 +12,7 @@
 namespace isu {
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-// Rows of cells; the first `left` columns are left-aligned, the rest right-aligned, each as wide as
-// its widest cell, so that a number above 9,999 arcsec keeps its column.
-void print_columns(std::ostream& os, const std::vector<std::vector<std::string>>& rows, int left) {
-  std::vector<std::size_t> width;
-  for (const auto& r : rows)
-    for (std::size_t c = 0; c < r.size(); ++c) {
-      if (width.size() <= c) width.push_back(0);
-      width[c] = std::max(width[c], r[c].size());
-    }
-  for (const auto& r : rows) {
-    std::string line;
-    for (std::size_t c = 0; c < r.size(); ++c) {
-      const std::string pad(width[c] - r[c].size(), ' ');
-      line += (c ? "  " : "") + (int(c) < left ? r[c] + pad : pad + r[c]);
-    }
-    while (!line.empty() && line.back() == ' ') line.pop_back();
-    os << line << "\n";
-  }
-}
+std::string fmt(const char* f, double v) { return format_cell(f, v); }
 
 std::string angle(double rad, const AngleUnit& u) {
   const double v = rad / u.rad;

@@ -53,6 +53,15 @@ int simulate_calibration_command(int argc, char** argv) {
   const std::string q = args.value_or("quantization", "on");
   if (q != "on" && q != "off") throw InputError("--quantization", "\"" + excerpt(q) + "\"; allowed: on, off");
   o.quantization = q == "on";
+  // Counts of an instrument without a pulse output are of isu's bookkeeping weight: rounding them
+  // would invent a quantization the instrument does not have.
+  const bool pulses = instrument.gyro_pulse_output && instrument.accel_pulse_output;
+  if (o.quantization && !pulses) {
+    o.quantization = false;
+    std::fprintf(stderr, "isu simulate-calibration: the spec gives no pulse weight or resolution for its %s: the readings are not "
+                         "quantized (as --quantization off)\n",
+                 !instrument.gyro_pulse_output ? "gyros" : "accelerometers");
+  }
   const CalibrationReadings r = simulate_readings(plan_json, plan_path, instrument, truth, o);
   nlohmann::json j = readings_to_json(r);
   j["seed"] = o.seed;
@@ -60,7 +69,7 @@ int simulate_calibration_command(int argc, char** argv) {
   write_output(args.value("out"), j.dump(1) + "\n", "--out");
   if (!args.flag("quiet") && args.value("out") != "-")
     std::printf("isu simulate-calibration: %zu positions of \"%s\", noise %s, quantization %s, seed %llu -> %s\n",
-                r.positions.size(), r.plan.name.c_str(), noise.c_str(), q.c_str(), (unsigned long long)o.seed,
+                r.positions.size(), r.plan.name.c_str(), noise.c_str(), o.quantization ? "on" : "off", (unsigned long long)o.seed,
                 args.value("out").c_str());
   return 0;
 }
@@ -75,8 +84,10 @@ int calibrate_command(int argc, char** argv) {
   o.hold_unobservable = args.flag("hold-unobservable");
   o.robust = args.flag("robust");
   o.quantization = r.quantized;
+  std::optional<InstrumentSpec> prior;
+  if (args.has("prior")) prior = load_instrument_spec(args.value("prior"), "--prior");
   const CalibrationResult res = calibrate(r, o);
-  nlohmann::json j = calibration_to_json(r, res);
+  nlohmann::json j = calibration_to_json(r, res, prior ? &*prior : nullptr);
   std::optional<ReducedEstimates> reduced;
   if (args.flag("reduced")) {
     reduced = reduced_equation_estimates(r);
@@ -100,7 +111,9 @@ int calibrate_command(int argc, char** argv) {
     std::printf("%-32s %14s %12s %-10s%s\n", "parameter", "estimate", "one-sigma", "unit", r.truth ? "       truth   error/sigma" : "");
     for (int i = 0; i < kCoefficientCount; ++i) {
       std::printf("%-32s %14.6g %12.3g %-10s", coefficient_name(i).c_str(), res.estimate[i], res.one_sigma[i], coefficient_info(i).display_unit);
-      if (res.held[std::size_t(i)]) std::printf(" held (%s)", res.held_reason[std::size_t(i)].c_str());
+      if (res.held[std::size_t(i)])
+        std::printf(" held (%s); the spec keeps its prior one-sigma %.3g", res.held_reason[std::size_t(i)].c_str(),
+                    prior_one_sigma(r, i, prior ? &*prior : nullptr));
       else if (r.truth) std::printf(" %12.6g %8.2f", (*r.truth)[i], res.one_sigma[i] > 0 ? (res.estimate[i] - (*r.truth)[i]) / res.one_sigma[i] : 0.0);
       std::printf("\n");
     }

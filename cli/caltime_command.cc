@@ -11,6 +11,7 @@
 #include "cli/args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/text_table.h"
 #include "models/data_time.h"
 #include "models/enum_names.h"
 #include "models/input_error.h"
@@ -82,30 +83,44 @@ int caltime_command(int argc, char** argv) {
   const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
   if (table) {
     std::printf("isu caltime: coefficient errors against data time (Charts 2-1..2-4); quantization worst case, noise one-sigma\n");
-    std::printf("%-13s %-10s %-6s %-6s %6s  %12s %12s   %12s %12s\n", "sensor", "axis", "bubble", "kernel", "dt_min",
-                "quant beta1|3", "quant beta2|4", "noise beta1|3", "noise beta2|4");
+    // Each cell carries its unit: a gyro's bias-type error (beta1) in deg/h and an accelerometer's
+    // (beta4) in ug; the relative errors (beta2, beta3) in ppm.
+    std::vector<std::vector<std::string>> cells = {
+        {"sensor", "axis", "bubble", "kernel", "data time", "quant. bias (beta1|4)", "quant. relative (beta2|3)", "noise bias (beta1|4)",
+         "noise relative (beta2|3)"}};
+    const auto bias = [](bool gyro, const CoefficientErrors& e) {
+      return gyro ? format_cell("%.4g deg/h", e.beta1_deg_h) : format_cell("%.4g ug", e.beta4_g * 1e6);
+    };
+    const auto relative = [](bool gyro, const CoefficientErrors& e) { return format_cell("%.4g ppm", (gyro ? e.beta2 : e.beta3) * 1e6); };
+    std::vector<std::string> target_lines;
     for (const Row& row : rows) {
       const Sensor s = row.s;
       const SensorAxis a = row.a;
+      const bool g = s == Sensor::kGyro;
       if (row.target) {
         const TargetResult& t = *row.target;
+        const std::string unit = t.term == "beta1" ? " deg/h" : t.term == "beta4" ? " g" : "";
+        char line[512];
         if (t.dt_s)
-          std::printf("  target %s = %g: shortest dt %.2f min (quantization %.2f min, noise %.2f min) for %s %s\n",
-                      t.term.c_str(), t.target, *t.dt_s / 60, *t.dt_quantization_s / 60, *t.dt_noise_s / 60,
-                      sensor_name(s), axis_name(a));
+          std::snprintf(line, sizeof line, "  target %s = %g%s: shortest data time %.2f min (quantization %.2f min, noise %.2f min) for %s %s",
+                        t.term.c_str(), t.target, unit.c_str(), *t.dt_s / 60, *t.dt_quantization_s / 60, *t.dt_noise_s / 60,
+                        sensor_name(s), axis_name(a));
         else if (t.dt_quantization_s)
-          std::printf("  target %s = %g: not reached by the noise within 1e7 s for %s %s\n", t.term.c_str(), t.target,
-                      sensor_name(s), axis_name(a));
+          std::snprintf(line, sizeof line, "  target %s = %g%s: not reached by the noise within 1e7 s for %s %s", t.term.c_str(), t.target,
+                        unit.c_str(), sensor_name(s), axis_name(a));
+        else
+          line[0] = '\0';
+        if (line[0]) target_lines.push_back(line);
       }
       for (std::size_t i = 0; i < dt_s.size(); ++i) {
         const auto& q = row.curve.quantization[i];
         const auto& n = row.curve.noise[i];
-        const bool g = s == Sensor::kGyro;
-        std::printf("%-13s %-10s %-6s %-6s %6.1f  %12.4g %12.4g   %12.4g %12.4g\n", sensor_name(s), axis_name(a),
-                    bubble_name(row.b), kernel_name(row.k), dt_s[i] / 60, g ? q.beta1_deg_h : q.beta3, g ? q.beta2 : q.beta4_g,
-                    g ? n.beta1_deg_h : n.beta3, g ? n.beta2 : n.beta4_g);
+        cells.push_back({sensor_name(s), axis_name(a), bubble_name(row.b), kernel_name(row.k), format_cell("%.4g min", dt_s[i] / 60),
+                         bias(g, q), relative(g, q), bias(g, n), relative(g, n)});
       }
     }
+    print_columns(std::cout, cells, 4);
+    for (const auto& l : target_lines) std::cout << l << "\n";
   }
   nlohmann::json plan_json;
   if (plan) {
@@ -120,7 +135,7 @@ int caltime_command(int argc, char** argv) {
       positions.push_back(pj);
       if (table) {
         if (r.dt_s)
-          std::printf("  %-40s %d x %8.2f min  (quantization %.2f, noise %.2f)\n", p.name.c_str(), p.count, *r.dt_s / 60,
+          std::printf("  %-40s %d x %8.2f min  (quantization %.2f min, noise %.2f min)\n", p.name.c_str(), p.count, *r.dt_s / 60,
                       *r.dt_quantization_s / 60, *r.dt_noise_s / 60);
         else
           std::printf("  %-40s %d x  not reachable: the noise stays above %g within 1e7 s\n", p.name.c_str(), p.count, p.target);

@@ -88,6 +88,7 @@ std::vector<CommandSpec> make_specs() {
                 {"out", "FILE|-", "write the calibration (isu.calibration/1); default: none"},
                 {"spec-out", "FILE|-", "write the calibrated instrument spec (isu.instrument/1) for isu budget --spec"},
                 {"hold-unobservable", "", "hold the coefficients the plan cannot observe at their nominal values"},
+                {"prior", "FILE", "the spec whose one-sigmas a held coefficient keeps in --spec-out; default: the readings' spec"},
                 {"robust", "", "Huber loss (scale 3) on the whitened residuals"},
                 {"reduced", "", "add the source's reduced-equation estimates (Section 2.1.1) for comparison"},
                 kQuiet}});

@@ -10,6 +10,8 @@
 #include "cli/args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/text_table.h"
+#include "models/units.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "simulate/simulate_json.h"
@@ -34,20 +36,25 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {i, n};
 }
 
+// Every quantity with its unit: the window (K intervals of dt), the quanta (accelerometer velocity in
+// ft/s, as the source gives them, and gyro angle in arcsec), the word length in bits and the rms
+// alignment error with its 95 % interval in arcsec.
 void print_table(const nlohmann::json& j) {
-  std::printf("%-12s %-13s %-8s %4s %9s %11s %10s %5s %-11s %6s %10s %21s\n", "method", "estimator", "orient.", "K", "dt (s)",
-              "q accel", "q gyro", "bits", "noise", "trials", "rms (\")", "95% interval (\")");
+  std::vector<std::vector<std::string>> rows = {{"method", "estimator", "orientation", "K", "dt", "accel. quantum", "gyro quantum",
+                                                 "word length", "noise", "trials", "rms error", "95% interval"}};
   for (const auto& r : j["results"]) {
-    const std::string bits = r["word_bits"].is_null() ? "-" : std::to_string(r["word_bits"].get<int>());
+    const std::string bits = r["word_bits"].is_null() ? "-" : std::to_string(r["word_bits"].get<int>()) + " bits";
     std::string est = r["estimator"].get<std::string>();
     if (r["steps"].get<int>() > 1) est += " #" + std::to_string(r["step"].get<int>() + 1);
-    std::printf("%-12s %-13s %-8s %4d %9.4g %11.3g %10.3g %5s %-11s %6d %10.3f   [%8.3f, %8.3f]\n",
-                r["method"].get<std::string>().c_str(), est.c_str(), r["orientation"].get<std::string>().c_str(),
-                r["K"].get<int>(), r["dt_s"].get<double>(), r["quantization"]["accelerometer_ft_s"].get<double>(),
-                r["quantization"]["gyro_rad"].get<double>(), bits.c_str(), r["noise"].get<std::string>().c_str(),
-                r["trials"].get<int>(), r["rms_arcsec"].get<double>(), r["rms_ci95_arcsec"][0].get<double>(),
-                r["rms_ci95_arcsec"][1].get<double>());
+    const double qa = r["quantization"]["accelerometer_ft_s"].get<double>(), qg = r["quantization"]["gyro_rad"].get<double>();
+    rows.push_back({r["method"].get<std::string>(), est, r["orientation"].get<std::string>(), std::to_string(r["K"].get<int>()),
+                    format_cell("%.4g s", r["dt_s"].get<double>()), qa > 0.0 ? format_cell("%.3g ft/s", qa) : "none",
+                    qg > 0.0 ? format_cell("%.3g arcsec", qg / unit::kArcsec) : "none", bits, r["noise"].get<std::string>(),
+                    std::to_string(r["trials"].get<int>()), format_cell("%.3f arcsec", r["rms_arcsec"].get<double>()),
+                    format_cell("[%.3f, ", r["rms_ci95_arcsec"][0].get<double>()) +
+                        format_cell("%.3f] arcsec", r["rms_ci95_arcsec"][1].get<double>())});
   }
+  print_columns(std::cout, rows, 3);
 }
 
 int merge_command(int argc, char** argv) {
