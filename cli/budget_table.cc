@@ -54,7 +54,9 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
                                     angle(r.one_sigma.cone.north, u), angle(r.one_sigma.total, u),
                                     angle(r.worst_case.cone.up, u), angle(r.worst_case.cone.east, u),
                                     angle(r.worst_case.cone.north, u), angle(r.worst_case.total, u)};
-    if (req.dt_s) row.push_back(r.quantization ? angle(r.quantization->total, u) : "-");
+    // "none": the instruments have no pulse output, so there is no quantization to bound.
+    if (req.dt_s) row.push_back(!r.quantization ? "-" : (!req.spec.gyro_pulse_output && !req.spec.accel_pulse_output) ? "none"
+                                                                                                  : angle(r.quantization->total, u));
     rows.push_back(row);
   }
   print_columns(os, rows, 2);
