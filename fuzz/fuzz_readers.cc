@@ -10,12 +10,14 @@
 #include <nlohmann/json.hpp>
 
 #include "caltime/caltime.h"
+#include "caltime/noise_integral.h"
 #include "calibration/calibration_data.h"
 #include "verify/published.h"
 #include "calibration/calibration_plan.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/instrument_spec.h"
+#include "models/noise_yaml.h"
 #include "models/orientation.h"
 #include "simulate/simulate_json.h"
 #include "simulate/sim_config.h"
@@ -41,7 +43,8 @@ fs::path write_scratch(const std::string& name, const std::string& bytes) {
 
 const std::vector<std::string>& fuzz_reader_names() {
   static const std::vector<std::string> names = {"spec",         "orientation", "plan",      "readings", "spectra",
-                                                 "caltime_plan", "sim_config",  "published", "set",      "merge"};
+                                                 "caltime_plan", "sim_config",  "published", "set",      "merge",
+                                                 "noise_yaml"};
   return names;
 }
 
@@ -62,6 +65,12 @@ int fuzz_reader(const std::string& reader, const std::uint8_t* data, std::size_t
       load_readings(write_scratch("readings.json", bytes).string());
       return 0;
     }
+    if (reader == "noise_yaml") {
+      // The YAML reader, then the noise integrals its terms feed (what budget --dt does with them).
+      const InstrumentSpec spec = noise_only_spec_from_yaml(write_scratch("imu.yaml", bytes).string(), "fuzz");
+      for (int k = 0; k < 6; ++k) (void)average_variance(spec.instrument_noise(k), 600.0);
+      return 0;
+    }
     if (reader == "caltime_plan") {
       load_caltime_plan(write_scratch("plan.json", bytes).string());
       return 0;
@@ -78,7 +87,11 @@ int fuzz_reader(const std::string& reader, const std::uint8_t* data, std::size_t
     }
     // The JSON readers proper, parsed as read_json_file parses every file.
     const nlohmann::json j = parse_json_text(bytes, "fuzz.json");
-    if (reader == "spec") parse_instrument_spec(j, "fuzz.json");
+    if (reader == "spec") {
+      // The spec, and the noise integrals of its datasheet terms.
+      const InstrumentSpec spec = parse_instrument_spec(j, "fuzz.json");
+      for (int k = 0; k < 6; ++k) (void)average_variance(spec.instrument_noise(k), 600.0);
+    }
     else if (reader == "plan") parse_calibration_plan(j, "fuzz.json");
     else if (reader == "spectra") parse_spectra(j, "fuzz.json");
     else if (reader == "sim_config") {

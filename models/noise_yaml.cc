@@ -43,7 +43,22 @@ bool is_yaml_path(const std::string& path) {
   return ends(".yaml") || ends(".yml");
 }
 
+namespace {
+InstrumentSpec read_noise_yaml(const std::string& path, const InstrumentSpec& base, const std::string& field);
+}  // namespace
+
 InstrumentSpec spec_from_noise_yaml(const std::string& path, const InstrumentSpec& base, const std::string& field) {
+  try {
+    return read_noise_yaml(path, base, field);
+  } catch (const YAML::Exception& e) {
+    // A key that is not a plain scalar (a list or a map as a key) and the like.
+    throw InputError(excerpt(path), "unreadable YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg +
+                                        "; allowed: a map of scalar keys to numbers, as Kalibr and allan_variance_ros write");
+  }
+}
+
+namespace {
+InstrumentSpec read_noise_yaml(const std::string& path, const InstrumentSpec& base, const std::string& field) {
   std::string text = read_yaml_input_file(path, field);
   // OpenCV's FileStorage header ("%YAML:1.0", as OpenVINS writes its kalibr_imu_chain.yaml) is not a
   // YAML 1.2 directive: read it as the comment it is meant to be.
@@ -99,6 +114,7 @@ InstrumentSpec spec_from_noise_yaml(const std::string& path, const InstrumentSpe
   if (std::string why; !spec.IsValid(&why, excerpt(path))) throw InputError("", why);
   return spec;
 }
+}  // namespace
 
 InstrumentSpec noise_only_spec_from_yaml(const std::string& path, const std::string& field) {
   const nlohmann::json empty = {{"schema", "isu.instrument/1"},

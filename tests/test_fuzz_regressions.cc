@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 std::vector<fs::path> inputs_of(const std::string& reader) {
   static const std::map<std::string, std::string> cases = {
       {"spec", "instruments"}, {"orientation", "orientations"}, {"plan", "plans"}, {"spectra", "spectra"},
-      {"caltime_plan", "caltime"}, {"sim_config", "simulate"}, {"published", "published"}};
+      {"caltime_plan", "caltime"}, {"sim_config", "simulate"}, {"published", "published"},
+      {"noise_yaml", "noise"}};
   std::vector<fs::path> dirs = {fs::path(ISU_SOURCE_DIR) / "fuzz/regressions" / reader, fs::path(ISU_SOURCE_DIR) / "fuzz/seeds" / reader};
   if (cases.count(reader)) dirs.push_back(fs::path(ISU_SOURCE_DIR) / "cases" / cases.at(reader));
   std::vector<fs::path> files;

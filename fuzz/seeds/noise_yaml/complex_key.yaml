@@ -1,0 +1,3 @@
+? [a, b]
+: 1
+gyroscope_noise_density: 1e-4
