@@ -360,6 +360,14 @@ TargetAnswer time_to_target(const BudgetRequest& req, const BudgetResult& base, 
   return a;
 }
 
+std::vector<TargetAnswer> time_to_target(const BudgetRequest& req, const std::vector<BudgetResult>& results, const BudgetTarget& t,
+                                         NoiseVarianceCache& cache) {
+  std::vector<TargetAnswer> out;
+  out.reserve(results.size());
+  for (const auto& r : results) out.push_back(time_to_target(req, r, t.measure, t.target_rad, cache));
+  return out;
+}
+
 BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
   if (std::string why; !req.IsValid(&why)) throw InputError("", why);
   if (const std::string bad = rotation_defect(orientation.T_earth_from_body); !bad.empty())

@@ -129,6 +129,9 @@ class NoiseVarianceCache {
 };
 TargetAnswer time_to_target(const BudgetRequest& request, const BudgetResult& result, ErrorMeasure measure, double target_rad,
                             NoiseVarianceCache& cache);
+// One target's answer for every result, in their order.
+std::vector<TargetAnswer> time_to_target(const BudgetRequest& request, const std::vector<BudgetResult>& results,
+                                         const BudgetTarget& target, NoiseVarianceCache& cache);
 
 BudgetResult run_budget_case(const BudgetRequest& request, const Orientation& orientation, Method method);
 std::vector<BudgetResult> run_budget(const BudgetRequest& request);

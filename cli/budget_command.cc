@@ -17,8 +17,7 @@ int budget_command(int argc, char** argv) {
   const BudgetRequest req = budget_request_from_args(args);
   const auto results = run_budget(req);
   NoiseVarianceCache cache(req);
-  for (auto& t : targets)
-    for (const auto& r : results) t.answers.push_back(time_to_target(req, r, t.target.measure, t.target.target_rad, cache));
+  for (auto& t : targets) t.answers = time_to_target(req, results, t.target, cache);
   const bool to_stdout = args.has("out") && args.value("out") == "-";
   // Checked before anything is printed, so that neither the table nor the file shows a NaN as a result.
   nlohmann::json j = budget_to_json(req, results);

@@ -167,7 +167,8 @@ py::object to_python(const nlohmann::json& j) {
 
 py::object py_budget(const py::object& spec, const py::object& orientation, double latitude, const py::object& method,
                   std::optional<double> dt_min, const std::vector<std::string>& set, std::optional<std::string> earth_rate,
-                  std::optional<std::string> gravity, std::optional<std::string> aids) {
+                  std::optional<std::string> gravity, std::optional<std::string> aids, std::optional<std::string> spectra,
+                  std::optional<std::string> bubble, const std::vector<std::string>& target) {
   BudgetRequest req;
   req.spec = spec_of(spec, set);
   req.earth = earth_from_text(latitude, earth_rate, gravity);
@@ -175,7 +176,14 @@ py::object py_budget(const py::object& spec, const py::object& orientation, doub
   req.methods = parse_methods(words(method, "method"), "method");
   req.orientations = orientations_of(orientation, req.earth.latitude_rad);
   if (dt_min) req.dt_s = data_time_s_from_minutes(*dt_min, "dt_min", format_number(*dt_min));
-  nlohmann::json j = budget_to_json(req, run_budget(req));
+  if (spectra) req.spectra = load_spectra(*spectra, "spectra");
+  if (bubble) req.bubble = parse_bubble(*bubble, "bubble");
+  std::vector<BudgetTarget> targets;
+  for (const auto& t : target) targets.push_back(parse_budget_target(t, "target"));
+  const auto results = run_budget(req);
+  nlohmann::json j = budget_to_json(req, results);
+  NoiseVarianceCache cache(req);
+  for (const auto& t : targets) j["targets"].push_back(target_answers_to_json(t, results, time_to_target(req, results, t, cache)));
   require_finite(j);
   return to_python(j);
 }
@@ -289,7 +297,7 @@ PYBIND11_MODULE(isu, m) {
         "The alignment error budget (isu.budget/1 as a dict): one result per orientation and method.",
         "spec"_a = py::none(), "orientation"_a = "all", "latitude"_a = 45.0, "method"_a = "level,gyrocompass",
         "dt_min"_a = py::none(), "set"_a = std::vector<std::string>{}, "earth_rate"_a = py::none(), "gravity"_a = py::none(),
-        "aids"_a = py::none());
+        "aids"_a = py::none(), "spectra"_a = py::none(), "bubble"_a = py::none(), "target"_a = std::vector<std::string>{});
   m.def("caltime", &isu::py_caltime, "Calibration-coefficient errors against data time (isu.caltime/1 as a dict).",
         "spec"_a = py::none(), "spectra"_a = py::none(), "sensor"_a = "both", "axis"_a = "both", "bubble"_a = "none",
         "kernel"_a = "exact", "dt_min"_a = std::vector<double>{2, 5, 10, 15, 20, 30, 40, 50}, "latitude"_a = 45.0,

@@ -51,6 +51,21 @@ class Budget(unittest.TestCase):
                 if block in c:
                     self.assertEqual(p[block]["total_rotation_arcsec"], c[block]["total_rotation_arcsec"])
 
+    @unittest.skipUnless(BINARY, "ISU_BINARY not set")
+    def test_a_modern_instrument_with_targets_agrees_with_the_command_line(self):
+        spec = os.path.join(SOURCE, "cases", "instruments", "tactical-mems.json")
+        b = isu.budget(spec=spec, orientation="case1", method="all", dt_min=10, bubble="model1", target=["azimuth=1mrad"])
+        j = cli_json("budget", "--spec", spec, "--orientation", "case1", "--method", "all", "--dt", "10", "--bubble", "model1",
+                     "--target", "azimuth=1mrad")
+        for p, c in zip(b["results"], j["results"]):
+            self.assertEqual(p.keys(), c.keys())
+            if "combined" in c:
+                self.assertEqual(p["combined"]["total_rotation_arcsec"], c["combined"]["total_rotation_arcsec"])
+        self.assertEqual([r["met"] for r in b["targets"][0]["results"]], [r["met"] for r in j["targets"][0]["results"]])
+        gyrocompass = [r for r in b["targets"][0]["results"] if r["method"] == "gyrocompass"][0]
+        self.assertFalse(gyrocompass["met"])
+        self.assertIn("calibration-error part alone", gyrocompass["reason"])
+
     def test_a_matrix_orientation(self):
         T = np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], dtype=float)  # a right-handed rotation
         r = isu.budget(orientation=T, method="level")["results"][0]
