@@ -51,16 +51,17 @@ if(ISU_BUILD_TESTS)
 endif()
 
 add_subdirectory(models)
+add_subdirectory(imu_log)
 add_subdirectory(caltime)
 add_subdirectory(budget)
 add_subdirectory(calibration)
 add_subdirectory(simulate)
 add_subdirectory(verify)
 
-# isu::isu: every engine part (models, budget, caltime, calibration, simulate, verify).
+# isu::isu: every engine part (models, imu_log, budget, caltime, calibration, simulate, verify).
 add_library(isu_all INTERFACE)
 add_library(isu::isu ALIAS isu_all)
-target_link_libraries(isu_all INTERFACE isu::models isu::budget isu::caltime isu::calibration isu::simulate isu::verify)
+target_link_libraries(isu_all INTERFACE isu::models isu::imu_log isu::budget isu::caltime isu::calibration isu::simulate isu::verify)
 
 # The data every build tree carries (build/share/isu/cases, refreshed by every build), as an
 # installed isu does (PREFIX/share/isu/cases): the programs find it beside themselves.

@@ -3,7 +3,7 @@
 # project writes find_package(isu 0.2 REQUIRED) and links isu::isu or a part (isu::budget, ...).
 include(CMakePackageConfigHelpers)
 
-set(isu_parts models budget caltime calibration simulate verify)
+set(isu_parts models imu_log budget caltime calibration simulate verify)
 foreach(part ${isu_parts})
   set_target_properties(isu_${part} PROPERTIES EXPORT_NAME ${part})
   install(DIRECTORY ${part}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isu/${part} FILES_MATCHING PATTERN "*.h")
@@ -11,7 +11,7 @@ endforeach()
 set_target_properties(isu_all PROPERTIES EXPORT_NAME isu)
 set_target_properties(isu_warnings PROPERTIES EXPORT_NAME warnings)
 
-install(TARGETS isu_models isu_budget isu_caltime isu_calibration isu_simulate isu_verify isu_all isu_warnings
+install(TARGETS isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_simulate isu_verify isu_all isu_warnings
         EXPORT isuTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,0 +1,9 @@
+# isu::imu_log: raw IMU logs of today's laboratories (docs/lab-data.md): reading them, finding their
+# static intervals, and the Allan deviation of their channels. No Ceres here.
+add_library(isu_imu_log
+  log_format.cc
+  imu_log.cc
+  static_intervals.cc
+)
+add_library(isu::imu_log ALIAS isu_imu_log)
+target_link_libraries(isu_imu_log PUBLIC isu::models PRIVATE isu_warnings)

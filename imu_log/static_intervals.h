@@ -1,0 +1,63 @@
+#pragma once
+// Static-interval detection in a raw IMU log (Tedaldi, Pretto and Menegatti, "A robust and easy to
+// implement method for IMU calibration without external equipments", ICRA 2014, Section IV-A): the
+// moving variance of each accelerometer channel over a window t_w, its norm
+//   s(t) = || (var_x, var_y, var_z) ||,
+// against a threshold k s_init, s_init the same norm over the log's initial static interval T_init.
+// A sample is still when the whole window centred on it is: runs of still samples of at least
+// min_interval_s are the static intervals. Runs too short, and runs in which the gyros' own moving
+// variance exceeds k times theirs at rest (a smooth turn the accelerometers hardly see), are
+// reported as rejected with the reason.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "imu_log/imu_log.h"
+
+namespace isu {
+
+struct StaticOptions {
+  double window_s = 2.0;          // t_w
+  double initial_static_s = 30.0; // T_init: the log begins at rest this long
+  double min_interval_s = 2.0;    // shorter still runs are rejected
+  // k; empty: chosen by the calibration (the multiple whose intervals fit gravity best, Tedaldi IV-A).
+  std::optional<double> threshold_multiple;
+
+  // Windows and durations above 0 and finite, the window within T_init, k above 0.
+  bool IsValid(std::string* why) const;
+};
+
+struct StaticInterval {
+  std::size_t begin = 0, end = 0;  // samples [begin, end)
+  double t_begin_s = 0.0, t_end_s = 0.0;
+  Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero(), gyro_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_variance = Eigen::Vector3d::Zero(), gyro_variance = Eigen::Vector3d::Zero();  // per sample
+  std::size_t samples() const { return end - begin; }
+};
+
+struct RejectedRun {
+  std::size_t begin = 0, end = 0;
+  double t_begin_s = 0.0, t_end_s = 0.0;
+  std::string reason;  // "too short (0.8 s < 2 s)", "not still enough (gyro variance 4.2 x the threshold)"
+};
+
+struct StaticDetection {
+  double multiple = 0.0;        // k used
+  double initial_norm = 0.0;    // s_init
+  double threshold = 0.0;       // k s_init
+  std::size_t window_samples = 0;
+  std::vector<StaticInterval> intervals;
+  std::vector<RejectedRun> rejected;
+};
+
+// Throws InputError when T_init does not fit in the log or is not still (its own variance is the
+// reference, so a log that starts moving cannot be calibrated this way).
+StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& options, double multiple);
+
+// The moving variance norm s(t) of a 3-channel signal over a centred window of w samples (odd),
+// O(N) with running sums; the first and last w/2 samples take the nearest full window.
+std::vector<double> moving_variance_norm(const Eigen::Matrix<double, Eigen::Dynamic, 3>& x, std::size_t w);
+
+}  // namespace isu
