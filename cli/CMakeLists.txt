@@ -11,6 +11,8 @@ add_library(isu_cli STATIC
   verify_command.cc
   caltime_command.cc
   calibration_commands.cc
+  log_options.cc
+  log_calibration_command.cc
   simulate_command.cc
   report_command.cc
   import_noise_command.cc

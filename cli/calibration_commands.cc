@@ -12,6 +12,7 @@
 #include "cli/args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/log_options.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 
@@ -76,8 +77,12 @@ int simulate_calibration_command(int argc, char** argv) {
 
 int calibrate_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("calibrate"));
-  if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file");
   check_command_outputs(args, command_spec("calibrate"));
+  if (has_log(args)) {
+    if (args.has("readings")) throw InputError("--readings", "given with a log; allowed: readings or a log, not both");
+    return log_calibration(args);
+  }
+  if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file, or a log (--log, or --log-gyro and --log-accel)");
   const std::string path = args.value("readings");
   const CalibrationReadings r = load_readings(path, "--readings");
   SolveOptions o;

@@ -83,8 +83,19 @@ std::vector<CommandSpec> make_specs() {
 
   v.push_back({"calibrate", "",
                "Calibration constants and their covariance from multi-position readings (Ceres), and the instrument spec "
-               "for isu budget.",
-               {{"readings", "FILE", "readings (isu.readings/1); required"},
+               "for isu budget; or from a raw IMU log without a rate table (docs/lab-data.md).",
+               {{"readings", "FILE", "readings (isu.readings/1); or give a log"},
+                {"log", "FILE", "a raw IMU log: time and six channels (gyro x y z, accelerometer x y z) a line"},
+                {"log-gyro", "FILE", "the gyros' log (time and three channels), with --log-accel"},
+                {"log-accel", "FILE", "the accelerometers' log (time and three channels), with --log-gyro"},
+                {"log-format", "TEXT|FILE", "the log's columns and units, e.g. time=s,gyro=rate:counts,accelerometer=acceleration:counts, "
+                                           "or an isu.log-format/1 file; default: time=s,gyro=rate:rad/s,accelerometer=acceleration:m/s^2"},
+                {"gravity", "VALUE", "the local gravity magnitude with its unit, for a log; default: 9.80665 m/s^2"},
+                {"initial-static", "SECONDS", "the log begins at rest this long (the detector's reference); default: 30"},
+                {"static-window", "SECONDS", "the moving-variance window of the static detector; default: 2"},
+                {"static-threshold", "K", "still when the moving variance is below K times the initial rest's; default: the K, from 2 to 10, "
+                                         "whose intervals fit gravity best"},
+                {"min-interval", "SECONDS", "the shortest static interval kept; default: 2"},
                 {"out", "FILE|-", "write the calibration (isu.calibration/1); default: none"},
                 {"spec-out", "FILE|-", "write the calibrated instrument spec (isu.instrument/1) for isu budget --spec"},
                 {"hold-unobservable", "", "hold the coefficients the plan cannot observe at their nominal values"},

@@ -75,14 +75,15 @@ StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& 
                                                     "; allowed: a log that begins at rest for T_init (at least one window, " +
                                                     seconds(o.window_s) + ") and moves after");
   const std::vector<double> sa = moving_variance_norm(log.accel, d.window_samples);
-  const std::vector<double> sg = moving_variance_norm(log.gyro, d.window_samples);
   // s_init: the variance norm of the initial rest taken as a whole (Tedaldi's reference).
-  Eigen::Vector3d m, va, vg;
+  Eigen::Vector3d m, va, gyro_rest, vg;
   moments(log.accel, 0, init_end, m, va);
-  moments(log.gyro, 0, init_end, m, vg);
+  moments(log.gyro, 0, init_end, gyro_rest, vg);
   d.initial_norm = va.norm();
   d.threshold = k * d.initial_norm;
-  const double gyro_threshold = k * vg.norm();
+  // A turn about the vertical at a steady rate leaves the accelerometers still: a run whose mean
+  // gyro output departs from the rest's by more than 3 times the rest's per-sample scatter is turning.
+  const double gyro_limit = 3.0 * std::sqrt(vg.sum());
   if (!(d.initial_norm > 0.0))
     throw InputError("initial static interval", "the accelerometers do not vary at all there (a constant signal); allowed: a recorded log");
   // The initial rest must itself be still by its own measure: its windows below the threshold.
@@ -101,13 +102,15 @@ StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& 
     while (j < n && sa[j] < d.threshold) ++j;
     RejectedRun run{i, j, log.t_s[i], log.t_s[j - 1], ""};
     const double dur = log.t_s[j - 1] - log.t_s[i];
-    double gyro_peak = 0.0;
-    for (std::size_t q = i; q < j; ++q) gyro_peak = std::max(gyro_peak, sg[q]);
+    Eigen::Vector3d gyro_mean, gyro_var;
+    moments(log.gyro, i, j, gyro_mean, gyro_var);
+    const double turning = (gyro_mean - gyro_rest).norm();
     if (double(j - i) < min_samples) {
       run.reason = "too short (" + seconds(dur) + " < " + seconds(o.min_interval_s) + ")";
       d.rejected.push_back(run);
-    } else if (gyro_peak > gyro_threshold && gyro_threshold > 0.0) {
-      run.reason = "not still enough (gyro moving variance " + format_number(gyro_peak / gyro_threshold, 3) + " x its threshold)";
+    } else if (turning > gyro_limit && gyro_limit > 0.0) {
+      run.reason = "not still enough (its mean gyro output departs from the rest's by " + format_number(turning / gyro_limit * 3.0, 3) +
+                   " times the rest's per-sample scatter: a steady turn)";
       d.rejected.push_back(run);
     } else {
       StaticInterval s;
@@ -121,6 +124,10 @@ StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& 
     }
     i = j;
   }
+  if (d.intervals.empty() || d.intervals.front().begin > d.window_samples)
+    throw InputError("initial static interval", "the log's initial rest was not found still at threshold " + format_number(k) +
+                                                    " x its own moving variance; allowed: a log that begins at rest (a larger threshold or "
+                                                    "a shorter T_init)");
   return d;
 }
 

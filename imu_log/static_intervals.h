@@ -5,9 +5,11 @@
 //   s(t) = || (var_x, var_y, var_z) ||,
 // against a threshold k s_init, s_init the same norm over the log's initial static interval T_init.
 // A sample is still when the whole window centred on it is: runs of still samples of at least
-// min_interval_s are the static intervals. Runs too short, and runs in which the gyros' own moving
-// variance exceeds k times theirs at rest (a smooth turn the accelerometers hardly see), are
-// reported as rejected with the reason.
+// min_interval_s are the static intervals. Runs too short, and runs whose mean gyro output departs
+// from the initial rest's by more than 3 times the rest's per-sample scatter (a steady turn about
+// the vertical, which the accelerometers do not see), are reported as rejected with the reason. The
+// first interval is the initial rest (the gyro bias comes from it): a log whose rest is not found
+// still is refused.
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,7 +42,7 @@ struct StaticInterval {
 struct RejectedRun {
   std::size_t begin = 0, end = 0;
   double t_begin_s = 0.0, t_end_s = 0.0;
-  std::string reason;  // "too short (0.8 s < 2 s)", "not still enough (gyro variance 4.2 x the threshold)"
+  std::string reason;  // "too short (0.8 s < 2 s)", "not still enough (...: a steady turn)"
 };
 
 struct StaticDetection {

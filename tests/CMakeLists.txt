@@ -1,11 +1,16 @@
 find_package(GTest 1.10 REQUIRED)
+
+# The real Xsens MTi log (tests/data/xsens-mti, with its licence), unpacked into the build tree.
+file(ARCHIVE_EXTRACT INPUT ${PROJECT_SOURCE_DIR}/tests/data/xsens-mti/xsens-mti.tar.xz DESTINATION ${PROJECT_BINARY_DIR}/test-data/xsens-mti)
+set(ISU_XSENS_DIR ${PROJECT_BINARY_DIR}/test-data/xsens-mti)
 include(GoogleTest)
 
 # One helper for every test program: a GoogleTest executable registered with CTest.
 function(isu_add_test name)
   add_executable(${name} ${name}.cc ${ARGN})
   target_link_libraries(${name} PRIVATE isu::isu GTest::gtest_main isu_warnings)
-  target_compile_definitions(${name} PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISU_BINARY="$<TARGET_FILE:isu>")
+  target_compile_definitions(${name} PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISU_BINARY="$<TARGET_FILE:isu>"
+                                             ISU_XSENS_DIR="${ISU_XSENS_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -19,6 +24,8 @@ isu_add_test(test_propagation)
 isu_add_test(test_caltime)
 isu_add_test(test_modern_instrument)
 isu_add_test(test_modern_cli)
+isu_add_test(test_lab_data)
+add_dependencies(test_lab_data isu)
 add_dependencies(test_modern_cli isu)
 isu_add_test(test_calibration)
 isu_add_test(test_cli)

@@ -71,8 +71,9 @@ TEST(Architecture, NoIncludeRunsTheWrongWay) {
 }
 
 TEST(Architecture, CeresOnlyWhereItDifferentiatesOrSolves) {
-  const std::set<std::string> allowed = {"budget/sensitivity.cc", "caltime/noise_integral.cc", "calibration/calibration_solve.cc"};
-  for (const char* part : {"models", "budget", "caltime", "calibration", "simulate", "verify", "reports", "cli"})
+  const std::set<std::string> allowed = {"budget/sensitivity.cc", "caltime/noise_integral.cc", "calibration/calibration_solve.cc",
+                                         "calibration/tableless_calibration.cc"};
+  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "simulate", "verify", "reports", "cli"})
     for (const auto& entry : fs::directory_iterator(fs::path(ISU_SOURCE_DIR) / part)) {
       std::ifstream in(entry.path());
       std::stringstream s;
@@ -84,7 +85,7 @@ TEST(Architecture, CeresOnlyWhereItDifferentiatesOrSolves) {
 }
 
 TEST(Architecture, EveryPartSaysWhatItIsFor) {
-  for (const char* part : {"models", "budget", "caltime", "calibration", "simulate", "verify", "reports", "cli"})
+  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "simulate", "verify", "reports", "cli"})
     EXPECT_TRUE(fs::exists(fs::path(ISU_SOURCE_DIR) / part / "README.md")) << part << "/README.md";
 }
 

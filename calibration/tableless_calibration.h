@@ -1,0 +1,78 @@
+#pragma once
+// Calibration without a rate table (Tedaldi, Pretto and Menegatti, ICRA 2014): a unit turned by hand
+// between static positions whose orientations are unknown (docs/lab-data.md, "Without a rate table").
+//
+// Accelerometers: a = T_a K_a (raw - b_a), K_a = diag(s_x, s_y, s_z),
+//   T_a = [1 -a_yz a_zy; 0 1 -a_zx; 0 0 1] (the body frame: B1 along the accelerometer x axis, B2 in
+//   the plane of x and y), fitted so that every static interval measures the local gravity magnitude:
+//   minimise sum_k (|a_k| - g)^2 over the 9 parameters.
+// Gyros: w = T_g K_g (raw - b_g), T_g = [1 -g_yz g_zy; g_xz 1 -g_zx; -g_xy g_yx 1], b_g the mean of the
+//   initial rest (which holds the earth rate too, at most 7.3e-5 rad/s: the orientation is unknown). The
+//   9 parameters of T_g K_g make the rotation integrated over each motion between static intervals
+//   k and k+1 (quaternion Runge-Kutta of order 4 on the sample-to-sample linear interpolation of w)
+//   carry the gravity direction the calibrated accelerometers measure at k into the one at k+1:
+//   minimise sum_k |u_{k+1} - R_k^T u_k|^2.
+// Both by Ceres, with the covariance of every estimate: (J^T J)^-1 times the residual variance
+// s^2 = SSR / (n - p) (the fit's own scatter, since the intervals' noise is not white).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "imu_log/imu_log.h"
+#include "imu_log/static_intervals.h"
+
+namespace isu {
+
+struct TablelessOptions {
+  StaticOptions detection;
+  double gravity_m_s2 = 9.80665;  // the local gravity magnitude
+  int max_iterations = 200;
+  // The automatic threshold (detection.threshold_multiple empty) tries these multiples of s_init.
+  std::vector<double> candidate_multiples = {2, 3, 4, 5, 6, 7, 8, 9, 10};
+  // Gravity from 1 to 100 m/s^2, the detection options, at least 1 iteration.
+  bool IsValid(std::string* why) const;
+};
+
+// One sensor triad's calibration: physical = matrix (raw - bias), in the named frame.
+struct TriadCalibration {
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
+  std::string bias_unit, matrix_unit, frame;
+  std::vector<std::string> names;  // the parameters (a_yz, ..., s_x, ..., b_x, ...)
+  std::vector<std::string> units;
+  Eigen::VectorXd estimate, one_sigma;
+  Eigen::MatrixXd covariance;
+  double residual_rms = 0.0;  // m/s^2 (accelerometers) or rad (direction, gyros)
+  double residual_scale = 1.0;  // s, the residual one-sigma the covariance is scaled by
+  int iterations = 0;
+};
+
+struct IntervalResidual {
+  std::size_t interval = 0;
+  double gravity_before_m_s2 = 0.0, gravity_after_m_s2 = 0.0;  // |a| - g with the initial guess and calibrated
+  double direction_rad = 0.0;                                  // gyros: |u_k - R^T u_{k-1}| (0 for the first)
+  double noise_m_s2 = 0.0;  // the one-sigma of |a| from this interval's sample scatter, over sqrt(samples)
+};
+
+struct TablelessResult {
+  StaticDetection detection;
+  TriadCalibration accel, gyro;
+  std::vector<IntervalResidual> residuals;
+  double gravity_rms_before = 0.0, gravity_rms_after = 0.0;  // m/s^2
+  double sample_noise_m_s2 = 0.0;  // the rms per-sample scatter of |a| in the static intervals (m/s^2)
+  std::vector<std::string> warnings;
+};
+
+// Throws InputError for invalid options or a log too short, UnobservableError-like GeometryError
+// when fewer than 9 static intervals (the accelerometer model's parameters) are found.
+TablelessResult calibrate_without_table(const ImuLog& log, const TablelessOptions& options);
+
+// The same from intervals already found (a subset, or in another order: motions run between
+// consecutive intervals in the order given, integrated backwards in time where the next interval
+// comes earlier). The gyro bias is the initial rest's (the interval that starts the log), which must
+// be among them.
+TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection detection, const TablelessOptions& options);
+
+}  // namespace isu

@@ -1,0 +1,15 @@
+#pragma once
+// The table-less calibration as isu.calibration/1 (docs/lab-data.md): the parameters with their
+// one-sigmas and covariance, the intervals found and rejected, the residual per interval, the
+// gravity-magnitude error before and after, and the "triads" block that any other tool's
+// calibration can be compared with.
+#include <nlohmann/json.hpp>
+
+#include "calibration/tableless_calibration.h"
+
+namespace isu {
+
+nlohmann::json tableless_to_json(const ImuLog& log, const TablelessOptions& options, const TablelessResult& result);
+nlohmann::json triad_to_json(const TriadCalibration& t);
+
+}  // namespace isu

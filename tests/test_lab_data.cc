@@ -1,0 +1,179 @@
+// Issue 15, real laboratory data: the raw log readers, the static detector, and the calibration
+// without a rate table on the real Xsens MTi log (tests/data/xsens-mti, with its licence), checked
+// against properties: the intervals found, the gravity-magnitude residual against the raw one and
+// the measured noise, leave-some-out estimates within their one-sigmas, and the interval order.
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "calibration/tableless_calibration.h"
+#include "cli_run.h"
+#include "imu_log/imu_log.h"
+#include "imu_log/static_intervals.h"
+#include "models/input_error.h"
+
+namespace isu {
+namespace {
+
+const std::string kGyro = std::string(ISU_XSENS_DIR) + "/xsens_gyro.txt", kAccel = std::string(ISU_XSENS_DIR) + "/xsens_acc.txt";
+const char* kXsensFormat = "time=s,gyro=rate:counts,accelerometer=acceleration:counts";
+
+const ImuLog& xsens() {
+  static const ImuLog log = read_imu_log_pair(kGyro, kAccel, parse_log_format(kXsensFormat, "--log-format"));
+  return log;
+}
+
+TablelessOptions xsens_options() {
+  TablelessOptions o;
+  o.gravity_m_s2 = 9.81744;  // given by the log's recorders
+  return o;
+}
+
+const TablelessResult& xsens_result() {
+  static const TablelessResult r = calibrate_without_table(xsens(), xsens_options());
+  return r;
+}
+
+TEST(LabLog, TheXsensLogReadsAsTwoFilesOfCountsAt100Hz) {
+  const ImuLog& log = xsens();
+  EXPECT_EQ(log.size(), 51175u);
+  EXPECT_NEAR(log.sample_time_s(), 0.01, 1e-4);
+  EXPECT_TRUE(log.gyro_counts);
+  EXPECT_EQ(log.accel_unit, "counts");
+  // About 3.3e4 counts at zero (the README): the first sample, at rest, lies near it on every axis.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(log.gyro(0, k), 3.25e4, 1.5e3);
+    EXPECT_NEAR(log.accel(0, k), 3.3e4, 5e3);
+  }
+}
+
+TEST(LabLog, MalformedRowsAreRefusedWithTheirLineNumber) {
+  const auto refused = [](const std::string& text, std::initializer_list<const char*> words) {
+    const std::string path = ::testing::TempDir() + "/bad_log.txt";
+    std::ofstream(path) << text;
+    try {
+      read_imu_log(path, LogFormat{});
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      for (const char* w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what() << " lacks " << w;
+    }
+  };
+  refused("0 1 2 3 4 5 6\n0.01 1 2 3 4 5 6\n0.02 1 2 x 4 5 6\n", {"line 3", "\"x\"", "not a decimal number"});
+  refused("0 1 2 3 4 5 6\n0.01 1 2 3 4 5\n", {"line 2", "6 fields", "allowed: 7"});
+  refused("0 1 2 3 4 5 6\n0.01 1 2 3 4 5 6\n0.005 1 2 3 4 5 6\n", {"line 3", "does not increase"});
+  refused("# a comment\n0 1 2 3 4 5 6\n0.01 1 2 3 inf 5 6\n", {"line 3", "\"inf\""});
+  refused("t gx gy gz ax ay\n0 1 2 3 4 5 6\n", {"line 1", "header names 6 columns"});
+}
+
+TEST(LabLog, AHeaderCommasAndIncrementsAreRead) {
+  const std::string path = ::testing::TempDir() + "/increments.csv";
+  std::ofstream(path) << "time,ax,ay,az,gx,gy,gz\n0,0.1,0,9.8,0.001,0,0\n0.5,0.1,0,9.8,0.002,0,0\n1.0,0.2,0,9.8,0.003,0,0\n";
+  const ImuLog log = read_imu_log(path, parse_log_format("time=s,gyro=increment:rad,accelerometer=increment:m/s", "f"));
+  ASSERT_EQ(log.size(), 3u);
+  // Columns by the header's names; increments over 0.5 s become rates.
+  EXPECT_NEAR(log.gyro(1, 0), 0.002 / 0.5, 1e-15);
+  EXPECT_NEAR(log.accel(2, 0), 0.2 / 0.5, 1e-15);
+  EXPECT_NEAR(log.accel(2, 2), 9.8 / 0.5, 1e-12);
+}
+
+TEST(LabLog, TheMovingVarianceMatchesADirectComputation) {
+  Eigen::Matrix<double, Eigen::Dynamic, 3> x(200, 3);
+  for (int i = 0; i < 200; ++i) x.row(i) << std::sin(0.1 * i), std::cos(0.37 * i) * 3.0, 1e4 + 0.01 * i;
+  const std::size_t w = 21;
+  const auto fast = moving_variance_norm(x, w);
+  for (std::size_t i = 10; i < 190; ++i) {
+    Eigen::Vector3d m = x.middleRows(Eigen::Index(i - 10), 21).colwise().mean().transpose(), v = Eigen::Vector3d::Zero();
+    for (std::size_t j = i - 10; j <= i + 10; ++j) v += (x.row(Eigen::Index(j)).transpose() - m).cwiseAbs2();
+    EXPECT_NEAR(fast[i], (v / 20.0).norm(), 1e-9 * (v / 20.0).norm()) << i;
+  }
+}
+
+TEST(Tableless, TheXsensIntervalsAreTheInitialRestAndAboutFortyPositions) {
+  const auto& d = xsens_result().detection;
+  // The README: an initial static interval of about 50 s, then some forty hand-placed positions.
+  ASSERT_GE(d.intervals.size(), 30u);
+  EXPECT_LE(d.intervals.size(), 45u);
+  EXPECT_EQ(d.intervals.front().begin, 0u);
+  EXPECT_GT(d.intervals.front().t_end_s - d.intervals.front().t_begin_s, 40.0);
+  for (std::size_t k = 1; k < d.intervals.size(); ++k) {
+    EXPECT_GE(d.intervals[k].begin, d.intervals[k - 1].end) << "intervals overlap";
+    EXPECT_GE(d.intervals[k].t_end_s - d.intervals[k].t_begin_s, 2.0 - 0.011) << k;
+  }
+  for (const auto& r : d.rejected) EXPECT_FALSE(r.reason.empty());
+}
+
+TEST(Tableless, TheGravityResidualFallsFarBelowTheRawOneToTheLevelOfTheNoise) {
+  const auto& r = xsens_result();
+  EXPECT_LT(r.gravity_rms_after, r.gravity_rms_before / 20.0);
+  // The per-sample noise of |a| in the intervals is far above the residual of the averages ...
+  EXPECT_LT(r.gravity_rms_after, r.sample_noise_m_s2);
+  // ... and the residual is of the order of the averages' own noise (white noise over sqrt(samples)):
+  // within a factor 5 either way (the MEMS noise is not white, and 9 parameters absorb some).
+  double noise = 0.0;
+  for (const auto& e : r.residuals) noise += e.noise_m_s2 * e.noise_m_s2;
+  noise = std::sqrt(noise / double(r.residuals.size()));
+  EXPECT_LT(r.gravity_rms_after, 5.0 * noise);
+  EXPECT_GT(r.gravity_rms_after, 0.2 * noise);
+  // Every calibrated scale is near the README's rough counts-to-units factors.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(r.accel.estimate[3 + k], 2.4e-3, 0.2e-3);
+    EXPECT_NEAR(r.gyro.estimate[6 + k], 2.1e-4, 0.2e-4);
+  }
+}
+
+TEST(Tableless, LeavingIntervalsOutGivesEstimatesWithinTheirOneSigmas) {
+  const auto& full = xsens_result();
+  for (std::size_t offset : {1u, 2u}) {
+    StaticDetection d = full.detection;
+    std::vector<StaticInterval> kept;
+    for (std::size_t k = 0; k < d.intervals.size(); ++k)
+      if (k == 0 || k % 5 != offset) kept.push_back(d.intervals[k]);  // drop every fifth, keep the rest
+    d.intervals = kept;
+    const TablelessResult sub = calibrate_from_intervals(xsens(), d, xsens_options());
+    for (const auto* pair : {&full.accel, &full.gyro}) {
+      const TriadCalibration& a = *pair;
+      const TriadCalibration& b = pair == &full.accel ? sub.accel : sub.gyro;
+      for (Eigen::Index i = 0; i < a.estimate.size(); ++i) {
+        // The subset's estimate differs from the full one by less than 3 of the subset's one-sigmas.
+        EXPECT_LT(std::abs(b.estimate[i] - a.estimate[i]), 3.0 * b.one_sigma[i]) << a.names[std::size_t(i)] << " offset " << offset;
+      }
+    }
+  }
+}
+
+TEST(Tableless, ReversingTheIntervalOrderChangesNothingBeyondRoundOff) {
+  const auto& full = xsens_result();
+  StaticDetection d = full.detection;
+  std::reverse(d.intervals.begin(), d.intervals.end());  // motions integrated backwards in time
+  const TablelessResult rev = calibrate_from_intervals(xsens(), d, xsens_options());
+  for (const auto* pair : {&full.accel, &full.gyro}) {
+    const TriadCalibration& a = *pair;
+    const TriadCalibration& b = pair == &full.accel ? rev.accel : rev.gyro;
+    for (Eigen::Index i = 0; i < a.estimate.size(); ++i)
+      EXPECT_LT(std::abs(b.estimate[i] - a.estimate[i]), 1e-3 * a.one_sigma[i] + 1e-12 * std::abs(a.estimate[i])) << a.names[std::size_t(i)];
+  }
+}
+
+TEST(Tableless, TheCommandLineCalibratesTheXsensLogInOneStep) {
+  const std::string out = isu_test::temp("xsens_calibration.json");
+  const auto r = isu_test::run("calibrate --log-gyro " + kGyro + " --log-accel " + kAccel + " --log-format " + kXsensFormat +
+                               " --gravity 9.81744m/s^2 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("static intervals:"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(isu_test::read(out));
+  EXPECT_EQ(j["schema"], "isu.calibration/1");
+  for (const char* triad : {"accelerometer", "gyro"}) {
+    const auto& t = j["triads"][triad];
+    EXPECT_EQ(t["bias"].size(), 3u);
+    EXPECT_EQ(t["matrix"].size(), 3u);
+    EXPECT_FALSE(t["frame"].get<std::string>().empty());
+  }
+  EXPECT_EQ(j["triads"]["accelerometer"]["matrix_unit"], "m/s^2 per counts");
+  EXPECT_EQ(j["parameters"].size(), 21u);
+  EXPECT_GT(j["detection"]["intervals"].size(), 29u);
+}
+
+}  // namespace
+}  // namespace isu
