@@ -50,6 +50,11 @@ if(ISU_BUILD_TESTS)
   enable_testing()  # before the parts: python/ registers tests of its own
 endif()
 
+# The real Xsens MTi log (tests/data/xsens-mti, with its licence), unpacked into the build tree for
+# the tests, the benchmarks and docs/lab-data.md's example.
+file(ARCHIVE_EXTRACT INPUT ${PROJECT_SOURCE_DIR}/tests/data/xsens-mti/xsens-mti.tar.xz DESTINATION ${PROJECT_BINARY_DIR}/test-data/xsens-mti)
+set(ISU_XSENS_DIR ${PROJECT_BINARY_DIR}/test-data/xsens-mti)
+
 add_subdirectory(models)
 add_subdirectory(imu_log)
 add_subdirectory(caltime)

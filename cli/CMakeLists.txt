@@ -13,6 +13,7 @@ add_library(isu_cli STATIC
   calibration_commands.cc
   log_options.cc
   log_calibration_command.cc
+  allan_command.cc
   simulate_command.cc
   report_command.cc
   import_noise_command.cc

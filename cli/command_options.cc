@@ -26,6 +26,21 @@ std::vector<OptionSpec> budget_options() {
 
 const OptionSpec kQuiet{"quiet", "", "print nothing but errors"};
 
+// The options that read a raw IMU log, shared by isu calibrate and isu allan (cli/log_options.h).
+std::vector<OptionSpec> log_options() {
+  return {{"log", "FILE", "a raw IMU log: time and six channels (gyro x y z, accelerometer x y z) a line"},
+          {"log-gyro", "FILE", "the gyros' log (time and three channels), with --log-accel"},
+          {"log-accel", "FILE", "the accelerometers' log (time and three channels), with --log-gyro"},
+          {"log-format", "TEXT|FILE", "the log's columns and units, e.g. time=s,gyro=rate:counts,accelerometer=acceleration:counts, "
+                                     "or an isu.log-format/1 file; default: time=s,gyro=rate:rad/s,accelerometer=acceleration:m/s^2"}};
+}
+
+// Options followed by more options.
+std::vector<OptionSpec> join(std::vector<OptionSpec> a, const std::vector<OptionSpec>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 std::vector<CommandSpec> make_specs() {
   std::vector<CommandSpec> v;
 
@@ -70,6 +85,20 @@ std::vector<CommandSpec> make_specs() {
                 {"out", "FILE|-", "the spec to write, or - for standard output; required"},
                 kQuiet}});
 
+  v.push_back({"allan", "",
+               "The overlapping Allan deviation of each channel of a static raw IMU log, with its confidence interval, and the "
+               "fit of the IEEE Std 952 terms (quantization, random walk, bias instability, rate random walk, rate ramp), "
+               "written as an instrument spec and a spectra file for isu budget and isu caltime (docs/lab-data.md).",
+               join(log_options(), {
+                {"channels", "LIST", "gx, gy, gz, ax, ay, az (comma-separated); default: all six"},
+                {"calibration", "FILE", "an isu.calibration/1 with triads (isu calibrate --log --out): counts become units"},
+                {"start", "SECONDS", "use the log from this time (it must be still from here); default: its first sample"},
+                {"end", "SECONDS", "use the log up to this time; default: its last sample"},
+                {"out", "FILE|-", "write the deviations and the fits (isu.allan/1)"},
+                {"spec-out", "FILE|-", "write the fitted noise as an instrument spec (isu.instrument/1)"},
+                {"spectra-out", "FILE|-", "write the fitted noise as a spectra file (isu.spectra/1)"},
+                kQuiet})});
+
   v.push_back({"simulate-calibration", "",
                "Readings (isu.readings/1) of a multi-position calibration plan, from a truth instrument.",
                {{"plan", "FILE", "calibration plan (isu.plan/1); required"},
@@ -84,12 +113,7 @@ std::vector<CommandSpec> make_specs() {
   v.push_back({"calibrate", "",
                "Calibration constants and their covariance from multi-position readings (Ceres), and the instrument spec "
                "for isu budget; or from a raw IMU log without a rate table (docs/lab-data.md).",
-               {{"readings", "FILE", "readings (isu.readings/1); or give a log"},
-                {"log", "FILE", "a raw IMU log: time and six channels (gyro x y z, accelerometer x y z) a line"},
-                {"log-gyro", "FILE", "the gyros' log (time and three channels), with --log-accel"},
-                {"log-accel", "FILE", "the accelerometers' log (time and three channels), with --log-gyro"},
-                {"log-format", "TEXT|FILE", "the log's columns and units, e.g. time=s,gyro=rate:counts,accelerometer=acceleration:counts, "
-                                           "or an isu.log-format/1 file; default: time=s,gyro=rate:rad/s,accelerometer=acceleration:m/s^2"},
+               join(join({{"readings", "FILE", "readings (isu.readings/1); or give a log"}}, log_options()), {
                 {"gravity", "VALUE", "the local gravity magnitude with its unit, for a log; default: 9.80665 m/s^2"},
                 {"initial-static", "SECONDS", "the log begins at rest this long (the detector's reference); default: 30"},
                 {"static-window", "SECONDS", "the moving-variance window of the static detector; default: 2"},
@@ -102,7 +126,7 @@ std::vector<CommandSpec> make_specs() {
                 {"prior", "FILE", "the spec whose one-sigmas a held coefficient keeps in --spec-out; default: the readings' spec"},
                 {"robust", "", "Huber loss (scale 3) on the whitened residuals"},
                 {"reduced", "", "add the source's reduced-equation estimates (Section 2.1.1) for comparison"},
-                kQuiet}});
+                kQuiet})});
 
   v.push_back({"simulate", "[OPTIONS] | --merge FILE... --out FILE",
                "Monte Carlo alignment simulation and the estimators of Section 5 (default preset table5-1). "

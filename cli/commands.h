@@ -11,5 +11,6 @@ int calibrate_command(int argc, char** argv);
 int simulate_command(int argc, char** argv);
 int report_command(int argc, char** argv);
 int import_noise_command(int argc, char** argv);
+int allan_command(int argc, char** argv);
 
 }  // namespace isu

@@ -61,6 +61,7 @@ int run_command(const std::string& command, int argc, char** argv) {
   if (command == "simulate") return isu::simulate_command(argc, argv);
   if (command == "report") return isu::report_command(argc, argv);
   if (command == "import-noise") return isu::import_noise_command(argc, argv);
+  if (command == "allan") return isu::allan_command(argc, argv);
   std::cerr << "isu: unknown command \"" << command << "\"; allowed: " << command_names() << ", help\n";
   return 2;
 }

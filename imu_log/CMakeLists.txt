@@ -4,6 +4,9 @@ add_library(isu_imu_log
   log_format.cc
   imu_log.cc
   static_intervals.cc
+  allan.cc
+  allan_analysis.cc
 )
 add_library(isu::imu_log ALIAS isu_imu_log)
-target_link_libraries(isu_imu_log PUBLIC isu::models PRIVATE isu_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(isu_imu_log PUBLIC isu::models PRIVATE Threads::Threads Boost::headers isu_warnings)

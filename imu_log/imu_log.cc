@@ -1,15 +1,20 @@
 #include "imu_log/imu_log.h"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <string_view>
+#include <exception>
+#include <thread>
 
 #include "models/input_error.h"
 #include "models/units.h"
@@ -19,41 +24,70 @@ namespace {
 
 constexpr std::size_t kMiB = std::size_t(1) << 20;
 
-// The whole file, refused beyond the log limit or when it cannot be read.
-std::string read_whole(const std::string& path, const std::string& field) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(field, "cannot open file \"" + excerpt(path) + "\": " + std::strerror(errno));
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(field, "\"" + excerpt(path) + "\" is a folder; allowed: a log file");
-  const std::size_t limit = max_log_bytes();
-  std::string text;
-  if (S_ISREG(st.st_mode)) {
-    if (std::size_t(st.st_size) > limit)
-      throw InputError(field, "file \"" + excerpt(path) + "\" is " + format_number(double(st.st_size) / kMiB, 4) + " MiB; allowed: at most " +
-                                  std::to_string(limit / kMiB) + " MiB (set ISU_MAX_LOG_MB for a larger log)");
-    text.reserve(std::size_t(st.st_size));
-  }
-  char chunk[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, chunk, sizeof chunk);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw InputError(field, "cannot read file \"" + excerpt(path) + "\": " + std::strerror(errno));
+// The whole file, refused beyond the log limit or when it cannot be read: a regular file mapped
+// (no copy), anything else (a FIFO, a pipe) read.
+class FileText {
+ public:
+  FileText(const std::string& path, const std::string& field) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw InputError(field, "cannot open file \"" + excerpt(path) + "\": " + std::strerror(errno));
+    struct Closer {
+      int fd;
+      ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(field, "\"" + excerpt(path) + "\" is a folder; allowed: a log file");
+    const std::size_t limit = max_log_bytes();
+    const auto too_large = [&] {
+      return InputError(field, "file \"" + excerpt(path) + "\" is larger than " + std::to_string(limit / kMiB) +
+                                   " MiB; allowed: at most that (set ISU_MAX_LOG_MB for a larger log)");
+    };
+    if (S_ISREG(st.st_mode)) {
+      if (std::size_t(st.st_size) > limit) throw too_large();
+      size_ = std::size_t(st.st_size);
+      if (size_ == 0) return;
+      void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (m == MAP_FAILED) throw InputError(field, "cannot read file \"" + excerpt(path) + "\": " + std::strerror(errno));
+      ::madvise(m, size_, MADV_SEQUENTIAL | MADV_WILLNEED);
+      map_ = m;
+      data_ = static_cast<const char*>(m);
+      return;
     }
-    if (n == 0) break;
-    if (text.size() + std::size_t(n) > limit)
-      throw InputError(field, "file \"" + excerpt(path) + "\" is larger than " + std::to_string(limit / kMiB) +
-                                  " MiB; allowed: at most that (set ISU_MAX_LOG_MB for a larger log)");
-    text.append(chunk, std::size_t(n));
+    char chunk[1 << 16];
+    for (;;) {
+      const ssize_t n = ::read(fd, chunk, sizeof chunk);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        throw InputError(field, "cannot read file \"" + excerpt(path) + "\": " + std::strerror(errno));
+      }
+      if (n == 0) break;
+      if (owned_.size() + std::size_t(n) > limit) throw too_large();
+      owned_.append(chunk, std::size_t(n));
+    }
+    data_ = owned_.data();
+    size_ = owned_.size();
   }
-  return text;
-}
+  ~FileText() {
+    if (map_) ::munmap(map_, size_);
+  }
+  FileText(const FileText&) = delete;
+  FileText& operator=(const FileText&) = delete;
+  std::string_view view() const { return {data_ ? data_ : "", size_}; }
 
-bool is_separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == ';' || c == '\r'; }
+ private:
+  std::string owned_;
+  void* map_ = nullptr;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+// Field separators: blanks, commas, semicolons (a table: this is the innermost loop of reading).
+constexpr std::array<bool, 256> kSeparator = [] {
+  std::array<bool, 256> t{};
+  for (const unsigned char c : {' ', '\t', ',', ';', '\r'}) t[c] = true;
+  return t;
+}();
+inline bool is_separator(char c) { return kSeparator[static_cast<unsigned char>(c)]; }
 
 // A strict decimal: digits, sign, point, exponent; not inf, nan or hexadecimal.
 bool parse_field(const char* b, const char* e, double& v) {
@@ -74,53 +108,92 @@ struct Table {
   std::vector<std::string> header;
 };
 
-Table parse_table(const std::string& text, const std::string& path, std::size_t expected) {
-  Table t;
+// Lines [begin, end) of a text, the first numbered first_line; only the text's first chunk may hold
+// the header.
+void parse_chunk(const char* begin, const char* end, std::size_t first_line, bool may_have_header, const std::string& path,
+                 std::size_t expected, Table& t) {
   t.columns = expected;
-  t.values.reserve(text.size() / 8);
-  const char* p = text.data();
-  const char* end = p + text.size();
-  std::size_t line = 0;
-  std::vector<std::pair<const char*, const char*>> fields;
+  // One allocation: a value per field of every line.
+  const std::size_t lines = std::size_t(std::count(begin, end, '\n')) + 1;
+  t.values.reserve(lines * expected);
+  t.line_of_row.reserve(lines);
+  const char* p = begin;
+  std::size_t line = first_line - 1;
   while (p < end) {
     ++line;
     const char* eol = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)));
     if (!eol) eol = end;
-    fields.clear();
-    for (const char* q = p; q < eol;) {
-      while (q < eol && is_separator(*q)) ++q;
-      if (q >= eol) break;
-      const char* s = q;
-      while (q < eol && !is_separator(*q)) ++q;
-      fields.emplace_back(s, q);
-    }
-    const char* next = eol + 1;
-    if (fields.empty() || *fields[0].first == '#') {
-      p = next;
-      continue;
-    }
+    const char* q = p;
+    p = eol + 1;
+    while (q < eol && is_separator(*q)) ++q;
+    if (q == eol || *q == '#') continue;  // blank or comment
+    const auto where = [&] { return excerpt(path) + ": line " + std::to_string(line); };
     double v = 0.0;
-    const bool numeric = parse_field(fields[0].first, fields[0].second, v);
-    if (!numeric && t.line_of_row.empty() && t.header.empty()) {  // a header naming the columns
-      for (const auto& [s, e] : fields) t.header.emplace_back(s, e);
-      if (t.header.size() != expected)
-        throw InputError(excerpt(path) + ": line " + std::to_string(line),
-                         "the header names " + std::to_string(t.header.size()) + " columns; allowed: " + std::to_string(expected) +
-                             " (time and the channels)");
-      p = next;
-      continue;
+    if (may_have_header && t.line_of_row.empty() && t.header.empty()) {
+      const char* f = q;
+      while (f < eol && !is_separator(*f)) ++f;
+      if (!parse_field(q, f, v)) {  // a header naming the columns
+        for (const char* h = q; h < eol;) {
+          const char* hs = h;
+          while (h < eol && !is_separator(*h)) ++h;
+          t.header.emplace_back(hs, h);
+          while (h < eol && is_separator(*h)) ++h;
+        }
+        if (t.header.size() != expected)
+          throw InputError(where(), "the header names " + std::to_string(t.header.size()) + " columns; allowed: " + std::to_string(expected) +
+                                        " (time and the channels)");
+        continue;
+      }
     }
-    if (fields.size() != expected)
-      throw InputError(excerpt(path) + ": line " + std::to_string(line),
-                       std::to_string(fields.size()) + " fields; allowed: " + std::to_string(expected) + " (time and the channels)");
-    for (const auto& [s, e] : fields) {
-      if (!parse_field(s, e, v))
-        throw InputError(excerpt(path) + ": line " + std::to_string(line),
-                         "\"" + excerpt(std::string(s, e)) + "\" is not a decimal number; allowed: numbers such as 0.01, -3.2e4");
-      t.values.push_back(v);
+    // The fields parsed where they lie, straight into the table.
+    std::size_t count = 0;
+    while (q < eol) {
+      const char* fs = q;
+      while (q < eol && !is_separator(*q)) ++q;
+      if (!parse_field(fs, q, v))
+        throw InputError(where(), "\"" + excerpt(std::string(fs, q)) + "\" is not a decimal number; allowed: numbers such as 0.01, -3.2e4");
+      if (++count <= expected) t.values.push_back(v);
+      while (q < eol && is_separator(*q)) ++q;
     }
+    if (count != expected)
+      throw InputError(where(), std::to_string(count) + " fields; allowed: " + std::to_string(expected) + " (time and the channels)");
     t.line_of_row.push_back(line);
-    p = next;
+  }
+}
+
+// The text in chunks at line ends, parsed on as many threads as the machine has (up to 8, a chunk of
+// at least 4 MiB each), joined in order; an error is the first chunk's that has one.
+Table parse_table(std::string_view text, const std::string& path, std::size_t expected) {
+  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>({hw, 8, text.size() / (std::size_t(4) << 20)}));
+  std::vector<const char*> cut = {text.data()};
+  for (std::size_t c = 1; c < chunks; ++c) {
+    const char* at = text.data() + c * text.size() / chunks;
+    const char* nl = static_cast<const char*>(std::memchr(at, '\n', std::size_t(text.data() + text.size() - at)));
+    cut.push_back(nl ? std::max(cut.back(), nl + 1) : text.data() + text.size());
+  }
+  cut.push_back(text.data() + text.size());
+  std::vector<std::size_t> first_line(chunks, 1);
+  for (std::size_t c = 1; c < chunks; ++c) first_line[c] = first_line[c - 1] + std::size_t(std::count(cut[c - 1], cut[c], '\n'));
+  std::vector<Table> parts(chunks);
+  std::vector<std::exception_ptr> errors(chunks);
+  const auto work = [&](std::size_t c) {
+    try {
+      parse_chunk(cut[c], cut[c + 1], first_line[c], c == 0, path, expected, parts[c]);
+    } catch (...) {
+      errors[c] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t c = 1; c < chunks; ++c) threads.emplace_back(work, c);
+  work(0);
+  for (auto& th : threads) th.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  Table t = std::move(parts[0]);
+  for (std::size_t c = 1; c < chunks; ++c) {
+    t.values.insert(t.values.end(), parts[c].values.begin(), parts[c].values.end());
+    t.line_of_row.insert(t.line_of_row.end(), parts[c].line_of_row.begin(), parts[c].line_of_row.end());
   }
   if (t.line_of_row.size() < 2)
     throw InputError(excerpt(path), std::to_string(t.line_of_row.size()) + " samples; allowed: a log of at least 2 samples");
@@ -219,7 +292,8 @@ double ImuLog::sample_time_s() const {
 
 ImuLog read_imu_log(const std::string& path, const LogFormat& f) {
   if (std::string why; !f.IsValid(&why)) throw InputError("--log-format", why);
-  const Table t = parse_table(read_whole(path, "--log"), path, 7);
+  const FileText text(path, "--log");
+  const Table t = parse_table(text.view(), path, 7);
   ImuLog log;
   log.source = path;
   fill(t, column_map(f, t, {"t", "gx", "gy", "gz", "ax", "ay", "az"}, path), path, f, true, true, log, true);
@@ -232,8 +306,9 @@ ImuLog read_imu_log(const std::string& path, const LogFormat& f) {
 
 ImuLog read_imu_log_pair(const std::string& gyro_path, const std::string& accel_path, const LogFormat& f) {
   if (std::string why; !f.IsValid(&why)) throw InputError("--log-format", why);
-  const Table g = parse_table(read_whole(gyro_path, "--log-gyro"), gyro_path, 4);
-  const Table a = parse_table(read_whole(accel_path, "--log-accel"), accel_path, 4);
+  const FileText gtext(gyro_path, "--log-gyro"), atext(accel_path, "--log-accel");
+  const Table g = parse_table(gtext.view(), gyro_path, 4);
+  const Table a = parse_table(atext.view(), accel_path, 4);
   ImuLog log;
   log.source = gyro_path + " and " + accel_path;
   fill(g, column_map(f, g, {"t", "x", "y", "z"}, gyro_path), gyro_path, f, true, false, log, true);

@@ -1,8 +1,5 @@
 find_package(GTest 1.10 REQUIRED)
 
-# The real Xsens MTi log (tests/data/xsens-mti, with its licence), unpacked into the build tree.
-file(ARCHIVE_EXTRACT INPUT ${PROJECT_SOURCE_DIR}/tests/data/xsens-mti/xsens-mti.tar.xz DESTINATION ${PROJECT_BINARY_DIR}/test-data/xsens-mti)
-set(ISU_XSENS_DIR ${PROJECT_BINARY_DIR}/test-data/xsens-mti)
 include(GoogleTest)
 
 # One helper for every test program: a GoogleTest executable registered with CTest.
@@ -25,6 +22,7 @@ isu_add_test(test_caltime)
 isu_add_test(test_modern_instrument)
 isu_add_test(test_modern_cli)
 isu_add_test(test_lab_data)
+isu_add_test(test_allan)
 add_dependencies(test_lab_data isu)
 add_dependencies(test_modern_cli isu)
 isu_add_test(test_calibration)

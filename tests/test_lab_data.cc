@@ -175,5 +175,36 @@ TEST(Tableless, TheCommandLineCalibratesTheXsensLogInOneStep) {
   EXPECT_GT(j["detection"]["intervals"].size(), 29u);
 }
 
+TEST(Tableless, TheAllanDeviationOfTheXsensRestBecomesANoiseSpecForTheBudget) {
+  const std::string cal = isu_test::temp("xsens_cal_for_allan.json"), allan = isu_test::temp("xsens_allan.json"),
+                    spec = isu_test::temp("xsens_allan_spec.json"), spectra = isu_test::temp("xsens_allan_spectra.json");
+  const std::string log = " --log-gyro " + kGyro + " --log-accel " + kAccel + " --log-format " + kXsensFormat;
+  ASSERT_EQ(isu_test::run("calibrate" + log + " --gravity 9.81744m/s^2 --quiet --out " + cal).status, 0);
+  // In counts, without the calibration, there are no units for a spec: refused, nothing written.
+  const auto counts = isu_test::run("allan" + log + " --end 50 --spec-out " + spec);
+  EXPECT_EQ(counts.status, 2) << counts.out;
+  EXPECT_NE(counts.out.find("--calibration"), std::string::npos) << counts.out;
+  EXPECT_FALSE(std::ifstream(spec).good());
+  const auto r = isu_test::run("allan" + log + " --end 50 --calibration " + cal + " --out " + allan + " --spec-out " + spec +
+                               " --spectra-out " + spectra);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("deg/sqrt(h)"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(isu_test::read(allan));
+  ASSERT_EQ(j["channels"].size(), 6u);
+  for (const auto& c : j["channels"]) {
+    EXPECT_TRUE(c["terms"]["random_walk"]["fitted"].get<bool>()) << c.dump();
+    // A MEMS gyro's white noise over 50 s at rest: between 0.1 and 10 deg/sqrt(h) (rad/sqrt(s) in the JSON).
+    if (c["channel"].get<std::string>()[0] == 'g') {
+      const double n = c["terms"]["random_walk"]["value"].get<double>() / (M_PI / 180.0) * 60.0;
+      EXPECT_GT(n, 0.1);
+      EXPECT_LT(n, 10.0);
+    }
+  }
+  const auto b = isu_test::run("budget --spec " + spec + " --dt 5 --orientation case1");
+  EXPECT_EQ(b.status, 0) << b.out;
+  const auto c = isu_test::run("caltime --spectra " + spectra + " --dt 1,10");
+  EXPECT_EQ(c.status, 0) << c.out;
+}
+
 }  // namespace
 }  // namespace isu
