@@ -10,6 +10,7 @@ add_library(isu_calibration
   reduced_equations.cc
   tableless_calibration.cc
   tableless_json.cc
+  log_readings.cc
 )
 add_library(isu::calibration ALIAS isu_calibration)
 target_link_libraries(isu_calibration PUBLIC isu::caltime isu::imu_log isu::models PRIVATE Ceres::ceres isu_warnings)

@@ -98,7 +98,7 @@ CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& p
                                                  "), got " + (arr.is_array() ? std::to_string(arr.size()) : std::string("no array")));
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const JsonObject o(arr[i], root.path("positions[" + std::to_string(i) + "]"));
-    o.allow_only({"name", "clock_counts", "gyro_pulses", "accel_N1", "accel_N2"});
+    o.allow_only({"name", "clock_counts", "gyro_pulses", "accel_N1", "accel_N2", "sigma_from_data"});
     PositionReadings p;
     const PlanPosition& planned = r.plan.positions[i];
     p.name = o.has("name") ? o.get_string("name") : planned.name;
@@ -123,6 +123,14 @@ CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& p
       p.accel_n1[std::size_t(k)] = n1[std::size_t(k)];
       p.accel_n2[std::size_t(k)] = n2[std::size_t(k)];
     }
+    if (o.has("sigma_from_data")) {
+      const JsonObject sd = o.child("sigma_from_data");
+      sd.allow_only({"gyro_pulses", "accel_difference"});
+      const auto gs = sd.get_number_array("gyro_pulses", 3, 0.0, kMaxCount, "pulses");
+      const auto as = sd.get_number_array("accel_difference", 3, 0.0, kMaxCount, "counts");
+      p.gyro_sigma_counts = std::array<double, 3>{gs[0], gs[1], gs[2]};
+      p.accel_sigma_counts = std::array<double, 3>{as[0], as[1], as[2]};
+    }
     r.positions.push_back(p);
   }
   if (root.has("truth")) r.truth = parameters_from_json(root.raw("truth"), root.path("truth"));
@@ -140,9 +148,12 @@ nlohmann::json readings_to_json(const CalibrationReadings& r) {
   j["quantization"] = r.quantized;
   j["accel_string_bias"] = format_number(r.accel_string_bias_hz) + " Hz";
   nlohmann::json positions = nlohmann::json::array();
-  for (const auto& p : r.positions)
+  for (const auto& p : r.positions) {
     positions.push_back({{"name", p.name}, {"clock_counts", p.clock_counts}, {"gyro_pulses", p.gyro_pulses},
                          {"accel_N1", p.accel_n1}, {"accel_N2", p.accel_n2}});
+    if (p.gyro_sigma_counts && p.accel_sigma_counts)
+      positions.back()["sigma_from_data"] = {{"gyro_pulses", *p.gyro_sigma_counts}, {"accel_difference", *p.accel_sigma_counts}};
+  }
   j["positions"] = positions;
   if (r.truth) j["truth"] = {{"parameters", parameters_to_json(*r.truth)}};
   return j;

@@ -22,6 +22,9 @@ struct PositionReadings {
   double clock_counts = 0.0;
   std::array<double, 3> gyro_pulses{};
   std::array<double, 3> accel_n1{}, accel_n2{};
+  // The one-sigma of each reading (counts) measured from the samples it was summed from (readings
+  // reduced from a raw log): the solve whitens with these instead of the noise model's.
+  std::optional<std::array<double, 3>> gyro_sigma_counts, accel_sigma_counts;
 };
 
 // none; the source's Appendix A spectra; or a spectra file (isu.spectra/1), embedded in the readings.

@@ -174,6 +174,13 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
     envs.push_back(position_environment(plan, plan.positions[i]));
     dts.push_back(rd.positions[i].clock_counts / plan.clock_hz);
     sig.push_back(reading_sigmas(plan, plan.positions[i], rd.instrument, spectra ? &*spectra : nullptr, opt.quantization, dts.back()));
+    // Readings reduced from a raw log carry their noise, measured from the samples.
+    const PositionReadings& pr = rd.positions[i];
+    if (pr.gyro_sigma_counts && pr.accel_sigma_counts)
+      for (int k = 0; k < 3; ++k) {
+        sig.back().gyro[std::size_t(k)] = std::sqrt((*pr.gyro_sigma_counts)[std::size_t(k)] * (*pr.gyro_sigma_counts)[std::size_t(k)] + 1e-12);
+        sig.back().accel[std::size_t(k)] = std::sqrt((*pr.accel_sigma_counts)[std::size_t(k)] * (*pr.accel_sigma_counts)[std::size_t(k)] + 1e-12);
+      }
   }
   CalibrationResult res;
   res.held.assign(kCoefficientCount, false);

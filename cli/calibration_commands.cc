@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 #include "budget/budget_json.h"
 #include "calibration/calibration_simulation.h"
+#include "calibration/log_readings.h"
 #include "calibration/calibration_solve.h"
 #include "calibration/reduced_equations.h"
 #include "cli/args.h"
@@ -21,7 +23,9 @@ namespace isu {
 int simulate_calibration_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("simulate-calibration"));
   if (!args.has("plan")) throw InputError("--plan", "missing: give the calibration plan (e.g. cases/plans/standard-24-with-rotations.json)");
-  if (!args.has("out")) throw InputError("--out", "missing: give the readings file to write (- for standard output)");
+  if (!args.has("out") && !args.has("log-out"))
+    throw InputError("--out", "missing: give the readings file to write (- for standard output), or --log-out for a raw log");
+  if (args.has("out") && args.has("log-out")) throw InputError("--log-out", "given with --out; allowed: one of them");
   check_command_outputs(args, command_spec("simulate-calibration"));
   const std::string plan_path = args.value("plan");
   const nlohmann::json plan_json = read_json_file(plan_path, "--plan");
@@ -63,6 +67,24 @@ int simulate_calibration_command(int argc, char** argv) {
                          "quantized (as --quantization off)\n",
                  !instrument.gyro_pulse_output ? "gyros" : "accelerometers");
   }
+  if (args.has("log-out")) {
+    LogSimulationOptions lo;
+    lo.seed = o.seed;
+    lo.noise = o.noise;
+    lo.noise_spectra = o.noise_spectra;
+    if (args.has("log-rate")) lo.sample_rate_hz = parse_number(args.value("log-rate"), "--log-rate");
+    if (std::string why; !lo.IsValid(&why)) throw InputError("--log-rate", why);
+    const ImuLog log = simulate_log(plan_json, plan_path, instrument, truth, lo);
+    std::ostringstream text;
+    write_imu_log(log, text);
+    write_output(args.value("log-out"), text.str(), "--log-out");
+    if (!args.flag("quiet") && args.value("log-out") != "-")
+      std::printf("isu simulate-calibration: %zu samples at %g Hz of \"%s\", noise %s, seed %llu -> %s (read it with --log-format "
+                  "time=s,gyro=increment:counts,accelerometer=increment:counts)\n",
+                  log.size(), lo.sample_rate_hz, plan_json.value("name", plan_path).c_str(), noise.c_str(), (unsigned long long)o.seed,
+                  args.value("log-out").c_str());
+    return 0;
+  }
   const CalibrationReadings r = simulate_readings(plan_json, plan_path, instrument, truth, o);
   nlohmann::json j = readings_to_json(r);
   j["seed"] = o.seed;
@@ -78,13 +100,20 @@ int simulate_calibration_command(int argc, char** argv) {
 int calibrate_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("calibrate"));
   check_command_outputs(args, command_spec("calibrate"));
+  if (has_log(args) && args.has("readings")) throw InputError("--readings", "given with a log; allowed: readings or a log, not both");
+  if (has_log(args) && !args.has("plan")) return log_calibration(args);  // no rate table
+  if (!has_log(args) && (args.has("plan") || args.has("spec")))
+    throw InputError(args.has("plan") ? "--plan" : "--spec", "given without a log; allowed: with --log (the readings carry their plan and spec)");
+  if (!has_log(args) && !args.has("readings"))
+    throw InputError("--readings", "missing: give the readings file, or a log (--log, or --log-gyro and --log-accel)");
+  std::optional<LogReadings> from_log;
   if (has_log(args)) {
-    if (args.has("readings")) throw InputError("--readings", "given with a log; allowed: readings or a log, not both");
-    return log_calibration(args);
+    // A rate table's log: its positions summed into readings, each with its noise from the samples.
+    const nlohmann::json plan_json = read_json_file(args.value("plan"), "--plan");
+    const InstrumentSpec inst = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
+    from_log = readings_from_log(log_from_args(args), plan_json, args.value("plan"), inst, static_options_from_args(args));
   }
-  if (!args.has("readings")) throw InputError("--readings", "missing: give the readings file, or a log (--log, or --log-gyro and --log-accel)");
-  const std::string path = args.value("readings");
-  const CalibrationReadings r = load_readings(path, "--readings");
+  const CalibrationReadings r = from_log ? from_log->readings : load_readings(args.value("readings"), "--readings");
   SolveOptions o;
   o.hold_unobservable = args.flag("hold-unobservable");
   o.robust = args.flag("robust");
@@ -93,6 +122,17 @@ int calibrate_command(int argc, char** argv) {
   if (args.has("prior")) prior = load_instrument_spec(args.value("prior"), "--prior");
   const CalibrationResult res = calibrate(r, o);
   nlohmann::json j = calibration_to_json(r, res, prior ? &*prior : nullptr);
+  if (from_log) {
+    nlohmann::json windows = nlohmann::json::array();
+    for (std::size_t i = 0; i < from_log->windows_s.size(); ++i)
+      windows.push_back({{"position", r.plan.positions[i].name}, {"t_begin_s", from_log->windows_s[i].first},
+                         {"t_end_s", from_log->windows_s[i].second}});
+    j["log"] = {{"method", "with a rate table: the log's static intervals and steady turns matched to the plan's positions in order, "
+                           "summed over each data time; each reading's noise from its samples"},
+                {"threshold_multiple", from_log->detection.multiple},
+                {"static_intervals_found", from_log->detection.intervals.size()},
+                {"windows", windows}};
+  }
   std::optional<ReducedEstimates> reduced;
   if (args.flag("reduced")) {
     reduced = reduced_equation_estimates(r);

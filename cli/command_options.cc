@@ -100,20 +100,26 @@ std::vector<CommandSpec> make_specs() {
                 kQuiet})});
 
   v.push_back({"simulate-calibration", "",
-               "Readings (isu.readings/1) of a multi-position calibration plan, from a truth instrument.",
+               "Readings (isu.readings/1) of a multi-position calibration plan, from a truth instrument; or, with --log-out, "
+               "a raw log of its samples as a rate table records them.",
                {{"plan", "FILE", "calibration plan (isu.plan/1); required"},
                 {"truth", "FILE", "the truth coefficients; default: isu's example truth"},
                 {"seed", "N", "random seed, a whole number from 0 to 2^53; default: 1"},
                 {"noise", "MODEL", "none, source (Appendix A) or a spectra file; default: none"},
                 {"quantization", "on|off", "readout quantization; default: on"},
                 {"spec", "FILE", "instrument spec (pulse weights, mounting); default: the source's Chart 6-10"},
-                {"out", "FILE|-", "the readings file to write, or - for standard output; required"},
+                {"out", "FILE|-", "the readings file to write, or - for standard output; required unless --log-out"},
+                {"log-out", "FILE|-", "write a raw log of samples instead (t gx gy gz ax ay az, increments in pulses: "
+                                      "--log-format time=s,gyro=increment:counts,accelerometer=increment:counts)"},
+                {"log-rate", "HZ", "the log's sample rate, 1 to 10000 Hz; default: 100"},
                 kQuiet}});
 
   v.push_back({"calibrate", "",
                "Calibration constants and their covariance from multi-position readings (Ceres), and the instrument spec "
                "for isu budget; or from a raw IMU log without a rate table (docs/lab-data.md).",
                join(join({{"readings", "FILE", "readings (isu.readings/1); or give a log"}}, log_options()), {
+                {"plan", "FILE", "with a log: the rate table's plan (isu.plan/1) its positions follow, in order; without: no rate table"},
+                {"spec", "FILE", "with a log and a plan: the instrument's pulse weights and mounting; default: the source's Chart 6-10"},
                 {"gravity", "VALUE", "the local gravity magnitude with its unit, for a log; default: 9.80665 m/s^2"},
                 {"initial-static", "SECONDS", "the log begins at rest this long (the detector's reference); default: 30"},
                 {"static-window", "SECONDS", "the moving-variance window of the static detector; default: 2"},

@@ -93,6 +93,12 @@ StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& 
                                                     " (moving variance " + format_number(worst_init / d.initial_norm, 3) +
                                                     " x the interval's own); allowed: a log that begins at rest (set a shorter T_init)");
   const double min_samples = o.min_interval_s / ts;
+  // Candidate runs of still samples, with how far their mean gyro output departs from the rest's.
+  struct Run {
+    std::size_t begin, end;
+    double turning;
+  };
+  std::vector<Run> runs;
   for (std::size_t i = 0; i < n;) {
     if (!(sa[i] < d.threshold)) {
       ++i;
@@ -100,17 +106,34 @@ StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& 
     }
     std::size_t j = i;
     while (j < n && sa[j] < d.threshold) ++j;
-    RejectedRun run{i, j, log.t_s[i], log.t_s[j - 1], ""};
-    const double dur = log.t_s[j - 1] - log.t_s[i];
     Eigen::Vector3d gyro_mean, gyro_var;
     moments(log.gyro, i, j, gyro_mean, gyro_var);
-    const double turning = (gyro_mean - gyro_rest).norm();
+    runs.push_back({i, j, (gyro_mean - gyro_rest).norm()});
+    i = j;
+  }
+  // A steady turn stands out from the positions' own drifts: its departure is above both 3 times the
+  // rest's per-sample scatter and 10 times the median departure of the runs long enough to keep.
+  std::vector<double> departures;
+  for (const auto& r : runs)
+    if (double(r.end - r.begin) >= min_samples) departures.push_back(r.turning);
+  double median = 0.0;
+  if (!departures.empty()) {
+    std::nth_element(departures.begin(), departures.begin() + std::ptrdiff_t(departures.size() / 2), departures.end());
+    median = departures[departures.size() / 2];
+  }
+  const double turning_limit = std::max(gyro_limit, 10.0 * median);
+  for (const auto& run_info : runs) {
+    const std::size_t i = run_info.begin, j = run_info.end;
+    RejectedRun run{i, j, log.t_s[i], log.t_s[j - 1], ""};
+    const double dur = log.t_s[j - 1] - log.t_s[i];
     if (double(j - i) < min_samples) {
       run.reason = "too short (" + seconds(dur) + " < " + seconds(o.min_interval_s) + ")";
       d.rejected.push_back(run);
-    } else if (turning > gyro_limit && gyro_limit > 0.0) {
-      run.reason = "not still enough (its mean gyro output departs from the rest's by " + format_number(turning / gyro_limit * 3.0, 3) +
-                   " times the rest's per-sample scatter: a steady turn)";
+    } else if (run_info.turning > turning_limit && turning_limit > 0.0) {
+      run.reason = "not still enough (its mean gyro output departs from the rest's by " +
+                   format_number(run_info.turning / std::sqrt(vg.sum()), 3) +
+                   " times the rest's per-sample scatter and " + format_number(median > 0 ? run_info.turning / median : 0.0, 3) +
+                   " times the runs' median: a steady turn)";
       d.rejected.push_back(run);
     } else {
       StaticInterval s;
@@ -122,7 +145,6 @@ StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& 
       moments(log.gyro, i, j, s.gyro_mean, s.gyro_variance);
       d.intervals.push_back(s);
     }
-    i = j;
   }
   if (d.intervals.empty() || d.intervals.front().begin > d.window_samples)
     throw InputError("initial static interval", "the log's initial rest was not found still at threshold " + format_number(k) +

@@ -6,8 +6,9 @@
 // against a threshold k s_init, s_init the same norm over the log's initial static interval T_init.
 // A sample is still when the whole window centred on it is: runs of still samples of at least
 // min_interval_s are the static intervals. Runs too short, and runs whose mean gyro output departs
-// from the initial rest's by more than 3 times the rest's per-sample scatter (a steady turn about
-// the vertical, which the accelerometers do not see), are reported as rejected with the reason. The
+// from the initial rest's by more than 3 times the rest's per-sample scatter and 10 times the median
+// departure of the runs (a steady turn about the vertical, which the accelerometers do not see,
+// stands out from the positions' own g-dependent drifts), are reported as rejected with the reason. The
 // first interval is the initial rest (the gyro bias comes from it): a log whose rest is not found
 // still is refused.
 #include <optional>

@@ -3,12 +3,16 @@
 // against properties: the intervals found, the gravity-magnitude residual against the raw one and
 // the measured noise, leave-some-out estimates within their one-sigmas, and the interval order.
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "calibration/calibration_solve.h"
+#include "calibration/log_readings.h"
 #include "calibration/tableless_calibration.h"
+#include "models/json_fields.h"
 #include "cli_run.h"
 #include "imu_log/imu_log.h"
 #include "imu_log/static_intervals.h"
@@ -179,6 +183,7 @@ TEST(Tableless, TheAllanDeviationOfTheXsensRestBecomesANoiseSpecForTheBudget) {
   const std::string cal = isu_test::temp("xsens_cal_for_allan.json"), allan = isu_test::temp("xsens_allan.json"),
                     spec = isu_test::temp("xsens_allan_spec.json"), spectra = isu_test::temp("xsens_allan_spectra.json");
   const std::string log = " --log-gyro " + kGyro + " --log-accel " + kAccel + " --log-format " + kXsensFormat;
+  std::remove(spec.c_str());  // from an earlier run of the suite
   ASSERT_EQ(isu_test::run("calibrate" + log + " --gravity 9.81744m/s^2 --quiet --out " + cal).status, 0);
   // In counts, without the calibration, there are no units for a spec: refused, nothing written.
   const auto counts = isu_test::run("allan" + log + " --end 50 --spec-out " + spec);
@@ -204,6 +209,63 @@ TEST(Tableless, TheAllanDeviationOfTheXsensRestBecomesANoiseSpecForTheBudget) {
   EXPECT_EQ(b.status, 0) << b.out;
   const auto c = isu_test::run("caltime --spectra " + spectra + " --dt 1,10");
   EXPECT_EQ(c.status, 0) << c.out;
+}
+
+// The rate-table path: a log simulated from the 24-position plan, reduced to readings and solved,
+// lands on the truth within the covariance (the normalised estimation error squared of the 60
+// coefficients averages 60), as the counter path does.
+TEST(RateTableLog, ASimulatedLogCalibratesToTheTruthWithinTheCovariance) {
+  const std::string plan_path = std::string(ISU_SOURCE_DIR) + "/cases/plans/standard-24-with-rotations.json";
+  const nlohmann::json plan = read_json_file(plan_path, "plan");
+  const int datasets = 16;
+  double sum = 0.0;
+  int estimated = 0;
+  for (int d = 0; d < datasets; ++d) {
+    LogSimulationOptions o;
+    o.seed = 500 + std::uint64_t(d);
+    o.sample_rate_hz = 50.0;
+    const Eigen::VectorXd truth = example_truth();
+    const ImuLog log = simulate_log(plan, plan_path, default_instrument_spec(), truth, o);
+    const LogReadings lr = readings_from_log(log, plan, plan_path, default_instrument_spec(), StaticOptions{});
+    ASSERT_EQ(lr.readings.positions.size(), 24u);
+    SolveOptions so;
+    so.quantization = false;
+    const CalibrationResult res = calibrate(lr.readings, so);
+    const Eigen::VectorXd e = res.estimate - truth;
+    const Eigen::VectorXd s = res.one_sigma;
+    std::vector<int> idx;
+    for (int i = 0; i < int(s.size()); ++i)
+      if (!res.held[std::size_t(i)] && s[i] > 0.0) idx.push_back(i);
+    estimated = int(idx.size());
+    Eigen::VectorXd z(estimated);
+    Eigen::MatrixXd corr(estimated, estimated);
+    for (int a = 0; a < estimated; ++a) {
+      z[a] = e[idx[std::size_t(a)]] / s[idx[std::size_t(a)]];
+      for (int b = 0; b < estimated; ++b)
+        corr(a, b) = res.covariance(idx[std::size_t(a)], idx[std::size_t(b)]) / (s[idx[std::size_t(a)]] * s[idx[std::size_t(b)]]);
+    }
+    sum += z.dot(corr.ldlt().solve(z));
+  }
+  const double mean = sum / datasets, sigma = std::sqrt(2.0 * estimated / datasets);
+  std::printf("rate-table log: normalised estimation error squared %.2f over %d logs (expected %d +- %.2f)\n", mean, datasets, estimated, sigma);
+  EXPECT_NEAR(mean, double(estimated), 4.0 * sigma);
+}
+
+TEST(RateTableLog, TheCommandLineSimulatesALogAndCalibratesItWithThePlan) {
+  const std::string plan = std::string(ISU_SOURCE_DIR) + "/cases/plans/small-bias-scale-misalignment.json";
+  const std::string log = isu_test::temp("table_log.txt"), out = isu_test::temp("table_log_cal.json");
+  const auto sim = isu_test::run("simulate-calibration --plan " + plan + " --noise source --log-rate 50 --log-out " + log);
+  ASSERT_EQ(sim.status, 0) << sim.out;
+  const std::string format = " --log-format time=s,gyro=increment:counts,accelerometer=increment:counts";
+  const auto cal = isu_test::run("calibrate --log " + log + format + " --plan " + plan + " --out " + out);
+  ASSERT_EQ(cal.status, 0) << cal.out;
+  const auto j = nlohmann::json::parse(isu_test::read(out));
+  EXPECT_EQ(j["log"]["windows"].size(), 12u);  // every position of the small plan found in the log
+  // Another plan's order: the first position whose gravity does not match is named.
+  const std::string other = std::string(ISU_SOURCE_DIR) + "/cases/plans/standard-24-with-rotations.json";
+  const auto bad = isu_test::run("calibrate --log " + log + format + " --plan " + other);
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("plan position"), std::string::npos) << bad.out;
 }
 
 }  // namespace
