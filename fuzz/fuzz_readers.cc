@@ -11,6 +11,8 @@
 
 #include "caltime/caltime.h"
 #include "caltime/noise_integral.h"
+#include "imu_log/imu_log.h"
+#include "imu_log/static_intervals.h"
 #include "calibration/calibration_data.h"
 #include "verify/published.h"
 #include "calibration/calibration_plan.h"
@@ -44,7 +46,7 @@ fs::path write_scratch(const std::string& name, const std::string& bytes) {
 const std::vector<std::string>& fuzz_reader_names() {
   static const std::vector<std::string> names = {"spec",         "orientation", "plan",      "readings", "spectra",
                                                  "caltime_plan", "sim_config",  "published", "set",      "merge",
-                                                 "noise_yaml"};
+                                                 "noise_yaml",   "imu_log"};
   return names;
 }
 
@@ -63,6 +65,21 @@ int fuzz_reader(const std::string& reader, const std::uint8_t* data, std::size_t
     }
     if (reader == "readings") {
       load_readings(write_scratch("readings.json", bytes).string());
+      return 0;
+    }
+    if (reader == "imu_log") {
+      // The first line may be a --log-format; the rest a one-file log, read and searched for intervals.
+      const auto nl = bytes.find('\n');
+      LogFormat format;
+      std::string body = bytes;
+      if (nl != std::string::npos && bytes.rfind("format:", 0) == 0) {
+        format = parse_log_format(bytes.substr(7, nl - 7), "fuzz");
+        body = bytes.substr(nl + 1);
+      }
+      const ImuLog log = read_imu_log(write_scratch("log.txt", body).string(), format);
+      StaticOptions o;
+      o.initial_static_s = std::max(o.window_s, 0.5 * (log.t_s.back() - log.t_s.front()));
+      if (o.IsValid(nullptr)) (void)detect_static_intervals(log, o, 4.0);
       return 0;
     }
     if (reader == "noise_yaml") {

@@ -23,6 +23,7 @@ namespace isu {
 namespace {
 
 constexpr std::size_t kMiB = std::size_t(1) << 20;
+constexpr double kMaxLogValue = 1e15;
 
 // The whole file, refused beyond the log limit or when it cannot be read: a regular file mapped
 // (no copy), anything else (a FIFO, a pipe) read.
@@ -152,6 +153,9 @@ void parse_chunk(const char* begin, const char* end, std::size_t first_line, boo
       while (q < eol && !is_separator(*q)) ++q;
       if (!parse_field(fs, q, v))
         throw InputError(where(), "\"" + excerpt(std::string(fs, q)) + "\" is not a decimal number; allowed: numbers such as 0.01, -3.2e4");
+      // Beyond any sensor's output or clock (and where the moving variance would overflow).
+      if (std::abs(v) > kMaxLogValue)
+        throw InputError(where(), "\"" + excerpt(std::string(fs, q)) + "\" is out of range; allowed: magnitudes up to 1e15");
       if (++count <= expected) t.values.push_back(v);
       while (q < eol && is_separator(*q)) ++q;
     }

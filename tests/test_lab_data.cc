@@ -69,6 +69,7 @@ TEST(LabLog, MalformedRowsAreRefusedWithTheirLineNumber) {
   refused("0 1 2 3 4 5 6\n0.01 1 2 3 4 5 6\n0.005 1 2 3 4 5 6\n", {"line 3", "does not increase"});
   refused("# a comment\n0 1 2 3 4 5 6\n0.01 1 2 3 inf 5 6\n", {"line 3", "\"inf\""});
   refused("t gx gy gz ax ay\n0 1 2 3 4 5 6\n", {"line 1", "header names 6 columns"});
+  refused("0 1 2 3 4 5 6\n0.01 1 2 3 4 5 1e300\n", {"line 2", "1e300", "out of range"});
 }
 
 TEST(LabLog, AHeaderCommasAndIncrementsAreRead) {
