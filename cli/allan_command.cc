@@ -49,9 +49,7 @@ int allan_command(int argc, char** argv) {
   const ImuLog log = log_from_args(args);
   std::optional<RawToPhysical> cal;
   if (args.has("calibration")) cal = raw_to_physical_from_calibration(args.value("calibration"), "--calibration");
-  std::optional<double> start, end;
-  if (args.has("start")) start = parse_number(args.value("start"), "--start");
-  if (args.has("end")) end = parse_number(args.value("end"), "--end");
+  const auto [start, end] = log_span_from_args(args);
   const auto channels = args.has("channels") ? split_commas(args.value("channels")) : std::vector<std::string>{};
   const AllanAnalysis a = analyse_allan(log, channels, cal, start, end);
   nlohmann::json j = allan_to_json(a);

@@ -156,6 +156,10 @@ std::vector<CommandSpec> make_specs() {
   report.options.push_back({"trials", "N", "simulation trials per chart, 1 to 100000; default: 100"});
   report.options.push_back({"gnuplot", "PROGRAM|none", "the gnuplot program, or none to write data and scripts only; default: gnuplot"});
   report.options.push_back({"no-simulation", "", "leave out the simulation charts"});
+  for (const auto& o : log_options()) report.options.push_back(o);  // a static log: its Allan deviation charts
+  report.options.push_back({"calibration", "FILE", "with a log in counts: an isu.calibration/1 with triads (isu calibrate --log) for units"});
+  report.options.push_back({"start", "SECONDS", "with a log: use it from this time (it must be still from here); default: its first sample"});
+  report.options.push_back({"end", "SECONDS", "with a log: use it up to this time; default: its last sample"});
   report.options.push_back(kQuiet);
   v.push_back(report);
 

@@ -16,6 +16,13 @@ ImuLog log_from_args(const Args& args) {
   return read_imu_log_pair(args.value("log-gyro"), args.value("log-accel"), format);
 }
 
+std::pair<std::optional<double>, std::optional<double>> log_span_from_args(const Args& args) {
+  std::optional<double> start, end;
+  if (args.has("start")) start = parse_number(args.value("start"), "--start");
+  if (args.has("end")) end = parse_number(args.value("end"), "--end");
+  return {start, end};
+}
+
 StaticOptions static_options_from_args(const Args& args) {
   StaticOptions o;
   if (args.has("initial-static")) o.initial_static_s = parse_number(args.value("initial-static"), "--initial-static");

@@ -12,6 +12,8 @@
 #include "cli/args.h"
 #include "cli/output_file.h"
 #include "cli/budget_request_args.h"
+#include "cli/log_options.h"
+#include "imu_log/allan_analysis.h"
 #include "cli/commands.h"
 #include "models/cases_dir.h"
 #include "models/input_error.h"
@@ -88,6 +90,12 @@ int report_command(int argc, char** argv) {
   content.chart_groups.emplace_back("Alignment error against alignment time",
                                     alignment_time_charts(request, content.budget, spectra, published));
   content.chart_groups.emplace_back("One-sigma variance by contributing coefficient", contributor_charts(content.budget, 12));
+  if (has_log(args)) {
+    std::optional<RawToPhysical> cal;
+    if (args.has("calibration")) cal = raw_to_physical_from_calibration(args.value("calibration"), "--calibration");
+    const auto [start, end] = log_span_from_args(args);
+    content.chart_groups.emplace_back("Allan deviation from the log", allan_charts(analyse_allan(log_from_args(args), {}, cal, start, end)));
+  }
   if (trials > 0)
     content.chart_groups.emplace_back("Monte Carlo alignment simulation (Figures 5-3..5-13, Tables 5-1..5-4)",
                                       simulation_charts(trials, presets_dir, content.verification));

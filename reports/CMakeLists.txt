@@ -3,7 +3,8 @@ add_library(isu_reports
   chart.cc
   report_charts.cc
   simulation_charts.cc
+  allan_charts.cc
   report_page.cc
 )
 add_library(isu::reports ALIAS isu_reports)
-target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify PRIVATE isu_warnings)
+target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log PRIVATE isu_warnings)

@@ -29,6 +29,10 @@ std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std
 
 std::vector<Chart> contributor_charts(const std::vector<BudgetResult>& budget, std::size_t top);
 
+// The Allan deviation of a log's channels with their fitted curves (isu report --log).
+struct AllanAnalysis;
+std::vector<Chart> allan_charts(const AllanAnalysis& analysis);
+
 // Runs the Section 5 presets with `trials` trials each (0: skip).
 std::vector<Chart> simulation_charts(int trials, const std::string& presets_dir, const std::vector<VerifyOutcome>& outcomes);
 

@@ -210,6 +210,14 @@ TEST(Tableless, TheAllanDeviationOfTheXsensRestBecomesANoiseSpecForTheBudget) {
   EXPECT_EQ(b.status, 0) << b.out;
   const auto c = isu_test::run("caltime --spectra " + spectra + " --dt 1,10");
   EXPECT_EQ(c.status, 0) << c.out;
+  // The report draws the deviations with their fits when given the log.
+  const std::string dir = isu_test::temp("allan_report");
+  const auto rep = isu_test::run("report --dir " + dir + " --no-simulation --gnuplot none --quiet" + log + " --end 50 --calibration " + cal);
+  ASSERT_EQ(rep.status, 0) << rep.out;
+  const std::string data = isu_test::read(dir + "/data/allan-gyro.dat");
+  EXPECT_NE(data.find("gx (data)"), std::string::npos) << data.substr(0, 200);
+  EXPECT_NE(data.find("gz (fitted IEEE terms)"), std::string::npos);
+  EXPECT_NE(isu_test::read(dir + "/index.html").find("Allan deviation from the log"), std::string::npos);
 }
 
 // The rate-table path: a log simulated from the 24-position plan, reduced to readings and solved,
