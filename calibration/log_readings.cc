@@ -169,10 +169,10 @@ LogReadings readings_from_log(const ImuLog& log, const nlohmann::json& plan_json
   std::vector<double> multiples = detection.threshold_multiple ? std::vector<double>{*detection.threshold_multiple}
                                                                 : std::vector<double>{3, 4, 5, 6, 8, 10};
   std::optional<InputError> last;
-  for (double k : multiples) {
+  for (double multiple : multiples) {
     try {
       out = LogReadings{};
-      out.detection = detect_static_intervals(log, detection, k);
+      out.detection = detect_static_intervals(log, detection, multiple);
       const auto& iv = out.detection.intervals;
       const double ts = log.sample_time_s();
       CalibrationReadings& r = out.readings;

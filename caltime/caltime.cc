@@ -172,7 +172,11 @@ void require_valid(const CaltimeConditions& c) {
 }  // namespace
 
 CaltimeSpectra source_spectra() {
-  return {source_gyro_noise(), source_angular_displacement(), source_environment_acceleration(), false, 20.0, 1000.0};
+  CaltimeSpectra s;
+  s.gyro_noise = source_gyro_noise();
+  s.angular_displacement = source_angular_displacement();
+  s.environment_acceleration = source_environment_acceleration();
+  return s;  // no sensor dynamics (the source's curves), 20 Hz and 1000 Hz loops when they are turned on
 }
 
 CaltimeSpectra load_spectra(const std::string& path, const std::string& field) { return parse_spectra(read_json_file(path, field), path); }

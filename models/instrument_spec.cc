@@ -81,8 +81,8 @@ bool InstrumentSpec::has_instrument_noise() const {
 }
 
 Spectrum InstrumentSpec::instrument_noise(int sensor) const {
-  const std::string name = (sensor < 3 ? "gyro" : "accelerometer") + std::to_string(sensor % 3 + 1) + " noise (datasheet)";
-  return spectrum_from_datasheet(noise[std::size_t(sensor)], name);
+  const std::string label = (sensor < 3 ? "gyro" : "accelerometer") + std::to_string(sensor % 3 + 1) + " noise (datasheet)";
+  return spectrum_from_datasheet(noise[std::size_t(sensor)], label);
 }
 
 Eigen::MatrixXd InstrumentSpec::coefficient_covariance() const {
@@ -160,6 +160,31 @@ bool InstrumentSpec::IsValid(std::string* why, const std::string& label) const {
                          std::string("with their nominal misalignments the three ") + what + " input axes are (nearly) coplanar: det = " +
                              format_number(m->determinant(), 3) + "; allowed: |det| >= 1e-3");
     check_correlations(correlations, join_field(label, "correlations"));
+    // The noise terms: each within its dimension's range, the corners in order, a quantization with its sample time.
+    for (int k = 0; k < 6; ++k) {
+      const bool g = k < 3;
+      const DatasheetNoise& n = noise[std::size_t(k)];
+      const std::string at = join_field(label, std::string(g ? "gyro" : "accelerometer") + std::to_string(k % 3 + 1) + ".noise");
+      const std::pair<const char*, std::pair<double, Dimension>> terms[] = {
+          {"random_walk", {n.random_walk, g ? dim::kAngleRandomWalk : dim::kVelocityRandomWalk}},
+          {"bias_instability", {n.bias_instability, g ? dim::kAngularRate : dim::kAcceleration}},
+          {"rate_random_walk", {n.rate_random_walk, g ? dim::kRateRandomWalk : dim::kAccelRandomWalk}},
+          {"quantization", {n.quantization, g ? dim::kAngle : dim::kVelocity}},
+          {"sample_time_s", {n.sample_time_s, dim::kTime}},
+          {"bias_instability_correlation_time_s", {n.bias_instability_correlation_time_s, dim::kTime}}};
+      for (const auto& [what, vd] : terms) {
+        const double limit = max_quantity_magnitude_si(vd.second);
+        if (!(vd.first >= 0.0 && vd.first <= limit))
+          throw InputError(at + "." + what, format_si(vd.first, vd.second) + "; allowed: zero or more, up to " + format_si(limit, vd.second));
+      }
+      if (!(n.bias_instability_low_corner_hz > 0.0 && n.bias_instability_low_corner_hz < n.bias_instability_corner_hz &&
+            n.bias_instability_corner_hz <= 1e9))
+        throw InputError(at + ".bias_instability_low_corner_hz", format_number(n.bias_instability_low_corner_hz) + " Hz to " +
+                                                                     format_number(n.bias_instability_corner_hz) +
+                                                                     " Hz; allowed: 0 < low corner < corner <= 1e9 Hz");
+      if (n.quantization > 0.0 && !(n.sample_time_s > 0.0))
+        throw InputError(at + ".sample_time_s", "0; allowed: a positive sample time with a quantization noise");
+    }
   } catch (const InputError& e) {
     if (why) *why = e.what();
     return false;

@@ -78,7 +78,8 @@ struct InstrumentSpec {
   // Every nominal, one-sigma and bound finite and within the range of its dimension
   // (max_quantity_magnitude_si, models/units.h), misalignments up to kMaxMisalignmentRad, one-sigmas
   // and bounds zero or more, the mounting valid, and the correlations a correlation matrix
-  // (check_correlations). Names the field after `label`, joined as join_field joins: a file
+  // (check_correlations), and the noise terms in their dimensions' ranges with their corners in order.
+  // Names the field after `label`, joined as join_field joins: a file
   // ("spec.json") or a struct path ending in a dot ("BudgetRequest.spec.").
   bool IsValid(std::string* why, const std::string& label = "InstrumentSpec.") const;
 };

@@ -108,8 +108,8 @@ void apply_datasheet(InstrumentSpec& spec, InstrumentKind kind, const JsonObject
       }
     }
     const auto flat = [&](int term) { return flat_index(kind, i, term); };
-    if (bias >= 0.0) set_sigma(spec, flat(gyro ? kGyroBias : kAccelBias), bias, d, "bias_repeatability", set_by);
-    if (sf >= 0.0) set_sigma(spec, flat(gyro ? kGyroScaleFactor : kAccelScaleFactor), sf, d, "scale_factor", set_by);
+    if (bias >= 0.0) set_sigma(spec, flat(gyro ? int(kGyroBias) : int(kAccelBias)), bias, d, "bias_repeatability", set_by);
+    if (sf >= 0.0) set_sigma(spec, flat(gyro ? int(kGyroScaleFactor) : int(kAccelScaleFactor)), sf, d, "scale_factor", set_by);
     if (mis >= 0.0)
       for (int t : gyro ? std::vector<int>{kGyroMisalignmentS, kGyroMisalignmentO} : std::vector<int>{kAccelMisalignment1, kAccelMisalignment2})
         set_sigma(spec, flat(t), mis, d, mis_key, set_by);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (with ASan and UBSan) in ./build-fuzz and runs each
-# for FUZZ_SECONDS seconds (default 60) from a seed corpus out of cases/ and fuzz/seeds/.
-# A crash stops the run with the input in build-fuzz/crashes/READER/; keep it in
+# for FUZZ_SECONDS seconds (default 60), as many at once as there are cores, from a seed corpus out
+# of cases/ and fuzz/seeds/.
+# A crash fails the run (once every target has ended) with the input in build-fuzz/crashes/READER/; keep it in
 # fuzz/regressions/READER/ once fixed (tests/test_fuzz_regressions.cc replays them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,7 +27,9 @@ seed_dirs() {  # the seeds of one reader
   echo "fuzz/seeds/$1"
 }
 
-summary=()
+# The targets run side by side, one per core (each fuzzer is single-threaded, so each still gets
+# a core for its FUZZ_SECONDS), and are judged once all have ended.
+jobs_max="$(nproc)"
 for reader in "${readers[@]}"; do
   corpus="build-fuzz/corpus/$reader"
   crashes="build-fuzz/crashes/$reader"
@@ -34,12 +37,23 @@ for reader in "${readers[@]}"; do
   for d in $(seed_dirs "$reader"); do
     [ -d "$d" ] && find "$d" -maxdepth 1 -type f -exec cp {} "$corpus/" \;
   done
-  log="build-fuzz/fuzz-$reader.log"
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do sleep 1; done
   echo "fuzz: $reader for ${seconds}s"
-  if ! "build-fuzz/fuzz/fuzz_$reader" "$corpus" -max_total_time="$seconds" -max_len=65536 -timeout=20 \
-      -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$crashes/" > "$log" 2>&1; then
+  (
+    status=0
+    "build-fuzz/fuzz/fuzz_$reader" "$corpus" -max_total_time="$seconds" -max_len=65536 -timeout=20 \
+      -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$crashes/" > "build-fuzz/fuzz-$reader.log" 2>&1 || status=$?
+    echo "$status" > "build-fuzz/fuzz-$reader.status"
+  ) &
+done
+wait
+
+summary=()
+for reader in "${readers[@]}"; do
+  log="build-fuzz/fuzz-$reader.log"
+  if [ "$(cat "build-fuzz/fuzz-$reader.status")" != "0" ]; then
     tail -60 "$log"
-    echo "fuzz: $reader FAILED; the input is in $crashes/"
+    echo "fuzz: $reader FAILED; the input is in build-fuzz/crashes/$reader/"
     exit 1
   fi
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")

@@ -156,6 +156,23 @@ TEST(DatasheetSpec, TermsGivenTwiceOrThatTheModelLacksAreRefusedByName) {
               "bias_instability_corner": "1 Hz"}}, "accelerometer": {}})J", {"bias_instability_corner", "Markov"});
 }
 
+TEST(DatasheetSpec, ASpecValidatesItsNoiseTermsNamingTheField) {
+  InstrumentSpec spec = default_instrument_spec();
+  std::string why;
+  EXPECT_TRUE(spec.IsValid(&why)) << why;
+  spec.noise[4].random_walk = -1.0;
+  EXPECT_FALSE(spec.IsValid(&why));
+  EXPECT_NE(why.find("accelerometer2.noise.random_walk"), std::string::npos) << why;
+  spec.noise[4].random_walk = 0.0;
+  spec.noise[1].quantization = 1e-6;
+  EXPECT_FALSE(spec.IsValid(&why));
+  EXPECT_NE(why.find("gyro2.noise.sample_time_s"), std::string::npos) << why;
+  spec.noise[1].sample_time_s = 0.01;
+  spec.noise[0].bias_instability_low_corner_hz = 2.0;
+  EXPECT_FALSE(spec.IsValid(&why));
+  EXPECT_NE(why.find("gyro1.noise.bias_instability_low_corner_hz"), std::string::npos) << why;
+}
+
 TEST(DatasheetSpec, AResolutionIsThePulseWeightAndTheSpecRoundTrips) {
   const InstrumentSpec spec = spec_of(R"J({"gyro": {"datasheet": {"resolution": "0.01 arcsec", "angle_random_walk": "0.1 deg/sqrt(h)",
       "bias_instability": "0.5 deg/h", "bias_instability_correlation_time": "300 s"}},
@@ -214,7 +231,9 @@ TEST(NoiseBudget, GyrocompassAzimuthIsTheEastGyroErrorOverEarthRateTimesCosLatit
     }
     // White noise: each factor of 4 in dt halves the error, with the coefficient from the ARW above.
     const double now = measure_value(*run_budget(req)[0].noise, ErrorMeasure::kAzimuth);
-    if (previous > 0.0) EXPECT_NEAR(previous / now, 2.0, 1e-6);
+    if (previous > 0.0) {
+      EXPECT_NEAR(previous / now, 2.0, 1e-6);
+    }
     previous = now;
   }
 }
