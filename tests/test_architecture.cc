@@ -79,8 +79,9 @@ TEST(Architecture, CeresOnlyWhereItDifferentiatesOrSolves) {
       std::stringstream s;
       s << in.rdbuf();
       const std::string name = std::string(part) + "/" + entry.path().filename().string();
-      if (s.str().find("#include <ceres/") != std::string::npos)
+      if (s.str().find("#include <ceres/") != std::string::npos) {
         EXPECT_TRUE(allowed.count(name)) << name << " includes Ceres";
+      }
     }
 }
 

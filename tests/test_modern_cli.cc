@@ -56,8 +56,11 @@ TEST(ModernCli, TheTacticalMemsBudgetShowsItsPartsAndSaysTheGyrocompassCanNeverR
   for (const auto& e : j["targets"][1]["results"]) EXPECT_TRUE(e["met"].get<bool>()) << e.dump();
   const auto& first = j["results"][0];
   for (const char* block : {"noise", "quantization_one_sigma", "combined", "parts"}) EXPECT_TRUE(first.contains(block)) << block;
-  for (const auto& res : j["results"])
-    if (res["method"] == "gyrocompass") EXPECT_TRUE(res["linearization_check"]["breaks_down"].get<bool>());
+  for (const auto& res : j["results"]) {
+    if (res["method"] == "gyrocompass") {
+      EXPECT_TRUE(res["linearization_check"]["breaks_down"].get<bool>());
+    }
+  }
   EXPECT_EQ(j["inputs"]["noise"]["instruments"]["gyro1"], "the spec's datasheet terms");
 }
 
@@ -139,7 +142,7 @@ TEST(ModernCli, ABadYamlGetsOneMessageNamingTheKeyAndTheValue) {
   for (const auto& c : cases) {
     const std::string path = temp(c.name);
     write(path, c.text);
-    for (const std::string cmd : {"import-noise " + path + " --out " + temp("never.json"), "budget --spec " + path}) {
+    for (const std::string& cmd : std::vector<std::string>{"import-noise " + path + " --out " + temp("never.json"), "budget --spec " + path}) {
       const auto r = run(cmd);
       EXPECT_EQ(r.status, 2) << cmd << "\n" << r.out;
       EXPECT_EQ(lines(r.out).size(), 1u) << r.out;
