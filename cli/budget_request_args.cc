@@ -26,9 +26,6 @@ BudgetRequest budget_request_from_args(const Args& args) {
   if (args.has("dt")) req.dt_s = data_time_s_from_minutes(parse_number(args.value("dt"), "--dt"), "--dt", args.value("dt"));
   if (args.has("spectra")) req.spectra = load_spectra(args.value("spectra"), "--spectra");
   if (args.has("bubble")) req.bubble = parse_bubble(args.value("bubble"), "--bubble");
-  // Named for the command line: the spec and the spectra each came from an option.
-  if (const std::string conflict = noise_source_conflict(req.spec, req.spectra); !conflict.empty())
-    throw InputError(args.has("spectra") ? "--spectra" : "--spec", conflict);
   return req;
 }
 

@@ -19,6 +19,17 @@ std::string angle(double rad, const AngleUnit& u) {
   return fmt(u.name == "deg" ? "%.5f" : (u.name == "mrad" ? "%.4f" : "%.2f"), v);
 }
 
+// The three largest shares of a block's total rotation (at least 0.5 % each); false when none is.
+bool print_top_contributors(std::ostream& os, const ErrorBlock& b) {
+  int shown = 0;
+  for (const auto& c : b.contributors) {
+    if (shown == 3 || c.total < 0.005) break;
+    os << (shown ? "," : "") << " " << c.name << " " << fmt("%.0f%%", 100.0 * c.total);
+    ++shown;
+  }
+  return shown > 0;
+}
+
 std::string minutes(double s) {
   return fmt(s < 60.0 ? "%.3g min" : "%.4g min", s / unit::kMinute);
 }
@@ -88,13 +99,7 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
     for (const auto& r : results) {
       if (!r.noise) continue;
       os << "  " << r.orientation.name << " " << method_name(r.method) << ":";
-      int shown = 0;
-      for (const auto& c : r.noise->contributors) {
-        if (shown == 3 || c.total < 0.005) break;
-        os << (shown ? "," : "") << " " << c.name << " " << fmt("%.0f%%", 100.0 * c.total);
-        ++shown;
-      }
-      os << (shown ? "\n" : " none (no noise)\n");
+      os << (print_top_contributors(os, *r.noise) ? "\n" : " none (no noise)\n");
     }
     if (!req.spec.gyro_pulse_output || !req.spec.accel_pulse_output)
       os << "(no quantization part for the " << (!req.spec.gyro_pulse_output && !req.spec.accel_pulse_output ? "gyros and accelerometers"
@@ -126,13 +131,7 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
         "correlation terms' share, which may be negative, makes the shares add up to 100%):\n";
   for (const auto& r : results) {
     os << "  " << r.orientation.name << " " << method_name(r.method) << ":";
-    int shown = 0;
-    for (const auto& c : r.one_sigma.contributors) {
-      if (shown == 3 || c.total < 0.005) break;
-      os << (shown ? "," : "") << " " << c.name << " " << fmt("%.0f%%", 100.0 * c.total);
-      ++shown;
-    }
-    if (shown == 0) os << " none (all one-sigmas are zero)";
+    if (!print_top_contributors(os, r.one_sigma)) os << " none (all one-sigmas are zero)";
     if (!req.spec.correlations.empty() && std::abs(r.one_sigma.correlation_share_total) >= 0.005)
       os << "; correlation terms " << fmt("%+.0f%%", 100.0 * r.one_sigma.correlation_share_total);
     os << "\n";

@@ -37,6 +37,7 @@ std::string cli_wording(std::string message) {
       {"SolveOptions.hold_unobservable", "--hold-unobservable"},
       {"SolveOptions.robust", "--robust"},
       {"BudgetRequest.spec.", "the spec (with --set): "},
+      {"BudgetRequest.spectra: ", "--spec and --spectra: "},
       {"CaltimeConditions.spec.", "the spec (with --set): "},
       {"the trials in blocks (shards)", "the trials in shards (--shard i/n, merged with --merge)"},
   };
