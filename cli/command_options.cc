@@ -143,6 +143,9 @@ std::vector<CommandSpec> make_specs() {
                 {"threads", "N", "threads, 1 to 1024; default: all cores (results do not depend on it)"},
                 {"seed", "N", "random seed, 0 to 9e15; default: the preset's"},
                 {"shard", "i/n", "run the i-th of n blocks of trials (merge them with --merge)"},
+                {"quantization-mode", "MODE",
+                 "counter (pulse counters with a random initial residual per trial and instrument) or per_interval "
+                 "(each sample rounded alone); default: the config's"},
                 {"out", "FILE|-", "write the results (isu.simulate/1) to FILE, or - for standard output"},
                 {"merge", "", "merge shards: isu simulate --merge FILE... --out FILE"},
                 kQuiet,

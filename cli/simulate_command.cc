@@ -38,10 +38,12 @@ std::pair<int, int> parse_shard(const std::string& text) {
 
 // Every quantity with its unit: the window (K intervals of dt), the quanta (accelerometer velocity in
 // ft/s, as the source gives them, and gyro angle in arcsec), the word length in bits and the rms
-// alignment error with its 95 % interval in arcsec.
+// alignment error with its 95 % interval in arcsec; for gyrocompass results, the trials whose
+// east gyro's count over the window is off by half a quantum or more.
 void print_table(const nlohmann::json& j) {
   std::vector<std::vector<std::string>> rows = {{"method", "estimator", "orientation", "K", "dt", "accel. quantum", "gyro quantum",
-                                                 "word length", "noise", "trials", "rms error", "95% interval"}};
+                                                 "word length", "noise", "trials", "rms error", "95% interval",
+                                                 "east-gyro events"}};
   for (const auto& r : j["results"]) {
     const std::string bits = r["word_bits"].is_null() ? "-" : std::to_string(r["word_bits"].get<int>()) + " bits";
     std::string est = r["estimator"].get<std::string>();
@@ -52,7 +54,8 @@ void print_table(const nlohmann::json& j) {
                     qg > 0.0 ? format_cell("%.3g arcsec", qg / unit::kArcsec) : "none", bits, r["noise"].get<std::string>(),
                     std::to_string(r["trials"].get<int>()), format_cell("%.3f arcsec", r["rms_arcsec"].get<double>()),
                     format_cell("[%.3f, ", r["rms_ci95_arcsec"][0].get<double>()) +
-                        format_cell("%.3f] arcsec", r["rms_ci95_arcsec"][1].get<double>())});
+                        format_cell("%.3f] arcsec", r["rms_ci95_arcsec"][1].get<double>()),
+                    r.contains("east_gyro_quantum_events") ? std::to_string(r["east_gyro_quantum_events"].get<int>()) + " trials" : "-"});
   }
   print_columns(std::cout, rows, 3);
 }
@@ -120,6 +123,8 @@ int simulate_command(int argc, char** argv) {
       throw InputError("--seed", "\"" + excerpt(args.value("seed")) + "\" is not allowed; allowed: a whole number from 0 to 9e15");
     config.seed = (unsigned long long)s;
   }
+  if (args.has("quantization-mode"))
+    config.sensors.quantization_mode = parse_quantization_mode(args.value("quantization-mode"), "--quantization-mode");
   const int threads = args.has("threads") ? parse_count(args.value("threads"), "--threads", 1, 1024) : 0;
   int begin = 0, end = config.trials;
   std::string shard;

@@ -12,6 +12,13 @@
 namespace isu {
 namespace fs = std::filesystem;
 
+QuantizationMode parse_quantization_mode(const std::string& text, const std::string& field) {
+  if (text == "per_interval") return QuantizationMode::kPerInterval;
+  if (text == "counter") return QuantizationMode::kCounter;
+  throw InputError(field, "\"" + excerpt(text) +
+                              "\"; allowed: per_interval (each sample rounded alone), counter (pulse counters with a random phase)");
+}
+
 namespace {
 
 std::string array_path(const JsonObject& o, const std::string& key, std::size_t i) {
@@ -139,12 +146,7 @@ void parse_sensors(const JsonObject& o, Sensors& s, const fs::path& base) {
   if (o.has("gyro_noise")) s.gyro_noise = read_gauss_markov(o.child("gyro_noise"), dim::kAngularRate, "\"0.005 deg/h\"", s.gyro_noise);
   if (o.has("accelerometer_noise"))
     s.accel_noise = read_gauss_markov(o.child("accelerometer_noise"), dim::kAcceleration, "\"10 ug\"", s.accel_noise);
-  if (o.has("quantization_mode")) {
-    const std::string m = o.get_string("quantization_mode");
-    if (m == "per_interval") s.quantization_mode = QuantizationMode::kPerInterval;
-    else if (m == "counter") s.quantization_mode = QuantizationMode::kCounter;
-    else throw InputError(o.path("quantization_mode"), "\"" + excerpt(m) + "\"; allowed: per_interval (the source), counter");
-  }
+  if (o.has("quantization_mode")) s.quantization_mode = parse_quantization_mode(o.get_string("quantization_mode"), o.path("quantization_mode"));
   if (o.has("gyro_senses_lab_rotation")) {
     const auto& v = o.raw("gyro_senses_lab_rotation");
     if (!v.is_boolean()) throw InputError(o.path("gyro_senses_lab_rotation"), "expected true or false, got " + json_excerpt(v));

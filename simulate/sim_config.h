@@ -21,7 +21,12 @@ namespace isu {
 
 enum class HfNoiseKind { kGaussian, kNonGaussian };
 enum class WordRounding { kTruncate, kRound };
+// kPerInterval: each sample's integral rounded to the nearest quantum on its own. kCounter:
+// pulse counters (simulate/pulse_counter.h), the residual carried from sample to sample and
+// the initial residual uniform over one quantum, drawn per trial and per instrument.
 enum class QuantizationMode { kPerInterval, kCounter };
+// "per_interval" or "counter"; anything else an InputError naming `field`.
+QuantizationMode parse_quantization_mode(const std::string& text, const std::string& field);
 enum class DataPhase { kCentred, kLevelAtStart };
 
 struct Quantization {

@@ -20,6 +20,15 @@ void set_summary(nlohmann::json& r, const std::vector<double>& per_trial_arcsec)
   r["per_trial_arcsec"] = per_trial_arcsec;
 }
 
+// A gyrocompass result's east-gyro count errors (quanta) and how many trials carry a quantum
+// event: an error of at least half a quantum (with a counter the error is otherwise near 0).
+void set_east_gyro_summary(nlohmann::json& r, const std::vector<double>& quanta) {
+  int events = 0;
+  for (const double q : quanta) events += std::abs(q) >= 0.5;
+  r["east_gyro_quantum_events"] = events;
+  r["per_trial_east_gyro_count_error_quanta"] = quanta;
+}
+
 nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
                                   const std::string& shard) {
   nlohmann::json j;
@@ -34,6 +43,7 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
   in["trial_end"] = output.trial_end;
   in["shard"] = shard.empty() ? nlohmann::json(nullptr) : nlohmann::json(shard);
   in["latitude_deg"] = config.earth.latitude_rad / unit::kDeg;
+  in["quantization_mode"] = config.sensors.quantization_mode == QuantizationMode::kCounter ? "counter" : "per_interval";
   in["config"] = config.source_json;
   nlohmann::json results = nlohmann::json::array();
   for (const auto& r : output.results) {
@@ -56,6 +66,7 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
     arcsec.reserve(r.per_trial_rad.size());
     for (const double e : r.per_trial_rad) arcsec.push_back(e / unit::kArcsec);
     set_summary(x, arcsec);
+    if (!r.per_trial_east_gyro_quanta.empty()) set_east_gyro_summary(x, r.per_trial_east_gyro_quanta);
     results.push_back(std::move(x));
   }
   j["results"] = std::move(results);
@@ -89,6 +100,18 @@ void check_shard(const nlohmann::json& part, const std::string& file) {
     for (const auto& v : per)
       if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
         fail(field, json_excerpt(v) + " is not allowed; allowed: finite errors >= 0 (arcsec)");
+    const bool gyrocompass = res.value("method", "") == "gyrocompass";
+    const std::string east_field = "results[" + std::to_string(r) + "].per_trial_east_gyro_count_error_quanta";
+    if (gyrocompass != res.contains("per_trial_east_gyro_count_error_quanta"))
+      fail(east_field, gyrocompass ? "missing; a gyrocompass result carries it" : "present in a result that is not gyrocompass");
+    if (gyrocompass) {
+      const auto& east = res["per_trial_east_gyro_count_error_quanta"];
+      if (!east.is_array() || (long long)east.size() != e - b)
+        fail(east_field, "not an array of one value per trial of the block");
+      for (const auto& v : east)
+        if (!v.is_number() || !std::isfinite(v.get<double>()))
+          fail(east_field, json_excerpt(v) + " is not allowed; allowed: finite count errors (quanta)");
+    }
   }
 }
 
@@ -131,17 +154,23 @@ nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const
   out["inputs"]["trial_end"] = trials;
   out["inputs"]["shard"] = nullptr;
   for (std::size_t r = 0; r < out["results"].size(); ++r) {
-    std::vector<double> all;
+    std::vector<double> all, east;
+    const bool has_east = out["results"][r].contains("per_trial_east_gyro_count_error_quanta");
     for (const std::size_t i : order) {
       const auto& res = parts[i]["results"][r];
       nlohmann::json a = res, b = out["results"][r];
       for (auto* x : {&a, &b})
-        for (const char* k : {"trials", "rms_arcsec", "rms_ci95_arcsec", "mean_arcsec", "max_arcsec", "per_trial_arcsec"}) x->erase(k);
+        for (const char* k : {"trials", "rms_arcsec", "rms_ci95_arcsec", "mean_arcsec", "max_arcsec", "per_trial_arcsec",
+                              "east_gyro_quantum_events", "per_trial_east_gyro_count_error_quanta"})
+          x->erase(k);
       if (a != b) throw InputError(files[i] + ": results[" + std::to_string(r) + "]", "describes a different configuration from " + files[order[0]]);
       const auto& p = res.at("per_trial_arcsec");
       for (const auto& v : p) all.push_back(v.get<double>());
+      if (has_east)
+        for (const auto& v : res.at("per_trial_east_gyro_count_error_quanta")) east.push_back(v.get<double>());
     }
     set_summary(out["results"][r], all);
+    if (has_east) set_east_gyro_summary(out["results"][r], east);
   }
   return out;
 }

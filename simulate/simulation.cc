@@ -86,16 +86,22 @@ SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end
                   r.steps = run.steps;
                   r.t_end_s = setup.window_end_s(j);
                   r.per_trial_rad.assign(std::size_t(count), 0.0);
+                  if (r.method == Method::kGyrocompass) r.per_trial_east_gyro_quanta.assign(std::size_t(count), 0.0);
                   out.results.push_back(std::move(r));
                 }
             parallel_for(count, threads, [&](int i) {
               RandomStream rng(config.seed, std::uint64_t(trial_begin + i));
               const TrialData data = simulate_trial(setup, rng);
+              const std::vector<double> east = east_gyro_count_error_quanta(setup, data);
               std::size_t r = first;
               for (const Estimator e : run.estimators)
                 for (const int bits : run.word_bits) {
                   const std::vector<double> errs = bank.errors(data, e, bits, config.word_rounding);
-                  for (int j = 0; j < run.steps; ++j) out.results[r++].per_trial_rad[std::size_t(i)] = errs[std::size_t(j)];
+                  for (int j = 0; j < run.steps; ++j, ++r) {
+                    out.results[r].per_trial_rad[std::size_t(i)] = errs[std::size_t(j)];
+                    if (!out.results[r].per_trial_east_gyro_quanta.empty())
+                      out.results[r].per_trial_east_gyro_quanta[std::size_t(i)] = east[std::size_t(j)];
+                  }
                 }
             });
           }

@@ -22,6 +22,9 @@ struct SimResult {
   int step = 0, steps = 1;
   double t_end_s = 0.0;                 // end of this window's data (LF zero phase at t = 0)
   std::vector<double> per_trial_rad;    // trials [trial_begin, trial_end) of the output
+  // Gyrocompass results: per trial, the east gyro's count error over this window, in quanta
+  // (trial_data.h); a whole quantum is the source's "one quantum error" event.
+  std::vector<double> per_trial_east_gyro_quanta;
 };
 
 struct SimOutput {

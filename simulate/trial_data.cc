@@ -7,6 +7,7 @@
 #include "simulate/ar1_sums.h"
 #include "simulate/calibration_errors.h"
 #include "simulate/gauss_markov.h"
+#include "simulate/pulse_counter.h"
 
 namespace isu {
 namespace {
@@ -127,8 +128,15 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
   TrialData out;
   out.accel.resize(3 * n);
   out.gyro.resize(3 * n);
-  Vec3 count_a = Vec3::Zero(), count_w = Vec3::Zero(), reported_a = Vec3::Zero(), reported_w = Vec3::Zero();
+  out.gyro_count_error.resize(3 * n);
   const bool counter = c.sensors.quantization_mode == QuantizationMode::kCounter;
+  // The counters' initial residuals, uniform over one quantum, per instrument. They are drawn
+  // in either mode, so a trial's inputs are the same in both (common random numbers).
+  std::vector<PulseCounter> accel_counter, gyro_counter;
+  for (int k = 0; k < 3; ++k) {
+    accel_counter.emplace_back(s.quantization.accel_quantum_m_s, s.quantization.accel_quantum_m_s * rng.uniform());
+    gyro_counter.emplace_back(s.quantization.gyro_quantum_rad, s.quantization.gyro_quantum_rad * rng.uniform());
+  }
   for (int i = 0; i < n; ++i) {
     const auto& m = s.motion[std::size_t(i)];
     Vec3 dv = Bt * (m.RLt * g_E), dth = Bt * (m.RLt * w_E);
@@ -151,22 +159,31 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
     dv += D * cal_rate.head<3>();
     dth += D * cal_rate.tail<3>();
     for (int k = 0; k < 3; ++k) {
-      if (counter) {  // a pulse counter: the increments of the quantized cumulative count
-        count_a[k] += dv[k];
-        count_w[k] += dth[k];
-        const double qa = quantize(count_a[k], s.quantization.accel_quantum_m_s);
-        const double qw = quantize(count_w[k], s.quantization.gyro_quantum_rad);
-        out.accel[3 * i + k] = qa - reported_a[k];
-        out.gyro[3 * i + k] = qw - reported_w[k];
-        reported_a[k] = qa;
-        reported_w[k] = qw;
+      if (counter) {  // a pulse counter: the whole pulses emitted in the interval, the residual carried
+        out.accel[3 * i + k] = accel_counter[std::size_t(k)].count(dv[k]);
+        out.gyro[3 * i + k] = gyro_counter[std::size_t(k)].count(dth[k]);
       } else {  // the source: each interval's integral divided by the quantum, rounded, multiplied back
         out.accel[3 * i + k] = quantize(dv[k], s.quantization.accel_quantum_m_s);
         out.gyro[3 * i + k] = quantize(dth[k], s.quantization.gyro_quantum_rad);
       }
+      out.gyro_count_error[3 * i + k] = out.gyro[3 * i + k] - dth[k];
     }
   }
   for (int j = 0; j < s.steps; ++j) out.T_true_at_prediction.push_back(s.RL_at_prediction[std::size_t(j)] * T_static);
+  return out;
+}
+
+std::vector<double> east_gyro_count_error_quanta(const ScenarioSetup& setup, const TrialData& data) {
+  std::vector<double> out(std::size_t(setup.steps), 0.0);
+  const double q = setup.quantization.gyro_quantum_rad;
+  if (!(q > 0.0)) return out;
+  const Vec3 east_body = setup.T0.transpose() * Vec3::UnitY();  // earth frame (U, E, N)
+  const int K = setup.window.K;
+  for (int j = 0; j < setup.steps; ++j) {
+    Vec3 sum = Vec3::Zero();
+    for (int i = j * K; i < (j + 1) * K; ++i) sum += data.gyro_count_error.segment<3>(3 * i);
+    out[std::size_t(j)] = east_body.dot(sum) / q;
+  }
   return out;
 }
 

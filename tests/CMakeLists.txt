@@ -34,6 +34,8 @@ add_test(NAME isu_verify_published COMMAND isu verify --published ${PROJECT_SOUR
 
 isu_add_test(test_simulation)
 target_link_libraries(test_simulation PRIVATE isu::simulate)
+isu_add_test(test_pulse_counter)
+target_link_libraries(test_pulse_counter PRIVATE isu::simulate)
 
 # The report end to end. The browser test renders the page in headless Chromium
 # (Debian's chromium); scripts/test.sh installs it and turns the test on.

@@ -359,7 +359,11 @@ TEST(Findings, InstantaneousEstimateBeatsSimpleAverageForDtOfThirtySecondsAndMor
 TEST(Findings, GyrocompassErrorIsDominatedByEastGyroQuantization) {
   // Case II: every gyro reads earth rate; its quantization sets the azimuth. Without gyro
   // quantization the gyrocompass error falls to the level error.
+  // Each sample rounded alone (the source's description of LABSIM). With pulse counters of a
+  // random phase (the presets' mode) the quantization part is smaller at this window: see
+  // GyrocompassQuantizationWithPulseCounters.
   SimConfig c = quick_config("table5-1", 60);
+  c.sensors.quantization_mode = QuantizationMode::kPerInterval;
   c.runs[0].orientations = {nominal_case(2, c.earth.latitude_rad)};
   c.runs[0].windows = {{5, 300.0}};
   c.runs[0].estimators = {Estimator::kA, Estimator::kD};
@@ -378,6 +382,26 @@ TEST(Findings, GyrocompassErrorIsDominatedByEastGyroQuantization) {
   EXPECT_LT(without_q, 0.7 * with_q);
   // Closed form: azimuth error ~ east gyro error / (Omega cos(latitude) T): one quantum
   // over the 1500 s window is 325 arcsec, so the rms lies below it.
+  const double one_quantum = 1.22e-4 / (1500.0 * c.earth.earth_rate_rad_s * std::cos(c.earth.latitude_rad)) / unit::kArcsec;
+  EXPECT_LT(with_q, one_quantum);
+}
+
+TEST(Findings, GyrocompassQuantizationWithPulseCounters) {
+  // Case II, K = 5, dt = 5 min, counters of a random phase: the gyrocompass error is still more
+  // than twice the level error and below one quantum's azimuth (325 arcsec); the gyro quantum
+  // adds about as much as the level error and the gyro noise together (measured: 171 with it,
+  // 122 without, over 60 trials).
+  SimConfig c = quick_config("table5-1", 60);
+  ASSERT_EQ(c.sensors.quantization_mode, QuantizationMode::kCounter);
+  c.runs[0].orientations = {nominal_case(2, c.earth.latitude_rad)};
+  c.runs[0].windows = {{5, 300.0}};
+  c.runs[0].estimators = {Estimator::kA, Estimator::kD};
+  const SimOutput out = run_simulation(c, 0, c.trials, 2);
+  const double with_q = rms_of(out, Estimator::kD, 300.0), level = rms_of(out, Estimator::kA, 300.0);
+  c.runs[0].quantizations = {{1.27e-2 * unit::kFoot, 0.0}};
+  const double without_q = rms_of(run_simulation(c, 0, c.trials, 2), Estimator::kD, 300.0, 0, 1.27e-2);
+  EXPECT_GT(with_q, 2.0 * level);
+  EXPECT_GT(with_q * with_q - without_q * without_q, 0.5 * without_q * without_q);
   const double one_quantum = 1.22e-4 / (1500.0 * c.earth.earth_rate_rad_s * std::cos(c.earth.latitude_rad)) / unit::kArcsec;
   EXPECT_LT(with_q, one_quantum);
 }
