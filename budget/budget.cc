@@ -237,12 +237,14 @@ bool BudgetResult::beyond_first_order() const { return (combined ? combined->tot
 
 void add_time_parts(const BudgetRequest& req, BudgetResult& r, double dt_s, const NoiseVariances& v) {
   r.quantization.reset();
+  r.quantization_attainable.reset();
   r.quantization_one_sigma.reset();
   r.noise.reset();
   r.combined.reset();
   if (r.method == Method::kMirror) return;  // mirror alignment reads no inertial instrument
   auto inputs = quantization_inputs(req, r, dt_s);
   r.quantization = propagate_worst_case(inputs);
+  r.quantization_attainable = attainable_worst_case(inputs);
   Eigen::VectorXd sizes(6);
   sizes << Eigen::Vector3d::Constant(req.spec.gyro_quantization_pulses / dt_s),
       Eigen::Vector3d::Constant(req.spec.accel_quantization_pulses / dt_s);

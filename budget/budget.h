@@ -65,6 +65,9 @@ struct BudgetResult {
   ComponentErrors one_sigma_components, worst_case_components;
   std::optional<ErrorBlock> quantization;
   ComponentErrors quantization_components;
+  // The worst case of the quantization that a set of readout errors within their bounds can
+  // produce (propagation.h): the cone angles and total rotation at or below `quantization`'s bounds.
+  std::optional<AttainableWorstCase> quantization_attainable;
   // With a data time (not for mirror alignment): the noise part (one-sigma), the quantization as
   // a one-sigma (each readout error uniform within its bound: bound / sqrt(3)), and the combined
   // one-sigma of calibration, quantization and noise (independent parts: the element variances add).

@@ -31,6 +31,35 @@ nlohmann::json vec(const Eigen::VectorXd& v) {
   return j;
 }
 
+// The attainable worst case beside the bound it refines, and the readout errors' signs at the
+// vertex of the largest total rotation.
+nlohmann::json attainable_to_json(const AttainableWorstCase& w, const ErrorBlock& bound, const BudgetResult& r) {
+  const double as = unit::kArcsec;
+  nlohmann::json j;
+  j["rule"] = "the largest value any set of readout errors within their bounds produces (every vertex of the box of errors); "
+              "the block's cone angles and total rotation are upper bounds from per-element bounds";
+  j["cone_angles_rad"] = {{"up", w.cone.up}, {"east", w.cone.east}, {"north", w.cone.north}};
+  j["cone_angles_arcsec"] = {{"up", w.cone.up / as}, {"east", w.cone.east / as}, {"north", w.cone.north / as}};
+  j["total_rotation_rad"] = w.total;
+  j["total_rotation_arcsec"] = w.total / as;
+  j["azimuth_rad"] = w.azimuth;
+  j["azimuth_arcsec"] = w.azimuth / as;
+  auto ratio = [](double a, double b) { return b > 0.0 ? a / b : 1.0; };
+  j["bound_over_attainable"] = {{"up", ratio(bound.cone.up, w.cone.up)},
+                                {"east", ratio(bound.cone.east, w.cone.east)},
+                                {"north", ratio(bound.cone.north, w.cone.north)},
+                                {"total", ratio(bound.total, w.total)}};
+  nlohmann::json signs = nlohmann::json::object();
+  std::size_t i = 0;
+  for (int k = 0; k < 6; ++k) {
+    if (r.method == Method::kLevel && k < 3) continue;
+    if (i < w.total_signs.size())
+      signs[std::string(k < 3 ? "gyro" : "accelerometer") + std::to_string(k % 3 + 1)] = w.total_signs[i++];
+  }
+  j["total_rotation_signs"] = signs;
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json error_block_to_json(const ErrorBlock& b, const ComponentErrors& c, Method method) {
@@ -141,7 +170,10 @@ nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<Budget
     e["sensitivity"] = sens;
     e["one_sigma"] = error_block_to_json(r.one_sigma, r.one_sigma_components, r.method);
     e["worst_case"] = error_block_to_json(r.worst_case, r.worst_case_components, r.method);
-    if (r.quantization) e["quantization"] = error_block_to_json(*r.quantization, r.quantization_components, r.method);
+    if (r.quantization) {
+      e["quantization"] = error_block_to_json(*r.quantization, r.quantization_components, r.method);
+      if (r.quantization_attainable) e["quantization"]["attainable"] = attainable_to_json(*r.quantization_attainable, *r.quantization, r);
+    }
     if (r.combined) {
       e["quantization_one_sigma"] = error_block_to_json(*r.quantization_one_sigma);
       e["noise"] = error_block_to_json(*r.noise);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 
 namespace isu {
 namespace {
@@ -93,6 +95,46 @@ ErrorBlock propagate_worst_case(const std::vector<PropagationInput>& inputs) {
   for (const auto& ci : c) p.push_back(ci.cwiseProduct(bound));
   add_shares(b, inputs, p, bound.array().square().matrix());
   return b;
+}
+
+AttainableWorstCase attainable_worst_case(const std::vector<PropagationInput>& inputs) {
+  const int n = int(inputs.size());
+  if (n > kMaxAttainableInputs)
+    throw std::invalid_argument("attainable_worst_case: " + std::to_string(n) + " inputs; at most " +
+                                std::to_string(kMaxAttainableInputs));
+  AttainableWorstCase w;
+  w.total_signs.assign(std::size_t(n), 1);
+  if (n == 0) return w;
+  // Only the dT T^t elements enter the measures: the columns of the six off-diagonal ones.
+  std::vector<Eigen::Matrix<double, 6, 1>> c(static_cast<std::size_t>(n));
+  const int rows[6] = {r(0, 1), r(0, 2), r(1, 0), r(1, 2), r(2, 0), r(2, 1)};
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 6; ++k) c[std::size_t(i)][k] = inputs[std::size_t(i)].J[rows[k]] * inputs[std::size_t(i)].size;
+  // Gray-code walk over the signs of inputs 1..n-1 (input 0 fixed at +): one column changes per step.
+  Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const auto& ci : c) v += ci;
+  std::vector<int> signs(std::size_t(n), 1);
+  const std::uint64_t vertices = std::uint64_t(1) << (n - 1);
+  for (std::uint64_t step = 0;; ++step) {
+    const double up2 = v[0] * v[0] + v[1] * v[1], east2 = v[2] * v[2] + v[3] * v[3], north2 = v[4] * v[4] + v[5] * v[5];
+    const double total2 = v[0] * v[0] + v[1] * v[1] + v[3] * v[3];
+    w.cone.up = std::max(w.cone.up, std::sqrt(up2));
+    w.cone.east = std::max(w.cone.east, std::sqrt(east2));
+    w.cone.north = std::max(w.cone.north, std::sqrt(north2));
+    w.azimuth = std::max(w.azimuth, std::abs(v[3]));
+    if (std::sqrt(total2) > w.total) {
+      w.total = std::sqrt(total2);
+      w.total_signs = signs;
+    }
+    if (step + 1 == vertices) break;
+    // The bit that changes from Gray code step to step + 1: the lowest set bit of step + 1.
+    int bit = 0;
+    while (!(((step + 1) >> bit) & 1)) ++bit;
+    const std::size_t i = std::size_t(bit + 1);
+    v -= 2.0 * signs[i] * c[i];
+    signs[i] = -signs[i];
+  }
+  return w;
 }
 
 }  // namespace isu

@@ -44,4 +44,21 @@ struct ErrorBlock {
 ErrorBlock propagate_one_sigma(const std::vector<PropagationInput>& inputs, const Eigen::MatrixXd& covariance);
 ErrorBlock propagate_worst_case(const std::vector<PropagationInput>& inputs);
 
+// The attainable worst case of the measures over the box of inputs (each within +-its bound).
+// propagate_worst_case bounds each dT T^t element by its own worst signs, and the cone angles and
+// total rotation computed from those per-element bounds mix sign choices that no single set of
+// inputs makes: an upper bound. Here each measure is maximised over the inputs themselves. The
+// measures are norms of linear functions of the inputs, so convex, and the maximum over the box
+// is at one of its vertices: the 2^(n-1) sign patterns are enumerated (a pattern and its negative
+// give the same norms). The azimuth |(dT T^t)23| is linear, so its bound is attained already.
+struct AttainableWorstCase {
+  ConeAngles cone;
+  double total = 0.0;
+  double azimuth = 0.0;
+  std::vector<int> total_signs;  // per input, +1 or -1: the vertex of the largest total rotation
+};
+inline constexpr int kMaxAttainableInputs = 20;  // 2^19 vertices at most
+// Throws std::invalid_argument for more than kMaxAttainableInputs inputs.
+AttainableWorstCase attainable_worst_case(const std::vector<PropagationInput>& inputs);
+
 }  // namespace isu

@@ -56,8 +56,8 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
       {"", "", "one-sigma", "", "", "", "worst case", "", "", ""},
       {"orientation", "method", "up", "east", "north", "total", "up", "east", "north", "total"}};
   if (req.dt_s) {
-    rows[0].push_back("quant.");
-    rows[1].push_back("total");
+    rows[0].insert(rows[0].end(), {"quant. total", ""});
+    rows[1].insert(rows[1].end(), {"bound", "attainable"});
   }
   for (const auto& r : results) {
     std::vector<std::string> row = {r.orientation.name, method_name(r.method),
@@ -66,8 +66,11 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
                                     angle(r.worst_case.cone.up, u), angle(r.worst_case.cone.east, u),
                                     angle(r.worst_case.cone.north, u), angle(r.worst_case.total, u)};
     // "none": the instruments have no pulse output, so there is no quantization to bound.
-    if (req.dt_s) row.push_back(!r.quantization ? "-" : (!req.spec.gyro_pulse_output && !req.spec.accel_pulse_output) ? "none"
-                                                                                                  : angle(r.quantization->total, u));
+    if (req.dt_s) {
+      const bool none = !req.spec.gyro_pulse_output && !req.spec.accel_pulse_output;
+      row.push_back(!r.quantization ? "-" : none ? "none" : angle(r.quantization->total, u));
+      row.push_back(!r.quantization_attainable ? "-" : none ? "none" : angle(r.quantization_attainable->total, u));
+    }
     rows.push_back(row);
   }
   print_columns(os, rows, 2);

@@ -251,11 +251,11 @@ double evaluate_quantization_component(const JsonObject& q) {
 
 double evaluate_quantization_alignment(const JsonObject& q) {
   const double as = unit::kArcsec;
-  q.allow_only({"kind", "orientation", "method", "measure", "instrument"});
+  q.allow_only({"kind", "orientation", "method", "measure", "instrument", "worst"});
   const Method m = parse_method(q.get_string("method"), q.path("method"));
   const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
   // Data time one minute: the value is (error x dt) in arcsec min.
-  ErrorBlock b = *r.quantization;
+  std::vector<PropagationInput> inputs;
   if (q.has("instrument")) {  // one instrument's readout alone, e.g. the east gyro
     static const std::vector<std::string> names = {"gyro1", "gyro2", "gyro3", "accelerometer1", "accelerometer2", "accelerometer3"};
     const std::string name = q.get_string("instrument");
@@ -263,18 +263,26 @@ double evaluate_quantization_alignment(const JsonObject& q) {
     if (it == names.end()) throw InputError(q.path("instrument"), "\"" + excerpt(name) + "\"; allowed: gyro1..3, accelerometer1..3");
     const int k = int(it - names.begin());
     const InstrumentSpec spec = default_instrument_spec();
-    const double bound = (k < 3 ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses) / unit::kMinute;
     PropagationInput in;
     in.name = name;
-    in.size = bound;
+    in.size = (k < 3 ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses) / unit::kMinute;
     in.J = stacked_alignment(r) * r.components.J_x_dpulse_rate.col(k);
-    b = propagate_worst_case({in});
+    inputs.push_back(in);
   }
+  // "bound" (the default): the measure of the per-element bounds, as the source computes it
+  // (Section 3.3: the elements' worst cases into the Chart 4-3 measures); "attainable": the
+  // largest any set of readout errors within their bounds produces.
+  const std::string worst = q.has("worst") ? q.get_string("worst") : "bound";
+  if (worst != "bound" && worst != "attainable") throw InputError(q.path("worst"), "\"" + excerpt(worst) + "\"; allowed: bound, attainable");
   const std::string measure = q.get_string("measure");
-  if (measure == "azimuth") return b.dTTt(1, 2) / as;
-  if (measure == "up_cone") return b.cone.up / as;
-  if (measure == "total") return b.total / as;
-  throw InputError(q.path("measure"), "\"" + excerpt(measure) + "\"; allowed: azimuth, up_cone, total");
+  if (measure != "azimuth" && measure != "up_cone" && measure != "total")
+    throw InputError(q.path("measure"), "\"" + excerpt(measure) + "\"; allowed: azimuth, up_cone, total");
+  if (worst == "attainable") {
+    const AttainableWorstCase w = inputs.empty() ? *r.quantization_attainable : attainable_worst_case(inputs);
+    return (measure == "azimuth" ? w.azimuth : measure == "up_cone" ? w.cone.up : w.total) / as;
+  }
+  const ErrorBlock b = inputs.empty() ? *r.quantization : propagate_worst_case(inputs);
+  return (measure == "azimuth" ? b.dTTt(1, 2) : measure == "up_cone" ? b.cone.up : b.total) / as;
 }
 
 // Charts 2-1, 2-2: beta x dt, in deg, s, s, g s
