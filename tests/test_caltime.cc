@@ -145,6 +145,26 @@ TEST(Caltime, NoiseBreakdownSumsToTheTotalAndBubbleLevelsHelpTheHorizontalAccele
   }
 }
 
+TEST(Caltime, TheOtherReadingOfTableA3RaisesOnlyTheVerticalAccelerometerNoise) {
+  // cases/spectra/table-a3-ocr-reading.json moves the 1e-8 -> 1e-11 g^2/Hz step from 10 to 100 Hz
+  // (docs/caltime.md). For white pieces far above 1/dt the averaged variance is
+  // sum S_i (1/f_lo - 1/f_hi) / (2 pi^2 dt^2): the step adds 1e-8 (0.1 - 0.01) - 1e-11 (0.1 - 0.01)
+  // to that sum, against 1.89e-8 under isu's reading, a variance 4.7 % (an rms 2.3 %) higher.
+  const CaltimeConditions c;
+  const CaltimeSpectra ours = source_spectra();
+  const CaltimeSpectra other = load_spectra(std::string(ISU_SOURCE_DIR) + "/cases/spectra/table-a3-ocr-reading.json");
+  for (const double dt : {120.0, 600.0}) {
+    const double a = noise_errors(c, ours, Sensor::kAccelerometer, SensorAxis::kVertical, BubbleModel::kNone, KernelChoice::kExact, dt).beta4_g;
+    const double b = noise_errors(c, other, Sensor::kAccelerometer, SensorAxis::kVertical, BubbleModel::kNone, KernelChoice::kExact, dt).beta4_g;
+    const double sum_a = 1e-11 * 90.0 + 1e-9 * 9.0 + 1e-8 * 0.9 + 1e-11 * 0.099;
+    const double sum_b = sum_a + 1e-8 * 0.09 - 1e-11 * 0.09;
+    EXPECT_NEAR(b / a, std::sqrt(sum_b / sum_a), 0.002) << dt;
+    const double h_a = noise_errors(c, ours, Sensor::kAccelerometer, SensorAxis::kHorizontal, BubbleModel::kNone, KernelChoice::kExact, dt).beta4_g;
+    const double h_b = noise_errors(c, other, Sensor::kAccelerometer, SensorAxis::kHorizontal, BubbleModel::kNone, KernelChoice::kExact, dt).beta4_g;
+    EXPECT_NEAR(h_b / h_a, 1.0, 1e-6) << dt;
+  }
+}
+
 TEST(Caltime, ShortestDtMeetsTheTarget) {
   const CaltimeConditions c;
   const CaltimeSpectra s = source_spectra();

@@ -10,6 +10,7 @@
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"
+#include "verify/published_spectra.h"
 
 namespace isu {
 namespace {
@@ -296,7 +297,8 @@ double evaluate_caltime_quantization(const JsonObject& q) {
 
 // Appendix A.4: a + b/dt + c/dt^2 + d dt
 double evaluate_caltime_contribution(const JsonObject& q) {
-  q.allow_only({"kind", "sensor", "axis", "bubble", "kernel", "source", "coefficient", "report_level", "dt_range_s"});
+  q.allow_only({"kind", "sensor", "axis", "bubble", "kernel", "source", "coefficient", "report_level", "dt_range_s",
+                "environment_acceleration_g2_per_hz"});
   CaltimeConditions c;
   if (q.has("report_level")) c.report_level = q.get_number("report_level");
   const Sensor sensor = parse_sensor(q.get_string("sensor"), q.path("sensor"));
@@ -304,8 +306,12 @@ double evaluate_caltime_contribution(const JsonObject& q) {
   const BubbleModel bubble = q.has("bubble") ? parse_bubble(q.get_string("bubble"), q.path("bubble")) : BubbleModel::kNone;
   const KernelChoice kernel = q.has("kernel") ? parse_kernel(q.get_string("kernel"), q.path("kernel")) : KernelChoice::kReport;
   const auto range = q.get_number_array("dt_range_s", 2);
-  const auto k = contribution_coefficients(c, source_spectra(), sensor, axis, bubble, kernel, q.get_string("source"),
-                                           range[0], range[1]);
+  CaltimeSpectra spectra = source_spectra();
+  // Another reading of Table A-3 (docs/caltime.md): what it would give.
+  if (q.has("environment_acceleration_g2_per_hz"))
+    spectra.environment_acceleration =
+        spectrum_from_flat_pieces(q, "environment_acceleration_g2_per_hz", unit::kStandardGravity * unit::kStandardGravity);
+  const auto k = contribution_coefficients(c, spectra, sensor, axis, bubble, kernel, q.get_string("source"), range[0], range[1]);
   const std::string which = q.get_string("coefficient");
   if (which == "constant") return k.constant;
   if (which == "per_dt") return k.per_dt;
@@ -328,6 +334,8 @@ const std::vector<std::pair<std::string, double (*)(const JsonObject&)>>& record
       {"quantization_alignment", evaluate_quantization_alignment},
       {"caltime_quantization", evaluate_caltime_quantization},
       {"caltime_contribution", evaluate_caltime_contribution},
+      {"spectrum_piece", evaluate_spectrum_piece},
+      {"spectrum_rms", evaluate_spectrum_rms},
   };
   return kinds;
 }
