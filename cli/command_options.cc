@@ -168,7 +168,9 @@ std::vector<CommandSpec> make_specs() {
 
   v.push_back({"verify", "",
                "Recomputes every published number of the source and compares (exit 1 when one fails).",
-               {{"published", "DIR", "the folder of published records; default: the installed cases/published"}, kQuiet}});
+               {{"published", "DIR", "the folder of published records; default: the installed cases/published"},
+                {"summary", "", "print only the counts per chart as a Markdown table (docs/published-numbers.md is generated from it)"},
+                kQuiet}});
   return v;
 }
 

@@ -31,6 +31,8 @@ add_dependencies(test_cli isu)
 
 # The published numbers, recomputed through the command line as a user runs it.
 add_test(NAME isu_verify_published COMMAND isu verify --published ${PROJECT_SOURCE_DIR}/cases/published)
+# The table of counts in docs/published-numbers.md is generated from the records: stale fails.
+add_test(NAME docs_published_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/published-table.sh --check $<TARGET_FILE:isu>)
 
 isu_add_test(test_simulation)
 target_link_libraries(test_simulation PRIVATE isu::simulate)
