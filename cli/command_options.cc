@@ -143,6 +143,7 @@ std::vector<CommandSpec> make_specs() {
                 {"threads", "N", "threads, 1 to 1024; default: all cores (results do not depend on it)"},
                 {"seed", "N", "random seed, 0 to 9e15; default: the preset's"},
                 {"shard", "i/n", "run the i-th of n blocks of trials (merge them with --merge)"},
+                {"summary-only", "", "write the summaries without every trial's error (per_trial_arcsec): a tenth of the size; not with --shard"},
                 {"quantization-mode", "MODE",
                  "counter (pulse counters with a random initial residual per trial and instrument) or per_interval "
                  "(each sample rounded alone); default: the config's"},

@@ -137,7 +137,12 @@ int simulate_command(int argc, char** argv) {
     shard = std::to_string(i) + "/" + std::to_string(n);
   }
   const SimOutput output = run_simulation(config, begin, end, threads);
-  const nlohmann::json j = simulation_to_json(config, preset, output, shard);
+  // Every trial's error is part of the output's contract (per_trial_arcsec); --summary-only leaves
+  // them out (10^5 trials' errors are most of the file and of the time to write it). A shard
+  // keeps them: a merge needs them.
+  if (args.flag("summary-only") && !shard.empty())
+    throw InputError("--summary-only", "is not allowed with --shard; allowed: a shard carries every trial's error, which --merge needs");
+  const nlohmann::json j = simulation_to_json(config, preset, output, shard, !args.flag("summary-only"));
   require_finite(j);  // never a NaN written as if it were a result
   const std::string out = args.value_or("out", "");
   if (!out.empty()) write_output(out, j.dump(1) + "\n", "--out");

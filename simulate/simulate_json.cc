@@ -10,27 +10,27 @@
 
 namespace isu {
 
-void set_summary(nlohmann::json& r, const std::vector<double>& per_trial_arcsec) {
+void set_summary(nlohmann::json& r, const std::vector<double>& per_trial_arcsec, bool per_trial) {
   const RmsSummary s = summarize(per_trial_arcsec);
   r["trials"] = per_trial_arcsec.size();
   r["rms_arcsec"] = s.rms;
   r["rms_ci95_arcsec"] = {s.ci_low, s.ci_high};
   r["mean_arcsec"] = s.mean;
   r["max_arcsec"] = s.max;
-  r["per_trial_arcsec"] = per_trial_arcsec;
+  if (per_trial) r["per_trial_arcsec"] = per_trial_arcsec;
 }
 
 // A gyrocompass result's east-gyro count errors (quanta) and how many trials carry a quantum
 // event: an error of at least half a quantum (with a counter the error is otherwise near 0).
-void set_east_gyro_summary(nlohmann::json& r, const std::vector<double>& quanta) {
+void set_east_gyro_summary(nlohmann::json& r, const std::vector<double>& quanta, bool per_trial = true) {
   int events = 0;
   for (const double q : quanta) events += std::abs(q) >= 0.5;
   r["east_gyro_quantum_events"] = events;
-  r["per_trial_east_gyro_count_error_quanta"] = quanta;
+  if (per_trial) r["per_trial_east_gyro_count_error_quanta"] = quanta;
 }
 
 nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                  const std::string& shard) {
+                                  const std::string& shard, bool per_trial) {
   nlohmann::json j;
   j["schema"] = "isu.simulate/1";
   j["isu_version"] = isu_version();
@@ -42,6 +42,7 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
   in["trial_begin"] = output.trial_begin;
   in["trial_end"] = output.trial_end;
   in["shard"] = shard.empty() ? nlohmann::json(nullptr) : nlohmann::json(shard);
+  in["per_trial"] = per_trial;
   in["latitude_deg"] = config.earth.latitude_rad / unit::kDeg;
   in["quantization_mode"] = config.sensors.quantization_mode == QuantizationMode::kCounter ? "counter" : "per_interval";
   in["config"] = config.source_json;
@@ -65,8 +66,8 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
     std::vector<double> arcsec;
     arcsec.reserve(r.per_trial_rad.size());
     for (const double e : r.per_trial_rad) arcsec.push_back(e / unit::kArcsec);
-    set_summary(x, arcsec);
-    if (!r.per_trial_east_gyro_quanta.empty()) set_east_gyro_summary(x, r.per_trial_east_gyro_quanta);
+    set_summary(x, arcsec, per_trial);
+    if (!r.per_trial_east_gyro_quanta.empty()) set_east_gyro_summary(x, r.per_trial_east_gyro_quanta, per_trial);
     results.push_back(std::move(x));
   }
   j["results"] = std::move(results);
@@ -93,7 +94,8 @@ void check_shard(const nlohmann::json& part, const std::string& file) {
   for (std::size_t r = 0; r < part["results"].size(); ++r) {
     const auto& res = part["results"][r];
     const std::string field = "results[" + std::to_string(r) + "].per_trial_arcsec";
-    if (!res.is_object() || !res.contains("per_trial_arcsec") || !res["per_trial_arcsec"].is_array()) fail(field, "missing or not an array");
+    if (!res.is_object() || !res.contains("per_trial_arcsec") || !res["per_trial_arcsec"].is_array())
+      fail(field, "missing or not an array; allowed: shards written with --shard, which carry every trial's error (not --summary-only)");
     const auto& per = res["per_trial_arcsec"];
     if ((long long)per.size() != e - b)
       fail(field, std::to_string(per.size()) + " values for the " + std::to_string(e - b) + " trials of the block");

@@ -2,7 +2,7 @@
 // The simulation's JSON (isu.simulate/1, docs/simulation.md):
 //   {"schema": "isu.simulate/1", "inputs": {...}, "results": [...]}
 // one result per configuration (estimator, orientation, window, quantization, word length,
-// noise, window step) with its rms, 95 % interval and every trial's error in arcsec. The
+// noise, window step) with its rms, 95 % interval and (unless --summary-only) every trial's error in arcsec. The
 // summaries are computed from the per-trial values exactly as written, so a merge of
 // shards reproduces the single run bit for bit.
 #include <string>
@@ -14,15 +14,19 @@
 
 namespace isu {
 
-// `shard` is "i/n" or empty.
+// `shard` is "i/n" or empty. Without `per_trial` the results carry their summaries only (no
+// per_trial_arcsec, per_trial_east_gyro_count_error_quanta): `isu simulate --summary-only`, since
+// 10^5 trials' errors are most of the output's size and time. A shard always carries them:
+// merging needs them.
 nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                  const std::string& shard);
+                                  const std::string& shard, bool per_trial = true);
 
 // Merges shard outputs of one configuration (the same inputs, trial blocks that together
 // cover every trial once) into the whole run. Throws InputError naming the file otherwise.
 nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const std::vector<std::string>& files);
 
-// The summary fields of a result from its per-trial errors (arcsec).
-void set_summary(nlohmann::json& result, const std::vector<double>& per_trial_arcsec);
+// The summary fields of a result from its per-trial errors (arcsec), and those errors unless
+// `per_trial` is false.
+void set_summary(nlohmann::json& result, const std::vector<double>& per_trial_arcsec, bool per_trial = true);
 
 }  // namespace isu

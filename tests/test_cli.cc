@@ -125,7 +125,7 @@ TEST(Cli, MisspeltOptionsSuggestTheNearestAndUnknownOnesListTheAllowed) {
 }
 
 TEST(Cli, NumbersAreStrictDecimals) {
-  for (const std::string& args : {"budget --latitude 0x2d", "budget --latitude 45deg", "budget --latitude ' 45'", "budget --latitude inf",
+  for (const char* args : {"budget --latitude 0x2d", "budget --latitude 45deg", "budget --latitude ' 45'", "budget --latitude inf",
                                   "simulate --trials 0x10", "simulate --seed 1e", "budget --dt 1,5", "caltime --dt 10min",
                                   "budget --set gyro.bias=0x10deg/h", "budget --set 'gyro.bias=0X1p3 deg/h'"}) {
     const CommandRun r = run(args);
@@ -134,7 +134,7 @@ TEST(Cli, NumbersAreStrictDecimals) {
   }
   EXPECT_NE(run("budget --latitude 0x2d").out.find("not a number"), std::string::npos);
   EXPECT_NE(run("budget --set gyro.bias=0x10deg/h").out.find("hexadecimal"), std::string::npos);
-  for (const std::string& args : {"budget --quiet --latitude -45.5", "budget --quiet --latitude=4.5e1", "budget --quiet --latitude +45",
+  for (const char* args : {"budget --quiet --latitude -45.5", "budget --quiet --latitude=4.5e1", "budget --quiet --latitude +45",
                                   "budget --quiet --set gyro.bias=.1deg/h --set gyro.bias=1e-1deg/h"})
     EXPECT_EQ(run(args).status, 0) << args;
 }
@@ -365,6 +365,25 @@ TEST(CliSimulate, DefaultRunsTableFiveOneAndWritesTheContractFields) {
     EXPECT_EQ(res["per_trial_arcsec"].size(), 20u);
     EXPECT_TRUE(res["method"] == "level" || res["method"] == "gyrocompass");
   }
+}
+
+TEST(CliSimulate, SummaryOnlyLeavesOutTheTrialsAndKeepsTheSummaries) {
+  const std::string full = temp("sim_full.json"), summary = temp("sim_summary.json");
+  ASSERT_EQ(run("simulate --preset table5-3 --trials 30 --quiet --out " + full).status, 0);
+  ASSERT_EQ(run("simulate --preset table5-3 --trials 30 --summary-only --quiet --out " + summary).status, 0);
+  auto a = nlohmann::json::parse(read(full)), b = nlohmann::json::parse(read(summary));
+  EXPECT_EQ(a["inputs"]["per_trial"], true);
+  EXPECT_EQ(b["inputs"]["per_trial"], false);
+  ASSERT_EQ(a["results"].size(), b["results"].size());
+  for (std::size_t i = 0; i < a["results"].size(); ++i) {
+    EXPECT_FALSE(b["results"][i].contains("per_trial_arcsec"));
+    EXPECT_FALSE(b["results"][i].contains("per_trial_east_gyro_count_error_quanta"));
+    a["results"][i].erase("per_trial_arcsec");
+    a["results"][i].erase("per_trial_east_gyro_count_error_quanta");
+    EXPECT_EQ(a["results"][i], b["results"][i]);  // the summaries, the east-gyro event counts included
+  }
+  expect_clear_errors({{"simulate --trials 4 --shard 1/2 --summary-only --out " + temp("x.json"), 2, "--summary-only"},
+                       {"simulate --merge " + summary + " --out " + temp("x.json"), 2, "per_trial_arcsec"}});
 }
 
 TEST(CliSimulate, ShardsMergeIntoTheSingleRun) {
