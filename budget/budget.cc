@@ -12,18 +12,14 @@ namespace {
 
 using Vec18 = Eigen::Matrix<double, 18, 1>;
 
-std::string display(double si, const TermInfo& info) {
-  char buf[64];
-  if (std::string(info.display_unit) == "1") std::snprintf(buf, sizeof buf, "%.4g", si);
-  else std::snprintf(buf, sizeof buf, "%.4g %s", si / info.display_unit_si, info.display_unit);
-  return buf;
+SizeDisplay display(double si, const TermInfo& info) {
+  SizeDisplay d;
+  d.value = si / info.display_unit_si;
+  if (std::string_view(info.display_unit) != "1") d.unit = info.display_unit;
+  return d;
 }
 
-std::string display_arcsec(double rad) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g arcsec", rad / unit::kArcsec);
-  return buf;
-}
+SizeDisplay display_arcsec(double rad) { return {rad / unit::kArcsec, "arcsec", "", 0.0}; }
 
 Vec18 stack(const Jacobian9& dT, const Jacobian9& dTTt, const Eigen::VectorXd& column) {
   Vec18 v;
@@ -55,7 +51,7 @@ std::vector<PropagationInput> calibration_inputs(const BudgetRequest& req, const
   }
   for (int i = 0; i < kCoefficientCount; ++i) {
     PropagationInput p;
-    p.name = coefficient_name(i);
+    p.name = coefficient_name_view(i);
     p.size = bounds ? spec.effective_bound(i) : spec.one_sigma[i];
     p.display = display(p.size, coefficient_info(i));
     p.J = stack(s.J_dT_dx, s.J_dTTt_dx, r.components.J_x_dcoef.col(i));
@@ -89,12 +85,12 @@ std::vector<PropagationInput> quantization_inputs(const BudgetRequest& req, cons
     const bool gyro = k < 3;
     if (r.method == Method::kLevel && gyro) continue;
     PropagationInput p;
-    p.name = std::string(gyro ? "gyro" : "accelerometer") + std::to_string(k % 3 + 1) + ".quantization";
+    static const char* const names[6] = {"gyro1.quantization", "gyro2.quantization", "gyro3.quantization",
+                                         "accelerometer1.quantization", "accelerometer2.quantization", "accelerometer3.quantization"};
+    p.name = names[k];
     const double pulses = gyro ? req.spec.gyro_quantization_pulses : req.spec.accel_quantization_pulses;
     p.size = pulses / dt_s;  // pulse-rate error bound, pulses/s
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.4g pulse in %.4g s", pulses, dt_s);
-    p.display = buf;
+    p.display = {pulses, "pulse", "", dt_s};
     p.J = stack(s.J_dT_dx, s.J_dTTt_dx, r.components.J_x_dpulse_rate.col(k));
     in.push_back(p);
   }

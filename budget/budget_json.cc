@@ -83,8 +83,8 @@ nlohmann::json error_block_to_json(const ErrorBlock& b) {
   j["azimuth_arcsec"] = azimuth / as;
   nlohmann::json contributors = nlohmann::json::array();
   for (const auto& s : b.contributors) {
-    contributors.push_back({{"name", s.name},
-                            {"size", s.display},
+    contributors.push_back({{"name", std::string(s.name)},
+                            {"size", s.display.text()},
                             {"share",
                              {{"dTTt_12", s.dTTt_12},
                               {"dTTt_13", s.dTTt_13},
@@ -230,13 +230,35 @@ nlohmann::json target_answers_to_json(const BudgetTarget& t, const std::vector<B
           {"results", out}};
 }
 
-void require_finite(const nlohmann::json& j, const std::string& path) {
-  if (j.is_number_float()) {
-    if (!std::isfinite(j.get<double>())) throw std::runtime_error("refusing to write a non-finite number at " + (path.empty() ? "/" : path));
-  } else if (j.is_object()) {
-    for (const auto& [k, v] : j.items()) require_finite(v, path + "/" + k);
+namespace {
+
+// The first non-finite number's JSON pointer, or false; the path is built only for the one found
+// (building it for every element took most of the check's time).
+bool find_non_finite(const nlohmann::json& j, std::string& where) {
+  if (j.is_number_float()) return !std::isfinite(j.get<double>());
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (find_non_finite(it.value(), where)) {
+        where.insert(0, "/" + it.key());
+        return true;
+      }
   } else if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i) require_finite(j[i], path + "/" + std::to_string(i));
+    for (std::size_t i = 0; i < j.size(); ++i)
+      if (find_non_finite(j[i], where)) {
+        where.insert(0, "/" + std::to_string(i));
+        return true;
+      }
+  }
+  return false;
+}
+
+}  // namespace
+
+void require_finite(const nlohmann::json& j, const std::string& path) {
+  std::string where;
+  if (find_non_finite(j, where)) {
+    where.insert(0, path);
+    throw std::runtime_error("refusing to write a non-finite number at " + (where.empty() ? "/" : where));
   }
 }
 

@@ -10,18 +10,14 @@
 namespace isu {
 namespace {
 
-std::string display_sigma(double sigma_si, bool rate) {
-  char buf[64];
-  if (rate) std::snprintf(buf, sizeof buf, "%.4g deg/h (rms of the average)", sigma_si / unit::kDegPerHour);
-  else std::snprintf(buf, sizeof buf, "%.4g ug (rms of the average)", sigma_si / (1e-6 * unit::kStandardGravity));
-  return buf;
+constexpr const char* kRmsOfTheAverage = " (rms of the average)";
+
+SizeDisplay display_sigma(double sigma_si, bool rate) {
+  return rate ? SizeDisplay{sigma_si / unit::kDegPerHour, "deg/h", kRmsOfTheAverage, 0.0}
+              : SizeDisplay{sigma_si / (1e-6 * unit::kStandardGravity), "ug", kRmsOfTheAverage, 0.0};
 }
 
-std::string display_angle(double sigma, const char* unit_text, double unit_si) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g %s (rms of the average)", sigma / unit_si, unit_text);
-  return buf;
-}
+SizeDisplay display_angle(double sigma, const char* unit_text, double unit_si) { return {sigma / unit_si, unit_text, kRmsOfTheAverage, 0.0}; }
 
 }  // namespace
 
@@ -58,7 +54,7 @@ std::vector<PropagationInput> noise_inputs(const BudgetRequest& req, const Budge
     u[std::size_t(k)] = T * req.spec.mounting.gyro[std::size_t(k)].input;
     u[std::size_t(k + 3)] = T * req.spec.mounting.accel[std::size_t(k)].input;
   }
-  auto add = [&](const std::string& name, double sigma, const std::string& display, const Eigen::Matrix<double, 6, 1>& per_sensor) {
+  auto add = [&](std::string_view name, double sigma, const SizeDisplay& display, const Eigen::Matrix<double, 6, 1>& per_sensor) {
     PropagationInput p;
     p.name = name;
     p.size = sigma;
@@ -72,11 +68,14 @@ std::vector<PropagationInput> noise_inputs(const BudgetRequest& req, const Budge
     const bool gyro = k < 3;
     if (gyro && !use_gyros) continue;
     const double sigma = std::sqrt(v.sensor[std::size_t(k)]);
-    add(std::string(gyro ? "gyro" : "accelerometer") + std::to_string(k % 3 + 1) + ".noise", sigma, display_sigma(sigma, gyro),
-        Eigen::Matrix<double, 6, 1>::Unit(k));
+    static const char* const names[6] = {"gyro1.noise", "gyro2.noise", "gyro3.noise",
+                                         "accelerometer1.noise", "accelerometer2.noise", "accelerometer3.noise"};
+    add(names[k], sigma, display_sigma(sigma, gyro), Eigen::Matrix<double, 6, 1>::Unit(k));
   }
   const Vec3 g = req.earth.gravity_earth(), w = req.earth.earth_rate_earth();
-  const char* axis_names[3] = {"U", "E", "N"};
+  static const char* const tilt_names[3] = {"", "laboratory.tilt_E", "laboratory.tilt_N"};
+  static const char* const tilt_rate_names[3] = {"", "laboratory.tilt_rate_E", "laboratory.tilt_rate_N"};
+  static const char* const vibration_names[3] = {"laboratory.vibration_U", "laboratory.vibration_E", "laboratory.vibration_N"};
   for (int a = 1; a <= 2; ++a) {  // tilt about east and north
     const Vec3 e = Vec3::Unit(a);
     Eigen::Matrix<double, 6, 1> tilt, rate;
@@ -87,14 +86,14 @@ std::vector<PropagationInput> noise_inputs(const BudgetRequest& req, const Budge
       rate[k] = gyro && use_gyros ? uk.dot(e) : 0.0;
     }
     const double st = std::sqrt(v.tilt), sr = std::sqrt(v.tilt_rate);
-    add(std::string("laboratory.tilt_") + axis_names[a], st, display_angle(st, "arcsec", unit::kArcsec), tilt);
-    if (use_gyros) add(std::string("laboratory.tilt_rate_") + axis_names[a], sr, display_angle(sr, "deg/h", unit::kDegPerHour), rate);
+    add(tilt_names[a], st, display_angle(st, "arcsec", unit::kArcsec), tilt);
+    if (use_gyros) add(tilt_rate_names[a], sr, display_angle(sr, "deg/h", unit::kDegPerHour), rate);
   }
   for (int a = 0; a < 3; ++a) {  // vibration along up, east, north
     Eigen::Matrix<double, 6, 1> vib = Eigen::Matrix<double, 6, 1>::Zero();
     for (int k = 3; k < 6; ++k) vib[k] = u[std::size_t(k)][a];
     const double sv = std::sqrt(v.vibration);
-    add(std::string("laboratory.vibration_") + axis_names[a], sv, display_sigma(sv, false), vib);
+    add(vibration_names[a], sv, display_sigma(sv, false), vib);
   }
   return in;
 }

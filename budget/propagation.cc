@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 
 namespace isu {
@@ -47,6 +48,14 @@ void add_shares(ErrorBlock& b, const std::vector<PropagationInput>& inputs, cons
 }
 
 }  // namespace
+
+std::string SizeDisplay::text() const {
+  char buf[128];
+  if (over_s > 0.0) std::snprintf(buf, sizeof buf, "%.4g %s in %.4g s%s", value, unit, over_s, suffix);
+  else if (*unit == '\0') std::snprintf(buf, sizeof buf, "%.4g%s", value, suffix);
+  else std::snprintf(buf, sizeof buf, "%.4g %s%s", value, unit, suffix);
+  return buf;
+}
 
 ErrorBlock propagate_one_sigma(const std::vector<PropagationInput>& inputs, const Eigen::MatrixXd& covariance) {
   const int n = int(inputs.size());

@@ -5,6 +5,7 @@
 //   worst case: bound_out = sum_i |J_i| bound_i     (each input at its bound, worst signs)
 // and each input's share of each output (variance share, or share of the bound sum).
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -13,20 +14,31 @@
 
 namespace isu {
 
+// How an input's size reads in the JSON ("0.1 deg/h", "1 pulse in 60 s"): formatted only when
+// written, because a budget builds hundreds of inputs per case and most runs print none of them.
+struct SizeDisplay {
+  double value = 0.0;       // in `unit`
+  const char* unit = "";    // after a space, unless empty
+  const char* suffix = "";  // e.g. " (rms of the average)"
+  double over_s = 0.0;      // > 0: "<value> <unit> in <over_s> s" (a readout error over the data time)
+  std::string text() const;
+};
+
 // One input of the propagation: its name and its column of the 18 x 1 Jacobian
 // (rows 0..8 dT, 9..17 dT T^t, row-major), its one-sigma or bound (in display units too).
+// The name views storage that outlives every result (the static tables of names).
 struct PropagationInput {
-  std::string name;
+  std::string_view name;
   Eigen::Matrix<double, 18, 1> J;
   double size = 0.0;  // one-sigma or bound, SI
-  std::string display;  // the input's size with its unit, for the JSON
+  SizeDisplay display;  // the input's size with its unit, for the JSON
 };
 
 // The shares reported per contributor: of the three rotation components, the cone
 // angles and the total rotation.
 struct ContributorShare {
-  std::string name;
-  std::string display;
+  std::string_view name;  // as PropagationInput::name
+  SizeDisplay display;
   double dTTt_12 = 0, dTTt_13 = 0, dTTt_23 = 0, up = 0, east = 0, north = 0, total = 0;
 };
 

@@ -25,7 +25,8 @@ int budget_command(int argc, char** argv) {
   require_finite(j);
   if (!args.flag("quiet") && !to_stdout) print_budget_table(std::cout, req, results, unit, targets);
   if (args.has("out")) {
-    write_output(args.value("out"), j.dump(2) + "\n", "--out");
+    // Compact: the budget of many orientations is large, and the indentation would be 45 % of it.
+    write_output(args.value("out"), j.dump() + "\n", "--out");
     if (!to_stdout && !args.flag("quiet")) std::cout << "\nwrote " << args.value("out") << "\n";
   }
   return 0;

@@ -1,5 +1,7 @@
 #include "models/instrument_terms.h"
 
+#include <vector>
+
 namespace isu {
 
 const std::array<TermInfo, kGyroTermCount>& gyro_terms() {
@@ -59,6 +61,15 @@ Split split(int flat) {
 std::string coefficient_name(int flat_index) {
   const Split s = split(flat_index);
   return std::string(kind_name(s.kind)) + std::to_string(s.instrument + 1) + "." + term_info(s.kind, s.term).name;
+}
+
+std::string_view coefficient_name_view(int flat_index) {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (int i = 0; i < kCoefficientCount; ++i) v.push_back(coefficient_name(i));
+    return v;
+  }();
+  return names[std::size_t(flat_index)];
 }
 
 const TermInfo& coefficient_info(int flat_index) {

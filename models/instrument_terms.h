@@ -69,6 +69,8 @@ inline constexpr int accel_index(int accel, int term) {
 }
 // "gyro1.bias", "accelerometer3.misalignment_2"
 std::string coefficient_name(int flat_index);
+// The same, viewing a table built once (valid for the program's life): for hot paths.
+std::string_view coefficient_name_view(int flat_index);
 const TermInfo& coefficient_info(int flat_index);
 // Index of a flat name, or -1.
 int coefficient_index(std::string_view name);

@@ -186,7 +186,7 @@ std::vector<Chart> contributor_charts(const std::vector<BudgetResult>& budget, s
     ch.xlabel = "coefficient";
     ch.ylabel = "share of the variance (%)";
     for (std::size_t i = 0; i < std::min(top, r.one_sigma.contributors.size()); ++i) {
-      ch.bar_labels.push_back(r.one_sigma.contributors[i].name);
+      ch.bar_labels.emplace_back(r.one_sigma.contributors[i].name);
       ch.bar_values.push_back(100.0 * r.one_sigma.contributors[i].total);
     }
     if (ch.bar_labels.empty()) {

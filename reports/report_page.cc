@@ -56,7 +56,7 @@ void budget_section(std::ostringstream& os, const ReportContent& c) {
     if (c.request.dt_s) os << "<td>" << (r.quantization ? a(r.quantization->total) : std::string("-")) << "</td>";
     os << "<td class=\"l\">";
     for (std::size_t i = 0; i < std::min<std::size_t>(3, r.one_sigma.contributors.size()); ++i)
-      os << (i ? ", " : "") << html_escape(r.one_sigma.contributors[i].name) << " " << num(100.0 * r.one_sigma.contributors[i].total, 3) << "%";
+      os << (i ? ", " : "") << html_escape(std::string(r.one_sigma.contributors[i].name)) << " " << num(100.0 * r.one_sigma.contributors[i].total, 3) << "%";
     os << "</td></tr>\n";
   }
   os << "</table>\n";
