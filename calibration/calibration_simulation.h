@@ -1,4 +1,6 @@
 #pragma once
+#include <map>
+#include <tuple>
 // Readings for a plan from a truth instrument, with the source's readout quantization
 // (gyro: whole pulses counted from a random phase; accelerometer: each string's count to a
 // tenth of a pulse on its leading edge) and, with NoiseModel::kSource, the instrument and
@@ -28,9 +30,16 @@ CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std
 struct ReadingSigmas {
   std::array<double, 3> gyro{}, accel{};
 };
-// `noise`: the spectra of the noise model, or nullptr for none.
+// The noise one-sigmas already integrated for one plan, instrument and noise model, by sensor
+// kind, axis (vertical or horizontal) and data time: a plan's positions share a few of them, and
+// each is a full noise integral (most of a calibration solve's time before it was kept).
+struct NoiseSigmaMemo {
+  std::map<std::tuple<bool, int, double>, double> counts;
+};
+// `noise`: the spectra of the noise model, or nullptr for none. `memo`: optional, for one plan,
+// instrument and noise model only.
 ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p, const InstrumentSpec& inst,
-                             const CaltimeSpectra* noise, bool quantization, double dt_s);
+                             const CaltimeSpectra* noise, bool quantization, double dt_s, NoiseSigmaMemo* memo = nullptr);
 // The spectra a readings file's noise model stands for (empty for none).
 
 

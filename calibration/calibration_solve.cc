@@ -170,10 +170,11 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   std::vector<double> dts;
   std::vector<ReadingSigmas> sig;
   const std::optional<CaltimeSpectra>& spectra = rd.spectra;  // parsed with the readings: the solve parses nothing
+  NoiseSigmaMemo memo;
   for (std::size_t i = 0; i < plan.positions.size(); ++i) {
     envs.push_back(position_environment(plan, plan.positions[i]));
     dts.push_back(rd.positions[i].clock_counts / plan.clock_hz);
-    sig.push_back(reading_sigmas(plan, plan.positions[i], rd.instrument, spectra ? &*spectra : nullptr, opt.quantization, dts.back()));
+    sig.push_back(reading_sigmas(plan, plan.positions[i], rd.instrument, spectra ? &*spectra : nullptr, opt.quantization, dts.back(), &memo));
     // Readings reduced from a raw log carry their noise, measured from the samples.
     const PositionReadings& pr = rd.positions[i];
     if (pr.gyro_sigma_counts && pr.accel_sigma_counts)

@@ -117,11 +117,12 @@ ImuLog simulate_log(const nlohmann::json& plan_json, const std::string& label, c
     t += dt;
   };
   Mat3 last = plan.positions.front().orientation_at(-o.margin_s);
+  NoiseSigmaMemo memo;
   for (std::size_t i = 0; i < plan.positions.size(); ++i) {
     const PlanPosition& p = plan.positions[i];
     // Noise: white per sample, so that a reading summed over the data time has the model's one-sigma.
     const std::size_t n_data = std::size_t(std::lround(p.data_time_s / dt));
-    const ReadingSigmas s = reading_sigmas(plan, p, inst, spectra ? &*spectra : nullptr, false, p.data_time_s);
+    const ReadingSigmas s = reading_sigmas(plan, p, inst, spectra ? &*spectra : nullptr, false, p.data_time_s, &memo);
     for (int k = 0; k < 3; ++k) {
       sigma_sample[std::size_t(k)] = spectra ? s.gyro[std::size_t(k)] / std::sqrt(double(n_data)) : 0.0;
       sigma_sample[std::size_t(3 + k)] = spectra ? s.accel[std::size_t(k)] / std::sqrt(double(n_data)) : 0.0;

@@ -2,6 +2,8 @@
 // references (fine stepping, closed forms, Monte Carlo of the linear-Gaussian model), its
 // determinism, and the source's qualitative findings.
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -495,6 +497,9 @@ TEST(ParallelFor, AnExceptionInAWorkerThreadReachesTheCaller) {
     try {
       parallel_for(100000, threads, [&](int i) {
         if (i == 1) throw InputError("trial", "index 1 failed");
+        // Each other index takes 20 us, so that running them all (2 s a thread) is far slower than
+        // throwing and catching, even in the sanitizer build: the check below does not hang on a race.
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
         ++done;
       });
       ADD_FAILURE() << "no exception reached the caller";
