@@ -28,7 +28,11 @@ struct SolveOptions {
   enum class LinearSolver { kDenseQr, kDenseNormalCholesky };
   LinearSolver linear_solver = LinearSolver::kDenseQr;
   int max_iterations = 100;            // 1 to 10000
-  double function_tolerance = 1e-14;   // relative decrease of the cost; (0, 1)
+  // Relative decrease of the cost; (0, 1). 1e-10: the cost is chi^2 / 2 ~ dof / 2, and a remaining
+  // decrease below 1e-10 of it means a remaining step of about sqrt(dof) 1e-5 sigma (the decrease of
+  // chi^2 along a step of d sigma is d^2). Below that, the iterations only chase the round-off of
+  // the cost (relative 1e-11 for the 24-position plan: 11 of its 36 iterations were that).
+  double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-16;   // (0, 1)
   double parameter_tolerance = 1e-14;  // relative step; (0, 1)
   int threads = 1;                     // 1 to 1024
