@@ -92,6 +92,8 @@ ScenarioSetup make_scenario(const SimConfig& config, const Mat3& T0, const Windo
     s.RL_at_prediction.push_back(config.lab.motion.level_to_earth(s.window_end_s(j) + config.prediction_delay_s));
   if (config.sensors.calibration_errors)
     s.calibration_sqrt = component_error_sqrt(*config.sensors.calibration_errors, T0, config.earth);
+  s.gyro_noise_interval.emplace(config.sensors.gyro_noise, window.dt_s);
+  s.accel_noise_interval.emplace(config.sensors.accel_noise, window.dt_s);
   return s;
 }
 
@@ -116,7 +118,8 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
   }
 
   const HfIntegrator hf(c, s.noise, D);
-  const GaussMarkovInterval gyro_noise(c.sensors.gyro_noise, D), accel_noise(c.sensors.accel_noise, D);
+  const GaussMarkovInterval& gyro_noise = *s.gyro_noise_interval;
+  const GaussMarkovInterval& accel_noise = *s.accel_noise_interval;
   double hf_state[2] = {c.lab.hf.stationary_draw(rng), c.lab.hf.stationary_draw(rng)};  // north, east
   double gyro_state[3], accel_state[3];
   for (int k = 0; k < 3; ++k) {
@@ -132,11 +135,14 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
   const bool counter = c.sensors.quantization_mode == QuantizationMode::kCounter;
   // The counters' initial residuals, uniform over one quantum, per instrument. They are drawn
   // in either mode, so a trial's inputs are the same in both (common random numbers).
-  std::vector<PulseCounter> accel_counter, gyro_counter;
-  for (int k = 0; k < 3; ++k) {
-    accel_counter.emplace_back(s.quantization.accel_quantum_m_s, s.quantization.accel_quantum_m_s * rng.uniform());
-    gyro_counter.emplace_back(s.quantization.gyro_quantum_rad, s.quantization.gyro_quantum_rad * rng.uniform());
+  const double qa = s.quantization.accel_quantum_m_s, qg = s.quantization.gyro_quantum_rad;
+  double phase[6];
+  for (int k = 0; k < 3; ++k) {  // the order of the draws: accelerometer k, then gyro k
+    phase[2 * k] = rng.uniform();
+    phase[2 * k + 1] = rng.uniform();
   }
+  PulseCounter accel_counter[3] = {{qa, qa * phase[0]}, {qa, qa * phase[2]}, {qa, qa * phase[4]}};
+  PulseCounter gyro_counter[3] = {{qg, qg * phase[1]}, {qg, qg * phase[3]}, {qg, qg * phase[5]}};
   for (int i = 0; i < n; ++i) {
     const auto& m = s.motion[std::size_t(i)];
     Vec3 dv = Bt * (m.RLt * g_E), dth = Bt * (m.RLt * w_E);
@@ -160,8 +166,8 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
     dth += D * cal_rate.tail<3>();
     for (int k = 0; k < 3; ++k) {
       if (counter) {  // a pulse counter: the whole pulses emitted in the interval, the residual carried
-        out.accel[3 * i + k] = accel_counter[std::size_t(k)].count(dv[k]);
-        out.gyro[3 * i + k] = gyro_counter[std::size_t(k)].count(dth[k]);
+        out.accel[3 * i + k] = accel_counter[k].count(dv[k]);
+        out.gyro[3 * i + k] = gyro_counter[k].count(dth[k]);
       } else {  // the source: each interval's integral divided by the quantum, rounded, multiplied back
         out.accel[3 * i + k] = quantize(dv[k], s.quantization.accel_quantum_m_s);
         out.gyro[3 * i + k] = quantize(dth[k], s.quantization.gyro_quantum_rad);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "simulate/gauss_markov.h"
 #include "simulate/lab_motion.h"
 #include "models/random_stream.h"
 #include "simulate/sim_config.h"
@@ -26,6 +27,8 @@ struct ScenarioSetup {
   std::vector<IntervalMotionIntegrals> motion;     // per interval
   std::vector<Mat3> RL_at_prediction;              // per window: R_L(window end + delay)
   std::optional<Eigen::Matrix<double, 6, 6>> calibration_sqrt;
+  // The sensors' noise over one interval (its exact sampling constants), computed once.
+  std::optional<GaussMarkovInterval> gyro_noise_interval, accel_noise_interval;
 
   int intervals() const { return steps * window.K; }
   double window_end_s(int step) const { return t_first_s + (step + 1) * window.K * window.dt_s; }
