@@ -29,4 +29,16 @@ void BM_SimulateOneTable51Configuration(benchmark::State& state) {
 }
 BENCHMARK(BM_SimulateOneTable51Configuration)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same on 1 and on 2 threads: the time per trial, and how it scales (issue 17's goal >= 1.85x).
+void BM_SimulateOneTable51ConfigurationThreads(benchmark::State& state) {
+  isu::SimConfig c = preset("table5-1");
+  c.runs[0].orientations = {isu::nominal_case(2, c.earth.latitude_rad)};
+  c.runs[0].windows = {{5, 300.0}};
+  c.trials = 10000;
+  const int threads = int(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(isu::run_simulation(c, 0, c.trials, threads));
+  state.SetItemsProcessed(state.iterations() * c.trials);
+}
+BENCHMARK(BM_SimulateOneTable51ConfigurationThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
