@@ -14,22 +14,31 @@ namespace isu {
 
 template <typename Body>
 void parallel_for(int count, int threads, const Body& body) {
+  // Indices are taken in chunks: a body that writes its result at its index (a trial's error in
+  // a shared array) would otherwise share each cache line with the other threads' writes. Up to
+  // 64, and small enough that every thread gets about eight.
+  threads = std::max(1, threads);
+  const int kChunk = std::clamp(count / (8 * threads), 1, 64);
   std::atomic<int> next{0};
+  std::atomic<bool> stop{false};
   std::exception_ptr failure;
   std::mutex failure_mutex;
   auto worker = [&]() {
-    for (int i; (i = next.fetch_add(1)) < count;) {
-      try {
-        body(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next.store(count);  // no new indices for anyone
+    for (int start; !stop.load(std::memory_order_relaxed) && (start = next.fetch_add(kChunk)) < count;) {
+      const int end = std::min(count, start + kChunk);
+      for (int i = start; i < end && !stop.load(std::memory_order_relaxed); ++i) {
+        try {
+          body(i);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          stop.store(true);  // no new indices for anyone
+        }
       }
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
