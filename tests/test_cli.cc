@@ -414,6 +414,7 @@ TEST(CliSimulate, BadInputGetsOneClearMessage) {
       {"simulate --config " + neg, 2, "hf_noise.rms"},
       {"simulate --trials 0", 2, "--trials"},
       {"simulate --shard 3/2", 2, "--shard"},
+      {"simulate --quantization-mode round", 2, "--quantization-mode: \"round\"; allowed: per_interval"},
       {"simulate --shard x", 2, "--shard"},
       {"simulate --merge " + a, 2, "a shard is missing"},
       {"simulate --merge " + a + " " + b, 2, "differs"},
