@@ -1,5 +1,7 @@
 #include "simulate/sim_config.h"
 
+#include "models/enum_names.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,11 +14,11 @@
 namespace isu {
 namespace fs = std::filesystem;
 
+const char* quantization_mode_name(QuantizationMode m) { return m == QuantizationMode::kCounter ? "counter" : "per_interval"; }
+
 QuantizationMode parse_quantization_mode(const std::string& text, const std::string& field) {
-  if (text == "per_interval") return QuantizationMode::kPerInterval;
-  if (text == "counter") return QuantizationMode::kCounter;
-  throw InputError(field, "\"" + excerpt(text) +
-                              "\"; allowed: per_interval (each sample rounded alone), counter (pulse counters with a random phase)");
+  return parse_enum<QuantizationMode>(text, field, {QuantizationMode::kPerInterval, QuantizationMode::kCounter},
+                                      quantization_mode_name);
 }
 
 namespace {

@@ -25,7 +25,8 @@ enum class WordRounding { kTruncate, kRound };
 // pulse counters (simulate/pulse_counter.h), the residual carried from sample to sample and
 // the initial residual uniform over one quantum, drawn per trial and per instrument.
 enum class QuantizationMode { kPerInterval, kCounter };
-// "per_interval" or "counter"; anything else an InputError naming `field`.
+// "per_interval" or "counter" (models/enum_names.h); anything else an InputError naming `field`.
+const char* quantization_mode_name(QuantizationMode m);
 QuantizationMode parse_quantization_mode(const std::string& text, const std::string& field);
 enum class DataPhase { kCentred, kLevelAtStart };
 

@@ -44,7 +44,7 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
   in["shard"] = shard.empty() ? nlohmann::json(nullptr) : nlohmann::json(shard);
   in["per_trial"] = per_trial;
   in["latitude_deg"] = config.earth.latitude_rad / unit::kDeg;
-  in["quantization_mode"] = config.sensors.quantization_mode == QuantizationMode::kCounter ? "counter" : "per_interval";
+  in["quantization_mode"] = quantization_mode_name(config.sensors.quantization_mode);
   in["config"] = config.source_json;
   nlohmann::json results = nlohmann::json::array();
   for (const auto& r : output.results) {

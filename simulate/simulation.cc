@@ -92,7 +92,6 @@ SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end
             parallel_for(count, threads, [&](int i) {
               RandomStream rng(config.seed, std::uint64_t(trial_begin + i));
               const TrialData data = simulate_trial(setup, rng);
-              const std::vector<double> east = east_gyro_count_error_quanta(setup, data);
               std::size_t r = first;
               for (const Estimator e : run.estimators)
                 for (const int bits : run.word_bits) {
@@ -100,7 +99,7 @@ SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end
                   for (int j = 0; j < run.steps; ++j, ++r) {
                     out.results[r].per_trial_rad[std::size_t(i)] = errs[std::size_t(j)];
                     if (!out.results[r].per_trial_east_gyro_quanta.empty())
-                      out.results[r].per_trial_east_gyro_quanta[std::size_t(i)] = east[std::size_t(j)];
+                      out.results[r].per_trial_east_gyro_quanta[std::size_t(i)] = data.east_gyro_quanta[std::size_t(j)];
                   }
                 }
             });

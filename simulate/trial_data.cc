@@ -14,6 +14,9 @@ namespace {
 
 double quantize(double x, double quantum) { return quantum > 0.0 ? quantum * std::round(x / quantum) : x; }
 
+// 1 / quantum, or 0 without quantization (the count error is then 0 quanta).
+double inverse_or_zero(double quantum) { return quantum > 0.0 ? 1.0 / quantum : 0.0; }
+
 // The HF tilt integrals over one interval about north (first) and east (second).
 struct HfIntegrator {
   const SimConfig& config;
@@ -131,7 +134,8 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
   TrialData out;
   out.accel.resize(3 * n);
   out.gyro.resize(3 * n);
-  out.gyro_count_error.resize(3 * n);
+  out.east_gyro_quanta.assign(std::size_t(s.steps), 0.0);
+  const Vec3 east_per_quantum = inverse_or_zero(s.quantization.gyro_quantum_rad) * (s.T0.transpose() * Vec3::UnitY());  // earth (U, E, N)
   const bool counter = c.sensors.quantization_mode == QuantizationMode::kCounter;
   // The counters' initial residuals, uniform over one quantum, per instrument. They are drawn
   // in either mode, so a trial's inputs are the same in both (common random numbers).
@@ -172,24 +176,10 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
         out.accel[3 * i + k] = quantize(dv[k], s.quantization.accel_quantum_m_s);
         out.gyro[3 * i + k] = quantize(dth[k], s.quantization.gyro_quantum_rad);
       }
-      out.gyro_count_error[3 * i + k] = out.gyro[3 * i + k] - dth[k];
+      out.east_gyro_quanta[std::size_t(i / s.window.K)] += east_per_quantum[k] * (out.gyro[3 * i + k] - dth[k]);
     }
   }
   for (int j = 0; j < s.steps; ++j) out.T_true_at_prediction.push_back(s.RL_at_prediction[std::size_t(j)] * T_static);
-  return out;
-}
-
-std::vector<double> east_gyro_count_error_quanta(const ScenarioSetup& setup, const TrialData& data) {
-  std::vector<double> out(std::size_t(setup.steps), 0.0);
-  const double q = setup.quantization.gyro_quantum_rad;
-  if (!(q > 0.0)) return out;
-  const Vec3 east_body = setup.T0.transpose() * Vec3::UnitY();  // earth frame (U, E, N)
-  const int K = setup.window.K;
-  for (int j = 0; j < setup.steps; ++j) {
-    Vec3 sum = Vec3::Zero();
-    for (int i = j * K; i < (j + 1) * K; ++i) sum += data.gyro_count_error.segment<3>(3 * i);
-    out[std::size_t(j)] = east_body.dot(sum) / q;
-  }
   return out;
 }
 

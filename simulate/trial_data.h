@@ -40,14 +40,13 @@ ScenarioSetup make_scenario(const SimConfig& config, const Mat3& T0, const Windo
 struct TrialData {
   Eigen::VectorXd accel;  // 3 per interval, m/s, quantized
   Eigen::VectorXd gyro;   // 3 per interval, rad, quantized
-  Eigen::VectorXd gyro_count_error;  // 3 per interval, rad: quantized - true
+  // Per window, the east gyro's count error over the window in quanta: the east component (T0^t E
+  // in the body) of the summed gyro count errors (quantized - true), over the gyro quantum (0
+  // without one). A whole quantum is the source's "one quantum error" event.
+  std::vector<double> east_gyro_quanta;
   std::vector<Mat3> T_true_at_prediction;  // per window
 };
 
 TrialData simulate_trial(const ScenarioSetup& setup, RandomStream& rng);
-
-// Per window, the east gyro's count error over the window in quanta: the east component
-// (T0^T E in the body) of the summed gyro count errors, over the gyro quantum (0 without one).
-std::vector<double> east_gyro_count_error_quanta(const ScenarioSetup& setup, const TrialData& data);
 
 }  // namespace isu
