@@ -160,6 +160,8 @@ std::vector<CommandSpec> make_specs() {
   report.options.push_back({"trials", "N", "simulation trials per chart, 1 to 100000; default: 100"});
   report.options.push_back({"gnuplot", "PROGRAM|none", "the gnuplot program, or none to write data and scripts only; default: gnuplot"});
   report.options.push_back({"no-simulation", "", "leave out the simulation charts"});
+  report.options.push_back({"pdf", "", "also print the page to report.pdf in the folder (headless Chromium), for archiving"});
+  report.options.push_back({"chromium", "PROGRAM", "with --pdf: the Chromium program; default: chromium"});
   for (const auto& o : log_options()) report.options.push_back(o);  // a static log: its Allan deviation charts
   report.options.push_back({"calibration", "FILE", "with a log in counts: an isu.calibration/1 with triads (isu calibrate --log) for units"});
   report.options.push_back({"start", "SECONDS", "with a log: use it from this time (it must be still from here); default: its first sample"});

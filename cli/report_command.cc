@@ -52,6 +52,39 @@ bool program_exists(const std::string& program) {
   return std::system(("command -v " + shell_quoted(program) + " >/dev/null 2>&1").c_str()) == 0;
 }
 
+// The command as run, for the page: "isu report --set 'gyro.bias=0.01 deg/h'".
+std::string command_line(int argc, char** argv) {
+  std::string line = "isu";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_=./:,+%@") == std::string::npos;
+    line += " " + (plain ? a : shell_quoted(a));
+  }
+  return line;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// index.html printed to PDF by headless Chromium: the page as a browser shows it, charts
+// included (they are embedded). The profile is a throwaway folder inside the staged report.
+void print_pdf(const std::string& chromium, const fs::path& folder) {
+  const fs::path profile = folder / ".chromium-profile";
+  const std::string cmd = shell_quoted(chromium) +
+                          " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking"
+                          " --disable-component-update --disable-sync --user-data-dir=" + shell_quoted(profile.string()) +
+                          " --no-pdf-header-footer --print-to-pdf=" + shell_quoted((folder / "report.pdf").string()) + " " +
+                          shell_quoted("file://" + fs::absolute(folder / "index.html").string()) + " > " +
+                          shell_quoted((folder / "chromium.log").string()) + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  fs::remove_all(profile);
+  if (status != 0 || !fs::exists(folder / "report.pdf") || fs::file_size(folder / "report.pdf") == 0)
+    throw std::runtime_error("headless Chromium did not print the page to PDF: " + read_log(folder / "chromium.log"));
+  fs::remove(folder / "chromium.log");
+}
+
 }  // namespace
 
 int report_command(int argc, char** argv) {
@@ -72,9 +105,24 @@ int report_command(int argc, char** argv) {
   if (args.flag("no-simulation")) trials = 0;
   const CaltimeSpectra& spectra = request.spectra;  // --spectra, read with the budget options
   const std::string gnuplot = args.value_or("gnuplot", "gnuplot");
+  const bool pdf = args.flag("pdf");
+  const std::string chromium = args.value_or("chromium", "chromium");
+  if (pdf && !program_exists(chromium))
+    throw InputError("--pdf", "needs headless Chromium to print the page, and \"" + excerpt(chromium) +
+                                  "\" was not found; allowed: install Debian's chromium, or name the program with --chromium");
+  if (pdf && !program_exists(gnuplot))
+    throw InputError("--pdf", "a PDF without its charts is not made: gnuplot \"" + excerpt(gnuplot) +
+                                  "\" was not found; allowed: install gnuplot-nox, or leave out --pdf");
 
   ReportContent content;
   content.request = request;
+  content.inputs.spec_file = args.value_or("spec", "");
+  content.inputs.spectra_file = args.value_or("spectra", "");
+  content.inputs.sets = args.values("set");
+  content.inputs.log_file = args.value_or("log", "");
+  content.inputs.calibration_file = args.value_or("calibration", "");
+  content.inputs.command_line = command_line(argc, argv);
+  const std::string noise_label = content.inputs.noise_label(request);
   content.budget = run_budget(request);
   content.simulation_trials = trials;
   const std::string published_dir = cases_dir("published"), presets_dir = cases_dir("simulate");
@@ -86,9 +134,11 @@ int report_command(int argc, char** argv) {
   caltime.spec = request.spec;
   caltime.earth = request.earth;
   content.chart_groups.emplace_back("Calibration-coefficient error against data time (Figures 2-1..2-6)",
-                                    calibration_time_charts(caltime, spectra));
+                                    calibration_time_charts(caltime, spectra, noise_label));
   content.chart_groups.emplace_back("Alignment error against alignment time",
-                                    alignment_time_charts(request, content.budget, spectra, published));
+                                    alignment_time_charts(request, content.budget, spectra,
+                                                          content.inputs.source_inputs(request) ? published : std::vector<PublishedRecord>{},
+                                                          noise_label));
   content.chart_groups.emplace_back("One-sigma variance by contributing coefficient", contributor_charts(content.budget, 12));
   if (has_log(args)) {
     std::optional<RawToPhysical> cal;
@@ -127,11 +177,13 @@ int report_command(int argc, char** argv) {
       const fs::path stem = build / fs::path(s).replace_extension("");
       for (const char* ext : {".svg", ".png"})
         if (!fs::exists(stem.string() + ext)) throw std::runtime_error("gnuplot did not write " + stem.string() + ext);
+      content.chart_svgs[stem.filename().string()] = read_text(stem.string() + ".svg");
     }
   } else {
     content.note = "gnuplot (Debian package gnuplot-nox) was not found: the chart data and gnuplot scripts are written, the charts are not.";
   }
   write_output((build / "index.html").string(), report_page(content));
+  if (pdf) print_pdf(chromium, build);
   staged.commit();
   if (!args.flag("quiet")) {
     std::cout << "isu report: " << scripts.size() << " charts, " << content.verification.size() << " verified records\n";
@@ -139,6 +191,7 @@ int report_command(int argc, char** argv) {
       std::cout << "gnuplot not found: wrote the chart data (data/) and gnuplot scripts (charts/) without rendering them; "
                    "install gnuplot-nox, or run gnuplot charts/*.gp in " << dir.string() << "\n";
     std::cout << "the page: " << (dir / "index.html").string() << "\n";
+    if (pdf) std::cout << "the PDF: " << (dir / "report.pdf").string() << "\n";
   }
   return 0;
 }

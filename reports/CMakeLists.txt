@@ -5,6 +5,7 @@ add_library(isu_reports
   simulation_charts.cc
   allan_charts.cc
   report_page.cc
+  report_inputs.cc
 )
 add_library(isu::reports ALIAS isu_reports)
 target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log PRIVATE isu_warnings)

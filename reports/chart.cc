@@ -1,6 +1,8 @@
 #include "reports/chart.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 
@@ -21,7 +23,36 @@ bool plottable(const Chart& c, double x, double y) {
   return true;
 }
 
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
 }  // namespace
+
+void use_log_x_where_it_spans_decades(Chart& c, double decades) {
+  double lo = INFINITY, hi = 0.0;
+  for (const auto& s : c.series)
+    for (const double x : s.x)
+      if (std::isfinite(x) && x > 0) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(hi > 0) || hi / lo <= 100.0) return;  // a linear axis shows it
+  c.logx = true;
+  c.x_from_zero = false;
+  c.x_min = std::max(lo, hi * std::pow(10.0, -decades));
+  c.x_max = hi;
+  std::string below;
+  for (const auto& s : c.series) {
+    double top = 0.0;
+    for (const double x : s.x)
+      if (std::isfinite(x)) top = std::max(top, x);
+    if (top >= c.x_min) continue;
+    below += (below.empty() ? "" : "; ") + s.title + (top > 0 ? " (at most " + short_number(top) + ")" : " (zero)");
+  }
+  if (!below.empty())
+    c.caption += (c.caption.empty() ? "" : " ") + std::string("Below the plotted range (from ") + short_number(c.x_min) +
+                 ") and not drawn: " + below + ".";
+}
 
 std::string chart_data(const Chart& c) {
   std::ostringstream os;
@@ -60,6 +91,9 @@ std::string gnuplot_script(const Chart& c) {
   if (c.x_from_zero) os << "set xrange [0:*]\n";
   if (c.y_from_zero) os << "set yrange [0:*]\n";
   if (c.logx) os << "set logscale x\n";
+  // A little room on the right, so that a steep curve at the largest value is not hidden by the border.
+  if (c.logx && c.x_min > 0)
+    os << "set xrange [" << short_number(c.x_min * 0.999) << ":" << short_number(c.x_max * 1.6) << "]\nset format x '10^{%L}'\n";
   if (c.logy) os << "set logscale y\n";
   std::ostringstream plot;
   if (c.is_bars()) {

@@ -20,6 +20,7 @@ struct Chart {
   std::string title, xlabel, ylabel, caption;
   bool logx = false, logy = false;
   bool x_from_zero = false, y_from_zero = false;  // linear axes that start at 0, as the source draws them
+  double x_min = 0.0, x_max = 0.0;  // > 0: the log x axis spans these (use_log_x_where_it_spans_decades)
   std::vector<Series> series;
   // Bars (a breakdown): one value per label; `series` is then empty.
   std::vector<std::string> bar_labels;
@@ -27,6 +28,11 @@ struct Chart {
 
   bool is_bars() const { return !bar_labels.empty(); }
 };
+
+// Where the chart's positive x values span more than two decades, draws x on a log axis
+// that shows at most `decades` decades below the largest value, and says in the caption which
+// series lie wholly below that range or are zero (a log axis cannot show them).
+void use_log_x_where_it_spans_decades(Chart& chart, double decades);
 
 // The data file's text: "# title" then "x y" rows per series, two blank lines between
 // series (gnuplot's index). Non-finite or non-positive-on-log points are left out.

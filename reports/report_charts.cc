@@ -30,9 +30,11 @@ std::string case_label(const std::string& orientation) {
 
 }  // namespace
 
-std::vector<Chart> calibration_time_charts(const CaltimeConditions& c, const CaltimeSpectra& s) {
+std::vector<double> calibration_data_times_min() { return linspace(5.0, 60.0, 56); }
+
+std::vector<Chart> calibration_time_charts(const CaltimeConditions& c, const CaltimeSpectra& s, const std::string& noise_label) {
   // The source's axes: the coefficient error across, the data time (minutes) up.
-  const std::vector<double> minutes = linspace(5.0, 60.0, 56);
+  const std::vector<double> minutes = calibration_data_times_min();
   std::vector<double> dt;
   for (double m : minutes) dt.push_back(m * unit::kMinute);
   struct Figure {
@@ -65,7 +67,8 @@ std::vector<Chart> calibration_time_charts(const CaltimeConditions& c, const Cal
     ch.xlabel = f.xlabel;
     ch.ylabel = "data time per position, dt (min)";
     ch.x_from_zero = ch.y_from_zero = true;
-    ch.caption = "Quantization is the worst case of Charts 2-1/2-2; noise the one-sigma of the Appendix A spectra (exact kernel).";
+    ch.caption = "Quantization is the worst case of Charts 2-1/2-2 for the spec's pulse weights; noise the one-sigma of " +
+                 noise_label + " (exact kernel).";
     Series q{"readout quantization (worst case)", {}, minutes};
     const CaltimeCurve base = caltime_curve(c, s, f.sensor, SensorAxis::kHorizontal, BubbleModel::kNone, KernelChoice::kExact, dt);
     for (const auto& e : base.quantization) q.x.push_back(term(e, f.term));
@@ -85,6 +88,8 @@ std::vector<Chart> calibration_time_charts(const CaltimeConditions& c, const Cal
         ch.series.push_back(n);
       }
     }
+    // The noise and quantization terms lie decades apart (Figures 2-3..2-6): a log axis shows both.
+    use_log_x_where_it_spans_decades(ch, 5.0);
     out.push_back(ch);
   }
   return out;
@@ -124,7 +129,8 @@ double noise_total_rotation(const BudgetResult& r, const CaltimeConditions& c, c
 }
 
 std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std::vector<BudgetResult>& budget,
-                                         const CaltimeSpectra& spectra, const std::vector<PublishedRecord>& published) {
+                                         const CaltimeSpectra& spectra, const std::vector<PublishedRecord>& published,
+                                         const std::string& noise_label) {
   CaltimeConditions c;
   c.spec = request.spec;
   c.earth = request.earth;
@@ -141,8 +147,9 @@ std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std
     ch.xlabel = "alignment time T (min)";
     ch.ylabel = "total rotation angle (arcsec)";
     ch.logx = ch.logy = true;
-    ch.caption = "Quantization: worst case of Chart 3-6 over T; noise: one-sigma of the Appendix A spectra averaged over T; "
-                 "calibration: one-sigma of the spec; sum: their plain sum.";
+    ch.caption = "Quantization: worst case of Chart 3-6 over T; noise: one-sigma of " + noise_label +
+                 " averaged over T; calibration: one-sigma of the spec; sum: their plain sum.";
+    if (published.empty()) ch.caption += " The source's Section 3.3 points are not drawn: they belong to its own instrument and latitude.";
     Series q{"readout quantization (worst case)", minutes, {}}, n{"instrument and laboratory noise (one-sigma)", minutes, {}},
         cal{"calibration (one-sigma)", minutes, {}}, sum{"sum", minutes, {}};
     for (const double t : T) {

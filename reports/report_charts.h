@@ -17,15 +17,22 @@
 
 namespace isu {
 
-std::vector<Chart> calibration_time_charts(const CaltimeConditions& conditions, const CaltimeSpectra& spectra);
+// `noise_label` names where the noise comes from (ReportInputs::noise_label), for the captions.
+std::vector<Chart> calibration_time_charts(const CaltimeConditions& conditions, const CaltimeSpectra& spectra,
+                                           const std::string& noise_label);
 
+// Data time grid (min) of Figures 2-1..2-6.
+std::vector<double> calibration_data_times_min();
 // Alignment time grid (s) shared by the alignment charts.
 std::vector<double> alignment_times_s();
 // One-sigma total rotation (rad) of the instrument noise averaged over T, for a geometry.
 double noise_total_rotation(const BudgetResult& r, const CaltimeConditions& conditions, const CaltimeSpectra& spectra, double T_s);
 
+// `published` holds the source's printed points to overlay; pass none when the report's inputs
+// are not the source's (ReportInputs::source_inputs), since they belong to its instrument.
 std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std::vector<BudgetResult>& budget,
-                                         const CaltimeSpectra& spectra, const std::vector<PublishedRecord>& published);
+                                         const CaltimeSpectra& spectra, const std::vector<PublishedRecord>& published,
+                                         const std::string& noise_label);
 
 std::vector<Chart> contributor_charts(const std::vector<BudgetResult>& budget, std::size_t top);
 

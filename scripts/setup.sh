@@ -10,7 +10,12 @@ log="${ISU_SETUP_LOG:-build-setup.log}"
 say() { echo "setup: $*" >&2; }
 
 # ISU_EXTRA_PACKAGES (more Debian packages) and ISU_CMAKE_ARGS: what scripts/test.sh adds.
-say "checking the Debian packages (apt-get installs only what is missing)"
+missing=$(./scripts/install-packages.sh --list-missing)
+if [ -n "$missing" ]; then
+  say "installing Debian packages with apt-get (a few minutes on a fresh machine): $missing"
+else
+  say "the Debian packages are installed"
+fi
 ./scripts/install-packages.sh >> "$log" 2>&1 || { tail -20 "$log" >&2; say "installing packages failed; the log is $log"; exit 1; }
 
 read -r -a cmake_args <<< "${ISU_CMAKE_ARGS:-}"
@@ -21,13 +26,16 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}" >> "$log" 2>&1
 first=""
 [ -x build/cli/isu ] || first=" (the first build takes about 5 minutes on 2 cores; later ones only rebuild what changed)"
 say "building$first"
-# One line per tenth of the build, from CMake's own percentages.
+# One line per tenth of the build, from CMake's own percentages, counting only the steps that
+# compile or link: an up-to-date build says so in one line.
 set +e
 cmake --build build -j "$(nproc)" 2>&1 | tee -a "$log" | awk '
-  match($0, /^\[ *[0-9]+%\]/) {
+  /(Building|Linking) / && match($0, /^\[ *[0-9]+%\]/) {
+    worked = 1
     p = substr($0, RSTART + 1, RLENGTH - 3) + 0
     if (int(p / 10) > shown) { shown = int(p / 10); printf "setup: building %d%%\n", shown * 10 | "cat 1>&2" }
-  }'
+  }
+  END { if (!worked) print "setup: everything is already built" | "cat 1>&2" }'
 status=${PIPESTATUS[0]}
 set -e
 if [ "$status" -ne 0 ]; then

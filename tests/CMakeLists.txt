@@ -44,11 +44,13 @@ target_link_libraries(test_pulse_counter PRIVATE isu::simulate)
 option(ISU_BROWSER_TESTS "Render the report page in headless Chromium in the test suite" OFF)
 isu_add_test(test_report)
 find_package(ZLIB REQUIRED)
-target_link_libraries(test_report PRIVATE ZLIB::ZLIB)
+target_link_libraries(test_report PRIVATE ZLIB::ZLIB isu::reports)
 add_dependencies(test_report isu)
 if(ISU_BROWSER_TESTS)
   find_program(ISU_CHROMIUM NAMES chromium chromium-browser REQUIRED)
-  target_compile_definitions(test_report PRIVATE ISU_BROWSER_TESTS ISU_CHROMIUM="${ISU_CHROMIUM}")
+  # The PDF test turns the PDF's first page into an image with poppler's pdftoppm (poppler-utils).
+  find_program(ISU_PDFTOPPM NAMES pdftoppm REQUIRED)
+  target_compile_definitions(test_report PRIVATE ISU_BROWSER_TESTS ISU_CHROMIUM="${ISU_CHROMIUM}" ISU_PDFTOPPM="${ISU_PDFTOPPM}")
 endif()
 
 # Every input the fuzzers keep (fuzz/regressions, fuzz/seeds) replayed through the readers.

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "reports/chart.h"
+#include "reports/report_page.h"
 #include "tests/cli_run.h"
 #include "tests/png_image.h"
 
@@ -92,10 +94,104 @@ TEST(Report, ThePageReferencesOnlyFilesThatExistAndNothingOnTheNetwork) {
       const std::size_t begin = at + attr.size(), end = page.find('"', begin);
       const std::string target = page.substr(begin, end - begin);
       if (target.empty() || target[0] == '#') continue;
+      if (target.rfind("data:image/svg+xml;base64,", 0) == 0) continue;  // an embedded chart
       ++refs;
       EXPECT_TRUE(fs::exists(dir / target)) << target;
     }
   EXPECT_GT(refs, 100);
+}
+
+TEST(Report, EveryChartIsEmbeddedInThePageAsItsOwnSvg) {
+  const fs::path& dir = default_report();
+  const std::string page = read((dir / "index.html").string());
+  const auto names = chart_names(dir);
+  std::size_t embedded = 0;
+  for (std::size_t at = page.find("<img src=\"data:image/svg+xml;base64,"); at != std::string::npos;
+       at = page.find("<img src=\"data:image/svg+xml;base64,", at + 1))
+    ++embedded;
+  EXPECT_EQ(embedded, names.size());
+  // The first chart's data URI is its SVG file, byte for byte.
+  const std::string svg = read((dir / "charts" / (names.front() + ".svg")).string());
+  const std::string uri = "data:image/svg+xml;base64," + isu::base64(svg);
+  EXPECT_NE(page.find(uri), std::string::npos) << names.front();
+  EXPECT_EQ(page.find("<img src=\"charts/"), std::string::npos);
+}
+
+TEST(Report, Base64MatchesTheStandardAlphabetAndPadding) {
+  EXPECT_EQ(isu::base64(""), "");
+  EXPECT_EQ(isu::base64("f"), "Zg==");
+  EXPECT_EQ(isu::base64("fo"), "Zm8=");
+  EXPECT_EQ(isu::base64("foo"), "Zm9v");
+  EXPECT_EQ(isu::base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(isu::base64(std::string("\xff\xfe\x00", 3)), "//4A");
+}
+
+TEST(Report, FiguresWhoseCurvesSpanDecadesUseALogAxisAndSayWhatIsBelowIt) {
+  const fs::path& dir = default_report();
+  for (const char* n : {"fig2-3", "fig2-4", "fig2-5", "fig2-6"}) {
+    const std::string gp = read((dir / "charts" / (std::string(n) + ".gp")).string());
+    EXPECT_NE(gp.find("set logscale x"), std::string::npos) << n;
+    EXPECT_EQ(gp.find("set xrange [0:*]"), std::string::npos) << n;
+  }
+  // The rule itself: within two decades the axis stays linear; beyond, a zero series and one
+  // wholly below the range are named in the caption.
+  isu::Chart near;
+  near.series = {{"a", {1.0, 2.0}, {1.0, 2.0}}, {"b", {50.0, 90.0}, {1.0, 2.0}}};
+  isu::use_log_x_where_it_spans_decades(near, 3.0);
+  EXPECT_FALSE(near.logx);
+  EXPECT_EQ(near.caption, "");
+  isu::Chart far;
+  far.x_from_zero = true;
+  far.series = {{"big", {1.0, 0.5}, {1.0, 2.0}}, {"small", {1e-6, 2e-6}, {1.0, 2.0}}, {"tiny", {1e-9, 1e-9}, {1.0, 2.0}},
+                {"none", {0.0, 0.0}, {1.0, 2.0}}};
+  isu::use_log_x_where_it_spans_decades(far, 6.0);
+  EXPECT_TRUE(far.logx);
+  EXPECT_FALSE(far.x_from_zero);
+  EXPECT_DOUBLE_EQ(far.x_min, 1e-6);
+  EXPECT_EQ(far.caption.find("small"), std::string::npos) << far.caption;  // at the range's bottom: drawn
+  EXPECT_NE(far.caption.find("tiny (at most 1e-09)"), std::string::npos) << far.caption;
+  EXPECT_NE(far.caption.find("none (zero)"), std::string::npos) << far.caption;
+  EXPECT_NE(isu::gnuplot_script(far).find("set xrange [9.99e-07:1.6]"), std::string::npos) << isu::gnuplot_script(far);
+}
+
+TEST(Report, AWhatIfReportNamesEveryInputAndClaimsNoneOfTheSources) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("isu-report-named-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  const std::string spec = std::string(ISU_SOURCE_DIR) + "/cases/instruments/modern-navigation-grade.json";
+  const std::string spectra = std::string(ISU_SOURCE_DIR) + "/cases/spectra/modern-mems-and-quiet-lab.json";
+  const auto r = run("report --no-simulation --spec " + spec + " --spectra " + spectra +
+                     " --set gyro.bias=0.5deg/h --set 'accelerometer.bias=200 ug' --latitude 52 --dt 2 --dir " + d.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string page = read((d / "index.html").string());
+  for (const std::string& part : std::vector<std::string>{"isu what-if report", spec, spectra, std::string("gyro.bias=0.5deg/h"), std::string("accelerometer.bias=200 ug"),
+                                 std::string("52 deg"), std::string("2 min"), std::string("the spectra of ") + spectra,
+                                 std::string("5 to 60 min, 56 points"), std::string("1 to 120 min, 36 points")})
+    EXPECT_NE(page.find(isu::html_escape(part)), std::string::npos) << part;
+  EXPECT_NE(page.find("isu version"), std::string::npos);
+  EXPECT_NE(page.find("<code>isu report --no-simulation --spec"), std::string::npos);
+  // Its captions never claim the source's spectra, and it draws none of the source's points.
+  EXPECT_EQ(page.find("of the source's Appendix A spectra"), std::string::npos);
+  for (const auto& n : chart_names(d)) {
+    const std::string gp = read((d / "charts" / (n + ".gp")).string());
+    EXPECT_EQ(gp.find("Section 3.3 printed"), std::string::npos) << n;
+  }
+  EXPECT_NE(page.find("Section 3.3 points are not drawn"), std::string::npos);
+  // The report of the source's own inputs says so, and draws them.
+  const std::string base = read((default_report() / "index.html").string());
+  EXPECT_EQ(base.find("what-if"), std::string::npos);
+  EXPECT_NE(base.find("of the source's Appendix A spectra"), std::string::npos);
+  EXPECT_NE(read((default_report() / "charts/alignment-time-case1-level.gp").string()).find("Section 3.3 printed"), std::string::npos);
+}
+
+TEST(Report, APdfWithoutChromiumIsRefusedBeforeAnythingIsWritten) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("isu-report-nopdf-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  const auto r = run("report --no-simulation --pdf --chromium isu-no-such-chromium --dir " + d.string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--pdf"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("isu-no-such-chromium"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("allowed:"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d));
 }
 
 TEST(Report, WithoutGnuplotItStillWritesTheDataAndScriptsAndSaysSo) {
@@ -143,6 +239,87 @@ TEST(Report, ThePageRendersInHeadlessChromium) {
   // Text, tables and the first charts: many colours. A blank page has one.
   EXPECT_GT(png.distinct_colours(), 50u);
 }
+
+// Runs headless Chromium on a page; "" when it failed.
+std::string chromium_dom(const fs::path& page, const std::string& tag) {
+  const fs::path profile = fs::path(::testing::TempDir()) / ("isu-chromium-" + tag + "-" + std::to_string(::getpid()));
+  const fs::path out = fs::path(::testing::TempDir()) / ("isu-chromium-" + tag + "-" + std::to_string(::getpid()) + ".html");
+  fs::remove_all(profile);
+  const std::string cmd = std::string(ISU_CHROMIUM) +
+                          " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
+                          " --disable-component-update --disable-sync --user-data-dir=" + profile.string() +
+                          " --virtual-time-budget=20000 --dump-dom file://" + fs::absolute(page).string() + " > " + out.string() + " 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) return "";
+  return read(out.string());
+}
+
+TEST(Report, ThePageCopiedAloneToAnotherFolderRendersEveryChart) {
+  const fs::path& dir = default_report();
+  const fs::path alone = fs::path(::testing::TempDir()) / ("isu-report-alone-" + std::to_string(::getpid()));
+  fs::remove_all(alone);
+  fs::create_directories(alone);
+  // The page alone, with a probe (for this test only) that counts the images the browser decoded.
+  std::string page = read((dir / "index.html").string());
+  const std::string probe =
+      "<script>window.addEventListener('load', function () { var n = 0, ok = 0; for (const i of document.images) { ++n;"
+      " if (i.complete && i.naturalWidth > 0) ++ok; } document.body.setAttribute('data-images', ok + '/' + n); });</script></body>";
+  page.replace(page.rfind("</body>"), 7, probe);
+  isu_test::write((alone / "index.html").string(), page);
+  const std::string dom = chromium_dom(alone / "index.html", "alone");
+  const std::string n = std::to_string(chart_names(dir).size());
+  EXPECT_NE(dom.find("data-images=\"" + n + "/" + n + "\""), std::string::npos) << dom.substr(0, 300);
+  // The probe can fail: the same page with its charts linked rather than embedded decodes none.
+  std::string linked = page;
+  for (std::size_t at = linked.find("data:image/svg+xml;base64,"); at != std::string::npos; at = linked.find("data:image/svg+xml;base64,", at)) {
+    const std::size_t end = linked.find('"', at);
+    linked.replace(at, end - at, "charts/missing.svg");
+  }
+  isu_test::write((alone / "linked.html").string(), linked);
+  EXPECT_NE(chromium_dom(alone / "linked.html", "linked").find("data-images=\"0/" + n + "\""), std::string::npos);
+}
+
+TEST(Report, ThePdfsFirstPageIsNotBlank) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("isu-report-pdf-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  const auto r = run("report --no-simulation --pdf --dir " + d.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("the PDF: " + (d / "report.pdf").string()), std::string::npos) << r.out;
+  const std::string pdf = read((d / "report.pdf").string());
+  ASSERT_EQ(pdf.rfind("%PDF-", 0), 0u);
+  EXPECT_FALSE(fs::exists(d / ".chromium-profile"));
+  // The first page as an image (poppler's pdftoppm): text and tables, not one colour.
+  const fs::path stem = fs::path(::testing::TempDir()) / ("isu-report-pdf-page-" + std::to_string(::getpid()));
+  const std::string cmd = std::string(ISU_PDFTOPPM) + " -png -r 60 -f 1 -l 1 -singlefile " + (d / "report.pdf").string() + " " + stem.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const auto png = isu_test::read_png(stem.string() + ".png");
+  ASSERT_TRUE(png.valid) << png.error;
+  EXPECT_GT(png.width, 400u);
+  EXPECT_GT(png.distinct_colours(), 20u);
+  // A chart page too: the PDF carries the embedded charts (Figure 2-1 is on a later page).
+  const std::string cmd4 = std::string(ISU_PDFTOPPM) + " -png -r 60 -f 4 -l 4 -singlefile " + (d / "report.pdf").string() + " " + stem.string() + "-4";
+  ASSERT_EQ(std::system(cmd4.c_str()), 0) << cmd4;
+  EXPECT_GT(isu_test::read_png(stem.string() + "-4.png").distinct_colours(), 20u);
+}
 #endif
+
+}  // namespace
+
+namespace {
+
+TEST(ReportInputs, NameWhatDiffersFromTheSourcesInputsAndWhereTheNoiseComesFrom) {
+  isu::BudgetRequest request;
+  isu::ReportInputs in;
+  EXPECT_TRUE(in.source_inputs(request));
+  EXPECT_EQ(in.noise_label(request), "the source's Appendix A spectra");
+  in.sets = {"gyro.bias=0.001deg/h"};
+  request.earth.latitude_rad *= 0.5;
+  EXPECT_FALSE(in.source_inputs(request));
+  EXPECT_EQ(in.differences(request), "1 --set and the latitude");
+  in.spectra_file = "lab.json";
+  EXPECT_EQ(in.differences(request), "1 --set, the spectra lab.json and the latitude");
+  EXPECT_EQ(in.noise_label(request), "the spectra of lab.json");
+  request.spec = isu::load_instrument_spec(std::string(ISU_SOURCE_DIR) + "/cases/instruments/tactical-mems.json");
+  EXPECT_EQ(in.noise_label(request), "the spec's datasheet noise with the laboratory terms of the spectra of lab.json");
+}
 
 }  // namespace
