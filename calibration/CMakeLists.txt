@@ -11,6 +11,9 @@ add_library(isu_calibration
   tableless_calibration.cc
   tableless_json.cc
   log_readings.cc
+  plan_information.cc
+  plan_design.cc
+  plan_design_targets.cc
 )
 add_library(isu::calibration ALIAS isu_calibration)
-target_link_libraries(isu_calibration PUBLIC isu::caltime isu::imu_log isu::models PRIVATE Ceres::ceres isu_warnings)
+target_link_libraries(isu_calibration PUBLIC isu::budget isu::caltime isu::imu_log isu::models PRIVATE Ceres::ceres isu_warnings)

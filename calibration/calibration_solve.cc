@@ -148,6 +148,52 @@ std::vector<int> unobservable(const Eigen::MatrixXd& J, const std::vector<bool>&
   return out;
 }
 
+// The readout model is linear in the coefficients but for the products of terms (scale factor
+// times the rest, dynamic coupling times the turning rate times a misalignment), so a few exact
+// Gauss-Newton steps from the nominal start land next to the optimum, where Levenberg-Marquardt
+// then converges in a few iterations. From the nominal itself it does not always: on a plan with
+// few readings per coefficient its first steps along the products' valley raise the cost 1e4-fold
+// and it crawls. Each step is kept only if it lowers the cost; the solve that follows is the same.
+void gauss_newton_start(Problem& P, const std::vector<bool>& held, Eigen::VectorXd& x) {
+  auto cost_at = [&]() {
+    double c = 0.0;
+    ceres::Problem::EvaluateOptions eo;
+    eo.apply_loss_function = false;
+    P.problem->Evaluate(eo, &c, nullptr, nullptr, nullptr);
+    return c;
+  };
+  std::vector<int> free;
+  for (int i = 0; i < kCoefficientCount; ++i)
+    if (!held[std::size_t(i)]) free.push_back(i);
+  double cost = cost_at();
+  for (int step = 0; step < 3; ++step) {
+    std::vector<double> r;
+    ceres::Problem::EvaluateOptions eo;
+    eo.apply_loss_function = false;
+    P.problem->Evaluate(eo, nullptr, &r, nullptr, nullptr);
+    const Eigen::MatrixXd Jall = dense_jacobian(P, held);
+    Eigen::MatrixXd J(Jall.rows(), Eigen::Index(free.size()));
+    for (std::size_t c = 0; c < free.size(); ++c) J.col(Eigen::Index(c)) = Jall.col(free[c]);
+    const Eigen::VectorXd dp = J.colPivHouseholderQr().solve(-Eigen::Map<const Eigen::VectorXd>(r.data(), Eigen::Index(r.size())));
+    if (!dp.allFinite()) return;
+    const Eigen::VectorXd before = x;
+    // The full step, or the first of its halves that lowers the cost.
+    double next = cost, fraction = 1.0;
+    for (int half = 0; half < 6; ++half, fraction *= 0.5) {
+      for (std::size_t c = 0; c < free.size(); ++c) x[free[c]] = before[free[c]] + fraction * dp[Eigen::Index(c)];
+      next = cost_at();
+      if (next < cost) break;
+    }
+    if (!(next < cost)) {
+      x = before;
+      return;
+    }
+    const bool converged = cost - next < 1e-10 * cost;
+    cost = next;
+    if (converged) return;
+  }
+}
+
 }  // namespace
 
 bool SolveOptions::IsValid(std::string* why) const {
@@ -234,6 +280,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
                         std::to_string(plan.positions.size()) +
                         " position(s)); add positions in other orientations, or rotations, that excite them");
   // P is the problem of the last (observable) attempt.
+  gauss_newton_start(P, res.held, x);
   ceres::Solver::Options so;
   so.linear_solver_type =
       opt.linear_solver == SolveOptions::LinearSolver::kDenseQr ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;

@@ -17,6 +17,8 @@ add_library(isu_cli STATIC
   simulate_command.cc
   report_command.cc
   import_noise_command.cc
+  noise_option.cc
+  design_plan_command.cc
 )
 find_package(CLI11 2.1 CONFIG REQUIRED)  # Debian's libcli11-dev; only args.cc includes it
 target_link_libraries(isu_cli PUBLIC isu::isu isu::reports PRIVATE CLI11::CLI11 isu_warnings)

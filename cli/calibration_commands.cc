@@ -14,6 +14,7 @@
 #include "cli/args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/noise_option.h"
 #include "cli/log_options.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
@@ -45,15 +46,10 @@ int simulate_calibration_command(int argc, char** argv) {
     o.seed = std::uint64_t(s);
   }
   const std::string noise = args.value_or("noise", "none");
-  if (noise == "none") o.noise = NoiseModel::kNone;
-  else if (noise == "source") o.noise = NoiseModel::kSource;
-  else {
-    // A spectra file (isu.spectra/1): checked now, embedded in the readings for the solve.
-    if (noise.find(".json") == std::string::npos && noise.find('/') == std::string::npos)
-      throw InputError("--noise", "\"" + excerpt(noise) + "\"; allowed: none, source, or a spectra file (isu.spectra/1)");
-    o.noise = NoiseModel::kSpectra;
-    o.noise_spectra = read_json_file(noise, "--noise");
-    parse_spectra(o.noise_spectra, noise);
+  {
+    const NoiseOption n = parse_noise_option(noise);
+    o.noise = n.model;
+    o.noise_spectra = n.spectra_json;
   }
   const std::string q = args.value_or("quantization", "on");
   if (q != "on" && q != "off") throw InputError("--quantization", "\"" + excerpt(q) + "\"; allowed: on, off");

@@ -169,6 +169,39 @@ std::vector<CommandSpec> make_specs() {
   report.options.push_back(kQuiet);
   v.push_back(report);
 
+  CommandSpec design{"design-plan", "",
+                     "The shortest calibration plan (isu.plan/1) whose readings meet target one-sigmas of the coefficients or of "
+                     "the alignment budget, or the best one-sigmas for a fixed table time (docs/plan-design.md).",
+                     {}};
+  for (const auto& o : budget_options())
+    if (o.name == "spec" || o.name == "latitude" || o.name == "set" || o.name == "earth-rate" || o.name == "gravity") design.options.push_back(o);
+  design.options.push_back({"target", "COEF=VALUE", "a coefficient's target one-sigma with its unit: gyro.bias=0.01deg/h (each gyro), "
+                                                    "gyro2.unbalance_I=0.02deg/h/g (one) (repeatable)", true});
+  design.options.push_back({"budget-target", "CASE.METHOD.MEASURE=VALUE",
+                            "a target one-sigma of the calibrated instrument's alignment budget (its calibration part), e.g. "
+                            "case2.gyrocompass.azimuth=20arcsec; measures azimuth, level, up, east, north, total (repeatable)", true});
+  design.options.push_back({"total-time", "DURATION", "instead of the shortest time: spend this table time best (A-optimal on the "
+                                                      "targets, or on the spec's one-sigmas), e.g. 4h"});
+  design.options.push_back({"prior-targets", "", "also hold every coefficient no target names to the spec's one-sigma (for the source's "
+                                                 "spec: the Chart 6-10 calibration one-sigmas)"});
+  design.options.push_back({"max-total-time", "DURATION", "a target that needs more table time than this is refused, with its floor; default: 7 d"});
+  design.options.push_back({"table", "FILE", "the table: {\"table\": {\"axes\": 1|2|4, \"max_rate\", \"move_time\", \"settle_time\", "
+                                             "\"max_dwell\"}}; default: four-axis, 12 deg/s, 30 s move, 30 s settle, 20 min dwell"});
+  design.options.push_back({"candidates", "LIST", "candidate positions: axes, diagonals, rotations (comma-separated) or none; default: all three"});
+  design.options.push_back({"random", "N", "also N random directions up, at random headings; default: 0"});
+  design.options.push_back({"seed", "N", "seed of the random directions; default: 1"});
+  design.options.push_back({"candidate-plan", "FILE", "also the positions of this plan (isu.plan/1) as candidates"});
+  design.options.push_back({"dwell-times", "LIST", "static data times to choose from, e.g. 60s,2min,5min; default: 60,120,300,600,1200 s"});
+  design.options.push_back({"turns", "LIST", "whole turns to choose from for turning positions; default: 1,2,5,10,20"});
+  design.options.push_back({"noise", "MODEL", "the readings' noise: none, source (Appendix A) or a spectra file; default: none"});
+  design.options.push_back({"quantization", "on|off", "readout quantization; default: on"});
+  design.options.push_back({"compare", "plans|none|FILES", "plans to compare with: the installed cases/plans, none, or files (comma-separated); default: plans"});
+  design.options.push_back({"out", "FILE|-", "write the designed plan (isu.plan/1)"});
+  design.options.push_back({"report", "FILE|-", "write the design report (isu.plan-design/1): targets, every coefficient's predicted "
+                                                "one-sigma, times, the bound and the comparison"});
+  design.options.push_back(kQuiet);
+  v.push_back(design);
+
   v.push_back({"verify", "",
                "Recomputes every published number of the source and compares (exit 1 when one fails).",
                {{"published", "DIR", "the folder of published records; default: the installed cases/published"},

@@ -12,5 +12,6 @@ int simulate_command(int argc, char** argv);
 int report_command(int argc, char** argv);
 int import_noise_command(int argc, char** argv);
 int allan_command(int argc, char** argv);
+int design_plan_command(int argc, char** argv);
 
 }  // namespace isu

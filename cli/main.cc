@@ -63,6 +63,7 @@ int run_command(const std::string& command, int argc, char** argv) {
   if (command == "report") return isu::report_command(argc, argv);
   if (command == "import-noise") return isu::import_noise_command(argc, argv);
   if (command == "allan") return isu::allan_command(argc, argv);
+  if (command == "design-plan") return isu::design_plan_command(argc, argv);
   std::cerr << "isu: unknown command \"" << command << "\"; allowed: " << command_names() << ", help\n";
   return 2;
 }

@@ -72,7 +72,7 @@ TEST(Architecture, NoIncludeRunsTheWrongWay) {
 
 TEST(Architecture, CeresOnlyWhereItDifferentiatesOrSolves) {
   const std::set<std::string> allowed = {"budget/sensitivity.cc", "caltime/noise_integral.cc", "calibration/calibration_solve.cc",
-                                         "calibration/tableless_calibration.cc"};
+                                         "calibration/tableless_calibration.cc", "calibration/plan_information.cc"};
   for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "simulate", "verify", "reports", "cli"})
     for (const auto& entry : fs::directory_iterator(fs::path(ISU_SOURCE_DIR) / part)) {
       std::ifstream in(entry.path());

@@ -1,0 +1,129 @@
+#pragma once
+// Optimal calibration plans (issue 18; docs/plan-design.md): the shortest table time whose
+// readings give every targeted coefficient (or alignment-budget quantity) its target one-sigma,
+// or the best one-sigmas for a fixed table time.
+//
+// Design points are the candidate positions (axes and diagonals up, at two headings; whole-turn
+// rotations about each axis up; optional random directions or a given list) at each practical
+// dwell time. Each carries the information of its six readings (plan_information.h), which grows
+// with its data time as the readings' one-sigmas say (quantization: a fixed count, so as t²;
+// noise: caltime's integrals), and costs its dwell plus the table's move and settle time.
+// The relaxation puts a fraction w_d of the table time on each design point; with
+// M(w) = Σ w_d J_dᵀJ_d / cost_d (information per second), the time that meets every target k,
+// tr(W_kᵀ (T M(w))⁻¹ W_k) ≤ τ_k², is T(w) = max_k tr(W_kᵀ M(w)⁻¹ W_k) / τ_k²: convex on the
+// simplex. It is minimised by the multiplicative algorithm on the p-norm of the ratios (p up to
+// 256), with the Lagrangian lower bound that certifies how far any plan is from the best possible;
+// then rounded to whole repetitions (greedy additions, then removals).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "calibration/calibration_plan.h"
+#include "caltime/caltime.h"
+#include "models/instrument_spec.h"
+
+namespace isu {
+
+// The `table` block: which orientations the table can set, how fast it turns, what a move costs.
+struct TableLimits {
+  // 1: a rotary axis only (the instrument as mounted, body 3 up, at any heading); 2 or 4: a
+  // two-axis or four-axis table (models/test_table.h), which sets any orientation.
+  int axes = 4;
+  double max_rate_rad_s = 12.0 * 3.14159265358979323846 / 180.0;  // turning positions turn at this rate
+  double move_s = 30.0;    // to move to a position
+  double settle_s = 30.0;  // to settle there before the data time starts
+  double max_dwell_s = 1200.0;  // the longest practical data time of one position
+
+  bool IsValid(std::string* why) const;  // names the field: table.max_rate, ...
+};
+TableLimits parse_table_limits(const nlohmann::json& j, const std::string& label);
+
+struct CandidateOptions {
+  bool axes = true, diagonals = true, rotations = true;
+  int random = 0;  // random up directions at random headings
+  std::uint64_t seed = 1;
+  std::vector<PlanPosition> given;  // a given list (their orientation and rotation; dwell from the grid)
+  std::vector<double> dwell_s = {60.0, 120.0, 300.0, 600.0, 1200.0};  // static dwell times
+  std::vector<int> turns = {1, 2, 5, 10, 20};                           // turning positions' whole turns
+};
+
+// One target: tr(Wᵀ Σ W) ≤ sigma², Σ the coefficients' covariance in display units. A coefficient's
+// one-sigma has W = its unit column; a budget quantity's, the gradients of its dT·Tᵀ elements.
+struct DesignTarget {
+  std::string name;   // "gyro2.bias", "case2.gyrocompass.azimuth"
+  std::string text;   // as given
+  Eigen::MatrixXd W;  // kCoefficientCount x m
+  double sigma = 0.0; // display units (coefficients) or rad (budget)
+  std::string unit;   // of sigma, as printed
+  double unit_si = 1.0;  // sigma / unit_si is the printed number
+};
+
+// "gyro.bias=0.01deg/h" (each gyro) or "gyro2.bias=..." (one): one target per coefficient.
+std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, const std::string& field);
+// "case2.gyrocompass.azimuth=20arcsec": the one-sigma of that measure of the budget of the
+// calibrated instrument (its calibration part) for the spec's mounting at `earth`.
+DesignTarget parse_budget_design_target(const std::string& text, const InstrumentSpec& spec, const Earth& earth,
+                                        const std::string& field);
+
+struct DesignOptions {
+  InstrumentSpec spec = default_instrument_spec();
+  Earth earth = Earth::source_default();
+  double clock_hz = 1e6;
+  TableLimits table;
+  CandidateOptions candidates;
+  std::optional<CaltimeSpectra> noise;  // the readings' noise model (none: quantization only)
+  bool quantization = true;
+  std::vector<DesignTarget> targets;
+  // Each coefficient not named by a target also gets the spec's one-sigma as a target (for the
+  // source's spec, the Chart 6-10 calibration one-sigmas: a plan that reaches all of them).
+  bool prior_targets = false;
+  std::optional<double> total_time_s;  // spend this best (A-optimal on the targets, or on the spec's one-sigmas)
+  double max_total_time_s = 7.0 * 86400.0;  // a target that needs more is refused, with its floor
+  int max_iterations = 3000;
+  // The least conditioning of a designed plan's information, per instrument, in its correlation
+  // form (smallest over largest eigenvalue; the standard 24-position plan has 5e-3, the solve
+  // refuses below 1e-14). A plan just observable enough meets its targets only on paper: its
+  // weakest combination of terms is then so poorly known that the readout model's products of
+  // terms move it from dataset to dataset and the solve crawls along the valley.
+  double min_conditioning = 1e-4;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct DesignedPosition {
+  PlanPosition position;
+  int repeats = 1;
+};
+
+struct TargetOutcome {
+  std::string name, unit;
+  double target = 0.0, predicted = 0.0;  // printed units
+};
+
+struct DesignResult {
+  CalibrationPlan plan;
+  nlohmann::json plan_json;  // isu.plan/1
+  double total_time_s = 0.0;           // the rounded plan: data, moves and settling
+  double relaxed_time_s = 0.0;         // the relaxation's best design found
+  double lower_bound_s = 0.0;          // no plan from these candidates meets the targets in less
+  Eigen::VectorXd predicted_sigma;     // display units, every coefficient
+  std::vector<TargetOutcome> targets;
+  int candidates = 0, design_points = 0, iterations = 0;
+  double conditioning = 0.0;  // the plan's worst (DesignOptions::min_conditioning)
+};
+
+// Throws InputError (invalid options, a target below what `max_total_time_s` can reach: names the
+// target and its floor) or GeometryError (a coefficient the candidates cannot observe, named).
+DesignResult design_plan(const DesignOptions& options);
+
+// The table time of a plan: each position's data time plus one move and settle.
+double plan_table_time_s(const CalibrationPlan& plan, const TableLimits& table);
+
+// The candidate positions for the options (exposed for tests and the report).
+std::vector<PlanPosition> candidate_positions(const DesignOptions& options);
+
+}  // namespace isu

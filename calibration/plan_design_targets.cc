@@ -1,0 +1,103 @@
+// The targets of a plan design: coefficient one-sigmas and alignment-budget one-sigmas, each as
+// the matrix W of tr(Wᵀ Σ W) <= sigma² (plan_design.h).
+#include <cmath>
+
+#include "budget/budget.h"
+#include "calibration/plan_design.h"
+#include "models/input_error.h"
+#include "models/instrument_terms.h"
+#include "models/orientation.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+std::pair<std::string, std::string> split_assignment(const std::string& text, const std::string& field, const char* example) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw InputError(field, "\"" + excerpt(text) + "\" is not NAME=VALUE; allowed: e.g. " + example);
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+}  // namespace
+
+std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, const std::string& field) {
+  const auto [name, value] = split_assignment(text, field, "gyro.bias=0.01deg/h, accelerometer2.scale_factor=20ppm");
+  // "gyro.bias" (every gyro), "gyro2.bias" (one), or a fine name "gyro.unbalance_I".
+  const auto dot = name.find('.');
+  const std::string who = dot == std::string::npos ? name : name.substr(0, dot);
+  const std::string term = dot == std::string::npos ? "" : name.substr(dot + 1);
+  std::vector<int> indices;
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    const std::string full = coefficient_name(i);  // "gyro2.bias"
+    const std::string kind = i < gyro_index(3, 0) ? "gyro" : "accelerometer";
+    const std::string instrument = full.substr(0, full.find('.'));
+    const TermInfo& info = coefficient_info(i);
+    if (who != kind && who != instrument) continue;
+    if (term == info.name || term == info.group) indices.push_back(i);
+  }
+  if (indices.empty())
+    throw InputError(field, "\"" + excerpt(name) + "\" names no coefficient; allowed: KIND[N].TERM or KIND[N].GROUP, e.g. gyro.bias, "
+                            "gyro2.unbalance_I, accelerometer.scale_factor (isu help design-plan lists the terms)");
+  const TermInfo& info = coefficient_info(indices.front());
+  const double sigma = parse_quantity(value, info.dimension, field, info.examples) / info.display_unit_si;
+  if (!(sigma > 0.0) || !std::isfinite(sigma))
+    throw InputError(field, "\"" + excerpt(value) + "\" is not allowed; allowed: a one-sigma above 0, e.g. " + std::string(info.examples));
+  std::vector<DesignTarget> out;
+  for (const int i : indices) {
+    DesignTarget t;
+    t.name = coefficient_name(i);
+    t.text = text;
+    t.W = Eigen::MatrixXd::Zero(kCoefficientCount, 1);
+    t.W(i, 0) = 1.0;
+    t.sigma = sigma;
+    t.unit = coefficient_info(i).display_unit;
+    t.unit_si = 1.0;
+    out.push_back(t);
+  }
+  return out;
+}
+
+DesignTarget parse_budget_design_target(const std::string& text, const InstrumentSpec& spec, const Earth& earth,
+                                        const std::string& field) {
+  const auto [name, value] = split_assignment(text, field, "case2.gyrocompass.azimuth=20arcsec");
+  const auto d1 = name.find('.'), d2 = name.find('.', d1 == std::string::npos ? d1 : d1 + 1);
+  if (d1 == std::string::npos || d2 == std::string::npos)
+    throw InputError(field, "\"" + excerpt(name) + "\" is not CASE.METHOD.MEASURE; allowed: e.g. case2.gyrocompass.azimuth, case1.level.up");
+  BudgetRequest request;
+  request.spec = spec;
+  request.earth = earth;
+  const std::vector<Orientation> orientation =
+      parse_orientation_arguments({name.substr(0, d1)}, earth.latitude_rad, field + " (orientation)");
+  const Method method = parse_method(name.substr(d1 + 1, d2 - d1 - 1), field + " (method)");
+  if (method == Method::kMirror)
+    throw InputError(field, "mirror alignment has no calibration part to design for; allowed: level, gyrocompass");
+  const ErrorMeasure measure = parse_measure(name.substr(d2 + 1), field + " (measure)");
+  const double sigma = parse_quantity(value, dim::kAngle, field, "20 arcsec, 0.1 mrad");
+  if (!(sigma > 0.0)) throw InputError(field, "\"" + excerpt(value) + "\" is not allowed; allowed: an angle above 0, e.g. 20 arcsec");
+  const BudgetResult r = run_budget_case(request, orientation.front(), method);
+  // The gradient of every dT·Tᵀ element with respect to the coefficients in display units.
+  const Eigen::MatrixXd G = r.sensitivity.J_dTTt_dx.leftCols(6) * r.components.J_x_dcoef;
+  std::vector<std::pair<int, int>> elements;
+  switch (measure) {
+    case ErrorMeasure::kAzimuth: elements = {{1, 2}}; break;
+    case ErrorMeasure::kLevel:
+    case ErrorMeasure::kUp: elements = {{0, 1}, {0, 2}}; break;
+    case ErrorMeasure::kEast: elements = {{1, 0}, {1, 2}}; break;
+    case ErrorMeasure::kNorth: elements = {{2, 0}, {2, 1}}; break;
+    case ErrorMeasure::kTotal: elements = {{0, 1}, {0, 2}, {1, 2}}; break;
+  }
+  DesignTarget t;
+  t.name = name;
+  t.text = text;
+  t.W = Eigen::MatrixXd::Zero(kCoefficientCount, Eigen::Index(elements.size()));
+  for (std::size_t e = 0; e < elements.size(); ++e)
+    for (int i = 0; i < kCoefficientCount; ++i)
+      t.W(i, Eigen::Index(e)) = G(3 * elements[e].first + elements[e].second, i) * coefficient_info(i).display_unit_si;
+  t.sigma = sigma;
+  t.unit = "arcsec";
+  t.unit_si = unit::kArcsec;
+  return t;
+}
+
+}  // namespace isu

@@ -1,0 +1,217 @@
+// isu design-plan: the shortest calibration plan that meets target one-sigmas (docs/plan-design.md).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "budget/budget_json.h"
+#include "calibration/plan_design.h"
+#include "calibration/plan_information.h"
+#include "cli/args.h"
+#include "cli/command_paths.h"
+#include "cli/commands.h"
+#include "cli/noise_option.h"
+#include "cli/output_file.h"
+#include "cli/text_table.h"
+#include "models/cases_dir.h"
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/units.h"
+#include "models/version.h"
+
+namespace isu {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<double> parse_times(const std::string& text, const std::string& field) {
+  std::vector<double> out;
+  for (const auto& item : split_commas(text)) out.push_back(parse_quantity(item, dim::kTime, field, "60 s, 5 min"));
+  return out;
+}
+
+std::vector<int> parse_turns(const std::string& text, const std::string& field) {
+  std::vector<int> out;
+  for (const auto& item : split_commas(text)) {
+    const double n = parse_number(item, field);
+    if (n != std::floor(n) || n < 1 || n > 1000)
+      throw InputError(field, "\"" + excerpt(item) + "\" is not allowed; allowed: whole numbers of turns from 1 to 1000");
+    out.push_back(int(n));
+  }
+  return out;
+}
+
+// A plan's predicted one-sigma of each target (nullopt: the plan holds a coefficient the target needs).
+struct PlanComparison {
+  std::string name, file;
+  double total_time_s = 0.0;
+  std::vector<std::optional<double>> predicted;  // printed units, per target
+  std::vector<std::string> unobserved;           // held: the plan does not observe them
+  Eigen::VectorXd sigma;                         // every coefficient's predicted one-sigma (0: held)
+};
+
+PlanComparison compare_plan(const std::string& file, const DesignOptions& o, const CaltimeSpectra* noise) {
+  PlanComparison c;
+  c.file = file;
+  const CalibrationPlan plan = load_calibration_plan(file, "--compare");
+  c.name = plan.name;
+  c.total_time_s = plan_table_time_s(plan, o.table);
+  std::vector<int> unobserved;
+  const Eigen::MatrixXd C = predicted_covariance(plan, o.spec, noise, o.quantization, &unobserved);
+  std::vector<bool> est = estimated_coefficients(plan);
+  for (const int i : unobserved) est[std::size_t(i)] = false;
+  for (const int i : unobserved) c.unobserved.push_back(coefficient_name(i));
+  c.sigma = C.diagonal().cwiseMax(0.0).cwiseSqrt();
+  for (const auto& t : o.targets) {
+    bool held = false;
+    for (int i = 0; i < kCoefficientCount; ++i) held = held || (t.W.row(i).norm() > 0 && !est[std::size_t(i)]);
+    if (held) c.predicted.push_back(std::nullopt);
+    else c.predicted.push_back(std::sqrt(std::max((t.W.transpose() * C * t.W).trace(), 0.0)) / t.unit_si);
+  }
+  return c;
+}
+
+// Every coefficient's predicted one-sigma; null where the plan holds it.
+nlohmann::json coefficient_sigmas(const Eigen::VectorXd& sigma, const std::vector<bool>& estimated) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < kCoefficientCount; ++i)
+    out.push_back({{"name", coefficient_name(i)}, {"unit", coefficient_info(i).display_unit},
+                   {"predicted_one_sigma", estimated[std::size_t(i)] ? nlohmann::json(sigma[i]) : nlohmann::json(nullptr)}});
+  return out;
+}
+
+std::vector<bool> est_of(const PlanComparison& c) {
+  std::vector<bool> e(kCoefficientCount);
+  for (int i = 0; i < kCoefficientCount; ++i) e[std::size_t(i)] = c.sigma[i] > 0.0;
+  return e;
+}
+
+}  // namespace
+
+int design_plan_command(int argc, char** argv) {
+  const Args args(argc, argv, command_spec("design-plan"));
+  check_command_outputs(args, command_spec("design-plan"));
+  DesignOptions o;
+  o.spec = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
+  for (const auto& s : args.values("set")) apply_override(o.spec, s, "--set");
+  auto given = [&](const char* name) { return args.has(name) ? std::optional<std::string>(args.value(name)) : std::nullopt; };
+  o.earth = earth_from_text(args.has("latitude") ? parse_number(args.value("latitude"), "--latitude") : Earth::source_default().latitude_rad / unit::kDeg,
+                            given("earth-rate"), given("gravity"), {"--latitude", "--gravity", "--earth-rate"});
+  if (args.has("table")) o.table = parse_table_limits(read_json_file(args.value("table"), "--table"), args.value("table"));
+  if (args.has("candidates")) {
+    o.candidates.axes = o.candidates.diagonals = o.candidates.rotations = false;
+    for (const auto& c : split_commas(args.value("candidates"))) {
+      if (c == "axes") o.candidates.axes = true;
+      else if (c == "diagonals") o.candidates.diagonals = true;
+      else if (c == "rotations") o.candidates.rotations = true;
+      else if (c != "none") throw InputError("--candidates", "\"" + excerpt(c) + "\" is not allowed; allowed: axes, diagonals, rotations, none (comma-separated)");
+    }
+  }
+  if (args.has("random")) {
+    const double n = parse_number(args.value("random"), "--random");
+    if (n != std::floor(n) || n < 0 || n > 10000) throw InputError("--random", "\"" + excerpt(args.value("random")) + "\"; allowed: a whole number from 0 to 10000");
+    o.candidates.random = int(n);
+  }
+  if (args.has("seed")) {
+    const double s = parse_number(args.value("seed"), "--seed");
+    if (s < 0 || s != std::floor(s) || s > 9007199254740992.0)
+      throw InputError("--seed", "\"" + excerpt(args.value("seed")) + "\"; allowed: a whole number from 0 to 2^53");
+    o.candidates.seed = std::uint64_t(s);
+  }
+  if (args.has("candidate-plan")) o.candidates.given = load_calibration_plan(args.value("candidate-plan"), "--candidate-plan").positions;
+  if (args.has("dwell-times")) o.candidates.dwell_s = parse_times(args.value("dwell-times"), "--dwell-times");
+  if (args.has("turns")) o.candidates.turns = parse_turns(args.value("turns"), "--turns");
+  const NoiseOption noise = parse_noise_option(args.value_or("noise", "none"));
+  o.noise = noise_spectra(noise.model, noise.spectra_json);
+  const std::string q = args.value_or("quantization", "on");
+  if (q != "on" && q != "off") throw InputError("--quantization", "\"" + excerpt(q) + "\"; allowed: on, off");
+  o.quantization = q == "on";
+  for (const auto& t : args.values("target"))
+    for (auto& d : parse_coefficient_targets(t, "--target")) o.targets.push_back(d);
+  for (const auto& t : args.values("budget-target")) o.targets.push_back(parse_budget_design_target(t, o.spec, o.earth, "--budget-target"));
+  o.prior_targets = args.flag("prior-targets");
+  if (args.has("max-total-time")) o.max_total_time_s = parse_quantity(args.value("max-total-time"), dim::kTime, "--max-total-time", "24 h, 7 d");
+  if (args.has("total-time")) o.total_time_s = parse_quantity(args.value("total-time"), dim::kTime, "--total-time", "4 h, 90 min");
+  if (o.targets.empty() && !o.total_time_s)
+    throw InputError("--target", "missing: give target one-sigmas (--target gyro.bias=0.01deg/h, --budget-target "
+                                 "case2.gyrocompass.azimuth=20arcsec) or a total time to spend best (--total-time 4h)");
+  if (std::string why; !o.IsValid(&why)) throw InputError("design-plan", why);
+
+  const DesignResult r = design_plan(o);
+
+  // The plans to compare with: the installed cases/plans, or the files given.
+  std::vector<std::string> compare_files;
+  const std::string compare = args.value_or("compare", "plans");
+  if (compare == "plans") {
+    for (const auto& e : fs::directory_iterator(cases_dir("plans")))
+      if (e.path().extension() == ".json") compare_files.push_back(e.path().string());
+    std::sort(compare_files.begin(), compare_files.end());
+  } else if (compare != "none") {
+    compare_files = split_commas(compare);
+  }
+  const CaltimeSpectra* noise_ptr = o.noise ? &*o.noise : nullptr;
+  std::vector<PlanComparison> comparisons;
+  for (const auto& f : compare_files) comparisons.push_back(compare_plan(f, o, noise_ptr));
+
+  nlohmann::json report;
+  report["schema"] = "isu.plan-design/1";
+  report["isu_version"] = isu_version();
+  report["total_time_s"] = r.total_time_s;
+  report["relaxed_time_s"] = r.relaxed_time_s;
+  report["lower_bound_s"] = r.lower_bound_s;
+  report["positions"] = r.plan.positions.size();
+  report["candidates"] = r.candidates;
+  report["design_points"] = r.design_points;
+  report["iterations"] = r.iterations;
+  nlohmann::json targets = nlohmann::json::array();
+  for (const auto& t : r.targets)
+    targets.push_back({{"name", t.name}, {"unit", t.unit}, {"target", t.target}, {"predicted", t.predicted}, {"met", t.predicted <= t.target * (1 + 1e-9)}});
+  report["targets"] = targets;
+  report["coefficients"] = coefficient_sigmas(r.predicted_sigma, std::vector<bool>(kCoefficientCount, true));
+  nlohmann::json comp = nlohmann::json::array();
+  for (const auto& c : comparisons) {
+    nlohmann::json ct = nlohmann::json::array();
+    bool meets = true;
+    for (std::size_t k = 0; k < c.predicted.size(); ++k) {
+      const bool met = c.predicted[k] && *c.predicted[k] <= r.targets[k].target * (1 + 1e-9);
+      meets = meets && met;
+      ct.push_back({{"name", r.targets[k].name}, {"predicted", c.predicted[k] ? nlohmann::json(*c.predicted[k]) : nlohmann::json(nullptr)}, {"met", met}});
+    }
+    comp.push_back({{"plan", c.name}, {"file", fs::path(c.file).filename().string()}, {"total_time_s", c.total_time_s}, {"meets_targets", meets}, {"targets", ct}, {"unobserved", c.unobserved},
+                    {"coefficients", coefficient_sigmas(c.sigma, est_of(c))}});
+  }
+  report["comparison"] = comp;
+  report["plan"] = r.plan_json;
+  require_finite(report);
+
+  std::vector<OutputItem> outputs;
+  if (args.has("out")) outputs.push_back({args.value("out"), r.plan_json.dump(1) + "\n", "--out"});
+  if (args.has("report")) outputs.push_back({args.value("report"), report.dump(1) + "\n", "--report"});
+  write_outputs(outputs);
+
+  const bool to_stdout = (args.has("out") && args.value("out") == "-") || (args.has("report") && args.value("report") == "-");
+  if (!args.flag("quiet") && !to_stdout) {
+    std::printf("isu design-plan: %zu positions, %.4g h of table time (moves and settling included); the relaxation's best %.4g h, "
+                "and no plan from these %d candidates (%d design points) needs less than %.4g h\n",
+                r.plan.positions.size(), r.total_time_s / 3600.0, r.relaxed_time_s / 3600.0, r.candidates, r.design_points,
+                r.lower_bound_s / 3600.0);
+    std::vector<std::vector<std::string>> rows;
+    std::vector<std::string> head = {"target", "unit", "target 1-sigma", "designed"};
+    for (const auto& c : comparisons) head.push_back(fs::path(c.file).stem().string());
+    rows.push_back(head);
+    for (std::size_t k = 0; k < r.targets.size(); ++k) {
+      std::vector<std::string> row = {r.targets[k].name, r.targets[k].unit, format_number(r.targets[k].target, 4), format_number(r.targets[k].predicted, 4)};
+      for (const auto& c : comparisons) row.push_back(c.predicted[k] ? format_number(*c.predicted[k], 4) : "held");
+      rows.push_back(row);
+    }
+    std::vector<std::string> total = {"table time (h)", "", "", format_number(r.total_time_s / 3600.0, 4)};
+    for (const auto& c : comparisons) total.push_back(format_number(c.total_time_s / 3600.0, 4));
+    rows.push_back(total);
+    std::ostringstream os;
+    print_columns(os, rows, 2);
+    std::fputs(os.str().c_str(), stdout);
+    if (args.has("out")) std::printf("the plan: %s\n", args.value("out").c_str());
+  }
+  return 0;
+}
+
+}  // namespace isu

@@ -1,0 +1,274 @@
+// Optimal calibration plans (issue 18): the information of a position against finite differences,
+// a designed plan's predicted one-sigmas against the Ceres covariance and the scatter of solves on
+// its simulated readings, the targets met in less time than the standard plan, invariance to the
+// order of candidates, monotonicity in the candidate set, and unreachable or unobservable targets
+// refused by name.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "budget/budget.h"
+#include "calibration/calibration_model.h"
+#include "calibration/calibration_simulation.h"
+#include "calibration/calibration_solve.h"
+#include "calibration/plan_design.h"
+#include "calibration/plan_information.h"
+#include "models/input_error.h"
+#include "models/json_fields.h"
+#include "models/units.h"
+
+namespace {
+
+using namespace isu;
+
+std::string plan_file(const std::string& name) { return std::string(ISU_SOURCE_DIR) + "/cases/plans/" + name + ".json"; }
+
+DesignOptions bias_targets(double gyro_deg_h, double accel_ug) {
+  DesignOptions o;
+  for (auto& t : parse_coefficient_targets("gyro.bias=" + std::to_string(gyro_deg_h) + "deg/h", "--target")) o.targets.push_back(t);
+  for (auto& t : parse_coefficient_targets("accelerometer.bias=" + std::to_string(accel_ug) + "ug", "--target")) o.targets.push_back(t);
+  return o;
+}
+
+// The instrument the design is for, linearised at the truth the readings are simulated from
+// (the readout model's products of terms, such as dynamic coupling times the turning rate times a
+// misalignment, make the information depend on the coefficients themselves).
+InstrumentSpec truth_spec() {
+  InstrumentSpec s = default_instrument_spec();
+  s.nominal = display_to_si(example_truth());
+  return s;
+}
+
+// One design shared by the tests of a process (about 0.4 s).
+const DesignResult& designed() {
+  static const DesignResult r = [] {
+    DesignOptions o = bias_targets(0.005, 20.0);
+    o.spec = truth_spec();
+    return design_plan(o);
+  }();
+  return r;
+}
+
+TEST(PlanInformation, TheJacobianIsTheFiniteDifferenceOfTheReadoutModel) {
+  const CalibrationPlan plan = load_calibration_plan(plan_file("standard-24-with-rotations"));
+  const InstrumentSpec spec = default_instrument_spec();
+  int checked = 0;
+  for (const auto& p : plan.positions) {
+    const ReadingJacobian J = position_jacobian(plan, p, spec, nullptr, true);
+    const double dt = std::round(p.data_time_s * plan.clock_hz) / plan.clock_hz;
+    const ReadingSigmas s = reading_sigmas(plan, p, spec, nullptr, true, dt);
+    const PositionEnvironment env = position_environment(plan, p);
+    for (int k = 0; k < 3; ++k) {
+      for (int t = 0; t < kGyroTermCount; ++t) {
+        GyroCoefficients<double> c = spec.nominal.segment<kGyroTermCount>(gyro_index(k, 0));
+        const double h = 1e-3 * gyro_terms()[std::size_t(t)].display_unit_si;
+        c[t] += h;
+        const double up = predicted_gyro_pulses(env, spec, k, c, dt);
+        c[t] -= 2 * h;
+        const double down = predicted_gyro_pulses(env, spec, k, c, dt);
+        const double fd = (up - down) / 2e-3 / s.gyro[std::size_t(k)];
+        EXPECT_NEAR(J(k, gyro_index(k, t)), fd, 1e-6 * std::abs(fd) + 1e-6) << p.name << " gyro" << k + 1 << " " << gyro_terms()[std::size_t(t)].name;
+        ++checked;
+      }
+      for (int t = 0; t < kAccelTermCount; ++t) {
+        AccelCoefficients<double> c = spec.nominal.segment<kAccelTermCount>(accel_index(k, 0));
+        const double h = 1e-3 * accel_terms()[std::size_t(t)].display_unit_si;
+        c[t] += h;
+        const double up = predicted_accel_difference(env, spec, k, c, dt);
+        c[t] -= 2 * h;
+        const double down = predicted_accel_difference(env, spec, k, c, dt);
+        const double fd = (up - down) / 2e-3 / s.accel[std::size_t(k)];
+        EXPECT_NEAR(J(3 + k, accel_index(k, t)), fd, 1e-6 * std::abs(fd) + 1e-6) << p.name << " accelerometer" << k + 1;
+        ++checked;
+      }
+      // A reading depends on its own instrument only.
+      for (int i = 0; i < kCoefficientCount; ++i) {
+        if (i < gyro_index(k, 0) || i >= gyro_index(k + 1, 0)) {
+          EXPECT_EQ(J(k, i), 0.0);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 24 * 3 * (kGyroTermCount + kAccelTermCount));
+}
+
+TEST(PlanDesign, TheDesignedPlanMeetsItsTargetsAndIsReadByTheSolve) {
+  const DesignResult& r = designed();
+  ASSERT_EQ(r.targets.size(), 6u);
+  for (const auto& t : r.targets) EXPECT_LE(t.predicted, t.target * (1 + 1e-9)) << t.name;
+  // The plan JSON is an isu.plan/1 that parses back to the same positions.
+  const CalibrationPlan back = parse_calibration_plan(r.plan_json, "designed");
+  ASSERT_EQ(back.positions.size(), r.plan.positions.size());
+  EXPECT_NEAR(plan_table_time_s(back, TableLimits{}), r.total_time_s, 1e-6);
+  // Relaxation bound <= relaxed design <= rounded plan.
+  EXPECT_GT(r.lower_bound_s, 0.0);
+  EXPECT_LE(r.lower_bound_s, r.relaxed_time_s * (1 + 1e-12));
+  EXPECT_LE(r.relaxed_time_s, r.total_time_s);
+  // The bound is certified: within 1 % of the relaxation's best design.
+  EXPECT_GT(r.lower_bound_s, 0.99 * r.relaxed_time_s);
+}
+
+TEST(PlanDesign, PredictedOneSigmasEqualTheCeresCovarianceAndTheScatterOfSolves) {
+  const DesignResult& r = designed();
+  const int seeds = 24;
+  std::vector<double> pooled_z2(6, 0.0);
+  for (int s = 1; s <= seeds; ++s) {
+    SimulationOptions so;
+    so.seed = std::uint64_t(s);
+    so.noise = NoiseModel::kSource;  // Gaussian noise beside the quantization
+    const CalibrationReadings rd = simulate_readings(r.plan_json, "designed", truth_spec(), example_truth(), so);
+    // The noise model changes the whitening: the prediction for these readings.
+    static const Eigen::MatrixXd C = predicted_covariance(r.plan, truth_spec(), &*rd.spectra, true);
+    const CalibrationResult cal = calibrate(rd, SolveOptions{});
+    int k = 0;
+    for (const char* name : {"gyro1.bias", "gyro2.bias", "gyro3.bias", "accelerometer1.bias", "accelerometer2.bias", "accelerometer3.bias"}) {
+      const int i = coefficient_index(name);
+      const double predicted = std::sqrt(C(i, i));
+      // Ceres' covariance at the solve's estimate against the design's, linearised at the nominal.
+      EXPECT_NEAR(cal.one_sigma[i], predicted, 0.02 * predicted) << name << " seed " << s;
+      pooled_z2[std::size_t(k++)] += std::pow((cal.estimate[i] - (*rd.truth)[i]) / predicted, 2);
+    }
+  }
+  // The estimates scatter as predicted: the mean of z^2 over 6 x 24 solves is chi^2(144)/144, whose
+  // 99.9 % range is [0.67, 1.39].
+  double mean = 0.0;
+  for (const double z : pooled_z2) mean += z / (6.0 * seeds);
+  EXPECT_GT(mean, 0.67);
+  EXPECT_LT(mean, 1.39);
+}
+
+TEST(PlanDesign, OnTheTargetsTheStandardPlanAchievesTheDesignNeedsLessTime) {
+  const CalibrationPlan standard = load_calibration_plan(plan_file("standard-24-with-rotations"));
+  const Eigen::MatrixXd C = predicted_covariance(standard, default_instrument_spec(), nullptr, true);
+  DesignOptions o;
+  // Every bias and scale factor at the standard plan's own one-sigma.
+  for (int k = 0; k < 3; ++k)
+    for (const int i : {gyro_index(k, kGyroBias), gyro_index(k, kGyroScaleFactor), accel_index(k, kAccelBias), accel_index(k, kAccelScaleFactor)}) {
+      DesignTarget t;
+      t.name = coefficient_name(i);
+      t.W = Eigen::MatrixXd::Zero(kCoefficientCount, 1);
+      t.W(i, 0) = 1.0;
+      t.sigma = std::sqrt(C(i, i));
+      t.unit = coefficient_info(i).display_unit;
+      o.targets.push_back(t);
+    }
+  const DesignResult r = design_plan(o);
+  for (const auto& t : r.targets) EXPECT_LE(t.predicted, t.target * (1 + 1e-9)) << t.name;
+  const double standard_s = plan_table_time_s(standard, o.table);
+  EXPECT_NEAR(standard_s, 24 * 60 + 14 * 120 + 10 * 300, 1e-6);  // data, moves and settling
+  EXPECT_LT(r.total_time_s, 0.8 * standard_s) << r.total_time_s << " s against " << standard_s << " s";
+}
+
+TEST(PlanDesign, TheDesignDoesNotDependOnTheOrderOfTheCandidates) {
+  DesignOptions o = bias_targets(0.01, 50.0);
+  o.candidates.axes = o.candidates.diagonals = false;
+  o.candidates.rotations = false;
+  DesignOptions all = bias_targets(0.01, 50.0);
+  o.candidates.given = candidate_positions(all);
+  const DesignResult a = design_plan(o);
+  std::mt19937 rng(7);
+  std::shuffle(o.candidates.given.begin(), o.candidates.given.end(), rng);
+  const DesignResult b = design_plan(o);
+  EXPECT_NEAR(a.relaxed_time_s, b.relaxed_time_s, 1e-6 * a.relaxed_time_s);
+  EXPECT_NEAR(a.lower_bound_s, b.lower_bound_s, 1e-3 * a.lower_bound_s);
+  EXPECT_NEAR(a.total_time_s, b.total_time_s, 1e-6 * a.total_time_s);
+}
+
+TEST(PlanDesign, RemovingACandidateNeverLowersTheOptimum) {
+  DesignOptions full = bias_targets(0.01, 50.0);
+  full.candidates.random = 20;
+  const DesignResult f = design_plan(full);
+  // Without the 20 random directions (a subset of the candidates): the best time can only rise.
+  DesignOptions fewer = full;
+  fewer.candidates.random = 0;
+  const DesignResult s = design_plan(fewer);
+  EXPECT_EQ(f.candidates, s.candidates + 20);
+  EXPECT_LE(f.lower_bound_s, s.relaxed_time_s * (1 + 1e-9));
+  EXPECT_LE(f.relaxed_time_s, s.relaxed_time_s * (1 + 1e-3));
+}
+
+TEST(PlanDesign, ATargetBeyondTheTimeAllowedIsRefusedWithItsFloor) {
+  DesignOptions o = bias_targets(1e-5, 50.0);
+  o.max_total_time_s = 86400.0;
+  try {
+    design_plan(o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("gyro"), std::string::npos) << m;
+    EXPECT_NE(m.find("bias"), std::string::npos) << m;
+    EXPECT_NE(m.find("floor"), std::string::npos) << m;
+    EXPECT_NE(m.find("deg/h"), std::string::npos) << m;
+    EXPECT_NE(m.find("allowed:"), std::string::npos) << m;
+  }
+}
+
+TEST(PlanDesign, ACoefficientTheCandidatesCannotObserveIsNamed) {
+  DesignOptions o = bias_targets(0.01, 50.0);
+  o.candidates.diagonals = false;  // the axes alone do not separate the cross compliances
+  try {
+    design_plan(o);
+    FAIL() << "no error";
+  } catch (const GeometryError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("does not observe"), std::string::npos) << m;
+    EXPECT_NE(m.find("gyro1.compliance_IS"), std::string::npos) << m;
+    EXPECT_NE(m.find("allowed:"), std::string::npos) << m;
+  }
+}
+
+TEST(PlanDesign, ABudgetTargetIsTheBudgetsOneSigmaOfTheCalibratedInstrument) {
+  // With the spec's own covariance, tr(W^T C W) is the budget's one-sigma of that measure.
+  const InstrumentSpec spec = default_instrument_spec();
+  Eigen::MatrixXd C = spec.coefficient_covariance();
+  for (int i = 0; i < kCoefficientCount; ++i)
+    for (int j = 0; j < kCoefficientCount; ++j)
+      C(i, j) /= coefficient_info(i).display_unit_si * coefficient_info(j).display_unit_si;
+  BudgetRequest req;
+  for (const std::string c : {"case1", "case2", "case3", "case4"})
+    for (const Method m : {Method::kLevel, Method::kGyrocompass}) {
+      const auto o = parse_orientation_arguments({c}, req.earth.latitude_rad, "test");
+      const BudgetResult b = run_budget_case(req, o.front(), m);
+      for (const char* measure : {"azimuth", "up", "east", "north", "total"}) {
+        const DesignTarget t = parse_budget_design_target(c + "." + method_name(m) + "." + measure + "=1arcsec", spec, req.earth, "test");
+        const double ours = std::sqrt((t.W.transpose() * C * t.W).trace());
+        const double budget = measure_value(b.one_sigma, parse_measure(measure, "test"));
+        EXPECT_NEAR(ours, budget, 1e-9 * budget + 1e-15) << c << " " << method_name(m) << " " << measure;
+      }
+    }
+}
+
+TEST(PlanDesign, AFixedTimeIsSpentWithinIt) {
+  DesignOptions o;
+  o.total_time_s = 2 * 3600.0;
+  const DesignResult r = design_plan(o);
+  EXPECT_LE(r.total_time_s, 2 * 3600.0 + 1e-6);
+  EXPECT_GT(r.total_time_s, 0.8 * 2 * 3600.0);
+  for (int i = 0; i < kCoefficientCount; ++i) EXPECT_GT(r.predicted_sigma[i], 0.0) << coefficient_name(i);
+}
+
+TEST(PlanDesign, OptionsValidateThemselvesNamingTheField) {
+  std::string why;
+  DesignOptions o;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("DesignOptions.targets"), std::string::npos) << why;
+  o = bias_targets(0.01, 50);
+  o.table.max_rate_rad_s = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("table.max_rate"), std::string::npos) << why;
+  o = bias_targets(0.01, 50);
+  o.candidates.dwell_s = {5000.0};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("dwell_s"), std::string::npos) << why;
+  EXPECT_THROW(parse_coefficient_targets("gyro.nonsense=1deg/h", "--target"), InputError);
+  EXPECT_THROW(parse_coefficient_targets("gyro.bias=1m/s", "--target"), InputError);
+  EXPECT_THROW(parse_coefficient_targets("gyro.bias=-1deg/h", "--target"), InputError);
+  EXPECT_EQ(parse_coefficient_targets("gyro.bias=0.01deg/h", "--target").size(), 3u);
+  EXPECT_EQ(parse_coefficient_targets("gyro2.unbalance_I=0.01deg/h/g", "--target").size(), 1u);
+  EXPECT_THROW(parse_table_limits(nlohmann::json::parse(R"({"table": {"axes": 3}})"), "t.json"), InputError);
+  EXPECT_THROW(parse_table_limits(nlohmann::json::parse(R"({"table": {"speed": "1 deg/s"}})"), "t.json"), InputError);
+}
+
+}  // namespace
