@@ -114,6 +114,32 @@ std::array<Eigen::MatrixXd, 6> information(const DesignMatrix& dm, const std::ve
   return M;
 }
 
+// The same for whole repetitions n_d, summing only the points used (a rounded plan uses a few
+// dozen of the hundreds): each point's outer products are formed once.
+struct PointOuterProducts {
+  std::vector<std::array<Eigen::MatrixXd, 6>> outer;  // per design point, per block
+};
+
+PointOuterProducts outer_products(const DesignMatrix& dm) {
+  PointOuterProducts p;
+  p.outer.resize(std::size_t(dm.cost_s.size()));
+  for (Eigen::Index d = 0; d < dm.cost_s.size(); ++d)
+    for (int b = 0; b < 6; ++b) {
+      const Eigen::VectorXd r = dm.R[std::size_t(b)].row(d).transpose();
+      p.outer[std::size_t(d)][std::size_t(b)] = r * r.transpose();
+    }
+  return p;
+}
+
+std::array<Eigen::MatrixXd, 6> information_counts(const PointOuterProducts& p, const std::vector<double>& n) {
+  std::array<Eigen::MatrixXd, 6> M;
+  for (int b = 0; b < 6; ++b) M[std::size_t(b)] = Eigen::MatrixXd::Zero(blocks()[std::size_t(b)].size, blocks()[std::size_t(b)].size);
+  for (std::size_t d = 0; d < n.size(); ++d)
+    if (n[d] > 0)
+      for (int b = 0; b < 6; ++b) M[std::size_t(b)] += n[d] * p.outer[d][std::size_t(b)];
+  return M;
+}
+
 // Every target's columns of W, gathered per block, with the target each belongs to.
 struct TargetColumns {
   std::array<Eigen::MatrixXd, 6> W;
@@ -144,30 +170,62 @@ struct Evaluation {
   bool ok = false;
   std::vector<double> h;
   std::array<Eigen::MatrixXd, 6> V;
-  // Per block: the conditioning of the correlation form of the information (its smallest over its
-  // largest eigenvalue), and the direction of the smallest in the coefficients' units.
-  std::array<double, 6> conditioning{};
+  // Per block: whether the correlation form of the information has its smallest eigenvalue at
+  // or above `min_conditioning` of its largest, and (only where it has not, when asked for) the
+  // direction of the smallest in the coefficients' units.
+  std::array<bool, 6> conditioned{};
   std::array<Eigen::VectorXd, 6> weakest;
-  double worst_conditioning() const { return *std::min_element(conditioning.begin(), conditioning.end()); }
+  bool well_conditioned() const { return std::all_of(conditioned.begin(), conditioned.end(), [](bool c) { return c; }); }
 };
 
-Evaluation evaluate(const std::array<Eigen::MatrixXd, 6>& M, const std::vector<DesignTarget>& targets, const TargetColumns& tc) {
+// The largest eigenvalue of a small positive definite matrix, by power iteration (to 1e-3: it
+// only scales the conditioning margin).
+double largest_eigenvalue(const Eigen::MatrixXd& A) {
+  Eigen::VectorXd v = Eigen::VectorXd::Ones(A.rows()).normalized();
+  double lambda = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::VectorXd w = A * v;
+    const double next = w.norm();
+    v = w / next;
+    if (std::abs(next - lambda) <= 1e-3 * next) return next;
+    lambda = next;
+  }
+  return lambda;
+}
+
+// Whether A - shift I is positive definite (its Cholesky factor exists).
+bool positive_definite_above(const Eigen::MatrixXd& A, double shift) {
+  const Eigen::LLT<Eigen::MatrixXd> f(A - shift * Eigen::MatrixXd::Identity(A.rows(), A.cols()));
+  return f.info() == Eigen::Success;
+}
+
+// The correlation form (unit diagonal) of a block's information and its scaling.
+Eigen::MatrixXd correlation_form(const Eigen::MatrixXd& M, Eigen::VectorXd& scale) {
+  scale = M.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  return scale.asDiagonal() * M * scale.asDiagonal();
+}
+
+Evaluation evaluate(const std::array<Eigen::MatrixXd, 6>& M, const std::vector<DesignTarget>& targets, const TargetColumns& tc,
+                    double min_conditioning = 0.0, bool weakest = false) {
   Evaluation e;
   e.h.assign(targets.size(), 0.0);
   for (int b = 0; b < 6; ++b) {
     // Equilibrated: the terms' information differs by many orders of magnitude.
-    const Eigen::VectorXd scale = M[std::size_t(b)].diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-    const Eigen::MatrixXd A = scale.asDiagonal() * M[std::size_t(b)] * scale.asDiagonal();
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
-    const Eigen::VectorXd& lambda = es.eigenvalues();  // ascending
+    Eigen::VectorXd scale;
+    const Eigen::MatrixXd A = correlation_form(M[std::size_t(b)], scale);
+    const Eigen::LLT<Eigen::MatrixXd> f(A);
+    if (f.info() != Eigen::Success) return e;
+    const double top = largest_eigenvalue(A);
     // Singular as the solve judges it (calibration_solve.cc: a singular value of the column-scaled
-    // Jacobian below 1e-7 of the largest).
-    if (es.info() != Eigen::Success || !(lambda[0] > 1e-14 * lambda[lambda.size() - 1])) return e;
-    e.conditioning[std::size_t(b)] = lambda[0] / lambda[lambda.size() - 1];
-    e.weakest[std::size_t(b)] = scale.cwiseProduct(es.eigenvectors().col(0));
+    // Jacobian below 1e-7 of the largest, an eigenvalue here below 1e-14).
+    if (!positive_definite_above(A, 1e-14 * top)) return e;
+    e.conditioned[std::size_t(b)] = min_conditioning <= 0.0 || positive_definite_above(A, min_conditioning * top);
+    if (weakest && !e.conditioned[std::size_t(b)]) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
+      e.weakest[std::size_t(b)] = scale.cwiseProduct(es.eigenvectors().col(0));
+    }
     const Eigen::MatrixXd& W = tc.W[std::size_t(b)];
-    const Eigen::MatrixXd& Q = es.eigenvectors();
-    e.V[std::size_t(b)] = scale.asDiagonal() * (Q * lambda.cwiseInverse().asDiagonal() * (Q.transpose() * (scale.asDiagonal() * W)));
+    e.V[std::size_t(b)] = scale.asDiagonal() * f.solve(scale.asDiagonal() * W);
     for (Eigen::Index c = 0; c < W.cols(); ++c) {
       const int k = tc.target[std::size_t(b)][std::size_t(c)];
       e.h[std::size_t(k)] += W.col(c).dot(e.V[std::size_t(b)].col(c)) / (targets[std::size_t(k)].sigma * targets[std::size_t(k)].sigma);
@@ -175,6 +233,18 @@ Evaluation evaluate(const std::array<Eigen::MatrixXd, 6>& M, const std::vector<D
   }
   e.ok = true;
   return e;
+}
+
+// The worst conditioning of a plan's blocks (smallest over largest eigenvalue of each block's
+// correlation form), for the report.
+double worst_conditioning(const std::array<Eigen::MatrixXd, 6>& M) {
+  double worst = 1.0;
+  for (const auto& m : M) {
+    Eigen::VectorXd scale;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(correlation_form(m, scale));
+    worst = std::min(worst, es.eigenvalues()[0] / es.eigenvalues()[es.eigenvalues().size() - 1]);
+  }
+  return worst;
 }
 
 // -∂h_k/∂w_d summed with weights λ_k: Σ_k λ_k ‖rows_d V_k‖² / (τ_k² cost_d).
@@ -309,9 +379,9 @@ std::vector<PlanPosition> candidate_positions(const DesignOptions& o) {
     }
   }
   if (c.rotations) {
-    const std::vector<Vec3> axes = o.table.axes == 1 ? std::vector<Vec3>{Vec3::UnitZ()}
-                                                     : std::vector<Vec3>{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(),
-                                                                         Vec3::UnitZ(), -Vec3::UnitZ()};
+    // About every direction up that the static candidates use (the axes, and the diagonals: a turn
+    // about a diagonal couples two axes' rates, which the misalignments and cross terms need).
+    const std::vector<Vec3> axes = o.table.axes == 1 ? std::vector<Vec3>{Vec3::UnitZ()} : up_directions(c);
     for (const Vec3& a : axes) {
       PlanPosition p = static_position(a, 0.0);
       p.rate_rad_s = o.table.max_rate_rad_s;
@@ -378,6 +448,7 @@ DesignResult design_plan(const DesignOptions& o) {
   const std::size_t D = pts.size();
   if (D == 0) throw InputError("design-plan", "no candidate positions; allowed: axes, diagonals, rotations, random or a given list");
   const DesignMatrix dm = design_matrix(pts);
+  const PointOuterProducts outer = outer_products(dm);
 
   // Observability from the candidate set: every design point at once.
   {
@@ -487,21 +558,26 @@ DesignResult design_plan(const DesignOptions& o) {
   }
   const double T = fixed_time ? *o.total_time_s : best_time;
 
-  // Rounding: whole repetitions n_d of each design point. Each candidate the relaxation uses starts
-  // with its time in whole positions at the dwell nearest to what it was given (information
-  // grows faster than the time, so fractions of a long dwell become one shorter dwell).
-  std::vector<double> n(D, 0.0);
-  {
-    std::map<int, double> time_of;  // candidate -> relaxed table time
-    for (std::size_t d = 0; d < D; ++d) time_of[pts[d].candidate] += T * best_w[d];
-    for (const auto& [c, t] : time_of) {
-      if (t < 1e-3 * T) continue;
+  // Rounding: whole repetitions n_d of each design point. A start gives each candidate the
+  // relaxation uses its time, scaled by `factor`, in whole positions at the dwell nearest to it
+  // (information grows faster than the time, so fractions of a long dwell become one shorter
+  // dwell). From each start: greedy additions until the targets are met, then a local descent.
+  // The starts: factor 1, and the smallest factor (x1.25 steps) whose start meets the targets
+  // by itself; the shorter result is kept.
+  std::map<int, double> time_of;  // candidate -> relaxed table time
+  for (std::size_t d = 0; d < D; ++d) time_of[pts[d].candidate] += T * best_w[d];
+  auto start = [&](double factor) {
+    std::vector<double> n(D, 0.0);
+    for (const auto& [c, t0] : time_of) {
+      if (t0 < 1e-3 * T) continue;
+      const double t = factor * t0;
       std::size_t pick = D;
       for (std::size_t d = 0; d < D; ++d)
         if (pts[d].candidate == c && (pick == D || std::abs(pts[d].cost_s - t) < std::abs(pts[pick].cost_s - t))) pick = d;
       n[pick] += std::max(1.0, std::round(t / pts[pick].cost_s));
     }
-  }
+    return n;
+  };
   auto cost = [&](const std::vector<double>& c) {
     double s = 0.0;
     for (std::size_t d = 0; d < D; ++d) s += c[d] * pts[d].cost_s;
@@ -509,16 +585,63 @@ DesignResult design_plan(const DesignOptions& o) {
   };
   // A plan must also be well conditioned (DesignOptions::min_conditioning).
   auto met = [&](const Evaluation& e) {
-    return e.ok && e.worst_conditioning() >= o.min_conditioning && *std::max_element(e.h.begin(), e.h.end()) <= 1.0;
+    return e.ok && e.well_conditioned() && *std::max_element(e.h.begin(), e.h.end()) <= 1.0;
   };
   auto violation = [&](const std::vector<double>& c) {  // targets: 1 or below when met
-    const Evaluation e = evaluate(information(dm, c, false), targets, tc);
+    const Evaluation e = evaluate(information_counts(outer, c), targets, tc, o.min_conditioning);
     return met(e) ? *std::max_element(e.h.begin(), e.h.end()) : INFINITY;
   };
   auto objective = [&](const std::vector<double>& c) {  // a fixed time: the weighted sum of variances
-    const Evaluation e = evaluate(information(dm, c, false), targets, tc);
+    const Evaluation e = evaluate(information_counts(outer, c), targets, tc);
     return e.ok ? std::accumulate(e.h.begin(), e.h.end(), 0.0) : INFINITY;
   };
+  // Best-improvement descent over whole plans: remove a repetition, shorten one to the same
+  // candidate's next dwell, or remove one while lengthening another used one; the move that saves
+  // the most time and keeps the targets met, until none does.
+  auto next_dwell = [&](std::size_t d, bool longer) {
+    std::size_t pick = D;
+    for (std::size_t e = 0; e < D; ++e) {
+      if (pts[e].candidate != pts[d].candidate || e == d) continue;
+      const bool side = longer ? pts[e].cost_s > pts[d].cost_s : pts[e].cost_s < pts[d].cost_s;
+      if (side && (pick == D || std::abs(pts[e].cost_s - pts[d].cost_s) < std::abs(pts[pick].cost_s - pts[d].cost_s))) pick = e;
+    }
+    return pick;
+  };
+  auto swap_descent = [&](std::vector<double> n) {
+    for (int round = 0; round < 200; ++round) {
+      std::vector<std::size_t> used;
+      for (std::size_t d = 0; d < D; ++d)
+        if (n[d] > 0) used.push_back(d);
+      double best_saving = 0.0;
+      std::vector<double> best_plan;
+      auto consider = [&](const std::vector<double>& m) {
+        const double saving = cost(n) - cost(m);
+        if (saving > best_saving + 1e-9 && violation(m) <= 1.0) best_saving = saving, best_plan = m;
+      };
+      for (const std::size_t d : used) {
+        std::vector<double> m = n;
+        m[d] -= 1.0;
+        consider(m);
+        if (const std::size_t s = next_dwell(d, false); s != D) {
+          m[s] += 1.0;
+          consider(m);
+          m[s] -= 1.0;
+        }
+        for (const std::size_t e : used) {
+          if (e == d) continue;
+          const std::size_t l = next_dwell(e, true);
+          if (l == D || pts[l].cost_s - pts[e].cost_s >= pts[d].cost_s) continue;
+          std::vector<double> q = m;
+          q[e] -= 1.0, q[l] += 1.0;
+          consider(q);
+        }
+      }
+      if (best_plan.empty()) break;
+      n = best_plan;
+    }
+    return n;
+  };
+  auto round_from = [&](std::vector<double> n) {
   if (fixed_time)
     while (cost(n) > T * (1.0 + 1e-9)) {  // the start may overrun the time: drop the longest
       std::size_t d = D;
@@ -530,7 +653,7 @@ DesignResult design_plan(const DesignOptions& o) {
   // Greedy additions: the repetition that helps most per second (the gradient of the p-weighted
   // ratios), until the targets are met (or, for a fixed time, until nothing more fits).
   for (int guard = 0; guard < 100000; ++guard) {
-    const Evaluation e = evaluate(information(dm, n, false), targets, tc);
+    const Evaluation e = evaluate(information_counts(outer, n), targets, tc, o.min_conditioning, true);
     if (!fixed_time && met(e)) break;
     std::size_t pick = D;
     double best = -1.0;
@@ -538,14 +661,14 @@ DesignResult design_plan(const DesignOptions& o) {
     if (!e.ok) {  // still singular: the relaxation's most used point not yet in
       for (std::size_t d = 0; d < D; ++d)
         if (n[d] == 0.0 && best_w[d] > best && fits(d)) best = best_w[d], pick = d;
-    } else if (e.worst_conditioning() < o.min_conditioning) {
+    } else if (!e.well_conditioned()) {
       // Poorly conditioned: the point with the most information per second along the weakest
       // directions of the blocks below the margin.
       for (std::size_t d = 0; d < D; ++d) {
         if (!fits(d)) continue;
         double gain = 0.0;
         for (int b = 0; b < 6; ++b)
-          if (e.conditioning[std::size_t(b)] < o.min_conditioning) gain += std::pow(dm.R[std::size_t(b)].row(Eigen::Index(d)).dot(e.weakest[std::size_t(b)]), 2);
+          if (!e.conditioned[std::size_t(b)]) gain += std::pow(dm.R[std::size_t(b)].row(Eigen::Index(d)).dot(e.weakest[std::size_t(b)]), 2);
         if (gain / pts[d].cost_s > best) best = gain / pts[d].cost_s, pick = d;
       }
     } else {
@@ -602,8 +725,32 @@ DesignResult design_plan(const DesignOptions& o) {
     }
     if (!changed) break;
   }
-  const Evaluation final_eval = evaluate(information(dm, n, false), targets, tc);
-  res.conditioning = final_eval.ok ? final_eval.worst_conditioning() : 0.0;
+  if (!fixed_time) n = swap_descent(n);
+  return n;
+  };
+  std::vector<double> n = round_from(start(1.0));
+  if (!fixed_time) {
+    // More starts: the smallest scaling of the relaxation that meets the targets by itself, and
+    // every candidate once at its shortest dwell (a rich plan the descent then thins).
+    for (double factor = 1.25; factor < 1e3; factor *= 1.25) {
+      const std::vector<double> s0 = start(factor);
+      if (violation(s0) > 1.0) continue;
+      const std::vector<double> m = round_from(s0);
+      if (cost(m) < cost(n)) n = m;
+      break;
+    }
+    std::vector<double> rich(D, 0.0);
+    std::map<int, std::size_t> shortest;
+    for (std::size_t d = 0; d < D; ++d) {
+      auto it = shortest.find(pts[d].candidate);
+      if (it == shortest.end() || pts[d].cost_s < pts[it->second].cost_s) shortest[pts[d].candidate] = d;
+    }
+    for (const auto& [c, d] : shortest) rich[d] = 1.0;
+    const std::vector<double> m = round_from(rich);
+    if (cost(m) < cost(n)) n = m;
+  }
+  const Evaluation final_eval = evaluate(information_counts(outer, n), targets, tc);
+  res.conditioning = final_eval.ok ? worst_conditioning(information_counts(outer, n)) : 0.0;
   if (!final_eval.ok) throw GeometryError("design-plan: the rounded plan does not observe every coefficient; allowed: a longer total time");
 
   // The plan, positions in candidate order, then by dwell.

@@ -47,8 +47,8 @@ struct CandidateOptions {
   int random = 0;  // random up directions at random headings
   std::uint64_t seed = 1;
   std::vector<PlanPosition> given;  // a given list (their orientation and rotation; dwell from the grid)
-  std::vector<double> dwell_s = {60.0, 120.0, 300.0, 600.0, 1200.0};  // static dwell times
-  std::vector<int> turns = {1, 2, 5, 10, 20};                           // turning positions' whole turns
+  std::vector<double> dwell_s = {60.0, 90.0, 120.0, 180.0, 300.0, 600.0, 1200.0};  // static dwell times
+  std::vector<int> turns = {1, 2, 3, 5, 7, 10, 15, 20};                             // turning positions' whole turns
 };
 
 // One target: tr(Wᵀ Σ W) ≤ sigma², Σ the coefficients' covariance in display units. A coefficient's
@@ -83,7 +83,7 @@ struct DesignOptions {
   bool prior_targets = false;
   std::optional<double> total_time_s;  // spend this best (A-optimal on the targets, or on the spec's one-sigmas)
   double max_total_time_s = 7.0 * 86400.0;  // a target that needs more is refused, with its floor
-  int max_iterations = 3000;
+  int max_iterations = 1000;  // of the relaxation, over its five stages
   // The least conditioning of a designed plan's information, per instrument, in its correlation
   // form (smallest over largest eigenvalue; the standard 24-position plan has 5e-3, the solve
   // refuses below 1e-14). A plan just observable enough meets its targets only on paper: its

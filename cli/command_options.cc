@@ -191,8 +191,8 @@ std::vector<CommandSpec> make_specs() {
   design.options.push_back({"random", "N", "also N random directions up, at random headings; default: 0"});
   design.options.push_back({"seed", "N", "seed of the random directions; default: 1"});
   design.options.push_back({"candidate-plan", "FILE", "also the positions of this plan (isu.plan/1) as candidates"});
-  design.options.push_back({"dwell-times", "LIST", "static data times to choose from, e.g. 60s,2min,5min; default: 60,120,300,600,1200 s"});
-  design.options.push_back({"turns", "LIST", "whole turns to choose from for turning positions; default: 1,2,5,10,20"});
+  design.options.push_back({"dwell-times", "LIST", "static data times to choose from, e.g. 60s,2min,5min; default: 60,90,120,180,300,600,1200 s"});
+  design.options.push_back({"turns", "LIST", "whole turns to choose from for turning positions; default: 1,2,3,5,7,10,15,20"});
   design.options.push_back({"noise", "MODEL", "the readings' noise: none, source (Appendix A) or a spectra file; default: none"});
   design.options.push_back({"quantization", "on|off", "readout quantization; default: on"});
   design.options.push_back({"compare", "plans|none|FILES", "plans to compare with: the installed cases/plans, none, or files (comma-separated); default: plans"});
