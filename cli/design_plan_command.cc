@@ -132,7 +132,7 @@ int design_plan_command(int argc, char** argv) {
   if (args.has("max-total-time")) o.max_total_time_s = parse_quantity(args.value("max-total-time"), dim::kTime, "--max-total-time", "24 h, 7 d");
   if (args.has("total-time")) o.total_time_s = parse_quantity(args.value("total-time"), dim::kTime, "--total-time", "4 h, 90 min");
   if (o.targets.empty() && !o.total_time_s)
-    throw InputError("--target", "missing: give target one-sigmas (--target gyro.bias=0.01deg/h, --budget-target "
+    throw InputError("--target", "missing; allowed: target one-sigmas (--target gyro.bias=0.01deg/h, --budget-target "
                                  "case2.gyrocompass.azimuth=20arcsec) or a total time to spend best (--total-time 4h)");
   if (std::string why; !o.IsValid(&why)) throw InputError("design-plan", why);
 
@@ -158,6 +158,11 @@ int design_plan_command(int argc, char** argv) {
   report["total_time_s"] = r.total_time_s;
   report["relaxed_time_s"] = r.relaxed_time_s;
   report["lower_bound_s"] = r.lower_bound_s;
+  // How far the rounded plan may be from the best possible, and the relaxation from its bound.
+  report["above_bound"] = r.lower_bound_s > 0 ? r.total_time_s / r.lower_bound_s - 1.0 : 0.0;
+  report["relaxation_gap"] = r.relaxed_time_s > 0 ? 1.0 - r.lower_bound_s / r.relaxed_time_s : 0.0;
+  report["conditioning"] = r.conditioning;
+  report["min_conditioning"] = o.min_conditioning;
   report["positions"] = r.plan.positions.size();
   report["candidates"] = r.candidates;
   report["design_points"] = r.design_points;

@@ -37,6 +37,7 @@ add_test(NAME docs_published_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/publish
 isu_add_test(test_simulation)
 target_link_libraries(test_simulation PRIVATE isu::simulate)
 isu_add_test(test_plan_design)
+add_dependencies(test_plan_design isu)
 isu_add_test(test_pulse_counter)
 target_link_libraries(test_pulse_counter PRIVATE isu::simulate)
 

@@ -7,6 +7,10 @@
 #include <cmath>
 #include <random>
 
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include "budget/budget.h"
@@ -269,6 +273,73 @@ TEST(PlanDesign, OptionsValidateThemselvesNamingTheField) {
   EXPECT_EQ(parse_coefficient_targets("gyro2.unbalance_I=0.01deg/h/g", "--target").size(), 1u);
   EXPECT_THROW(parse_table_limits(nlohmann::json::parse(R"({"table": {"axes": 3}})"), "t.json"), InputError);
   EXPECT_THROW(parse_table_limits(nlohmann::json::parse(R"({"table": {"speed": "1 deg/s"}})"), "t.json"), InputError);
+}
+
+}  // namespace
+
+// The command line as a user drives it: design, then simulate and calibrate the designed plan.
+#include "tests/cli_run.h"
+
+namespace {
+
+using isu_test::read;
+using isu_test::run;
+using isu_test::temp;
+
+TEST(CliDesignPlan, DesignsAPlanThatSimulateCalibrationAndCalibrateRead) {
+  const std::string plan = temp("designed-plan-" + std::to_string(::getpid()) + ".json");
+  const std::string report = temp("designed-report-" + std::to_string(::getpid()) + ".json");
+  const auto r = run("design-plan --target gyro.bias=0.01deg/h --target accelerometer.bias=50ug --out " + plan + " --report " + report);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("standard-24-with-rotations"), std::string::npos) << r.out;  // the comparison
+  EXPECT_NE(r.out.find("table time (h)"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(read(report));
+  EXPECT_EQ(j["schema"], "isu.plan-design/1");
+  for (const auto& t : j["targets"]) EXPECT_TRUE(t["met"].get<bool>()) << t.dump();
+  EXPECT_EQ(j["coefficients"].size(), 60u);
+  EXPECT_EQ(j["comparison"].size(), 4u);
+  EXPECT_LE(j["lower_bound_s"].get<double>(), j["total_time_s"].get<double>());
+  EXPECT_GE(j["conditioning"].get<double>(), j["min_conditioning"].get<double>());
+  const std::string readings = temp("designed-readings-" + std::to_string(::getpid()) + ".json");
+  const std::string cal = temp("designed-cal-" + std::to_string(::getpid()) + ".json");
+  ASSERT_EQ(run("simulate-calibration --plan " + plan + " --seed 3 --out " + readings + " --quiet").status, 0);
+  const auto c = run("calibrate --readings " + readings + " --out " + cal + " --quiet");
+  ASSERT_EQ(c.status, 0) << c.out;
+  // The solve's one-sigma of each target is what the design predicted (to 2 %).
+  const auto calj = nlohmann::json::parse(read(cal));
+  int matched = 0;
+  for (const auto& p : calj["parameters"])
+    for (const auto& t : j["targets"])
+      if (p["name"] == t["name"]) {
+        EXPECT_NEAR(p["one_sigma"].get<double>(), t["predicted"].get<double>(), 0.02 * t["predicted"].get<double>()) << t["name"];
+        ++matched;
+      }
+  EXPECT_EQ(matched, 6);
+}
+
+TEST(CliDesignPlan, BadInputGetsOneMessageNamingTheFieldAndWhatIsAllowed) {
+  const std::string table = temp("bad-table-" + std::to_string(::getpid()) + ".json");
+  isu_test::write(table, R"({"table": {"axes": 3}})");
+  for (const auto& [args, field] : std::vector<std::pair<std::string, std::string>>{
+           {"design-plan", "--target"},
+           {"design-plan --target gyro.nonsense=1deg/h", "--target"},
+           {"design-plan --target gyro.bias=1m/s", "--target"},
+           {"design-plan --target gyro.bias=0.01deg/h --table " + table, "axes"},
+           {"design-plan --target gyro.bias=0.01deg/h --candidates axes,sideways", "--candidates"},
+           {"design-plan --target gyro.bias=0.01deg/h --dwell-times 10h", "dwell"},
+           {"design-plan --budget-target case9.level.up=1arcsec", "--budget-target"},
+           {"design-plan --budget-target case2.mirror.up=1arcsec", "--budget-target"},
+           {"design-plan --target gyro.bias=1e-6deg/h --max-total-time 1h", "floor"}}) {
+    const auto r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(field), std::string::npos) << args << "\n" << r.out;
+    // What is allowed: "allowed: ...", or for a unit "expected an angular rate such as deg/h".
+    EXPECT_TRUE(r.out.find("allowed") != std::string::npos || r.out.find("expected") != std::string::npos) << args << "\n" << r.out;
+  }
+  // Unobservable from the candidates: exit 3 (geometry), naming the coefficients.
+  const auto u = run("design-plan --target gyro.bias=0.01deg/h --candidates axes,rotations");
+  EXPECT_EQ(u.status, 3) << u.out;
+  EXPECT_NE(u.out.find("compliance"), std::string::npos) << u.out;
 }
 
 }  // namespace
