@@ -449,6 +449,10 @@ DesignResult design_plan(const DesignOptions& o) {
   if (D == 0) throw InputError("design-plan", "no candidate positions; allowed: axes, diagonals, rotations, random or a given list");
   const DesignMatrix dm = design_matrix(pts);
   const PointOuterProducts outer = outer_products(dm);
+  // The design-wide scale of each coefficient: the inverse norm of its column over every point.
+  std::array<Eigen::VectorXd, 6> column_scale;
+  for (int b = 0; b < 6; ++b)
+    column_scale[std::size_t(b)] = dm.R[std::size_t(b)].colwise().norm().transpose().cwiseMax(1e-300).cwiseInverse();
 
   // Observability from the candidate set: every design point at once.
   {
@@ -557,6 +561,7 @@ DesignResult design_plan(const DesignOptions& o) {
     }
   }
   const double T = fixed_time ? *o.total_time_s : best_time;
+  if (fixed_time) res.relaxed_time_s = res.lower_bound_s = T;  // the time is given; the report says what it buys
 
   // Rounding: whole repetitions n_d of each design point. A start gives each candidate the
   // relaxation uses its time, scaled by `factor`, in whole positions at the dwell nearest to it
@@ -566,6 +571,11 @@ DesignResult design_plan(const DesignOptions& o) {
   // by itself; the shorter result is kept.
   std::map<int, double> time_of;  // candidate -> relaxed table time
   for (std::size_t d = 0; d < D; ++d) time_of[pts[d].candidate] += T * best_w[d];
+  std::map<int, std::size_t> shortest;  // candidate -> its shortest design point
+  for (std::size_t d = 0; d < D; ++d) {
+    auto it = shortest.find(pts[d].candidate);
+    if (it == shortest.end() || pts[d].cost_s < pts[it->second].cost_s) shortest[pts[d].candidate] = d;
+  }
   auto start = [&](double factor) {
     std::vector<double> n(D, 0.0);
     for (const auto& [c, t0] : time_of) {
@@ -575,6 +585,29 @@ DesignResult design_plan(const DesignOptions& o) {
       for (std::size_t d = 0; d < D; ++d)
         if (pts[d].candidate == c && (pick == D || std::abs(pts[d].cost_s - t) < std::abs(pts[pick].cost_s - t))) pick = d;
       n[pick] += std::max(1.0, std::round(t / pts[pick].cost_s));
+    }
+    return n;
+  };
+  // The equivalent start: a count readout's information grows as the data time squared, so the
+  // relaxation's n_d repetitions of dwell t_d carry what one dwell of t = sqrt(Σ n_d t_d²) does.
+  // Each candidate gets one position (or repeats of the longest dwell) of `factor` times that.
+  std::map<int, double> dwell2_of;  // candidate -> Σ n_d t_d²
+  for (std::size_t d = 0; d < D; ++d)
+    dwell2_of[pts[d].candidate] += T * best_w[d] / pts[d].cost_s * pts[d].position.data_time_s * pts[d].position.data_time_s;
+  double dwell2_top = 0.0;
+  for (const auto& [c, v] : dwell2_of) dwell2_top = std::max(dwell2_top, v);
+  auto equivalent_start = [&](double factor) {
+    std::vector<double> n(D, 0.0);
+    for (const auto& [c, v] : dwell2_of) {
+      if (v < 1e-6 * dwell2_top) continue;
+      const double t = factor * std::sqrt(v);
+      std::size_t pick = D;
+      for (std::size_t d = 0; d < D; ++d)
+        if (pts[d].candidate == c &&
+            (pick == D || std::abs(std::log(pts[d].position.data_time_s / t)) < std::abs(std::log(pts[pick].position.data_time_s / t))))
+          pick = d;
+      const double t_pick = pts[pick].position.data_time_s;
+      n[pick] += std::max(1.0, std::round(t * t / (t_pick * t_pick)));
     }
     return n;
   };
@@ -641,6 +674,41 @@ DesignResult design_plan(const DesignOptions& o) {
     }
     return n;
   };
+  // A fixed time: Fedorov's exchange. Each position of the plan is tried against the points the
+  // gradient ranks highest and every candidate's shortest dwell; the exchange that lowers the
+  // objective most (within the time) is made, until none does.
+  auto exchange = [&](std::vector<double> n) {
+    for (int round = 0; round < 60; ++round) {
+      const Evaluation e = evaluate(information_counts(outer, n), targets, tc);
+      if (!e.ok) break;
+      const double now = std::accumulate(e.h.begin(), e.h.end(), 0.0);
+      const std::vector<double> g = descent(dm, e, std::vector<double>(targets.size(), 1.0), targets, tc, false);
+      std::vector<std::size_t> order(D);
+      std::iota(order.begin(), order.end(), 0);
+      const std::size_t top = std::min<std::size_t>(24, D);
+      std::partial_sort(order.begin(), order.begin() + long(top), order.end(),
+                        [&](std::size_t a, std::size_t b) { return g[a] / pts[a].cost_s > g[b] / pts[b].cost_s; });
+      std::vector<std::size_t> tried(order.begin(), order.begin() + long(top));
+      for (const auto& [c, d] : shortest) tried.push_back(d);
+      double best = now * (1.0 - 1e-9);
+      std::vector<double> best_plan;
+      for (std::size_t d = 0; d < D; ++d) {
+        if (n[d] == 0) continue;
+        std::vector<double> m = n;
+        m[d] -= 1.0;
+        for (const std::size_t a : tried) {
+          if (a == d || cost(m) + pts[a].cost_s > T * (1.0 + 1e-9)) continue;
+          m[a] += 1.0;
+          const double v = objective(m);
+          if (v < best) best = v, best_plan = m;
+          m[a] -= 1.0;
+        }
+      }
+      if (best_plan.empty()) break;
+      n = best_plan;
+    }
+    return n;
+  };
   auto round_from = [&](std::vector<double> n) {
   if (fixed_time)
     while (cost(n) > T * (1.0 + 1e-9)) {  // the start may overrun the time: drop the longest
@@ -658,9 +726,28 @@ DesignResult design_plan(const DesignOptions& o) {
     std::size_t pick = D;
     double best = -1.0;
     auto fits = [&](std::size_t d) { return !fixed_time || cost(n) + pts[d].cost_s <= T * (1.0 + 1e-9); };
-    if (!e.ok) {  // still singular: the relaxation's most used point not yet in
-      for (std::size_t d = 0; d < D; ++d)
-        if (n[d] == 0.0 && best_w[d] > best && fits(d)) best = best_w[d], pick = d;
+    if (!e.ok) {
+      // Still singular: the point with the most information per second on the directions the
+      // plan does not yet observe (each block's near-null space, in the design-wide column scale).
+      const auto M = information_counts(outer, n);
+      std::array<Eigen::MatrixXd, 6> null;
+      for (int b = 0; b < 6; ++b) {
+        const Eigen::MatrixXd A = column_scale[std::size_t(b)].asDiagonal() * M[std::size_t(b)] * column_scale[std::size_t(b)].asDiagonal();
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
+        const double top = std::max(es.eigenvalues().maxCoeff(), 1e-300);
+        int k = 0;
+        while (k < A.rows() && es.eigenvalues()[k] <= 1e-10 * top) ++k;
+        null[std::size_t(b)] = column_scale[std::size_t(b)].asDiagonal() * es.eigenvectors().leftCols(k);
+      }
+      // Among the candidates' shortest dwells: observing costs least there (a longer dwell adds
+      // information as t² but observes nothing new).
+      for (const auto& [c, d] : shortest) {
+        if (!fits(d)) continue;
+        double gain = 0.0;
+        for (int b = 0; b < 6; ++b)
+          if (null[std::size_t(b)].cols() > 0) gain += (dm.R[std::size_t(b)].row(Eigen::Index(d)) * null[std::size_t(b)]).squaredNorm();
+        if (gain / pts[d].cost_s > best) best = gain / pts[d].cost_s, pick = d;
+      }
     } else if (!e.well_conditioned()) {
       // Poorly conditioned: the point with the most information per second along the weakest
       // directions of the blocks below the margin.
@@ -674,9 +761,27 @@ DesignResult design_plan(const DesignOptions& o) {
     } else {
       const std::vector<double> lambda = fixed_time ? ones : p_weights(e.h, 256.0);
       const std::vector<double> g = descent(dm, e, lambda, targets, tc, false);
-      for (std::size_t d = 0; d < D; ++d) {
-        if (fixed_time && cost(n) + pts[d].cost_s > T * (1.0 + 1e-9)) continue;
-        if (g[d] / pts[d].cost_s > best) best = g[d] / pts[d].cost_s, pick = d;
+      if (fixed_time) {
+        // The objective's actual fall per second: its gradient overstates what a long dwell adds
+        // (the variances fall as 1/information, not linearly), and a fixed time spent on a few
+        // long dwells leaves the rest poorly known. The twelve best by the gradient are tried.
+        const double now = std::accumulate(e.h.begin(), e.h.end(), 0.0);
+        std::vector<std::size_t> order(D);
+        std::iota(order.begin(), order.end(), 0);
+        std::partial_sort(order.begin(), order.begin() + std::min<std::size_t>(12, D), order.end(),
+                          [&](std::size_t a, std::size_t b) { return g[a] / pts[a].cost_s > g[b] / pts[b].cost_s; });
+        std::vector<std::size_t> tried(order.begin(), order.begin() + std::min<std::size_t>(12, D));
+        for (const auto& [c, d] : shortest) tried.push_back(d);  // and every candidate's shortest dwell
+        for (const std::size_t d : tried) {
+          if (!fits(d)) continue;
+          std::vector<double> m = n;
+          m[d] += 1.0;
+          const double gain = (now - objective(m)) / pts[d].cost_s;
+          if (gain > best) best = gain, pick = d;
+        }
+      } else {
+        for (std::size_t d = 0; d < D; ++d)
+          if (g[d] / pts[d].cost_s > best) best = g[d] / pts[d].cost_s, pick = d;
       }
     }
     if (pick == D) break;
@@ -726,9 +831,12 @@ DesignResult design_plan(const DesignOptions& o) {
     if (!changed) break;
   }
   if (!fixed_time) n = swap_descent(n);
+  else n = exchange(n);
   return n;
   };
-  std::vector<double> n = round_from(start(1.0));
+  // A fixed time starts from nothing: observability first, at the shortest dwells, then the time
+  // filled where it helps most.
+  std::vector<double> n = round_from(fixed_time ? std::vector<double>(D, 0.0) : start(1.0));
   if (!fixed_time) {
     // More starts: the smallest scaling of the relaxation that meets the targets by itself, and
     // every candidate once at its shortest dwell (a rich plan the descent then thins).
@@ -740,14 +848,28 @@ DesignResult design_plan(const DesignOptions& o) {
       break;
     }
     std::vector<double> rich(D, 0.0);
-    std::map<int, std::size_t> shortest;
-    for (std::size_t d = 0; d < D; ++d) {
-      auto it = shortest.find(pts[d].candidate);
-      if (it == shortest.end() || pts[d].cost_s < pts[it->second].cost_s) shortest[pts[d].candidate] = d;
-    }
     for (const auto& [c, d] : shortest) rich[d] = 1.0;
     const std::vector<double> m = round_from(rich);
     if (cost(m) < cost(n)) n = m;
+    for (double factor = 1.0; factor < 1e3; factor *= 1.25) {
+      const std::vector<double> s0 = equivalent_start(factor);
+      if (violation(s0) > 1.0) continue;
+      const std::vector<double> q = round_from(s0);
+      if (cost(q) < cost(n)) n = q;
+      break;
+    }
+  } else {
+    // The largest equivalent start within the time (bisection on its factor), then filled.
+    double lo = 0.0, hi = 1.0;
+    while (cost(equivalent_start(hi)) <= T && hi < 1e3) lo = hi, hi *= 2.0;
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (cost(equivalent_start(mid)) <= T ? lo : hi) = mid;
+    }
+    if (lo > 0.0) {
+      const std::vector<double> q = round_from(equivalent_start(lo));
+      if (cost(q) <= T * (1.0 + 1e-9) && objective(q) < objective(n)) n = q;
+    }
   }
   const Evaluation final_eval = evaluate(information_counts(outer, n), targets, tc);
   res.conditioning = final_eval.ok ? worst_conditioning(information_counts(outer, n)) : 0.0;

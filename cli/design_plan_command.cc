@@ -195,7 +195,11 @@ int design_plan_command(int argc, char** argv) {
 
   const bool to_stdout = (args.has("out") && args.value("out") == "-") || (args.has("report") && args.value("report") == "-");
   if (!args.flag("quiet") && !to_stdout) {
-    std::printf("isu design-plan: %zu positions, %.4g h of table time (moves and settling included); the relaxation's best %.4g h, "
+    if (o.total_time_s)
+      std::printf("isu design-plan: %zu positions, %.4g h of table time of the %.4g h given (moves and settling included), from %d "
+                  "candidates (%d design points)\n",
+                  r.plan.positions.size(), r.total_time_s / 3600.0, *o.total_time_s / 3600.0, r.candidates, r.design_points);
+    else std::printf("isu design-plan: %zu positions, %.4g h of table time (moves and settling included); the relaxation's best %.4g h, "
                 "and no plan from these %d candidates (%d design points) needs less than %.4g h\n",
                 r.plan.positions.size(), r.total_time_s / 3600.0, r.relaxed_time_s / 3600.0, r.candidates, r.design_points,
                 r.lower_bound_s / 3600.0);

@@ -140,6 +140,8 @@ int report_command(int argc, char** argv) {
                                                           content.inputs.source_inputs(request) ? published : std::vector<PublishedRecord>{},
                                                           noise_label));
   content.chart_groups.emplace_back("One-sigma variance by contributing coefficient", contributor_charts(content.budget, 12));
+  content.chart_groups.emplace_back("Calibration plans: designed against standard (isu design-plan)",
+                                    plan_design_charts(request.spec, request.earth, cases_dir("plans")));
   if (has_log(args)) {
     std::optional<RawToPhysical> cal;
     if (args.has("calibration")) cal = raw_to_physical_from_calibration(args.value("calibration"), "--calibration");

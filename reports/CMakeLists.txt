@@ -6,6 +6,7 @@ add_library(isu_reports
   allan_charts.cc
   report_page.cc
   report_inputs.cc
+  plan_design_charts.cc
 )
 add_library(isu::reports ALIAS isu_reports)
-target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log PRIVATE isu_warnings)
+target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log isu::calibration PRIVATE isu_warnings)

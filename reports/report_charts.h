@@ -40,6 +40,10 @@ std::vector<Chart> contributor_charts(const std::vector<BudgetResult>& budget, s
 struct AllanAnalysis;
 std::vector<Chart> allan_charts(const AllanAnalysis& analysis);
 
+// Predicted gyro-bias one-sigma against table time: plans designed to a range of targets
+// (isu design-plan) against the plans of `plans_dir` (cases/plans).
+std::vector<Chart> plan_design_charts(const InstrumentSpec& spec, const Earth& earth, const std::string& plans_dir);
+
 // Runs the Section 5 presets with `trials` trials each (0: skip).
 std::vector<Chart> simulation_charts(int trials, const std::string& presets_dir, const std::vector<VerifyOutcome>& outcomes);
 

@@ -46,8 +46,9 @@ std::vector<std::string> chart_names(const fs::path& dir) {
 TEST(Report, EveryChartIsAValidSvgAndPngOfSensibleSize) {
   const fs::path& dir = default_report();
   const auto names = chart_names(dir);
-  // Figures 2-1..2-6, 8 alignment-time charts, 8 breakdowns, Figures 5-3 (2), 5-4, 5-5..5-12, 5-13, Table 5.
-  EXPECT_EQ(names.size(), 6u + 8u + 8u + 2u + 1u + 8u + 1u + 1u);
+  // Figures 2-1..2-6, 8 alignment-time charts, 8 breakdowns, the plan design, Figures 5-3 (2), 5-4,
+  // 5-5..5-12, 5-13, Table 5.
+  EXPECT_EQ(names.size(), 6u + 8u + 8u + 1u + 2u + 1u + 8u + 1u + 1u);
   for (const auto& n : names) {
     const std::string svg = read((dir / "charts" / (n + ".svg")).string());
     EXPECT_GT(svg.size(), 5000u) << n;
@@ -74,7 +75,8 @@ TEST(Report, ChartsHaveTitlesAxesAndLegendsAndTheSourcesPointsWhereItGivesThem) 
     }
     EXPECT_NE(gp.find("("), std::string::npos) << n << ": no unit in the axis labels";
   }
-  for (const char* n : {"alignment-time-case1-gyrocompass", "alignment-time-case1-level", "fig5-3-case1", "fig5-4", "fig5-13"})
+  for (const char* n : {"alignment-time-case1-gyrocompass", "alignment-time-case1-level", "fig5-3-case1", "fig5-4", "fig5-13",
+                        "plan-design-gyro-bias"})
     EXPECT_NE(read((dir / "charts" / (std::string(n) + ".gp")).string()).find("with points"), std::string::npos) << n;
   EXPECT_NE(read((dir / "charts/alignment-time-case1-level.gp").string()).find("set logscale x"), std::string::npos);
 }
