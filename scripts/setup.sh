@@ -27,15 +27,23 @@ first=""
 [ -x build/cli/isu ] || first=" (the first build takes about 5 minutes on 2 cores; later ones only rebuild what changed)"
 say "building$first"
 # One line per tenth of the build, from CMake's own percentages, counting only the steps that
-# compile or link: an up-to-date build says so in one line.
+# compile or link: an up-to-date build says so in one line. Read line by line in bash, which
+# passes each on at once (mawk, Debian's awk, reads a pipe in blocks and would hold the lines
+# back until the build ends).
+progress() {
+  local line shown=0 worked=0 p re='^\[ *([0-9]+)%\] (Building|Linking) '
+  while IFS= read -r line; do
+    printf '%s\n' "$line" >> "$log"
+    if [[ $line =~ $re ]]; then
+      worked=1
+      p=$(( BASH_REMATCH[1] / 10 ))
+      if (( p > shown )); then shown=$p; echo "setup: building $(( p * 10 ))%" >&2; fi
+    fi
+  done
+  (( worked )) || echo "setup: everything is already built" >&2
+}
 set +e
-cmake --build build -j "$(nproc)" 2>&1 | tee -a "$log" | awk '
-  /(Building|Linking) / && match($0, /^\[ *[0-9]+%\]/) {
-    worked = 1
-    p = substr($0, RSTART + 1, RLENGTH - 3) + 0
-    if (int(p / 10) > shown) { shown = int(p / 10); printf "setup: building %d%%\n", shown * 10 | "cat 1>&2" }
-  }
-  END { if (!worked) print "setup: everything is already built" | "cat 1>&2" }'
+cmake --build build -j "$(nproc)" 2>&1 | progress
 status=${PIPESTATUS[0]}
 set -e
 if [ "$status" -ne 0 ]; then
