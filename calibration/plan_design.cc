@@ -503,6 +503,7 @@ DesignResult design_plan(const DesignOptions& o) {
   const std::vector<double> powers = fixed_time ? std::vector<double>{1.0} : std::vector<double>{1.0, 4.0, 16.0, 64.0, 256.0};
   const int per_stage = std::max(10, o.max_iterations / int(powers.size()));
   for (const double p : powers) {
+    if (!fixed_time && std::isfinite(best_time) && best_time - lower <= 1e-3 * best_time) break;
     Evaluation e = evaluate(information(dm, w, true), targets, tc);
     for (int it = 0; it < per_stage && e.ok; ++it, ++iterations) {
       const double phi = fixed_time ? std::accumulate(e.h.begin(), e.h.end(), 0.0) : p_norm(e.h, p);
@@ -517,6 +518,8 @@ DesignResult design_plan(const DesignOptions& o) {
       const double value = fixed_time ? phi : *std::max_element(e.h.begin(), e.h.end());
       if (value < best_time) best_time = value, best_w = w;
       if (gmax <= psi * (1.0 + 1e-6)) break;  // optimal for this stage
+      // Certified to within 0.1 % of the best possible: the rounding cannot use more.
+      if (!fixed_time && std::isfinite(best_time) && best_time - lower <= 1e-3 * best_time) break;
       // w_d <- w_d (g_d / ψ)^(1/2): the classic multiplicative step (monotone for A-optimality);
       // halved towards w while it does not lower the stage's objective.
       std::vector<double> next(D);
