@@ -395,7 +395,7 @@ std::vector<PlanPosition> candidate_positions(const DesignOptions& o) {
 
 DesignResult design_plan(const DesignOptions& o) {
   std::string why;
-  if (!o.IsValid(&why)) throw InputError("design-plan", why);
+  if (!o.IsValid(&why)) throw InputError("", why);
   CalibrationPlan frame;
   frame.name = "designed plan";
   frame.earth = o.earth;
@@ -446,7 +446,7 @@ DesignResult design_plan(const DesignOptions& o) {
     }
   }
   const std::size_t D = pts.size();
-  if (D == 0) throw InputError("design-plan", "no candidate positions; allowed: axes, diagonals, rotations, random or a given list");
+  if (D == 0) throw InputError("DesignOptions.candidates", "none; allowed: axes, diagonals, rotations, random or a given list");
   const DesignMatrix dm = design_matrix(pts);
   const PointOuterProducts outer = outer_products(dm);
   // The design-wide scale of each coefficient: the inverse norm of its column over every point.
@@ -461,7 +461,7 @@ DesignResult design_plan(const DesignOptions& o) {
     for (int b = 0; b < 6; ++b) full.block(blocks()[std::size_t(b)].first, blocks()[std::size_t(b)].first, M[std::size_t(b)].rows(), M[std::size_t(b)].cols()) = M[std::size_t(b)];
     const std::vector<int> bad = unobserved_coefficients(full, std::vector<bool>(kCoefficientCount, true));
     if (!bad.empty())
-      throw GeometryError("design-plan: the candidate set does not observe " + names_of(bad) +
+      throw GeometryError("the candidate set does not observe " + names_of(bad) +
                           "; allowed: candidates that observe every coefficient (add diagonals, rotations or random directions)");
   }
 
@@ -555,7 +555,7 @@ DesignResult design_plan(const DesignOptions& o) {
         if (e.h[k] > e.h[worst]) worst = k;
       const auto& t = targets[worst];
       const double floor = t.sigma * std::sqrt(e.h[worst] / o.max_total_time_s);
- const std::string field = t.text.empty() ? "design-plan (the prior one-sigma of " + t.name + ", an implicit target)" : t.text;
+ const std::string field = t.text.empty() ? "the prior one-sigma of " + t.name + " (--prior-targets)" : t.field + " " + t.text;
       throw InputError(field, "the one-sigma of " + t.name + " cannot reach " + format_number(t.sigma / t.unit_si) + " " +
                                                t.unit + " within " + format_number(o.max_total_time_s / 3600.0) +
                                                " h of table time (--max-total-time) from these candidates and data times: its floor there is " +
@@ -876,7 +876,7 @@ DesignResult design_plan(const DesignOptions& o) {
   }
   const Evaluation final_eval = evaluate(information_counts(outer, n), targets, tc);
   res.conditioning = final_eval.ok ? worst_conditioning(information_counts(outer, n)) : 0.0;
-  if (!final_eval.ok) throw GeometryError("design-plan: the rounded plan does not observe every coefficient; allowed: a longer total time");
+  if (!final_eval.ok) throw GeometryError("the rounded plan does not observe every coefficient; allowed: a longer total time");
 
   // The plan, positions in candidate order, then by dwell.
   res.plan = frame;

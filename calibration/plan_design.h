@@ -56,6 +56,7 @@ struct CandidateOptions {
 struct DesignTarget {
   std::string name;   // "gyro2.bias", "case2.gyrocompass.azimuth"
   std::string text;   // as given
+  std::string field;  // where it was given: "--target", "--budget-target"
   Eigen::MatrixXd W;  // kCoefficientCount x m
   double sigma = 0.0; // display units (coefficients) or rad (budget)
   std::string unit;   // of sigma, as printed

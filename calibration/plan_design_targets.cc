@@ -48,6 +48,7 @@ std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, con
     DesignTarget t;
     t.name = coefficient_name(i);
     t.text = text;
+    t.field = field;
     t.W = Eigen::MatrixXd::Zero(kCoefficientCount, 1);
     t.W(i, 0) = 1.0;
     t.sigma = sigma;
@@ -90,6 +91,7 @@ DesignTarget parse_budget_design_target(const std::string& text, const Instrumen
   DesignTarget t;
   t.name = name;
   t.text = text;
+  t.field = field;
   t.W = Eigen::MatrixXd::Zero(kCoefficientCount, Eigen::Index(elements.size()));
   for (std::size_t e = 0; e < elements.size(); ++e)
     for (int i = 0; i < kCoefficientCount; ++i)

@@ -134,7 +134,7 @@ int design_plan_command(int argc, char** argv) {
   if (o.targets.empty() && !o.total_time_s)
     throw InputError("--target", "missing; allowed: target one-sigmas (--target gyro.bias=0.01deg/h, --budget-target "
                                  "case2.gyrocompass.azimuth=20arcsec) or a total time to spend best (--total-time 4h)");
-  if (std::string why; !o.IsValid(&why)) throw InputError("design-plan", why);
+  if (std::string why; !o.IsValid(&why)) throw InputError("", why);
 
   const DesignResult r = design_plan(o);
 

@@ -95,7 +95,7 @@ TEST(PlanInformation, TheJacobianIsTheFiniteDifferenceOfTheReadoutModel) {
       }
     }
   }
-  EXPECT_EQ(checked, 24 * 3 * (kGyroTermCount + kAccelTermCount));
+  EXPECT_EQ(checked, 24 * 3 * (int(kGyroTermCount) + int(kAccelTermCount)));
 }
 
 TEST(PlanDesign, TheDesignedPlanMeetsItsTargetsAndIsReadByTheSolve) {
