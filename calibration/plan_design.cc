@@ -225,6 +225,7 @@ Evaluation evaluate(const std::array<Eigen::MatrixXd, 6>& M, const std::vector<D
       e.weakest[std::size_t(b)] = scale.cwiseProduct(es.eigenvectors().col(0));
     }
     const Eigen::MatrixXd& W = tc.W[std::size_t(b)];
+    if (W.cols() == 0) continue;  // no target here (and an empty solve is undefined in Eigen)
     e.V[std::size_t(b)] = scale.asDiagonal() * f.solve(scale.asDiagonal() * W);
     for (Eigen::Index c = 0; c < W.cols(); ++c) {
       const int k = tc.target[std::size_t(b)][std::size_t(c)];
