@@ -472,15 +472,6 @@ DesignResult design_plan(const DesignOptions& o) {
   const bool fixed_time = o.total_time_s.has_value();
   // With prior_targets, every coefficient no target names gets the spec's one-sigma as a target.
   // For a fixed time with no targets the same one-sigmas weight the A-optimal sum.
-  auto unit_target = [&](int i, double sigma) {
-    DesignTarget t;
-    t.name = coefficient_name(i);
-    t.W = Eigen::MatrixXd::Zero(kCoefficientCount, 1);
-    t.W(i, 0) = 1.0;
-    t.sigma = sigma;
-    t.unit = coefficient_info(i).display_unit;
-    return t;
-  };
   const std::size_t explicit_targets = targets.size();
   if (o.prior_targets || (fixed_time && targets.empty()))
     for (int i = 0; i < kCoefficientCount; ++i) {
@@ -489,8 +480,8 @@ DesignResult design_plan(const DesignOptions& o) {
       for (std::size_t k = 0; k < explicit_targets; ++k)
         named = named || (targets[k].W.cols() == 1 && targets[k].W(i, 0) == 1.0 && targets[k].W.col(0).norm() == 1.0);
       if (named) continue;
-      if (prior > 0.0) targets.push_back(unit_target(i, prior));
-      else if (fixed_time && explicit_targets == 0) targets.push_back(unit_target(i, 1.0));
+      if (prior > 0.0) targets.push_back(coefficient_target(i, prior));
+      else if (fixed_time && explicit_targets == 0) targets.push_back(coefficient_target(i, 1.0));
     }
 
   const TargetColumns tc = target_columns(targets);
@@ -797,21 +788,12 @@ DesignResult design_plan(const DesignOptions& o) {
   std::vector<std::size_t> order(D);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pts[a].cost_s > pts[b].cost_s; });
-  auto neighbour = [&](std::size_t d, bool shorter) {  // the same candidate's next dwell
-    std::size_t pick = D;
-    for (std::size_t e = 0; e < D; ++e) {
-      if (pts[e].candidate != pts[d].candidate || e == d) continue;
-      const bool side = shorter ? pts[e].cost_s < pts[d].cost_s : pts[e].cost_s > pts[d].cost_s;
-      if (side && (pick == D || std::abs(pts[e].cost_s - pts[d].cost_s) < std::abs(pts[pick].cost_s - pts[d].cost_s))) pick = e;
-    }
-    return pick;
-  };
   for (int pass = 0; pass < 50; ++pass) {
     bool changed = false;
     for (const std::size_t d : order) {
       while (n[d] > 0) {
         if (fixed_time) {
-          const std::size_t up = neighbour(d, false);
+          const std::size_t up = next_dwell(d, true);
           if (up == D) break;
           std::vector<double> m = n;
           m[d] -= 1.0, m[up] += 1.0;
@@ -825,7 +807,7 @@ DesignResult design_plan(const DesignOptions& o) {
           n = m, changed = true;
           continue;
         }
-        const std::size_t down = neighbour(d, true);
+        const std::size_t down = next_dwell(d, false);
         if (down == D) break;
         m[down] += 1.0;
         if (violation(m) <= 1.0) n = m, changed = true;

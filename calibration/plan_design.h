@@ -63,6 +63,8 @@ struct DesignTarget {
   double unit_si = 1.0;  // sigma / unit_si is the printed number
 };
 
+// The target on one coefficient's one-sigma (display units): W its unit column.
+DesignTarget coefficient_target(int flat_index, double sigma_display);
 // "gyro.bias=0.01deg/h" (each gyro) or "gyro2.bias=..." (one): one target per coefficient.
 std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, const std::string& field);
 // "case2.gyrocompass.azimuth=20arcsec": the one-sigma of that measure of the budget of the

@@ -21,6 +21,16 @@ std::pair<std::string, std::string> split_assignment(const std::string& text, co
 
 }  // namespace
 
+DesignTarget coefficient_target(int i, double sigma) {
+  DesignTarget t;
+  t.name = coefficient_name(i);
+  t.W = Eigen::MatrixXd::Zero(kCoefficientCount, 1);
+  t.W(i, 0) = 1.0;
+  t.sigma = sigma;
+  t.unit = coefficient_info(i).display_unit;
+  return t;
+}
+
 std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, const std::string& field) {
   const auto [name, value] = split_assignment(text, field, "gyro.bias=0.01deg/h, accelerometer2.scale_factor=20ppm");
   // "gyro.bias" (every gyro), "gyro2.bias" (one), or a fine name "gyro.unbalance_I".
@@ -45,15 +55,9 @@ std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, con
     throw InputError(field, "\"" + excerpt(value) + "\" is not allowed; allowed: a one-sigma above 0, e.g. " + std::string(info.examples));
   std::vector<DesignTarget> out;
   for (const int i : indices) {
-    DesignTarget t;
-    t.name = coefficient_name(i);
+    DesignTarget t = coefficient_target(i, sigma);
     t.text = text;
     t.field = field;
-    t.W = Eigen::MatrixXd::Zero(kCoefficientCount, 1);
-    t.W(i, 0) = 1.0;
-    t.sigma = sigma;
-    t.unit = coefficient_info(i).display_unit;
-    t.unit_si = 1.0;
     out.push_back(t);
   }
   return out;

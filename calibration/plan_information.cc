@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Eigenvalues>
 #include <ceres/jet.h>
@@ -20,24 +21,24 @@ ReadingJacobian position_jacobian(const CalibrationPlan& plan, const PlanPositio
   const PositionEnvironment env = position_environment(plan, p);
   const ReadingSigmas sigma = reading_sigmas(plan, p, inst, noise, quantization, dt, memo);
   ReadingJacobian J = ReadingJacobian::Zero();
+  // One reading's row: its instrument's N terms as Jets at the nominal, each seeded with the SI
+  // value of one display unit, through `predict`.
+  auto row = [&](auto seed_tag, int reading, int first, const auto& terms, double reading_sigma, const auto& predict) {
+    constexpr int N = decltype(seed_tag)::value;
+    using Jet = ceres::Jet<double, N>;
+    Eigen::Matrix<Jet, N, 1> c;
+    for (int t = 0; t < N; ++t) {
+      c[t] = Jet(inst.nominal[first + t]);
+      c[t].v[t] = terms[std::size_t(t)].display_unit_si;
+    }
+    const Jet count = predict(c);
+    for (int t = 0; t < N; ++t) J(reading, first + t) = count.v[t] / reading_sigma;
+  };
   for (int k = 0; k < 3; ++k) {
-    using GJet = ceres::Jet<double, kGyroTermCount>;
-    GyroCoefficients<GJet> cg;
-    for (int t = 0; t < kGyroTermCount; ++t) {
-      cg[t] = GJet(inst.nominal[gyro_index(k, t)]);
-      cg[t].v[t] = gyro_terms()[std::size_t(t)].display_unit_si;
-    }
-    const GJet g = predicted_gyro_pulses(env, inst, k, cg, dt);
-    for (int t = 0; t < kGyroTermCount; ++t) J(k, gyro_index(k, t)) = g.v[t] / sigma.gyro[std::size_t(k)];
-
-    using AJet = ceres::Jet<double, kAccelTermCount>;
-    AccelCoefficients<AJet> ca;
-    for (int t = 0; t < kAccelTermCount; ++t) {
-      ca[t] = AJet(inst.nominal[accel_index(k, t)]);
-      ca[t].v[t] = accel_terms()[std::size_t(t)].display_unit_si;
-    }
-    const AJet a = predicted_accel_difference(env, inst, k, ca, dt);
-    for (int t = 0; t < kAccelTermCount; ++t) J(3 + k, accel_index(k, t)) = a.v[t] / sigma.accel[std::size_t(k)];
+    row(std::integral_constant<int, kGyroTermCount>{}, k, gyro_index(k, 0), gyro_terms(), sigma.gyro[std::size_t(k)],
+        [&](const auto& c) { return predicted_gyro_pulses(env, inst, k, c, dt); });
+    row(std::integral_constant<int, kAccelTermCount>{}, 3 + k, accel_index(k, 0), accel_terms(), sigma.accel[std::size_t(k)],
+        [&](const auto& c) { return predicted_accel_difference(env, inst, k, c, dt); });
   }
   return J;
 }

@@ -46,7 +46,8 @@ struct PlanComparison {
   double total_time_s = 0.0;
   std::vector<std::optional<double>> predicted;  // printed units, per target
   std::vector<std::string> unobserved;           // held: the plan does not observe them
-  Eigen::VectorXd sigma;                         // every coefficient's predicted one-sigma (0: held)
+  Eigen::VectorXd sigma;                         // every coefficient's predicted one-sigma
+  std::vector<bool> estimated;                   // by the plan, less those it does not observe
 };
 
 PlanComparison compare_plan(const std::string& file, const DesignOptions& o, const CaltimeSpectra* noise) {
@@ -61,6 +62,7 @@ PlanComparison compare_plan(const std::string& file, const DesignOptions& o, con
   for (const int i : unobserved) est[std::size_t(i)] = false;
   for (const int i : unobserved) c.unobserved.push_back(coefficient_name(i));
   c.sigma = C.diagonal().cwiseMax(0.0).cwiseSqrt();
+  c.estimated = est;
   for (const auto& t : o.targets) {
     bool held = false;
     for (int i = 0; i < kCoefficientCount; ++i) held = held || (t.W.row(i).norm() > 0 && !est[std::size_t(i)]);
@@ -77,12 +79,6 @@ nlohmann::json coefficient_sigmas(const Eigen::VectorXd& sigma, const std::vecto
     out.push_back({{"name", coefficient_name(i)}, {"unit", coefficient_info(i).display_unit},
                    {"predicted_one_sigma", estimated[std::size_t(i)] ? nlohmann::json(sigma[i]) : nlohmann::json(nullptr)}});
   return out;
-}
-
-std::vector<bool> est_of(const PlanComparison& c) {
-  std::vector<bool> e(kCoefficientCount);
-  for (int i = 0; i < kCoefficientCount; ++i) e[std::size_t(i)] = c.sigma[i] > 0.0;
-  return e;
 }
 
 }  // namespace
@@ -182,7 +178,7 @@ int design_plan_command(int argc, char** argv) {
       ct.push_back({{"name", r.targets[k].name}, {"predicted", c.predicted[k] ? nlohmann::json(*c.predicted[k]) : nlohmann::json(nullptr)}, {"met", met}});
     }
     comp.push_back({{"plan", c.name}, {"file", fs::path(c.file).filename().string()}, {"total_time_s", c.total_time_s}, {"meets_targets", meets}, {"targets", ct}, {"unobserved", c.unobserved},
-                    {"coefficients", coefficient_sigmas(c.sigma, est_of(c))}});
+                    {"coefficients", coefficient_sigmas(c.sigma, c.estimated)}});
   }
   report["comparison"] = comp;
   report["plan"] = r.plan_json;

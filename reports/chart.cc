@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
+
+#include "models/units.h"
 
 
 namespace isu {
@@ -21,12 +22,6 @@ bool plottable(const Chart& c, double x, double y) {
   if (c.logx && x <= 0) return false;
   if (c.logy && y <= 0) return false;
   return true;
-}
-
-std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
 }
 
 }  // namespace
@@ -47,10 +42,10 @@ void use_log_x_where_it_spans_decades(Chart& c, double decades) {
     for (const double x : s.x)
       if (std::isfinite(x)) top = std::max(top, x);
     if (top >= c.x_min) continue;
-    below += (below.empty() ? "" : "; ") + s.title + (top > 0 ? " (at most " + short_number(top) + ")" : " (zero)");
+    below += (below.empty() ? "" : "; ") + s.title + (top > 0 ? " (at most " + format_number(top, 3) + ")" : " (zero)");
   }
   if (!below.empty())
-    c.caption += (c.caption.empty() ? "" : " ") + std::string("Below the plotted range (from ") + short_number(c.x_min) +
+    c.caption += (c.caption.empty() ? "" : " ") + std::string("Below the plotted range (from ") + format_number(c.x_min, 3) +
                  ") and not drawn: " + below + ".";
 }
 
@@ -93,7 +88,7 @@ std::string gnuplot_script(const Chart& c) {
   if (c.logx) os << "set logscale x\n";
   // A little room on the right, so that a steep curve at the largest value is not hidden by the border.
   if (c.logx && c.x_min > 0)
-    os << "set xrange [" << short_number(c.x_min * 0.999) << ":" << short_number(c.x_max * 1.6) << "]\nset format x '10^{%L}'\n";
+    os << "set xrange [" << format_number(c.x_min * 0.999, 3) << ":" << format_number(c.x_max * 1.6, 3) << "]\nset format x '10^{%L}'\n";
   if (c.logy) os << "set logscale y\n";
   std::ostringstream plot;
   if (c.is_bars()) {

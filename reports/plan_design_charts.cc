@@ -23,9 +23,9 @@ std::vector<Chart> plan_design_charts(const InstrumentSpec& spec, const Earth& e
   ch.caption = "Designed: isu design-plan for each target (gyro.bias=TARGET, the full model estimated, readout quantization, "
                "the default table and candidates); standard: the plans of cases/plans, predicted the same way (their "
                "information, inverted). Each point's one-sigma is the worst of the three gyros.";
-  auto worst_gyro_bias = [](const Eigen::MatrixXd& C) {
+  auto worst_gyro_bias = [](const Eigen::VectorXd& sigma) {
     double w = 0.0;
-    for (int k = 0; k < 3; ++k) w = std::max(w, std::sqrt(std::max(C(gyro_index(k, kGyroBias), gyro_index(k, kGyroBias)), 0.0)));
+    for (int k = 0; k < 3; ++k) w = std::max(w, sigma[gyro_index(k, kGyroBias)]);
     return w;
   };
   const std::vector<double> targets_deg_h = {0.003, 0.005, 0.01, 0.02};
@@ -38,7 +38,7 @@ std::vector<Chart> plan_design_charts(const InstrumentSpec& spec, const Earth& e
       o.targets.push_back(t);
     const DesignResult r = design_plan(o);
     hours[std::size_t(i)] = r.total_time_s / 3600.0;
-    sigma[std::size_t(i)] = worst_gyro_bias(predicted_covariance(r.plan, spec, nullptr, true));
+    sigma[std::size_t(i)] = worst_gyro_bias(r.predicted_sigma);  // the design's own prediction
   });
   ch.series.push_back({"designed (isu design-plan)", hours, sigma});
   std::vector<std::filesystem::path> files;
@@ -49,7 +49,7 @@ std::vector<Chart> plan_design_charts(const InstrumentSpec& spec, const Earth& e
   for (const auto& f : files) {
     const CalibrationPlan plan = load_calibration_plan(f.string(), "cases/plans");
     std::vector<int> held;
-    const Eigen::MatrixXd C = predicted_covariance(plan, spec, nullptr, true, &held);
+    const Eigen::VectorXd C = predicted_covariance(plan, spec, nullptr, true, &held).diagonal().cwiseMax(0.0).cwiseSqrt();
     // A plan that estimates fewer terms (holding the rest at their nominal values) has fewer
     // nuisance terms to separate: its point is not the same model's, and its label says so.
     const bool subset = !plan.estimate_gyro.empty() || !plan.estimate_accelerometer.empty();

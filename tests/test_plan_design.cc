@@ -150,13 +150,7 @@ TEST(PlanDesign, OnTheTargetsTheStandardPlanAchievesTheDesignNeedsLessTime) {
   // Every bias and scale factor at the standard plan's own one-sigma.
   for (int k = 0; k < 3; ++k)
     for (const int i : {gyro_index(k, kGyroBias), gyro_index(k, kGyroScaleFactor), accel_index(k, kAccelBias), accel_index(k, kAccelScaleFactor)}) {
-      DesignTarget t;
-      t.name = coefficient_name(i);
-      t.W = Eigen::MatrixXd::Zero(kCoefficientCount, 1);
-      t.W(i, 0) = 1.0;
-      t.sigma = std::sqrt(C(i, i));
-      t.unit = coefficient_info(i).display_unit;
-      o.targets.push_back(t);
+      o.targets.push_back(coefficient_target(i, std::sqrt(C(i, i))));
     }
   const DesignResult r = design_plan(o);
   for (const auto& t : r.targets) EXPECT_LE(t.predicted, t.target * (1 + 1e-9)) << t.name;
