@@ -42,6 +42,13 @@ find_package(yaml-cpp 0.7 REQUIRED)  # Kalibr / allan_variance_ros imu.yaml (mod
 
 include(GNUInstallDirs)
 
+# Ceres's Jet (the autodiff number type) is header-only: the parts that differentiate include it
+# without linking Ceres, whose library and its 27 shared dependencies only the solver module
+# (solver/) links, so that a command that does not solve does not load them.
+add_library(isu_ceres_jet INTERFACE)
+target_include_directories(isu_ceres_jet SYSTEM INTERFACE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(isu_ceres_jet INTERFACE Eigen3::Eigen)
+
 # One place for the warning flags every target shares.
 add_library(isu_warnings INTERFACE)
 target_compile_options(isu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -60,6 +67,7 @@ add_subdirectory(imu_log)
 add_subdirectory(caltime)
 add_subdirectory(budget)
 add_subdirectory(calibration)
+add_subdirectory(solver)
 add_subdirectory(simulate)
 add_subdirectory(verify)
 
@@ -67,6 +75,8 @@ add_subdirectory(verify)
 add_library(isu_all INTERFACE)
 add_library(isu::isu ALIAS isu_all)
 target_link_libraries(isu_all INTERFACE isu::models isu::imu_log isu::budget isu::caltime isu::calibration isu::simulate isu::verify)
+# Whatever links isu::isu gets the solver module built before it (it is loaded at run time).
+add_dependencies(isu_all isu_solver)
 
 # The data every build tree carries (build/share/isu/cases, refreshed by every build), as an
 # installed isu does (PREFIX/share/isu/cases): the programs find it beside themselves.

@@ -12,4 +12,4 @@ add_library(isu_budget
   budget_json.cc
 )
 add_library(isu::budget ALIAS isu_budget)
-target_link_libraries(isu_budget PUBLIC isu::models isu::caltime PRIVATE Ceres::ceres Boost::headers isu_warnings)
+target_link_libraries(isu_budget PUBLIC isu::models isu::caltime PRIVATE $<BUILD_INTERFACE:isu_ceres_jet> Boost::headers isu_warnings)

@@ -1,12 +1,13 @@
 # isu::calibration: multi-position calibration (Section 2.1): plans, readings, the readout
-# model, the readings generator, the Ceres solve (calibration_solve.cc) and the reduced equations;
-# and the calibration from a raw log without a rate table (tableless_calibration.cc). Those two
-# are the translation units that include the solver.
+# model, the readings generator, the calibration solve and the reduced equations; and the
+# calibration from a raw log without a rate table. The solves themselves run in the solver module
+# (solver/), which solver_module.cc loads on the first solve: this library does not link Ceres.
 add_library(isu_calibration
   calibration_plan.cc
   calibration_data.cc
   calibration_simulation.cc
   calibration_solve.cc
+  solver_module.cc
   reduced_equations.cc
   tableless_calibration.cc
   tableless_json.cc
@@ -16,4 +17,8 @@ add_library(isu_calibration
   plan_design_targets.cc
 )
 add_library(isu::calibration ALIAS isu_calibration)
-target_link_libraries(isu_calibration PUBLIC isu::budget isu::caltime isu::imu_log isu::models PRIVATE Ceres::ceres isu_warnings)
+target_link_libraries(isu_calibration PUBLIC isu::budget isu::caltime isu::imu_log isu::models PRIVATE $<BUILD_INTERFACE:isu_ceres_jet> ${CMAKE_DL_LIBS} isu_warnings)
+# Where solver_module.cc looks for the module, besides $ISU_SOLVER_MODULE and beside its binary.
+target_compile_definitions(isu_calibration PRIVATE ISU_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
+  ISU_INSTALL_MODULE_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/isu/isu_solver.so"
+  ISU_BUILD_MODULE_PATH="${PROJECT_BINARY_DIR}/lib/isu/isu_solver.so")

@@ -7,4 +7,4 @@ add_library(isu_caltime
   caltime_json.cc
 )
 add_library(isu::caltime ALIAS isu_caltime)
-target_link_libraries(isu_caltime PUBLIC isu::models PRIVATE Ceres::ceres Boost::headers isu_warnings)
+target_link_libraries(isu_caltime PUBLIC isu::models PRIVATE $<BUILD_INTERFACE:isu_ceres_jet> Boost::headers isu_warnings)

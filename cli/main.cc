@@ -3,12 +3,12 @@
 #include <cstring>
 #include <iostream>
 
-#include <glog/logging.h>
 
 #include "cli/args.h"
 #include "cli/command_options.h"
 #include "cli/commands.h"
 #include "cli/output_file.h"
+#include "calibration/solver_module.h"
 #include "models/input_error.h"
 #include "models/version.h"
 
@@ -73,8 +73,9 @@ int run_command(const std::string& command, int argc, char** argv) {
 int main(int argc, char** argv) {
   isu::install_output_signal_cleanup();
   // The program's choice, not the library's: isu reports failures itself, in one message, so
-  // Ceres' own log lines (glog) are not printed. The libraries leave glog's state alone.
-  FLAGS_minloglevel = 3;
+  // Ceres' own log lines (glog) are not printed. The libraries leave glog's state alone. The
+  // solver module applies it when (if) a command loads it.
+  isu::set_solver_min_log_level(3);
   const bool help = argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h");
   const std::string command = help ? "help" : argv[1];
   try {

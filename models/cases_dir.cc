@@ -39,14 +39,19 @@ std::string data_dir() {
                                        "(an installed isu: PREFIX/share/isu)");
     return env;
   }
-  const fs::path binary = this_binary();
-  if (!binary.empty()) {
-    fs::path up = binary.parent_path().parent_path();  // PREFIX/bin/isu -> PREFIX
-    for (int level = 0; level < 3 && !up.empty(); ++level, up = up.parent_path())
-      if (holds_cases(up / "share" / "isu")) return (up / "share" / "isu").string();
-  }
+  for (const std::string& prefix : prefixes_beside_this_binary())
+    if (holds_cases(fs::path(prefix) / "share" / "isu")) return (fs::path(prefix) / "share" / "isu").string();
   if (holds_cases(".")) return ".";
   return ISU_SOURCE_DIR;
+}
+
+std::vector<std::string> prefixes_beside_this_binary() {
+  std::vector<std::string> out;
+  const fs::path binary = this_binary();
+  if (binary.empty()) return out;
+  fs::path up = binary.parent_path().parent_path();  // PREFIX/bin/isu -> PREFIX
+  for (int level = 0; level < 3 && !up.empty(); ++level, up = up.parent_path()) out.push_back(up.string());
+  return out;
 }
 
 std::string cases_dir(const std::string& sub) { return (fs::path(data_dir()) / "cases" / sub).string(); }

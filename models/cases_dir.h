@@ -9,6 +9,7 @@
 //   4. the source tree the program was built from.
 // So a build tree copied elsewhere, or an installed program whose source tree is gone, finds its data.
 #include <string>
+#include <vector>
 
 namespace isu {
 
@@ -18,5 +19,10 @@ std::string data_dir();
 
 // data_dir()/cases/SUB.
 std::string cases_dir(const std::string& sub);
+
+// The install prefixes the program or library that holds this code may sit in: PREFIX for
+// PREFIX/bin/isu, and the two levels above it (the Python module, PREFIX/lib/python3/dist-packages).
+// Empty when the binary cannot be found.
+std::vector<std::string> prefixes_beside_this_binary();
 
 }  // namespace isu

@@ -71,6 +71,7 @@ add_dependencies(test_output_paths isu)
 
 # The dependency rule of docs/architecture.md against the includes of the tree.
 isu_add_test(test_architecture)
+add_dependencies(test_architecture isu)
 
 # The installed package: cmake --install, examples/ built against it, the installed and a copied
 # program finding their data.

@@ -1,5 +1,7 @@
 // The dependency rule of docs/architecture.md, checked against the code: the table there says
 // which parts each part may include, and every `#include "part/..."` in the tree must obey it.
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -71,9 +73,9 @@ TEST(Architecture, NoIncludeRunsTheWrongWay) {
 }
 
 TEST(Architecture, CeresOnlyWhereItDifferentiatesOrSolves) {
-  const std::set<std::string> allowed = {"budget/sensitivity.cc", "caltime/noise_integral.cc", "calibration/calibration_solve.cc",
-                                         "calibration/tableless_calibration.cc", "calibration/plan_information.cc"};
-  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "simulate", "verify", "reports", "cli"})
+  const std::set<std::string> allowed = {"budget/sensitivity.cc", "caltime/noise_integral.cc", "calibration/plan_information.cc",
+                                         "solver/ceres_calibrate.cc", "solver/ceres_tableless.cc"};
+  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "solver", "simulate", "verify", "reports", "cli"})
     for (const auto& entry : fs::directory_iterator(fs::path(ISU_SOURCE_DIR) / part)) {
       std::ifstream in(entry.path());
       std::stringstream s;
@@ -85,8 +87,38 @@ TEST(Architecture, CeresOnlyWhereItDifferentiatesOrSolves) {
     }
 }
 
+// What the dynamic loader maps for `isu ARGS` (glibc's LD_DEBUG=files lists every object it loads).
+std::string objects_loaded_by(const std::string& args) {
+  const std::string cmd = "cd " + testing::TempDir() + " && LD_DEBUG=files " + ISU_BINARY + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; p && (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  if (p) ::pclose(p);
+  return out;
+}
+
+TEST(Architecture, ProgramDoesNotLoadTheSolver) {
+  // A command that does not solve starts without Ceres and its shared libraries.
+  for (const std::string args : {"--version", "budget --out arch_budget.json --quiet"}) {
+    const std::string loaded = objects_loaded_by(args);
+    ASSERT_NE(loaded.find("libstdc++"), std::string::npos) << "LD_DEBUG listed nothing:\n" << loaded;
+    for (const char* lib : {"isu_solver.so", "libglog", "libcholmod", "liblapack", "libgflags"})
+      EXPECT_EQ(loaded.find(lib), std::string::npos) << "isu " << args << " loaded " << lib;
+  }
+  // The one that solves loads the module, and the module brings Ceres's dependencies.
+  const std::string plan = std::string(ISU_SOURCE_DIR) + "/cases/plans/small-bias-scale-misalignment.json";
+  ASSERT_EQ(std::system((std::string("cd ") + testing::TempDir() + " && " + ISU_BINARY + " simulate-calibration --plan " + plan +
+                         " --out arch_readings.json --quiet").c_str()),
+            0);
+  const std::string loaded = objects_loaded_by("calibrate --readings arch_readings.json --out arch_calibration.json");
+  EXPECT_NE(loaded.find("isu_solver.so"), std::string::npos) << loaded.substr(0, 2000);
+  EXPECT_NE(loaded.find("libglog"), std::string::npos);
+  EXPECT_NE(loaded.find("wrote"), std::string::npos) << "calibrate did not finish:\n" << loaded.substr(loaded.size() > 2000 ? loaded.size() - 2000 : 0);
+}
+
 TEST(Architecture, EveryPartSaysWhatItIsFor) {
-  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "simulate", "verify", "reports", "cli"})
+  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "solver", "simulate", "verify", "reports", "cli"})
     EXPECT_TRUE(fs::exists(fs::path(ISU_SOURCE_DIR) / part / "README.md")) << part << "/README.md";
 }
 

@@ -11,7 +11,7 @@ mkdir -p "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
-for f in bin/isu lib/cmake/isu/isuConfig.cmake lib/cmake/isu/isuConfigVersion.cmake include/isu/budget/budget.h \
+for f in bin/isu lib/isu/isu_solver.so lib/cmake/isu/isuConfig.cmake lib/cmake/isu/isuConfigVersion.cmake include/isu/budget/budget.h \
          share/isu/cases/published share/doc/isu/LICENSE share/doc/isu/CITATION.cff; do
   [ -e "$work/prefix/$f" ] || fail "not installed: $f"
 done
@@ -34,6 +34,16 @@ cd "$work"
 grep -q "from $work/prefix/share/isu/cases/published: .* 0 failed" "$work/verify.txt" || fail "installed isu verify did not use its own data"
 ISU_DATA_DIR="$work/prefix/share/isu" "$work/prefix/bin/isu" simulate --quiet --trials 20 --out "$work/sim.json"
 grep -q '"isu_version"' "$work/sim.json" || fail "simulate output has no isu_version"
+# The installed program solves with the installed solver module (not the build tree's).
+"$work/prefix/bin/isu" simulate-calibration --plan "$work/prefix/share/isu/cases/plans/small-bias-scale-misalignment.json" \
+  --out "$work/readings.json" --quiet
+LD_DEBUG=files "$work/prefix/bin/isu" calibrate --readings "$work/readings.json" --out "$work/calibration.json" --quiet 2> "$work/loaded.txt"
+grep -q "file=$work/prefix/lib/isu/isu_solver.so" "$work/loaded.txt" || fail "the installed isu did not load the installed solver module"
+ISU_SOLVER_MODULE="$work/nowhere.so" "$work/prefix/bin/isu" calibrate --readings "$work/readings.json" --out "$work/c2.json" \
+  > "$work/no-module.txt" 2>&1 && fail "a missing solver module was not refused"
+grep -q "ISU_SOLVER_MODULE: the solver module isu_solver.so (Ceres) was not found" "$work/no-module.txt" \
+  || fail "a missing solver module: unclear message"
+[ ! -e "$work/c2.json" ] || fail "a missing solver module left an output"
 
 # A build tree copied elsewhere: its program and its share/isu.
 mkdir -p "$work/copied/cli"
