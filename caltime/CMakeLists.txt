@@ -3,6 +3,7 @@
 # Ceres' Jet (autodiff) is included only by noise_integral.cc.
 add_library(isu_caltime
   noise_integral.cc
+  kernel_closed_form.cc
   caltime.cc
   caltime_json.cc
 )

@@ -13,6 +13,7 @@
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <ceres/jet.h>
 
+#include "caltime/kernel_closed_form.h"
 #include "models/input_error.h"
 #include "models/units.h"
 
@@ -21,11 +22,6 @@ namespace {
 
 constexpr double kPi = unit::kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct CosTerm {
-  double a;      // weight
-  double omega;  // rad per Hz: cos(omega f)
-};
 
 // K(f) = scale * sum_j a_j cos(omega_j f) / f^2, plus a stable direct form for small f.
 struct Kernel {
@@ -113,7 +109,33 @@ double smooth_integral(const std::function<double(double)>& f, double a, double 
   return integrator.integrate(f, a, b);
 }
 
+double quadrature_kernel_integral(const Spectrum& P, const Kernel& K, const NoiseIntegralOptions& opt);
+
+// A flat sensor loop: every power-law segment and first-order term by its closed form
+// (kernel_closed_form.h); a first-order term under a low-frequency cut by the quadrature.
+double closed_form_kernel_integral(const Spectrum& P, const Kernel& K, const NoiseIntegralOptions& opt) {
+  const CosineSumKernel cos_sum{K.scale, K.terms};
+  double sum = 0.0;
+  for (const auto& s : P.segments)
+    sum += power_law_against_kernel(cos_sum, s.coeff, s.exponent, std::max(s.f_lo_hz, P.zero_below_hz), s.f_hi_hz);
+  if (P.first_order.empty()) return sum;
+  if (P.zero_below_hz == 0.0) {
+    for (const auto& t : P.first_order) sum += first_order_against_kernel(cos_sum, t.level, t.corner_hz);
+    return sum;
+  }
+  Spectrum rest = P;
+  rest.segments.clear();
+  return sum + quadrature_kernel_integral(rest, K, opt);
+}
+
+// The integral of K P: closed forms for a flat sensor loop, else by quadrature.
 double kernel_integral(const Spectrum& P, const Kernel& K, const NoiseIntegralOptions& opt) {
+  const double bw = opt.sensor_bandwidth_hz;
+  if (bw == 0.0 && opt.closed_forms) return closed_form_kernel_integral(P, K, opt);
+  return quadrature_kernel_integral(P, K, opt);
+}
+
+double quadrature_kernel_integral(const Spectrum& P, const Kernel& K, const NoiseIntegralOptions& opt) {
   const double bw = opt.sensor_bandwidth_hz;
   const double end = P.support_end_hz();
   const double F = std::min(opt.low_band_periods * K.period_hz(), end);
@@ -178,10 +200,16 @@ double report_average_variance(const Spectrum& P_all, double dt_s, double level,
   const double bw = options.sensor_bandwidth_hz, fb = 1.0 / dt_s;
   const double end = P.support_end_hz();
   double low = 0.0, high = 0.0;
-  const auto lc = pieces(P, 0.0, std::min(fb, end));
-  for (std::size_t i = 0; i + 1 < lc.size(); ++i)
-    low += gauss([&](double f) { return seen(P, f, bw); }, lc[i], lc[i + 1]);
-  if (end > fb) {
+  if (bw == 0.0 && options.closed_forms) {
+    low = P.integral(0.0, std::min(fb, end));
+  } else {
+    const auto lc = pieces(P, 0.0, std::min(fb, end));
+    for (std::size_t i = 0; i + 1 < lc.size(); ++i)
+      low += gauss([&](double f) { return seen(P, f, bw); }, lc[i], lc[i + 1]);
+  }
+  if (end > fb && bw == 0.0 && options.closed_forms) {
+    high = P.integral_over_f2(fb, end) / (kPi * kPi * dt_s * dt_s);
+  } else if (end > fb) {
     const auto hc = pieces(P, fb, end);
     for (std::size_t i = 0; i + 1 < hc.size(); ++i)
       high += (bw > 0.0 ? smooth_integral([&](double f) { return seen(P, f, bw) / (f * f); }, hc[i], hc[i + 1])

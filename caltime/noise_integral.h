@@ -31,6 +31,9 @@ enum class NoiseKernel { kBoxcarAverage, kAllan };
 struct NoiseIntegralOptions {
   double sensor_bandwidth_hz = 0.0;  // first-order sensor loop; 0: |Ts|^2 = 1 (the source's curves)
   int low_band_periods = 64;
+  // A flat loop's spectra by their closed forms (kernel_closed_form.h); false: by the quadrature
+  // (the two agree within 1e-12 of the variance: tests/test_caltime.cc).
+  bool closed_forms = true;
 };
 
 // Variance of the average over dt of a process with one-sided spectrum P (SI units of P * Hz).

@@ -1,7 +1,10 @@
 // Section 2.2 and Appendix A: the noise integrals against closed forms and an independent
 // brute-force reference, the A.4 approximation against the exact integral, the Chart 2-1/2-2
 // quantization constants, datasheet spectra and Allan deviations, and the inverse.
+#include <algorithm>
 #include <cmath>
+
+#include <boost/math/quadrature/gauss_kronrod.hpp>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +54,87 @@ TEST(NoiseIntegral, SourceSpectraAgreeWithTheBruteForceReferenceTo1e6) {
       const double fast_ts = average_variance(s, dt, o), ref_ts = average_variance_reference(s, dt, 20.0, o);
       EXPECT_NEAR(fast_ts, ref_ts, 1e-6 * ref_ts) << s.name << " dt " << dt << " with the 20 Hz sensor loop";
     }
+}
+
+// The closed forms (kernel_closed_form.h) against the quadrature they replaced for a flat loop:
+// every power law of the source's spectra and both kernels, over data times that put the kernel's
+// series end, 1 / (2 pi dt), below, inside and above the segments.
+TEST(NoiseIntegral, ClosedFormsAgreeWithTheQuadrature) {
+  NoiseIntegralOptions quadrature;
+  quadrature.closed_forms = false;
+  const Spectrum tilt = source_angular_displacement();
+  for (const Spectrum& s : {source_gyro_noise(), tilt, source_environment_acceleration(), apply_bubble(tilt, BubbleModel::kModel1),
+                            tilt.differentiated()})
+    for (double dt : {0.05, 1.0, 120.0, 600.0, 3000.0, 86400.0}) {
+      const double closed = average_variance(s, dt), quad = average_variance(s, dt, quadrature);
+      EXPECT_NEAR(closed, quad, 1e-8 * quad) << s.name << " dt " << dt;
+      const double allan = allan_variance(s, dt), allan_quad = allan_variance(s, dt, quadrature);
+      EXPECT_NEAR(allan, allan_quad, 1e-8 * allan_quad) << s.name << " tau " << dt;
+    }
+}
+
+// The boxcar kernel sinc^2(pi f dt), evaluated directly.
+double boxcar(double f, double dt) {
+  const double x = unit::kPi * f * dt;
+  return x < 1e-6 ? 1.0 - x * x / 3.0 : std::pow(std::sin(x) / x, 2);
+}
+
+// int_a^b g by 61-point Gauss-Kronrod on n equal pieces.
+template <typename G>
+double brute(const G& g, double a, double b, int n) {
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i)
+    sum += boost::math::quadrature::gauss_kronrod<double, 61>::integrate(g, a + (b - a) * i / n, a + (b - a) * (i + 1) / n, 0, 1e-15);
+  return sum;
+}
+
+TEST(NoiseIntegral, ClosedFormsOfExponentsThatAreNotWholeNumbers) {
+  // The continued fraction's general case, each segment against a brute-force integral: f^-0.5 from
+  // 0 through f = u^2 (smooth in u), f^0.7, and f^-1.5 to infinity (brute force to 300 Hz and the
+  // kernel's mean 1 / (2 (pi f dt)^2) beyond). The quadrature misses the f^-0.5 singularity at 0 by 1 %.
+  for (double dt : {1.0, 120.0}) {
+    Spectrum one;
+    one.segments = {{0.0, 0.01, 2e-12, -0.5}};
+    const double u = std::sqrt(0.01);
+    const double s1 = brute([&](double x) { return 2.0 * 2e-12 * boxcar(x * x, dt); }, 0.0, u, 200);
+    EXPECT_NEAR(average_variance(one, dt), s1, 1e-12 * s1) << dt;
+    one.segments = {{0.01, 3.0, 4e-13, 0.7}};
+    const double s2 = brute([&](double f) { return 4e-13 * std::pow(f, 0.7) * boxcar(f, dt); }, 0.01, 3.0, int(8 * dt) + 8);
+    EXPECT_NEAR(average_variance(one, dt), s2, 1e-12 * s2) << dt;
+    one.segments = {{3.0, kInf, 5e-12, -1.5}};
+    const double F = 300.0;
+    const double s3 = brute([&](double f) { return 5e-12 * std::pow(f, -1.5) * boxcar(f, dt); }, 3.0, F, int(300 * dt)) +
+                      5e-12 / (2.0 * std::pow(unit::kPi * dt, 2)) * std::pow(F, -2.5) / 2.5;
+    EXPECT_NEAR(average_variance(one, dt), s3, 1e-9 * s3) << dt;
+  }
+}
+
+TEST(NoiseIntegral, ClosedFormsAgreeWithTheBruteForceReferenceTo1e12) {
+  // Closer than the quadrature (1e-9, its integration by parts beyond 64 periods): Table A-3 up to
+  // 10 Hz, where the reference integrates every period to the end.
+  NoiseIntegralOptions quadrature;
+  quadrature.closed_forms = false;
+  Spectrum s = source_environment_acceleration();
+  std::erase_if(s.segments, [](const PowerLawSegment& seg) { return seg.f_lo_hz >= 10.0; });
+  for (auto& seg : s.segments) seg.f_hi_hz = std::min(seg.f_hi_hz, 10.0);
+  for (double dt : {120.0, 500.0}) {
+    const double ref = average_variance_reference(s, dt, 10.0, quadrature);
+    EXPECT_NEAR(average_variance(s, dt), ref, 1e-12 * ref) << dt;
+  }
+}
+
+TEST(NoiseIntegral, FirstOrderTermAtShortDataTimesByItsClosedForm) {
+  // Model 2's 0.01 Hz corner under a kernel whose first period spans 100 Hz (dt = 0.01 s): the
+  // closed form keeps the variance of the average at the total power, C1, where the quadrature's one
+  // 30-point rule over the first period missed the corner (5.6e-11 for 4.76e-10).
+  const Spectrum s = apply_bubble(source_angular_displacement(), BubbleModel::kModel2);
+  const double C1 = std::pow(4.5 * unit::kArcsec, 2), C2 = 2.0 * unit::kPi * 1e-2;
+  for (double dt : {0.01, 0.3, 1.0}) {
+    const double y = C2 * dt;
+    const double expected = 2.0 * C1 * (std::expm1(-y) + y) / (y * y);  // expm1: no cancellation at small y
+    EXPECT_NEAR(average_variance(s, dt), expected, 1e-11 * expected) << dt;
+  }
+  EXPECT_NEAR(average_variance(s, 1e-4), C1, 1e-5 * C1);
 }
 
 TEST(NoiseIntegral, ReportApproximationAgainstTheExactIntegral) {
