@@ -1,11 +1,15 @@
 // isu report: the charts and the report page (docs/report.md).
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <iostream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "budget/budget_json.h"
 #include "caltime/caltime.h"
@@ -50,6 +54,31 @@ std::string read_log(const fs::path& log) {
 bool program_exists(const std::string& program) {
   if (program == "none") return false;
   return std::system(("command -v " + shell_quoted(program) + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+// Renders the scripts with one gnuplot per core, each on every n-th script; their logs are
+// joined into gnuplot.log (the warnings go there, not to the terminal).
+void run_gnuplot(const std::string& gnuplot, const fs::path& build, const std::vector<std::string>& scripts) {
+  const std::size_t n = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, std::max<std::size_t>(1, scripts.size()));
+  std::vector<std::future<int>> runs;
+  for (std::size_t part = 0; part < n; ++part) {
+    std::string cmd = "cd " + shell_quoted(build.string()) + " && " + shell_quoted(gnuplot);
+    for (std::size_t i = part; i < scripts.size(); i += n) cmd.append(" ").append(shell_quoted(scripts[i]));
+    cmd.append(" > gnuplot-").append(std::to_string(part)).append(".log 2>&1");
+    runs.push_back(std::async(std::launch::async, [cmd] { return std::system(cmd.c_str()); }));
+  }
+  bool failed = false;
+  for (auto& r : runs) failed |= r.get() != 0;
+  std::string log;
+  for (std::size_t part = 0; part < n; ++part) {
+    const fs::path p = build / ("gnuplot-" + std::to_string(part) + ".log");
+    std::ifstream in(p);
+    log.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::error_code ec;
+    fs::remove(p, ec);
+  }
+  write_output((build / "gnuplot.log").string(), log);
+  if (failed) throw std::runtime_error("gnuplot failed on the report's scripts: " + read_log(build / "gnuplot.log"));
 }
 
 // The command as run, for the page: "isu report --set 'gyro.bias=0.01 deg/h'".
@@ -128,7 +157,10 @@ int report_command(int argc, char** argv) {
   const std::string published_dir = cases_dir("published"), presets_dir = cases_dir("simulate");
   SimulationVerifier simulation(presets_dir);
   const auto published = load_published(published_dir, "--published");
-  content.verification = verify_records(published, std::ref(simulation));
+  // The verification (most of it the Table 5 simulations) runs beside the charts that do not need
+  // it; the simulation charts below wait for it.
+  std::future<std::vector<VerifyOutcome>> verification =
+      std::async(std::launch::async, [&] { return verify_records(published, std::ref(simulation)); });
 
   CaltimeConditions caltime;
   caltime.spec = request.spec;
@@ -148,6 +180,7 @@ int report_command(int argc, char** argv) {
     const auto [start, end] = log_span_from_args(args);
     content.chart_groups.emplace_back("Allan deviation from the log", allan_charts(analyse_allan(log_from_args(args), {}, cal, start, end)));
   }
+  content.verification = verification.get();
   if (trials > 0)
     content.chart_groups.emplace_back("Monte Carlo alignment simulation (Figures 5-3..5-13, Tables 5-1..5-4)",
                                       simulation_charts(trials, presets_dir, content.verification));
@@ -170,11 +203,7 @@ int report_command(int argc, char** argv) {
 
   content.charts_rendered = program_exists(gnuplot);
   if (content.charts_rendered) {
-    std::string cmd = "cd " + shell_quoted(build.string()) + " && " + shell_quoted(gnuplot);
-    for (const auto& s : scripts) cmd += " " + shell_quoted(s);
-    cmd += " > gnuplot.log 2>&1";  // its warnings go to the log, not the terminal
-    if (std::system(cmd.c_str()) != 0)
-      throw std::runtime_error("gnuplot failed on the report's scripts: " + read_log(build / "gnuplot.log"));
+    run_gnuplot(gnuplot, build, scripts);
     for (const auto& s : scripts) {
       const fs::path stem = build / fs::path(s).replace_extension("");
       for (const char* ext : {".svg", ".png"})
