@@ -59,21 +59,20 @@ EstimatorBank::EstimatorBank(const ScenarioSetup& setup, const std::vector<Estim
   }
 }
 
-Eigen::VectorXd EstimatorBank::apply(const LinearEstimate& e, const Eigen::VectorXd& X, const Eigen::VectorXd& b, int bits,
-                                     WordRounding rounding, bool gyro_inputs, bool gyro_outputs) const {
-  return apply_with_word_length(e.M, X, b, bits, rounding, gyro_inputs ? x_accel_gyro_ : x_accel_, gyro_outputs ? y_gw_ : y_g_);
+void EstimatorBank::apply(const LinearEstimate& e, const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::VectorXd& b, int bits,
+                          WordRounding rounding, bool gyro_inputs, bool gyro_outputs, Eigen::VectorXd& y) const {
+  apply_with_word_length(e.M, X, b, bits, rounding, gyro_inputs ? x_accel_gyro_ : x_accel_, gyro_outputs ? y_gw_ : y_g_, y);
 }
 
-Eigen::VectorXd EstimatorBank::window_accel(const TrialData& d, int step) const {
+Eigen::Ref<const Eigen::VectorXd> EstimatorBank::window_accel(const TrialData& d, int step) const {
   const int m = 3 * setup_.window.K;
   return d.accel.segment(step * m, m);
 }
 
-Eigen::VectorXd EstimatorBank::window_accel_gyro(const TrialData& d, int step) const {
+void EstimatorBank::window_accel_gyro(const TrialData& d, int step, Eigen::VectorXd& x) const {
   const int m = 3 * setup_.window.K;
-  Eigen::VectorXd x(2 * m);
+  x.resize(2 * m);
   x << d.accel.segment(step * m, m), d.gyro.segment(step * m, m);
-  return x;
 }
 
 Mat3 EstimatorBank::level_matrix(const Vec3& g, const Mat3& T_true) const {
@@ -87,8 +86,15 @@ Mat3 EstimatorBank::level_matrix(const Vec3& g, const Mat3& T_true) const {
 
 std::vector<double> EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits,
                                           WordRounding rounding) const {
+  std::vector<double> out;
+  errors(data, estimator, bits, rounding, out);
+  return out;
+}
+
+void EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits, WordRounding rounding,
+                           std::vector<double>& out) const {
   const int steps = setup_.steps;
-  std::vector<double> out(static_cast<std::size_t>(steps), 0.0);
+  out.assign(static_cast<std::size_t>(steps), 0.0);
   auto gyrocompass = [](const Eigen::VectorXd& gw) {
     return gyrocompass_alignment_matrix<double>(gw.head<3>(), gw.tail<3>(), false, 0.0, false, 0.0, false, 0.0);
   };
@@ -96,7 +102,7 @@ std::vector<double> EstimatorBank::errors(const TrialData& data, Estimator estim
     const IterativeEstimator& it = iterative_.at(estimator);
     Eigen::VectorXd carried = it.carried0;  // the prior mean of the first window's state
     for (int j = 0; j < steps; ++j) {
-      const Eigen::VectorXd X = window_accel(data, j);
+      const Eigen::Ref<const Eigen::VectorXd> X = window_accel(data, j);
       const Eigen::MatrixXd& G = it.gains[std::size_t(j)];
       const Eigen::VectorXd s = it.start_map * carried;
       const Eigen::VectorXd Hs = it.H * s;
@@ -106,36 +112,44 @@ std::vector<double> EstimatorBank::errors(const TrialData& data, Estimator estim
       out[std::size_t(j)] = exact_rotation_angle(T_true, level_matrix(g, T_true));
       carried = it.end_map * (s + G * (X - Hs));
     }
-    return out;
+    return;
   }
+  // A thread's buffers, reused from window to window and trial to trial.
+  thread_local Eigen::VectorXd y, y2, xw, gw(6);
   for (int j = 0; j < steps; ++j) {
     const Mat3& T_true = data.T_true_at_prediction[std::size_t(j)];
     Mat3 T_est;
     switch (estimator) {
       case Estimator::kA: {
-        const Vec3 g = apply(average_g_, window_accel(data, j), average_g_.b, bits, rounding, false, false);
-        T_est = level_matrix(g, T_true);
+        apply(average_g_, window_accel(data, j), average_g_.b, bits, rounding, false, false, y);
+        T_est = level_matrix(y, T_true);
         break;
       }
       case Estimator::kB:
       case Estimator::kC: {
         const LinearEstimate& e = linear_.at(estimator);
-        T_est = level_matrix(apply(e, window_accel(data, j), e.b, bits, rounding, false, false), T_true);
+        apply(e, window_accel(data, j), e.b, bits, rounding, false, false, y);
+        T_est = level_matrix(y, T_true);
         break;
       }
       case Estimator::kD:
-        T_est = gyrocompass(apply(average_gw_, window_accel_gyro(data, j), average_gw_.b, bits, rounding, true, true));
+        window_accel_gyro(data, j, xw);
+        apply(average_gw_, xw, average_gw_.b, bits, rounding, true, true, y);
+        T_est = gyrocompass(y);
         break;
       case Estimator::kE: {
         const LinearEstimate& e = linear_.at(estimator);
-        T_est = gyrocompass(apply(e, window_accel_gyro(data, j), e.b, bits, rounding, true, true));
+        window_accel_gyro(data, j, xw);
+        apply(e, xw, e.b, bits, rounding, true, true, y);
+        T_est = gyrocompass(y);
         break;
       }
       case Estimator::kCD: {
         const LinearEstimate& c = linear_.at(Estimator::kC);
-        const Eigen::VectorXd gw_average = apply(average_gw_, window_accel_gyro(data, j), average_gw_.b, bits, rounding, true, true);
-        Eigen::VectorXd gw(6);
-        gw << apply(c, window_accel(data, j), c.b, bits, rounding, false, false), gw_average.tail<3>();
+        window_accel_gyro(data, j, xw);
+        apply(average_gw_, xw, average_gw_.b, bits, rounding, true, true, y2);  // g and w averages
+        apply(c, window_accel(data, j), c.b, bits, rounding, false, false, y);  // g
+        gw << y, y2.tail<3>();
         T_est = gyrocompass(gw);
         break;
       }
@@ -144,7 +158,6 @@ std::vector<double> EstimatorBank::errors(const TrialData& data, Estimator estim
     }
     out[std::size_t(j)] = exact_rotation_angle(T_true, T_est);
   }
-  return out;
 }
 
 }  // namespace isu

@@ -18,14 +18,19 @@ class EstimatorBank {
 
   // Per window, the total rotation error (rad) of `estimator` with `word_bits` (0: none).
   std::vector<double> errors(const TrialData& data, Estimator estimator, int word_bits, WordRounding rounding) const;
+  // The same into `out` (resized to the windows), whose storage is reused.
+  void errors(const TrialData& data, Estimator estimator, int word_bits, WordRounding rounding, std::vector<double>& out) const;
 
  private:
-  Eigen::VectorXd window_accel(const TrialData& d, int step) const;
-  Eigen::VectorXd window_accel_gyro(const TrialData& d, int step) const;
+  // A view of the window's accelerometer integrals (no copy).
+  Eigen::Ref<const Eigen::VectorXd> window_accel(const TrialData& d, int step) const;
+  // The window's accelerometer then gyro integrals, into x (reused).
+  void window_accel_gyro(const TrialData& d, int step, Eigen::VectorXd& x) const;
   Mat3 level_matrix(const Vec3& g, const Mat3& T_true) const;
 
-  Eigen::VectorXd apply(const LinearEstimate& e, const Eigen::VectorXd& X, const Eigen::VectorXd& b, int bits,
-                        WordRounding rounding, bool gyro_inputs, bool gyro_outputs) const;
+  // e applied to X into y (reused).
+  void apply(const LinearEstimate& e, const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::VectorXd& b, int bits,
+             WordRounding rounding, bool gyro_inputs, bool gyro_outputs, Eigen::VectorXd& y) const;
 
   const ScenarioSetup& setup_;
   // Fixed-point ranges (word_length.h): of the accelerometer and gyro interval integrals,

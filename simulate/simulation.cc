@@ -90,12 +90,16 @@ SimOutput run_simulation(const SimConfig& config, int trial_begin, int trial_end
                   out.results.push_back(std::move(r));
                 }
             parallel_for(count, threads, [&](int i) {
+              // Each thread's trial and errors reuse their storage from trial to trial: the
+              // allocations were a tenth of a trial, and contended between the threads.
+              thread_local TrialData data;
+              thread_local std::vector<double> errs;
               RandomStream rng(config.seed, std::uint64_t(trial_begin + i));
-              const TrialData data = simulate_trial(setup, rng);
+              simulate_trial(setup, rng, data);
               std::size_t r = first;
               for (const Estimator e : run.estimators)
                 for (const int bits : run.word_bits) {
-                  const std::vector<double> errs = bank.errors(data, e, bits, config.word_rounding);
+                  bank.errors(data, e, bits, config.word_rounding, errs);
                   for (int j = 0; j < run.steps; ++j, ++r) {
                     out.results[r].per_trial_rad[std::size_t(i)] = errs[std::size_t(j)];
                     if (!out.results[r].per_trial_east_gyro_quanta.empty())

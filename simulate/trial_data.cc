@@ -101,6 +101,12 @@ ScenarioSetup make_scenario(const SimConfig& config, const Mat3& T0, const Windo
 }
 
 TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
+  TrialData out;
+  simulate_trial(s, rng, out);
+  return out;
+}
+
+void simulate_trial(const ScenarioSetup& s, RandomStream& rng, TrialData& out) {
   const SimConfig& c = *s.config;
   const double D = s.window.dt_s;
   const Vec3 g_E = c.earth.gravity_earth(), w_E = c.earth.earth_rate_earth();
@@ -131,7 +137,6 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
   }
 
   const int n = s.intervals();
-  TrialData out;
   out.accel.resize(3 * n);
   out.gyro.resize(3 * n);
   out.east_gyro_quanta.assign(std::size_t(s.steps), 0.0);
@@ -179,8 +184,8 @@ TrialData simulate_trial(const ScenarioSetup& s, RandomStream& rng) {
       out.east_gyro_quanta[std::size_t(i / s.window.K)] += east_per_quantum[k] * (out.gyro[3 * i + k] - dth[k]);
     }
   }
-  for (int j = 0; j < s.steps; ++j) out.T_true_at_prediction.push_back(s.RL_at_prediction[std::size_t(j)] * T_static);
-  return out;
+  out.T_true_at_prediction.resize(std::size_t(s.steps));
+  for (int j = 0; j < s.steps; ++j) out.T_true_at_prediction[std::size_t(j)] = s.RL_at_prediction[std::size_t(j)] * T_static;
 }
 
 }  // namespace isu

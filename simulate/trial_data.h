@@ -48,5 +48,7 @@ struct TrialData {
 };
 
 TrialData simulate_trial(const ScenarioSetup& setup, RandomStream& rng);
+// The same into `out`, whose storage is reused (a thread's trials one after another allocate nothing).
+void simulate_trial(const ScenarioSetup& setup, RandomStream& rng, TrialData& out);
 
 }  // namespace isu

@@ -24,11 +24,26 @@ double reduce_to_word(double x, double range, int bits, WordRounding rounding) {
   return kept * lsb;
 }
 
-Eigen::VectorXd apply_with_word_length(const Eigen::MatrixXd& M, const Eigen::VectorXd& X, const Eigen::VectorXd& b,
+Eigen::VectorXd apply_with_word_length(const Eigen::MatrixXd& M, const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::VectorXd& b,
                                        int bits, WordRounding rounding, const std::vector<double>& x_range,
                                        const std::vector<double>& y_range) {
-  if (bits <= 0) return M * X + b;
-  Eigen::VectorXd y(M.rows());
+  Eigen::VectorXd y;
+  apply_with_word_length(M, X, b, bits, rounding, x_range, y_range, y);
+  return y;
+}
+
+void apply_with_word_length(const Eigen::MatrixXd& M, const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::VectorXd& b,
+                            int bits, WordRounding rounding, const std::vector<double>& x_range,
+                            const std::vector<double>& y_range, Eigen::VectorXd& y) {
+  if (bits <= 0) {
+    // What M * X + b evaluates to: the product into a zeroed vector, then the sum; here without
+    // its temporary (the allocations, contended between threads, were a tenth of a trial).
+    y.setZero(M.rows());
+    y.noalias() += M * X;
+    y += b;
+    return;
+  }
+  y.resize(M.rows());
   for (int i = 0; i < M.rows(); ++i) {
     // The range of row i of M over the X entries of each range.
     std::map<double, double> m_range;
@@ -43,7 +58,6 @@ Eigen::VectorXd apply_with_word_length(const Eigen::MatrixXd& M, const Eigen::Ve
     }
     y[i] = sum;
   }
-  return y;
 }
 
 }  // namespace isu

@@ -24,8 +24,12 @@ double reduce_to_word(double x, double range, int bits, WordRounding rounding);
 
 // Ranges: of each entry of X, of each output y_i (and its partial sums and b_i). M's
 // range is taken per output row and per block of X entries sharing a range.
-Eigen::VectorXd apply_with_word_length(const Eigen::MatrixXd& M, const Eigen::VectorXd& X, const Eigen::VectorXd& b,
+Eigen::VectorXd apply_with_word_length(const Eigen::MatrixXd& M, const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::VectorXd& b,
                                        int bits, WordRounding rounding, const std::vector<double>& x_range,
                                        const std::vector<double>& y_range);
+// The same into y, whose storage is reused (bits = 0: y = M X + b as Eigen evaluates it, bit for bit).
+void apply_with_word_length(const Eigen::MatrixXd& M, const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::VectorXd& b,
+                            int bits, WordRounding rounding, const std::vector<double>& x_range,
+                            const std::vector<double>& y_range, Eigen::VectorXd& y);
 
 }  // namespace isu
