@@ -7,6 +7,7 @@ add_library(isu_simulate
   calibration_errors.cc
   posterior_model.cc
   word_length.cc
+  worker_pool.cc
   trial_data.cc
   estimator_bank.cc
   simulation.cc

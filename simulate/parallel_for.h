@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "simulate/worker_pool.h"
+
 namespace isu {
 
 template <typename Body>
@@ -37,16 +39,12 @@ void parallel_for(int count, int threads, const Body& body) {
       }
     }
   };
-  // On more than one thread every index runs on a new thread and the caller waits: a body's
-  // per-thread buffers then come from each thread's own malloc arena, never from the caller's
-  // heap beside the shared read-only data (the estimators' matrices), where the caller's writes
-  // shared their cache lines with the other threads' reads (2 threads: 1.24x instead of 1.8x).
+  // On more than one thread the bodies run on the process's workers and the caller waits
+  // (worker_pool.h says why).
   if (threads == 1) {
     worker();
   } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
+    run_on_workers(threads, worker);
   }
   if (failure) std::rethrow_exception(failure);
 }

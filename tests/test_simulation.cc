@@ -490,6 +490,19 @@ TEST(ParallelFor, EveryIndexRunsOnceOnAnyThreadCount) {
   }
 }
 
+TEST(ParallelFor, ConcurrentAndNestedCallsShareTheWorkersWithoutWaitingForEachOther) {
+  // Three callers at once (the report runs the verification beside the plan designs), each body
+  // calling parallel_for again: a nested call runs on its worker, and every index runs once.
+  std::vector<std::atomic<int>> hits(3 * 200 * 10);
+  std::vector<std::thread> callers;
+  for (int c = 0; c < 3; ++c)
+    callers.emplace_back([&, c] {
+      parallel_for(200, 2, [&](int i) { parallel_for(10, 3, [&](int k) { hits[std::size_t((c * 200 + i) * 10 + k)]++; }); });
+    });
+  for (auto& t : callers) t.join();
+  for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
+}
+
 TEST(ParallelFor, AnExceptionInAWorkerThreadReachesTheCaller) {
   // Index 1 fails on whichever thread takes it: a worker's exception must not end the process.
   for (int threads : {1, 2, 4}) {
