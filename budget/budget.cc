@@ -180,8 +180,9 @@ bool BudgetRequest::IsValid(std::string* why) const {
 namespace {
 
 // One case of a request already validated.
+// `components`: the orientation's component sensitivities, which every method shares.
 BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method,
-                                 const NoiseVariances* noise) {
+                                 const NoiseVariances* noise, const ComponentSensitivity& components) {
   BudgetResult r;
   r.orientation = orientation;
   r.method = method;
@@ -189,7 +190,7 @@ BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& or
   r.geometry = make_alignment_geometry(method, orientation.T_earth_from_body, req.earth, req.aids,
                                        req.spec.mirror1_body, req.spec.mirror2_body);
   r.sensitivity = alignment_sensitivity(r.geometry);
-  r.components = component_sensitivity(req.spec, orientation.T_earth_from_body, req.earth);
+  r.components = components;
 
   for (bool bounds : {false, true}) {
     const auto inputs = calibration_inputs(req, r, bounds);
@@ -370,7 +371,8 @@ BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orient
   if (std::string why; !req.IsValid(&why)) throw InputError("", why);
   if (const std::string bad = rotation_defect(orientation.T_earth_from_body); !bad.empty())
     throw InputError("run_budget_case: orientation (" + excerpt(orientation.name) + ")", bad);
-  return compute_budget_case(req, orientation, method, nullptr);
+  return compute_budget_case(req, orientation, method, nullptr,
+                             component_sensitivity(req.spec, orientation.T_earth_from_body, req.earth));
 }
 
 std::vector<BudgetResult> run_budget(const BudgetRequest& request) {
@@ -380,8 +382,11 @@ std::vector<BudgetResult> run_budget(const BudgetRequest& request) {
   // The noise variances do not depend on the orientation: once for every case.
   std::optional<NoiseVariances> noise;
   if (request.dt_s) noise = noise_variances(request, *request.dt_s);
-  for (const auto& o : request.orientations)
-    for (Method m : request.methods) out.push_back(compute_budget_case(request, o, m, noise ? &*noise : nullptr));
+  for (const auto& o : request.orientations) {
+    // The components' sensitivities depend on the orientation, not on the method: once for all.
+    const ComponentSensitivity components = component_sensitivity(request.spec, o.T_earth_from_body, request.earth);
+    for (Method m : request.methods) out.push_back(compute_budget_case(request, o, m, noise ? &*noise : nullptr, components));
+  }
   return out;
 }
 
