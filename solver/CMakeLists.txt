@@ -11,7 +11,10 @@ set_target_properties(isu_solver PROPERTIES PREFIX "" OUTPUT_NAME isu_solver
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/isu
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(isu_solver PRIVATE isu::calibration Ceres::ceres isu_warnings)
-target_link_options(isu_solver PRIVATE -Wl,--exclude-libs,ALL -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map
-                    -Wl,--no-undefined)
+target_link_options(isu_solver PRIVATE -Wl,--exclude-libs,ALL -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+# Every symbol resolved at link time; not under the sanitizers, whose runtime the program provides.
+if(NOT ISU_SANITIZE AND NOT ISU_FUZZ)
+  target_link_options(isu_solver PRIVATE -Wl,--no-undefined)
+endif()
 set_property(TARGET isu_solver APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 install(TARGETS isu_solver LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/isu)
