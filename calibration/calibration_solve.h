@@ -3,7 +3,7 @@
 // multi-position readings, by Ceres (Levenberg-Marquardt on autodiff cost functors built on
 // the same templated models as the budget), residuals whitened by each reading's one-sigma
 // (quantization and the noise model), optional robust loss; the covariance of the constants
-// by ceres::Covariance. A coefficient that the plan does not observe is an error that names it,
+// from the column-pivoted QR of the whitened Jacobian at the fit. A coefficient that the plan does not observe is an error that names it,
 // or, with hold_unobservable, is held at its nominal value and reported as held.
 #include <string>
 #include <vector>

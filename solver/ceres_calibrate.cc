@@ -1,5 +1,5 @@
-// The calibration solve by Ceres (Levenberg-Marquardt on autodiff cost functors, the covariance by
-// ceres::Covariance), compiled into the solver module (solver/README.md), which only the commands that
+// The calibration solve by Ceres (Levenberg-Marquardt on autodiff cost functors; the covariance from
+// the QR of the Jacobian at the fit), compiled into the solver module (solver/README.md), which only the commands that
 // solve load. calibration/calibration_solve.cc forwards isu::calibrate here.
 #include "solver/ceres_solvers.h"
 
@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <ceres/ceres.h>
 
@@ -313,19 +314,24 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   res.degrees_of_freedom = res.residual_count - int(std::count(res.held.begin(), res.held.end(), false));
   if (const std::string w = chi2_warning(res.chi2, res.degrees_of_freedom); !w.empty()) res.warnings.push_back(w);
 
-  // Covariance of the free coefficients (ambient: held ones come out zero).
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = 0;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  std::vector<const double*> free_blocks;
-  for (double* b : P.blocks)
-    if (!P.problem->IsParameterBlockConstant(b)) free_blocks.push_back(b);
-  for (std::size_t i = 0; i < free_blocks.size(); ++i)
-    for (std::size_t j = i; j < free_blocks.size(); ++j) pairs.push_back({free_blocks[i], free_blocks[j]});
+  // Covariance of the free coefficients (ambient: held ones come out zero): (J^T J)^-1 of the
+  // whitened Jacobian at the fit (the robust loss applied, as ceres::Covariance takes it), from its
+  // column-pivoted QR, J P = Q R: (J^T J)^-1 = P R^-1 R^-T P^T. Singular as ceres::Covariance's
+  // DENSE_SVD decides it (min_reciprocal_condition_number 1e-14 on J^T J: a ratio of R's extreme
+  // diagonal below 1e-7). The SVD it replaced, with its own evaluation of the Jacobian, was a
+  // third of the solve; the two agree to round-off (tests/test_calibration.cc).
+  std::vector<int> free;
+  for (int i = 0; i < kCoefficientCount; ++i)
+    if (!res.held[std::size_t(i)]) free.push_back(i);
+  const Eigen::MatrixXd J_all = dense_jacobian(P, res.held);
+  Eigen::MatrixXd J(J_all.rows(), Eigen::Index(free.size()));
+  for (std::size_t c = 0; c < free.size(); ++c) J.col(Eigen::Index(c)) = J_all.col(free[c]);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J);
+  const Eigen::Index n = J.cols();
+  const double r_max = n > 0 ? std::abs(qr.matrixR()(0, 0)) : 0.0;
+  const double r_min = n > 0 && J.rows() >= n ? std::abs(qr.matrixR()(n - 1, n - 1)) : 0.0;
   res.covariance = Eigen::MatrixXd::Zero(kCoefficientCount, kCoefficientCount);
-  if (!cov.Compute(pairs, P.problem.get())) {
+  if (!(r_max > 0.0) || !(r_min > 1e-7 * r_max) || !std::isfinite(r_min / r_max)) {
     // Readings far from any fit can drive the solve where the information is singular, though the
     // plan observes every coefficient: that is bad readings (exit 2), not the plan's geometry.
     if (!res.warnings.empty())
@@ -333,15 +339,12 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
                                        res.warnings.front() + "; allowed: readings of this plan and instrument");
     throw GeometryError("the covariance of the plan \"" + excerpt(plan.name) + "\" could not be computed: its information matrix is singular");
   }
-  auto block_of = [&](const double* b) { return int(b - x.data()); };
-  auto block_size = [&](const double* b) { return block_of(b) < kInstrumentsPerKind * kGyroTermCount ? int(kGyroTermCount) : int(kAccelTermCount); };
-  for (const auto& [a, b] : pairs) {
-    const int na = block_size(a), nb = block_size(b);
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(na, nb);
-    cov.GetCovarianceBlock(a, b, m.data());
-    res.covariance.block(block_of(a), block_of(b), na, nb) = m;
-    res.covariance.block(block_of(b), block_of(a), nb, na) = m.transpose();
-  }
+  const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(n, n).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd R_inv = R.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd C_pivoted = R_inv * R_inv.transpose();
+  const auto& perm = qr.colsPermutation().indices();  // column k of J P is column perm[k] of J
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b < n; ++b) res.covariance(free[std::size_t(perm[a])], free[std::size_t(perm[b])]) = C_pivoted(a, b);
   res.covariance = scale.asDiagonal() * res.covariance * scale.asDiagonal();  // back to display units
   res.one_sigma = res.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
 

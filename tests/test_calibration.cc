@@ -11,6 +11,7 @@
 #include "budget/budget.h"
 #include "calibration/calibration_simulation.h"
 #include "calibration/calibration_solve.h"
+#include "calibration/plan_information.h"
 #include "calibration/reduced_equations.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
@@ -60,6 +61,23 @@ TEST(Calibration, RecoversTheTruthFromExactReadingsToRoundOff) {
     EXPECT_NEAR(res.estimate[i], truth[i], 1e-6 * std::abs(truth[i])) << coefficient_name(i);
   }
   for (const auto& e : res.residuals) EXPECT_LT(std::abs(e.residual_counts), 1e-6) << e.position << " " << e.sensor;
+}
+
+// The covariance (the QR of the whitened Jacobian at the fit) is the inverse of the information the
+// plan design predicts independently (plan_information.h: Jets through the readout model, J^T J): at
+// exact readings the fit is the truth, and with the truth as the nominal both linearise there.
+TEST(Calibration, TheCovarianceIsTheInverseOfTheInformationAtTheFit) {
+  InstrumentSpec at_truth = default_instrument_spec();
+  at_truth.nominal = display_to_si(example_truth());
+  const std::string path = plan_path("standard-24-with-rotations.json");
+  SimulationOptions so;
+  so.quantization = false;  // exact readings; the solve still whitens by the quantization
+  const CalibrationReadings r = simulate_readings(read_json_file(path, "plan"), "standard", at_truth, example_truth(), so);
+  const CalibrationResult res = calibrate(r, SolveOptions{});
+  const Eigen::MatrixXd C = predicted_covariance(load_calibration_plan(path), at_truth, nullptr, true);
+  for (int i = 0; i < kCoefficientCount; ++i)
+    for (int j = 0; j < kCoefficientCount; ++j)
+      EXPECT_NEAR(res.covariance(i, j), C(i, j), 1e-8 * std::sqrt(C(i, i) * C(j, j))) << coefficient_name(i) << ", " << coefficient_name(j);
 }
 
 // The normalised estimation error squared, e^t C^-1 e over the 60 coefficients, averaged over
