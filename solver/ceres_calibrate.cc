@@ -157,7 +157,8 @@ std::vector<int> unobservable(const Eigen::MatrixXd& J, const std::vector<bool>&
 // then converges in a few iterations. From the nominal itself it does not always: on a plan with
 // few readings per coefficient its first steps along the products' valley raise the cost 1e4-fold
 // and it crawls. Each step is kept only if it lowers the cost; the solve that follows is the same.
-void gauss_newton_start(Problem& P, const std::vector<bool>& held, Eigen::VectorXd& x) {
+// J_start: the Jacobian at x (held columns ignored).
+void gauss_newton_start(Problem& P, const std::vector<bool>& held, Eigen::VectorXd& x, const Eigen::MatrixXd& J_start) {
   auto cost_at = [&]() {
     double c = 0.0;
     ceres::Problem::EvaluateOptions eo;
@@ -174,7 +175,7 @@ void gauss_newton_start(Problem& P, const std::vector<bool>& held, Eigen::Vector
     ceres::Problem::EvaluateOptions eo;
     eo.apply_loss_function = false;
     P.problem->Evaluate(eo, nullptr, &r, nullptr, nullptr);
-    const Eigen::MatrixXd Jall = dense_jacobian(P, held);
+    const Eigen::MatrixXd Jall = step == 0 ? J_start : dense_jacobian(P, held);
     Eigen::MatrixXd J(Jall.rows(), Eigen::Index(free.size()));
     for (std::size_t c = 0; c < free.size(); ++c) J.col(Eigen::Index(c)) = Jall.col(free[c]);
     const Eigen::VectorXd dp = J.colPivHouseholderQr().solve(-Eigen::Map<const Eigen::VectorXd>(r.data(), Eigen::Index(r.size())));
@@ -236,6 +237,10 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   Eigen::VectorXd nominal(kCoefficientCount), scale = Eigen::VectorXd::Ones(kCoefficientCount);
   for (int i = 0; i < kCoefficientCount; ++i) nominal[i] = rd.instrument.nominal[i] / coefficient_info(i).display_unit_si;
   Eigen::VectorXd x = nominal;
+  // The Jacobian at the nominal in the equilibrated unknowns: the nominal one times the scales (the
+  // unknowns are c / scale), for the observability test and the first Gauss-Newton step, which so
+  // need no evaluation of their own (the differences are round-off of the product).
+  Eigen::MatrixXd J_start;
   {
     std::vector<bool> none(kCoefficientCount, false);
     Problem P = build(rd, envs, dts, sig, x, scale, none, false);
@@ -245,13 +250,17 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
       if (n > 0.0) scale[i] = 1.0 / n;
     }
     x = nominal.cwiseQuotient(scale);
+    // The robust loss leaves the Jacobian at the start alone only where no residual is beyond its
+    // scale; with it, the start's Jacobian is evaluated.
+    if (!opt.robust) J_start = J * scale.asDiagonal();
   }
 
   Problem P;
   for (int attempt = 0;; ++attempt) {
     if (std::count(res.held.begin(), res.held.end(), false) == 0) break;  // all held: refused below
     P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
-    const std::vector<int> bad = unobservable(dense_jacobian(P, res.held), res.held);
+    if (attempt > 0 || J_start.size() == 0) J_start = dense_jacobian(P, res.held);
+    const std::vector<int> bad = unobservable(J_start, res.held);
     if (bad.empty()) break;
     if (!opt.hold_unobservable || attempt == kCoefficientCount) {
       std::string names;
@@ -272,7 +281,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
                         std::to_string(plan.positions.size()) +
                         " position(s)); add positions in other orientations, or rotations, that excite them");
   // P is the problem of the last (observable) attempt.
-  gauss_newton_start(P, res.held, x);
+  gauss_newton_start(P, res.held, x, J_start);
   ceres::Solver::Options so;
   so.linear_solver_type =
       opt.linear_solver == SolveOptions::LinearSolver::kDenseQr ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
