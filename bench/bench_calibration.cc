@@ -30,4 +30,23 @@ void BM_SolvePositions(benchmark::State& state) {
 }
 BENCHMARK(BM_SolvePositions)->Arg(6)->Arg(12)->Arg(24)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond);
 
+// The 96-position plan repeated N times (its positions renamed): 384 positions for N = 4 (issue 17's
+// row, <= 60 ms, linear in the positions).
+void BM_SolveRepeatedLargePlan(benchmark::State& state) {
+  nlohmann::json j = isu::read_json_file(std::string(ISU_SOURCE_DIR) + "/cases/plans/large-96.json", "plan");
+  const nlohmann::json once = j["positions"];
+  j["positions"] = nlohmann::json::array();
+  for (int n = 0; n < int(state.range(0)); ++n)
+    for (nlohmann::json p : once) {
+      if (p.contains("name")) p["name"] = p["name"].get<std::string>() + " #" + std::to_string(n + 1);
+      j["positions"].push_back(p);
+    }
+  isu::SimulationOptions o;
+  o.noise = isu::NoiseModel::kSource;
+  const auto r = isu::simulate_readings(j, "large-96 repeated", isu::default_instrument_spec(), isu::example_truth(), o);
+  for (auto _ : state) benchmark::DoNotOptimize(isu::calibrate(r, isu::SolveOptions()));
+  state.counters["positions"] = double(j["positions"].size());
+}
+BENCHMARK(BM_SolveRepeatedLargePlan)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
 }  // namespace
