@@ -125,6 +125,14 @@ Eigen::MatrixXd dense_jacobian(Problem& P, const std::vector<bool>& held) {
   return J;
 }
 
+// The columns `free` of J (J itself, moved, when every coefficient is free).
+Eigen::MatrixXd free_columns(Eigen::MatrixXd J, const std::vector<int>& free) {
+  if (int(free.size()) == J.cols()) return J;
+  Eigen::MatrixXd out(J.rows(), Eigen::Index(free.size()));
+  for (std::size_t c = 0; c < free.size(); ++c) out.col(Eigen::Index(c)) = J.col(free[c]);
+  return out;
+}
+
 // Coefficients in the null space of the (column-scaled) Jacobian: those with no effect at all,
 // and those whose share of the null space (the diagonal of its projector) exceeds 0.1.
 std::vector<int> unobservable(const Eigen::MatrixXd& J, const std::vector<bool>& held) {
@@ -175,10 +183,10 @@ void gauss_newton_start(Problem& P, const std::vector<bool>& held, Eigen::Vector
     ceres::Problem::EvaluateOptions eo;
     eo.apply_loss_function = false;
     P.problem->Evaluate(eo, nullptr, &r, nullptr, nullptr);
-    const Eigen::MatrixXd Jall = step == 0 ? J_start : dense_jacobian(P, held);
-    Eigen::MatrixXd J(Jall.rows(), Eigen::Index(free.size()));
-    for (std::size_t c = 0; c < free.size(); ++c) J.col(Eigen::Index(c)) = Jall.col(free[c]);
-    const Eigen::VectorXd dp = J.colPivHouseholderQr().solve(-Eigen::Map<const Eigen::VectorXd>(r.data(), Eigen::Index(r.size())));
+    Eigen::MatrixXd J = free_columns(step == 0 ? J_start : dense_jacobian(P, held), free);
+    // In place: J is not needed after (a large plan's Jacobian is megabytes; copies were a sixth of its solve).
+    const Eigen::ColPivHouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(J);
+    const Eigen::VectorXd dp = qr.solve(-Eigen::Map<const Eigen::VectorXd>(r.data(), Eigen::Index(r.size())));
     if (!dp.allFinite()) return;
     const Eigen::VectorXd before = x;
     // The full step, or the first of its halves that lowers the cost.
@@ -332,10 +340,8 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   std::vector<int> free;
   for (int i = 0; i < kCoefficientCount; ++i)
     if (!res.held[std::size_t(i)]) free.push_back(i);
-  const Eigen::MatrixXd J_all = dense_jacobian(P, res.held);
-  Eigen::MatrixXd J(J_all.rows(), Eigen::Index(free.size()));
-  for (std::size_t c = 0; c < free.size(); ++c) J.col(Eigen::Index(c)) = J_all.col(free[c]);
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J);
+  Eigen::MatrixXd J = free_columns(dense_jacobian(P, res.held), free);
+  const Eigen::ColPivHouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(J);  // in place
   const Eigen::Index n = J.cols();
   const double r_max = n > 0 ? std::abs(qr.matrixR()(0, 0)) : 0.0;
   const double r_min = n > 0 && J.rows() >= n ? std::abs(qr.matrixR()(n - 1, n - 1)) : 0.0;
