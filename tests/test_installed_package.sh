@@ -44,6 +44,12 @@ ISU_SOLVER_MODULE="$work/nowhere.so" "$work/prefix/bin/isu" calibrate --readings
 grep -q "ISU_SOLVER_MODULE: the solver module isu_solver.so (Ceres) was not found" "$work/no-module.txt" \
   || fail "a missing solver module: unclear message"
 [ ! -e "$work/c2.json" ] || fail "a missing solver module left an output"
+# A shared library that is not isu's solver module (the C math library the program uses) is refused.
+libm=$(ldd "$work/prefix/bin/isu" | awk '$1 ~ /^libm\.so/ {print $3}')
+[ -n "$libm" ] || fail "ldd did not list libm for the installed isu"
+ISU_SOLVER_MODULE="$libm" "$work/prefix/bin/isu" calibrate --readings "$work/readings.json" --out "$work/c3.json" \
+  > "$work/foreign-module.txt" 2>&1 && fail "a foreign solver module was accepted"
+grep -q "not this build's solver module" "$work/foreign-module.txt" || fail "a foreign solver module: unclear message"
 
 # A build tree copied elsewhere: its program and its share/isu.
 mkdir -p "$work/copied/cli"
