@@ -29,16 +29,6 @@ double power(double x, double p) {
   return std::pow(x, p);
 }
 
-// int_a^b f^p df, 0 <= a < b <= inf (the caller ensures convergence).
-double power_integral(double p, double a, double b) {
-  if (b <= a) return 0.0;
-  if (p == -1.0) return std::log(b) - std::log(a);
-  const double q = p + 1.0;
-  const double hi = std::isinf(b) ? 0.0 : power(b, q);
-  const double lo = a == 0.0 ? 0.0 : power(a, q);
-  return (hi - lo) / q;
-}
-
 // e^z z^-s Gamma(s, z) by the Legendre continued fraction 1/(z+1-s- 1(1-s)/(z+3-s- 2(2-s)/(z+5-s- ...))),
 // modified Lentz; converges for z off the negative real axis, fast for |z| >= 2. Complex arithmetic
 // by hand: std::abs (hypot) and the library's complex division (__divdc3, which guards infinities
@@ -66,8 +56,8 @@ std::complex<double> gamma_continued_fraction(double s, std::complex<double> z) 
   return h;
 }
 
-// sum_k coef_k int_a^b f^(p + 2k) df for k = 0..n-1, the powers of a and b built by products (pow
-// once per end, not per term).
+// sum_k coef_k int_a^b f^(p + 2k) df for k = 0..n-1, 0 <= a < b <= inf, the powers of a and b built
+// by products (pow once per end, not per term); n = 1, coef 1: int_a^b f^p df.
 template <typename Coef>
 double power_series_integral(double p, double a, double b, int n, const Coef& coef) {
   if (b <= a) return 0.0;
@@ -172,7 +162,7 @@ double power_law_against_kernel(const CosineSumKernel& K, double c, double p, do
   }
   if (f_b > f_a)
     for (const CosTerm& t : K.terms)
-      sum += t.a * (t.omega == 0.0 ? power_integral(p - 2.0, f_a, f_b)
+      sum += t.a * (t.omega == 0.0 ? power_series_integral(p - 2.0, f_a, f_b, 1, [](int) { return 1.0; })
                                    : power(t.omega, 1.0 - p) * cos_power_integral(p - 2.0, t.omega * f_a, t.omega * f_b));
   return K.scale * c * sum;
 }

@@ -84,13 +84,6 @@ Mat3 EstimatorBank::level_matrix(const Vec3& g, const Mat3& T_true) const {
   return level_alignment_matrix<double>(g, alpha, M1, false, 0.0, false, 0.0);
 }
 
-std::vector<double> EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits,
-                                          WordRounding rounding) const {
-  std::vector<double> out;
-  errors(data, estimator, bits, rounding, out);
-  return out;
-}
-
 void EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits, WordRounding rounding,
                            std::vector<double>& out) const {
   const int steps = setup_.steps;

@@ -17,8 +17,7 @@ class EstimatorBank {
   EstimatorBank(const ScenarioSetup& setup, const std::vector<Estimator>& estimators);
 
   // Per window, the total rotation error (rad) of `estimator` with `word_bits` (0: none).
-  std::vector<double> errors(const TrialData& data, Estimator estimator, int word_bits, WordRounding rounding) const;
-  // The same into `out` (resized to the windows), whose storage is reused.
+  // Into `out` (resized to the windows), whose storage is reused.
   void errors(const TrialData& data, Estimator estimator, int word_bits, WordRounding rounding, std::vector<double>& out) const;
 
  private:

@@ -211,7 +211,6 @@ void gauss_newton_start(Problem& P, const std::vector<bool>& held, Eigen::Vector
 namespace solver {
 
 CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& opt) {
-  if (std::string why; !opt.IsValid(&why)) throw InputError("", why);
   const auto& plan = rd.plan;
   std::vector<PositionEnvironment> envs;
   std::vector<double> dts;

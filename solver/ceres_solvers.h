@@ -3,6 +3,7 @@
 // calibration/solver_module.cc loads it on the first solve and calls these through the table in
 // solver_module.h. They take and return the same types as isu::calibrate and the table-less
 // calibration, whose declarations (calibration_solve.h, tableless_calibration.h) document them.
+// Their options are validated by those (before the module is loaded), not again here.
 #include "calibration/calibration_solve.h"
 #include "calibration/tableless_calibration.h"
 

@@ -168,7 +168,6 @@ AccelFit fit_accelerometers(const std::vector<StaticInterval>& iv, double g, int
 namespace solver {
 
 TablelessResult calibrate_without_table(const ImuLog& log, const TablelessOptions& o) {
-  if (std::string why; !o.IsValid(&why)) throw InputError("", why);
   TablelessResult res;
   const double g = o.gravity_m_s2;
   constexpr std::size_t kAccelParams = 9;
@@ -205,7 +204,6 @@ TablelessResult calibrate_without_table(const ImuLog& log, const TablelessOption
 }
 
 TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection detection, const TablelessOptions& o) {
-  if (std::string why; !o.IsValid(&why)) throw InputError("", why);
   TablelessResult res;
   res.detection = std::move(detection);
   const double g = o.gravity_m_s2;
