@@ -28,6 +28,16 @@ Vec18 stack(const Jacobian9& dT, const Jacobian9& dTTt, const Eigen::VectorXd& c
   return v;
 }
 
+// The 18 rows (dT, then dT T^t) per unit of each component input, times the components'
+// sensitivity to each of `m` inputs: 18 x m, one small product per case instead of one per input.
+template <int M>
+Eigen::Matrix<double, 18, M> stack_through_components(const AlignmentSensitivity& s, const Eigen::Matrix<double, 6, M>& J_x) {
+  Eigen::Matrix<double, 18, M> out;
+  out.template topRows<9>().noalias() = s.J_dT_dx * J_x;
+  out.template bottomRows<9>().noalias() = s.J_dTTt_dx * J_x;
+  return out;
+}
+
 // Inputs of the calibration-error blocks: every coefficient (through the component
 // errors) and, for level alignment, the mirror azimuth; for mirror alignment the four
 // autocollimator angles. `bounds` selects bounds instead of one-sigmas.
@@ -49,12 +59,14 @@ std::vector<PropagationInput> calibration_inputs(const BudgetRequest& req, const
     }
     return in;
   }
+  in.reserve(kCoefficientCount + 1);
+  const Eigen::Matrix<double, 18, kCoefficientCount> J = stack_through_components(s, r.components.J_x_dcoef);
   for (int i = 0; i < kCoefficientCount; ++i) {
     PropagationInput p;
     p.name = coefficient_name_view(i);
     p.size = bounds ? spec.effective_bound(i) : spec.one_sigma[i];
     p.display = display(p.size, coefficient_info(i));
-    p.J = stack(s.J_dT_dx, s.J_dTTt_dx, r.components.J_x_dcoef.col(i));
+    p.J = J.col(i);
     in.push_back(p);
   }
   if (r.method == Method::kLevel) {
@@ -80,7 +92,7 @@ Eigen::MatrixXd calibration_covariance(const BudgetRequest& req, const std::vect
 
 std::vector<PropagationInput> quantization_inputs(const BudgetRequest& req, const BudgetResult& r, double dt_s) {
   std::vector<PropagationInput> in;
-  const auto& s = r.sensitivity;
+  const Eigen::Matrix<double, 18, 6> J = stack_through_components(r.sensitivity, r.components.J_x_dpulse_rate);
   for (int k = 0; k < 6; ++k) {
     const bool gyro = k < 3;
     if (r.method == Method::kLevel && gyro) continue;
@@ -91,22 +103,25 @@ std::vector<PropagationInput> quantization_inputs(const BudgetRequest& req, cons
     const double pulses = gyro ? req.spec.gyro_quantization_pulses : req.spec.accel_quantization_pulses;
     p.size = pulses / dt_s;  // pulse-rate error bound, pulses/s
     p.display = {pulses, "pulse", "", dt_s};
-    p.J = stack(s.J_dT_dx, s.J_dTTt_dx, r.components.J_x_dpulse_rate.col(k));
+    p.J = J.col(k);
     in.push_back(p);
   }
   return in;
 }
 
-ComponentErrors component_errors(const Eigen::MatrixXd& J_x_in, const Eigen::VectorXd& sizes, bool worst,
+// The component errors from their sensitivities `J_x_in` (6 x m) to inputs of size `sizes`:
+// worst case sum |J| size, one-sigma the root of the diagonal of J C J^t (C = diag(size^2)
+// for independent inputs, so a sum of squares with no m x m product).
+template <int M>
+ComponentErrors component_errors(const Eigen::Matrix<double, 6, M>& J_x_in, const Eigen::Matrix<double, M, 1>& sizes, bool worst,
                                  const Eigen::MatrixXd& covariance) {
   ComponentErrors c;
-  Eigen::VectorXd v(6);
-  if (worst) {
-    v = J_x_in.cwiseAbs() * sizes;
-  } else {
-    const Eigen::MatrixXd cov = covariance.size() ? covariance : Eigen::MatrixXd(sizes.array().square().matrix().asDiagonal());
-    v = (J_x_in * cov * J_x_in.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
-  }
+  Eigen::Matrix<double, 6, 1> v;
+  if (worst) v.noalias() = J_x_in.cwiseAbs() * sizes;
+  else if (covariance.size() == 0) v.noalias() = J_x_in.cwiseAbs2() * sizes.cwiseAbs2();
+  else v = (J_x_in * covariance).cwiseProduct(J_x_in).rowwise().sum();
+  v = v.cwiseMax(0.0);
+  if (!worst) v = v.cwiseSqrt();
   c.g = v.head<3>();
   c.w = v.tail<3>();
   return c;
@@ -201,7 +216,7 @@ BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& or
       for (int k = 0; k < 4; ++k) comps.mirror_rad[k] = inputs[std::size_t(k)].size;
     }
     {
-      Eigen::VectorXd sizes(kCoefficientCount);
+      Eigen::Matrix<double, kCoefficientCount, 1> sizes;
       for (int i = 0; i < kCoefficientCount; ++i) sizes[i] = bounds ? req.spec.effective_bound(i) : req.spec.one_sigma[i];
       const Eigen::MatrixXd ccov = (!bounds && !req.spec.correlations.empty()) ? req.spec.coefficient_covariance() : Eigen::MatrixXd();
       const ComponentErrors c = component_errors(r.components.J_x_dcoef, sizes, bounds, ccov);
@@ -210,10 +225,10 @@ BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& or
       if (method == Method::kLevel) comps.w.setZero();  // level alignment uses no gyro
     }
     if (bounds) {
-      r.worst_case = block;
+      r.worst_case = std::move(block);
       r.worst_case_components = comps;
     } else {
-      r.one_sigma = block;
+      r.one_sigma = std::move(block);
       r.one_sigma_components = comps;
     }
   }
@@ -242,7 +257,7 @@ void add_time_parts(const BudgetRequest& req, BudgetResult& r, double dt_s, cons
   auto inputs = quantization_inputs(req, r, dt_s);
   r.quantization = propagate_worst_case(inputs);
   r.quantization_attainable = attainable_worst_case(inputs);
-  Eigen::VectorXd sizes(6);
+  Eigen::Matrix<double, 6, 1> sizes;
   sizes << Eigen::Vector3d::Constant(req.spec.gyro_quantization_pulses / dt_s),
       Eigen::Vector3d::Constant(req.spec.accel_quantization_pulses / dt_s);
   r.quantization_components = component_errors(r.components.J_x_dpulse_rate, sizes, true, {});

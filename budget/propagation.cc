@@ -43,8 +43,12 @@ void add_shares(ErrorBlock& b, const std::vector<PropagationInput>& inputs, cons
     s.total = ratio(q[r(0, 1)] + q[r(0, 2)] + q[r(1, 2)], total_p[r(0, 1)] + total_p[r(0, 2)] + total_p[r(1, 2)]);
     if (s.dTTt_12 + s.dTTt_13 + s.dTTt_23 + s.up + s.east + s.north + s.total > 0.0) b.contributors.push_back(s);
   }
+  // Shares equal to round-off (the same term of gyros 2 and 3 in a symmetric orientation) keep
+  // the inputs' order: the sort key is the share to 12 decimals, so the order does not flip
+  // with the last bit of the arithmetic.
+  const auto key = [](const ContributorShare& s) { return std::llround(s.total * 1e12); };
   std::stable_sort(b.contributors.begin(), b.contributors.end(),
-                   [](const ContributorShare& x, const ContributorShare& y) { return x.total > y.total; });
+                   [&](const ContributorShare& x, const ContributorShare& y) { return key(x) > key(y); });
 }
 
 }  // namespace
@@ -59,29 +63,27 @@ std::string SizeDisplay::text() const {
 
 ErrorBlock propagate_one_sigma(const std::vector<PropagationInput>& inputs, const Eigen::MatrixXd& covariance) {
   const int n = int(inputs.size());
-  Eigen::Matrix<double, 18, Eigen::Dynamic> J(18, n);
-  for (int i = 0; i < n; ++i) J.col(i) = inputs[std::size_t(i)].J;
-  Eigen::MatrixXd cov;
-  if (covariance.size() == 0) {
-    cov = Eigen::MatrixXd::Zero(n, n);
-    for (int i = 0; i < n; ++i) cov(i, i) = inputs[std::size_t(i)].size * inputs[std::size_t(i)].size;
-  } else {
-    cov = covariance;
-  }
-  const Eigen::MatrixXd out_cov = J * cov * J.transpose();
-  Vec18 var = out_cov.diagonal();
-  var = var.cwiseMax(0.0);
-  ErrorBlock b;
-  fill_matrices(var.cwiseSqrt(), b);
   // Diagonal (independent) contributions; with correlations their sum differs from the
   // total and the difference is reported as the correlation share.
   std::vector<Vec18> p;
   p.reserve(std::size_t(n));
   Vec18 sum_p = Vec18::Zero();
   for (int i = 0; i < n; ++i) {
-    p.push_back(J.col(i).array().square().matrix() * cov(i, i));
+    const double var_i = covariance.size() == 0 ? inputs[std::size_t(i)].size * inputs[std::size_t(i)].size : covariance(i, i);
+    p.push_back(inputs[std::size_t(i)].J.array().square().matrix() * var_i);
     sum_p += p.back();
   }
+  // Independent inputs: the output variances are the sum of the contributions (the diagonal
+  // of J diag(s^2) J^t) and no n x n product is needed. Correlated: the diagonal of J C J^t.
+  Vec18 var = sum_p;
+  if (covariance.size() != 0) {
+    Eigen::Matrix<double, 18, Eigen::Dynamic> J(18, n);
+    for (int i = 0; i < n; ++i) J.col(i) = inputs[std::size_t(i)].J;
+    var = (J * covariance).cwiseProduct(J).rowwise().sum();
+  }
+  var = var.cwiseMax(0.0);
+  ErrorBlock b;
+  fill_matrices(var.cwiseSqrt(), b);
   add_shares(b, inputs, p, var);
   const double tot = var[r(0, 1)] + var[r(0, 2)] + var[r(1, 2)];
   b.correlation_share_total = ratio(tot - (sum_p[r(0, 1)] + sum_p[r(0, 2)] + sum_p[r(1, 2)]), tot);

@@ -6,6 +6,8 @@
 #include <ceres/jet.h>
 
 #include "budget/component_estimate.h"
+#include "models/accelerometer_model.h"
+#include "models/gyro_model.h"
 
 namespace isu {
 
@@ -43,23 +45,105 @@ AlignmentSensitivity alignment_sensitivity(const AlignmentGeometry& geo) {
   return s;
 }
 
+namespace {
+
+constexpr int kAll = kCoefficientCount + 6;  // every coefficient, then the readouts (gyro 1..3, accelerometer 1..3)
+using Derivative3 = Eigen::Matrix<double, 3, kAll>;
+
+// A 3 x 3 system A x = f whose row k (and f_k) are Jets over block k's own entries alone, at
+// columns col(k, t) for t < block of the 66. Returns x and fills dx = A^-1 (df - dA x), with
+// `chained` added to df: the part of df through other estimates, already in the 66 columns.
+template <typename Jet, typename ColumnOf>
+Vec3 solve_differentiated(const std::array<Eigen::Matrix<Jet, 3, 1>, 3>& rows, const std::array<Jet, 3>& f, int block,
+                          ColumnOf col, const Derivative3& chained, Derivative3& dx) {
+  Mat3 A;
+  Vec3 fv;
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 3; ++j) A(k, j) = rows[std::size_t(k)][j].a;
+    fv[k] = f[std::size_t(k)].a;
+  }
+  const Eigen::PartialPivLU<Mat3> lu(A);
+  const Vec3 x = lu.solve(fv);
+  Derivative3 r = chained;
+  for (int k = 0; k < 3; ++k) {
+    auto own = f[std::size_t(k)].v.eval();
+    for (int j = 0; j < 3; ++j) own -= x[j] * rows[std::size_t(k)][j].v;
+    for (int t = 0; t < block; ++t) r(k, col(k, t)) += own[t];
+  }
+  dx.noalias() = lu.inverse() * r;
+  return x;
+}
+
+}  // namespace
+
+// Chart 6-1's preprocessing differentiated block by block. Each instrument's readout and its
+// row of the 3 x 3 system depend only on that instrument's own terms (and readout), so each is
+// differentiated with a narrow Jet over its own block, and the two 3 x 3 solves are carried by
+// the chain rule: A a = f gives da = A^-1 (df - dA a). component_errors_from_calibration with a
+// 66-wide Jet is the same derivative through the whole computation at once; the tests compare
+// the two (to 1e-12), and this one is several times cheaper.
 ComponentSensitivity component_sensitivity(const InstrumentSpec& spec, const Mat3& T_true, const Earth& earth) {
-  constexpr int kN = kCoefficientCount + 6;
-  using J = ceres::Jet<double, kN>;
+  constexpr int kNa = kAccelTermCount + 1;  // an accelerometer's terms and its readout
+  constexpr int kNg = kGyroTermCount + 1;   // a gyro's terms and its readout
+  using JA = ceres::Jet<double, kNa>;
+  using JG = ceres::Jet<double, kNg + 4>;  // ... and the estimates a (3) and w.S (1) it reads
+  constexpr int kA0 = kNg, kWS = kNg + 3;  // where a_est and w.S sit in a JG
+  auto gyro_col = [](int k, int t) { return t < kGyroTermCount ? gyro_index(k, t) : kCoefficientCount + k; };
+  auto accel_col = [](int k, int t) { return t < kAccelTermCount ? accel_index(k, t) : kCoefficientCount + 3 + k; };
+  const Derivative3 none = Derivative3::Zero();
+
   const Vec3 a_true = T_true.transpose() * earth.gravity_earth();
   const Vec3 w_true = T_true.transpose() * earth.earth_rate_earth();
   const TrueReadouts truth = true_readouts(spec, a_true, w_true);
-  std::array<J, kCoefficientCount> coef_error;
-  for (int i = 0; i < kCoefficientCount; ++i) coef_error[std::size_t(i)] = J(0.0, i);
-  std::array<J, 6> readout_error;
-  for (int k = 0; k < 6; ++k) readout_error[std::size_t(k)] = J(0.0, kCoefficientCount + k);
-  const Eigen::Matrix<J, 6, 1> x =
-      component_errors_from_calibration<J>(spec, truth, a_true, w_true, earth, coef_error, readout_error);
-  ComponentSensitivity out;
-  for (int k = 0; k < 6; ++k) {
-    out.J_x_dcoef.row(k) = x[k].v.head<kCoefficientCount>().transpose();
-    out.J_x_dpulse_rate.row(k) = x[k].v.tail<6>().transpose();
+
+  // Accelerometers: rows of A and the specific forces along them, each over its own block.
+  std::array<Eigen::Matrix<JA, 3, 1>, 3> A_row;
+  std::array<JA, 3> fA;
+  for (int k = 0; k < 3; ++k) {
+    AccelCoefficients<JA> c;
+    for (int t = 0; t < kAccelTermCount; ++t) c[t] = JA(spec.nominal[accel_index(k, t)], t);
+    A_row[std::size_t(k)] = accel_input_axis(spec.mounting.accel[std::size_t(k)], c);
+    fA[std::size_t(k)] = accel_specific_force_along_input(
+        c, spec.accel_pulses_per_s_per_mps2, JA(truth.accel_pulse_rate[std::size_t(k)], kAccelTermCount));
   }
+  Derivative3 Da;
+  const Vec3 a_est = solve_differentiated(A_row, fA, kNa, accel_col, none, Da);
+
+  // Gyros, first pass: rows of G and the raw rates, for the spin-axis rate of the Q_IS term.
+  std::array<GyroCoefficients<JG>, 3> cg;
+  std::array<JG, 3> pulses, raw;
+  std::array<Eigen::Matrix<JG, 3, 1>, 3> G_row;
+  for (int k = 0; k < 3; ++k) {
+    auto& c = cg[std::size_t(k)];
+    for (int t = 0; t < kGyroTermCount; ++t) c[t] = JG(spec.nominal[gyro_index(k, t)], t);
+    pulses[std::size_t(k)] = JG(truth.gyro_pulse_rate[std::size_t(k)], kGyroTermCount);
+    G_row[std::size_t(k)] = gyro_input_axis(spec.mounting.gyro[std::size_t(k)], c);
+    raw[std::size_t(k)] = pulses[std::size_t(k)] * JG(spec.gyro_pulse_weight_rad) * (JG(1.0) + c[kGyroScaleFactor]) - c[kGyroBias];
+  }
+  Derivative3 Dw_raw;
+  const Vec3 w_raw = solve_differentiated(G_row, raw, kNg, gyro_col, none, Dw_raw);
+
+  // Second pass: each gyro's rate along its input axis from its own block, the estimated
+  // specific force and its spin-axis rate (their derivatives chained in), then w = G^-1 wG.
+  std::array<JG, 3> wG;
+  Derivative3 chained;
+  for (int k = 0; k < 3; ++k) {
+    const auto& axes = spec.mounting.gyro[std::size_t(k)];
+    Eigen::Matrix<JG, 3, 1> a;
+    for (int j = 0; j < 3; ++j) a[j] = JG(a_est[j], kA0 + j);
+    const JG wS(w_raw.dot(axes.spin), kWS);
+    wG[std::size_t(k)] = gyro_rate_along_input(axes, cg[std::size_t(k)], spec.gyro_pulse_weight_rad, pulses[std::size_t(k)], a, wS);
+    const auto& v = wG[std::size_t(k)].v;
+    chained.row(k) = v.segment<3>(kA0).transpose() * Da + v[kWS] * (axes.spin.transpose() * Dw_raw);
+  }
+  Derivative3 Dw;
+  solve_differentiated(G_row, wG, kNg, gyro_col, chained, Dw);
+
+  ComponentSensitivity out;
+  out.J_x_dcoef.topRows<3>() = Da.leftCols<kCoefficientCount>() / earth.gravity_m_s2;
+  out.J_x_dcoef.bottomRows<3>() = Dw.leftCols<kCoefficientCount>() / earth.earth_rate_rad_s;
+  out.J_x_dpulse_rate.topRows<3>() = Da.rightCols<6>() / earth.gravity_m_s2;
+  out.J_x_dpulse_rate.bottomRows<3>() = Dw.rightCols<6>() / earth.earth_rate_rad_s;
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <random>
 
 #include <Eigen/Eigenvalues>
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include "budget/budget.h"
@@ -68,6 +69,49 @@ TEST(ComponentSensitivity, AutodiffMatchesCentralDifferences) {
         for (int k = 0; k < 6; ++k) EXPECT_NEAR(s.J_x_dpulse_rate(k, q), fd[k], 1e-7 * std::max(1.0, std::abs(fd[k])));
       }
     }
+}
+
+// component_sensitivity differentiates instrument by instrument and joins the blocks by the
+// chain rule through the two 3 x 3 solves. The reference differentiates the whole computation
+// at once with one 66-wide Jet: the two must agree to round-off, in every orientation and with
+// every term non-zero (dynamic terms, nominal values and a skewed mounting included).
+TEST(ComponentSensitivity, BlockChainRuleEqualsTheWholeComputationsAutodiff) {
+  constexpr int kN = kCoefficientCount + 6;
+  using J = ceres::Jet<double, kN>;
+  const Earth e = Earth::source_default();
+  InstrumentSpec skewed = everything_spec();
+  for (int k = 0; k < 3; ++k) {
+    skewed.nominal[gyro_index(k, kGyroDynamicIS)] = 0.02 / unit::kDegPerHour;
+    skewed.nominal[gyro_index(k, kGyroDynamicII)] = -0.01 / unit::kDegPerHour;
+    skewed.nominal[accel_index(k, kAccelThirdOrder)] = 5e-6 / (9.80665 * 9.80665);
+  }
+  std::mt19937 rng(7);
+  std::vector<Mat3> orientations;
+  for (int c = 1; c <= 4; ++c) orientations.push_back(nominal_case(c, e.latitude_rad).T_earth_from_body);
+  std::normal_distribution<double> n01;
+  for (int i = 0; i < 4; ++i)
+    orientations.push_back(Eigen::Quaterniond(n01(rng), n01(rng), n01(rng), n01(rng)).normalized().toRotationMatrix());
+  int checked = 0;
+  for (const InstrumentSpec& spec : {default_instrument_spec(), everything_spec(), skewed})
+    for (const Mat3& T : orientations) {
+      const Vec3 a = T.transpose() * e.gravity_earth(), w = T.transpose() * e.earth_rate_earth();
+      std::array<J, kCoefficientCount> coef;
+      for (int i = 0; i < kCoefficientCount; ++i) coef[std::size_t(i)] = J(0.0, i);
+      std::array<J, 6> readout;
+      for (int q = 0; q < 6; ++q) readout[std::size_t(q)] = J(0.0, kCoefficientCount + q);
+      const Eigen::Matrix<J, 6, 1> x = component_errors_from_calibration<J>(spec, true_readouts(spec, a, w), a, w, e, coef, readout);
+      const ComponentSensitivity s = component_sensitivity(spec, T, e);
+      for (int k = 0; k < 6; ++k) {
+        const double scale = x[k].v.cwiseAbs().maxCoeff();
+        ASSERT_GT(scale, 0.0);
+        for (int i = 0; i < kCoefficientCount; ++i)
+          EXPECT_NEAR(s.J_x_dcoef(k, i), x[k].v[i], 1e-12 * scale) << coefficient_name(i) << " component " << k;
+        for (int q = 0; q < 6; ++q)
+          EXPECT_NEAR(s.J_x_dpulse_rate(k, q), x[k].v[kCoefficientCount + q], 1e-12 * scale) << "readout " << q << " component " << k;
+        ++checked;
+      }
+    }
+  EXPECT_EQ(checked, 3 * 8 * 6);
 }
 
 TEST(ComponentSensitivity, ExactCalibrationGivesNoError) {
