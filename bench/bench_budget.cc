@@ -24,7 +24,7 @@ void BM_DefaultBudgetWithJson(benchmark::State& state) {
   const isu::BudgetRequest req = default_request();
   for (auto _ : state) {
     const auto results = isu::run_budget(req);
-    benchmark::DoNotOptimize(isu::budget_to_json(req, results).dump(2));
+    benchmark::DoNotOptimize(isu::budget_json_text(req, results));  // what isu budget --out writes
   }
 }
 BENCHMARK(BM_DefaultBudgetWithJson)->Unit(benchmark::kMillisecond);

@@ -21,28 +21,46 @@ SizeDisplay display(double si, const TermInfo& info) {
 
 SizeDisplay display_arcsec(double rad) { return {rad / unit::kArcsec, "arcsec", "", 0.0}; }
 
-Vec18 stack(const Jacobian9& dT, const Jacobian9& dTTt, const Eigen::VectorXd& column) {
+Vec18 stack(const Jacobian9& dT, const Jacobian9& dTTt, const Eigen::Vector4d& column) {
   Vec18 v;
-  v.head<9>() = dT * column;
-  v.tail<9>() = dTTt * column;
+  v.head<9>() = dT.lazyProduct(column);
+  v.tail<9>() = dTTt.lazyProduct(column);
   return v;
 }
 
 // The 18 rows (dT, then dT T^t) per unit of each component input, times the components'
 // sensitivity to each of `m` inputs: 18 x m, one small product per case instead of one per input.
+// Only level and gyrocompass alignment read the components: 6 inputs, a fixed-size product.
 template <int M>
 Eigen::Matrix<double, 18, M> stack_through_components(const AlignmentSensitivity& s, const Eigen::Matrix<double, 6, M>& J_x) {
+  const Eigen::Matrix<double, 9, 6> dT = s.J_dT_dx, dTTt = s.J_dTTt_dx;
   Eigen::Matrix<double, 18, M> out;
-  out.template topRows<9>().noalias() = s.J_dT_dx * J_x;
-  out.template bottomRows<9>().noalias() = s.J_dTTt_dx * J_x;
+  out.template topRows<9>().noalias() = dT.lazyProduct(J_x);  // small: coefficient-wise beats blocked
+  out.template bottomRows<9>().noalias() = dTTt.lazyProduct(J_x);
   return out;
 }
 
 // Inputs of the calibration-error blocks: every coefficient (through the component
 // errors) and, for level alignment, the mirror azimuth; for mirror alignment the four
-// autocollimator angles. `bounds` selects bounds instead of one-sigmas.
-std::vector<PropagationInput> calibration_inputs(const BudgetRequest& req, const BudgetResult& r, bool bounds) {
-  std::vector<PropagationInput> in;
+// autocollimator angles. Built once with both sizes: the one-sigma inputs and the bound inputs
+// differ only in size, so they share the names and the sensitivity columns.
+struct CalibrationInputs {
+  std::vector<PropagationInput> one_sigma, bounds;
+  void add(PropagationInput p, double sigma, double bound, SizeDisplay (*shown)(double, int), int info) {
+    p.size = sigma;
+    p.display = shown(sigma, info);
+    one_sigma.push_back(p);
+    p.size = bound;
+    p.display = shown(bound, info);
+    bounds.push_back(p);
+  }
+};
+
+SizeDisplay shown_arcsec(double rad, int) { return display_arcsec(rad); }
+SizeDisplay shown_coefficient(double si, int i) { return display(si, coefficient_info(i)); }
+
+CalibrationInputs calibration_inputs(const BudgetRequest& req, const BudgetResult& r) {
+  CalibrationInputs in;
   const InstrumentSpec& spec = req.spec;
   const auto& s = r.sensitivity;
   if (r.method == Method::kMirror) {
@@ -50,33 +68,28 @@ std::vector<PropagationInput> calibration_inputs(const BudgetRequest& req, const
     for (int k = 0; k < 4; ++k) {
       PropagationInput p;
       p.name = names[k];
-      const bool az = k % 2 == 0;
-      p.size = bounds ? (az ? spec.autocollimator_azimuth_bound() : spec.autocollimator_zenith_bound())
-                      : (az ? spec.autocollimator_azimuth_sigma_rad : spec.autocollimator_zenith_sigma_rad);
-      p.display = display_arcsec(p.size);
       p.J = stack(s.J_dT_dx, s.J_dTTt_dx, Eigen::Vector4d::Unit(k));
-      in.push_back(p);
+      const bool az = k % 2 == 0;
+      in.add(p, az ? spec.autocollimator_azimuth_sigma_rad : spec.autocollimator_zenith_sigma_rad,
+             az ? spec.autocollimator_azimuth_bound() : spec.autocollimator_zenith_bound(), shown_arcsec, 0);
     }
     return in;
   }
-  in.reserve(kCoefficientCount + 1);
+  in.one_sigma.reserve(kCoefficientCount + 1);
+  in.bounds.reserve(kCoefficientCount + 1);
   const Eigen::Matrix<double, 18, kCoefficientCount> J = stack_through_components(s, r.components.J_x_dcoef);
   for (int i = 0; i < kCoefficientCount; ++i) {
     PropagationInput p;
     p.name = coefficient_name_view(i);
-    p.size = bounds ? spec.effective_bound(i) : spec.one_sigma[i];
-    p.display = display(p.size, coefficient_info(i));
     p.J = J.col(i);
-    in.push_back(p);
+    in.add(p, spec.one_sigma[i], spec.effective_bound(i), shown_coefficient, i);
   }
   if (r.method == Method::kLevel) {
     PropagationInput p;
     p.name = "autocollimator.azimuth";
-    p.size = bounds ? spec.autocollimator_azimuth_bound() : spec.autocollimator_azimuth_sigma_rad;
-    p.display = display_arcsec(p.size);
     p.J.head<9>() = s.J_dT_dalpha;
     p.J.tail<9>() = s.J_dTTt_dalpha;
-    in.push_back(p);
+    in.add(p, spec.autocollimator_azimuth_sigma_rad, spec.autocollimator_azimuth_bound(), shown_arcsec, 0);
   }
   return in;
 }
@@ -129,7 +142,8 @@ ComponentErrors component_errors(const Eigen::Matrix<double, 6, M>& J_x_in, cons
 
 LinearizationCheck linearization_check(const BudgetResult& r, const ComponentErrors& bounds, double alpha_bound) {
   const int n = r.geometry.input_count();
-  Eigen::VectorXd b(n);
+  using Inputs = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 6, 1>;  // at most 6, in place
+  Inputs b(n);
   if (n == 4) b = bounds.mirror_rad;
   else b << bounds.g, bounds.w;
   if (r.method == Method::kLevel) b.tail<3>().setZero();
@@ -137,14 +151,26 @@ LinearizationCheck linearization_check(const BudgetResult& r, const ComponentErr
   const int bits = n + (use_alpha ? 1 : 0);
   LinearizationCheck best;
   best.x = Eigen::VectorXd::Zero(n);
+  // The total rotation reads only (dT T^t)12, 13 and 23: rows 1, 2 and 5 of the 9.
+  const int rows[3] = {1, 2, 5};
+  // Flipping the sign of an input whose bound is zero changes nothing (level alignment's gyro
+  // components, a zero autocollimator bound): those patterns repeat an earlier one exactly and,
+  // with the strict comparison below, can never be chosen. Skip them.
+  int zero_bits = 0;
+  for (int k = 0; k < n; ++k)
+    if (b[k] == 0.0) zero_bits |= 1 << k;
   for (int pattern = 0; pattern < (1 << bits); ++pattern) {
-    Eigen::VectorXd x(n);
+    if (pattern & zero_bits) continue;
+    Inputs x(n);
     for (int k = 0; k < n; ++k) x[k] = (pattern >> k & 1) ? -b[k] : b[k];
     const double da = use_alpha ? ((pattern >> n & 1) ? -alpha_bound : alpha_bound) : 0.0;
-    Eigen::Matrix<double, 9, 1> v = r.sensitivity.J_dTTt_dx * x + r.sensitivity.J_dTTt_dalpha * da;
-    Mat3 m;
-    for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = v[i];
-    const double lin = total_rotation(m);
+    double v[3];
+    for (int i = 0; i < 3; ++i) {
+      double sum = 0.0;
+      for (int k = 0; k < n; ++k) sum += r.sensitivity.J_dTTt_dx(rows[i], k) * x[k];
+      v[i] = sum + r.sensitivity.J_dTTt_dalpha[rows[i]] * da;
+    }
+    const double lin = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);  // total_rotation of those three
     if (lin > best.linear_total_rotation_rad || pattern == 0) {
       best.linear_total_rotation_rad = lin;
       best.x = x;
@@ -207,8 +233,9 @@ BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& or
   r.sensitivity = alignment_sensitivity(r.geometry);
   r.components = components;
 
+  const CalibrationInputs both = calibration_inputs(req, r);
   for (bool bounds : {false, true}) {
-    const auto inputs = calibration_inputs(req, r, bounds);
+    const std::vector<PropagationInput>& inputs = bounds ? both.bounds : both.one_sigma;
     const Eigen::MatrixXd cov = bounds ? Eigen::MatrixXd() : calibration_covariance(req, inputs, method);
     ErrorBlock block = bounds ? propagate_worst_case(inputs) : propagate_one_sigma(inputs, cov);
     ComponentErrors comps;

@@ -1,8 +1,10 @@
 #include "budget/budget_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "models/json_writer.h"
 #include "models/units.h"
 #include "models/version.h"
 
@@ -15,94 +17,8 @@ nlohmann::json mat(const Mat3& m) {
   return j;
 }
 
-nlohmann::json rows(const Jacobian9& J) {
-  nlohmann::json j = nlohmann::json::array();
-  for (int i = 0; i < J.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int k = 0; k < J.cols(); ++k) row.push_back(J(i, k));
-    j.push_back(row);
-  }
-  return j;
-}
-
-nlohmann::json vec(const Eigen::VectorXd& v) {
-  nlohmann::json j = nlohmann::json::array();
-  for (int i = 0; i < v.size(); ++i) j.push_back(v[i]);
-  return j;
-}
-
-// The attainable worst case beside the bound it refines, and the readout errors' signs at the
-// vertex of the largest total rotation.
-nlohmann::json attainable_to_json(const AttainableWorstCase& w, const ErrorBlock& bound, const BudgetResult& r) {
-  const double as = unit::kArcsec;
-  nlohmann::json j;
-  j["rule"] = "the largest value any set of readout errors within their bounds produces (every vertex of the box of errors); "
-              "the block's cone angles and total rotation are upper bounds from per-element bounds";
-  j["cone_angles_rad"] = {{"up", w.cone.up}, {"east", w.cone.east}, {"north", w.cone.north}};
-  j["cone_angles_arcsec"] = {{"up", w.cone.up / as}, {"east", w.cone.east / as}, {"north", w.cone.north / as}};
-  j["total_rotation_rad"] = w.total;
-  j["total_rotation_arcsec"] = w.total / as;
-  j["azimuth_rad"] = w.azimuth;
-  j["azimuth_arcsec"] = w.azimuth / as;
-  auto ratio = [](double a, double b) { return b > 0.0 ? a / b : 1.0; };
-  j["bound_over_attainable"] = {{"up", ratio(bound.cone.up, w.cone.up)},
-                                {"east", ratio(bound.cone.east, w.cone.east)},
-                                {"north", ratio(bound.cone.north, w.cone.north)},
-                                {"total", ratio(bound.total, w.total)}};
-  nlohmann::json signs = nlohmann::json::object();
-  std::size_t i = 0;
-  for (int k = 0; k < 6; ++k) {
-    if (r.method == Method::kLevel && k < 3) continue;
-    if (i < w.total_signs.size())
-      signs[std::string(k < 3 ? "gyro" : "accelerometer") + std::to_string(k % 3 + 1)] = w.total_signs[i++];
-  }
-  j["total_rotation_signs"] = signs;
-  return j;
-}
-
-}  // namespace
-
-nlohmann::json error_block_to_json(const ErrorBlock& b, const ComponentErrors& c, Method method) {
-  nlohmann::json j = error_block_to_json(b);
-  j["component_sigma"] = {{"g", vec(c.g)}, {"w", vec(c.w)}};
-  if (method == Method::kMirror) j["component_sigma"]["mirror_rad"] = vec(c.mirror_rad);
-  return j;
-}
-
-nlohmann::json error_block_to_json(const ErrorBlock& b) {
-  nlohmann::json j;
-  j["dT"] = mat(b.dT);
-  j["dTTt"] = mat(b.dTTt);
-  j["cone_angles_rad"] = {{"up", b.cone.up}, {"east", b.cone.east}, {"north", b.cone.north}};
-  j["total_rotation_rad"] = b.total;
-  const double as = unit::kArcsec;
-  j["cone_angles_arcsec"] = {{"up", b.cone.up / as}, {"east", b.cone.east / as}, {"north", b.cone.north / as}};
-  j["total_rotation_arcsec"] = b.total / as;
-  const double azimuth = measure_value(b, ErrorMeasure::kAzimuth);
-  j["azimuth_rad"] = azimuth;
-  j["azimuth_arcsec"] = azimuth / as;
-  nlohmann::json contributors = nlohmann::json::array();
-  for (const auto& s : b.contributors) {
-    contributors.push_back({{"name", std::string(s.name)},
-                            {"size", s.display.text()},
-                            {"share",
-                             {{"dTTt_12", s.dTTt_12},
-                              {"dTTt_13", s.dTTt_13},
-                              {"dTTt_23", s.dTTt_23},
-                              {"up", s.up},
-                              {"east", s.east},
-                              {"north", s.north},
-                              {"total", s.total}}}});
-  }
-  j["contributors"] = contributors;
-  if (b.correlation_share_total != 0.0) j["correlation_share_total"] = b.correlation_share_total;
-  return j;
-}
-
-nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<BudgetResult>& results) {
-  nlohmann::json j;
-  j["schema"] = "isu.budget/1";
-  j["isu_version"] = isu_version();
+// The request's inputs: small, built as a tree (the spec's own writer gives one).
+nlohmann::json budget_inputs_to_json(const BudgetRequest& req) {
   nlohmann::json inputs;
   inputs["spec"] = spec_to_json(req.spec);
   inputs["latitude_deg"] = req.earth.latitude_rad / unit::kDeg;
@@ -145,62 +61,213 @@ nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<Budget
       {"error", "component error = estimate - truth; coefficient error = calibrated - true"},
       {"one_sigma", "root of the expected square; cone angles and total rotation are rms values"},
       {"worst_case", "sum of |sensitivity| x bound; cone angles and total rotation from the element bounds"}};
-  j["inputs"] = inputs;
+  return inputs;
+}
 
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& r : results) {
-    nlohmann::json e;
-    e["orientation"] = r.orientation.name;
-    e["method"] = method_name(r.method);
-    e["latitude_deg"] = r.latitude_deg;
-    e["T"] = mat(r.orientation.T_earth_from_body);
-    nlohmann::json sens;
-    sens["inputs"] = alignment_input_names(r.method);
-    sens["dT"] = rows(r.sensitivity.J_dT_dx);
-    sens["dTTt"] = rows(r.sensitivity.J_dTTt_dx);
-    if (r.method == Method::kLevel) {
-      sens["dT_dalpha"] = vec(r.sensitivity.J_dT_dalpha);
-      sens["dTTt_dalpha"] = vec(r.sensitivity.J_dTTt_dalpha);
-      e["mirror_azimuth_deg"] = r.geometry.alpha_rad / unit::kDeg;
-    }
-    if (r.method == Method::kMirror) {
-      Eigen::Vector4d deg = r.geometry.mirror_angles / unit::kDeg;
-      e["mirror_angles_deg"] = {{"alpha1", deg[0]}, {"theta1", deg[1]}, {"alpha2", deg[2]}, {"theta2", deg[3]}};
-    }
-    e["sensitivity"] = sens;
-    e["one_sigma"] = error_block_to_json(r.one_sigma, r.one_sigma_components, r.method);
-    e["worst_case"] = error_block_to_json(r.worst_case, r.worst_case_components, r.method);
-    if (r.quantization) {
-      e["quantization"] = error_block_to_json(*r.quantization, r.quantization_components, r.method);
-      if (r.quantization_attainable) e["quantization"]["attainable"] = attainable_to_json(*r.quantization_attainable, *r.quantization, r);
-    }
-    if (r.combined) {
-      e["quantization_one_sigma"] = error_block_to_json(*r.quantization_one_sigma);
-      e["noise"] = error_block_to_json(*r.noise);
-      e["combined"] = error_block_to_json(*r.combined);
-      nlohmann::json parts;
-      for (ErrorMeasure m : {ErrorMeasure::kUp, ErrorMeasure::kEast, ErrorMeasure::kNorth, ErrorMeasure::kAzimuth, ErrorMeasure::kTotal})
-        parts[measure_name(m)] = {{"calibration_rad", measure_value(r.one_sigma, m)},
-                                  {"quantization_rad", measure_value(*r.quantization_one_sigma, m)},
-                                  {"noise_rad", measure_value(*r.noise, m)},
-                                  {"combined_rad", measure_value(*r.combined, m)},
-                                  {"combined_arcsec", measure_value(*r.combined, m) / unit::kArcsec}};
-      e["parts"] = parts;
-    }
-    const double lin = r.check.linear_total_rotation_rad, exact = r.check.exact_total_rotation_rad;
-    e["linearization_check"] = {{"x", vec(r.check.x)},
-                                {"dalpha_rad", r.check.dalpha_rad},
-                                {"linear_total_rotation_rad", lin},
-                                {"exact_total_rotation_rad", exact},
-                                {"relative_difference", std::max(lin, exact) > 0.0 ? std::abs(exact - lin) / std::max(lin, exact) : 0.0},
-                                {"tolerance", kLinearizationTolerance},
-                                {"breaks_down", r.linearization_breaks_down()},
-                                {"one_sigma_beyond_first_order", r.beyond_first_order()},
-                                {"first_order_limit_rad", kFirstOrderLimitRad}};
-    out.push_back(e);
+// The results are streamed (models/json_writer.h): each member in std::map order, so the text
+// is what the tree's dump() would be. Every object below lists its keys in that order.
+
+void write_mat(JsonWriter& w, const Mat3& m) {
+  w.begin_array();
+  for (int i = 0; i < 3; ++i) w.begin_array().number(m(i, 0)).number(m(i, 1)).number(m(i, 2)).end_array();
+  w.end_array();
+}
+
+template <typename Vector>
+void write_vec(JsonWriter& w, const Vector& v) {
+  w.begin_array();
+  for (int i = 0; i < int(v.size()); ++i) w.number(v[i]);
+  w.end_array();
+}
+
+void write_rows(JsonWriter& w, const Jacobian9& J) {
+  w.begin_array();
+  for (int i = 0; i < J.rows(); ++i) {
+    w.begin_array();
+    for (int k = 0; k < J.cols(); ++k) w.number(J(i, k));
+    w.end_array();
   }
-  j["results"] = out;
-  return j;
+  w.end_array();
+}
+
+void write_cone(JsonWriter& w, std::string_view key, const ConeAngles& c, double scale) {
+  w.key(key).begin_object().field("east", c.east / scale).field("north", c.north / scale).field("up", c.up / scale).end_object();
+}
+
+// The attainable worst case beside the bound it refines, and the readout errors' signs at the
+// vertex of the largest total rotation.
+void write_attainable(JsonWriter& w, const AttainableWorstCase& a, const ErrorBlock& bound, const BudgetResult& r) {
+  const double as = unit::kArcsec;
+  auto ratio = [](double x, double y) { return y > 0.0 ? x / y : 1.0; };
+  w.key("attainable").begin_object();
+  w.field("azimuth_arcsec", a.azimuth / as).field("azimuth_rad", a.azimuth);
+  w.key("bound_over_attainable")
+      .begin_object()
+      .field("east", ratio(bound.cone.east, a.cone.east))
+      .field("north", ratio(bound.cone.north, a.cone.north))
+      .field("total", ratio(bound.total, a.total))
+      .field("up", ratio(bound.cone.up, a.cone.up))
+      .end_object();
+  write_cone(w, "cone_angles_arcsec", a.cone, as);
+  write_cone(w, "cone_angles_rad", a.cone, 1.0);
+  w.field("rule",
+          "the largest value any set of readout errors within their bounds produces (every vertex of the box of errors); "
+          "the block's cone angles and total rotation are upper bounds from per-element bounds");
+  w.field("total_rotation_arcsec", a.total / as).field("total_rotation_rad", a.total);
+  // Keys accelerometer1..3 then gyro1..3: the map order; the signs are stored gyros first.
+  w.key("total_rotation_signs").begin_object();
+  std::vector<std::pair<std::string, int>> signs;
+  std::size_t i = 0;
+  for (int k = 0; k < 6; ++k) {
+    if (r.method == Method::kLevel && k < 3) continue;
+    if (i < a.total_signs.size()) signs.emplace_back(std::string(k < 3 ? "gyro" : "accelerometer") + std::to_string(k % 3 + 1), a.total_signs[i++]);
+  }
+  std::sort(signs.begin(), signs.end());
+  for (const auto& [name, sign] : signs) w.key(name).integer(sign);
+  w.end_object();
+  w.end_object();
+}
+
+// An error block; `components` (with the method) adds its component one-sigmas or bounds, and
+// `attainable` the quantization's attainable worst case.
+void write_block(JsonWriter& w, std::string_view key, const ErrorBlock& b, const ComponentErrors* components = nullptr,
+                 Method method = Method::kLevel, const AttainableWorstCase* attainable = nullptr, const BudgetResult* r = nullptr) {
+  const double as = unit::kArcsec;
+  const double azimuth = measure_value(b, ErrorMeasure::kAzimuth);
+  w.key(key).begin_object();
+  if (attainable) write_attainable(w, *attainable, b, *r);
+  w.field("azimuth_arcsec", azimuth / as).field("azimuth_rad", azimuth);
+  if (components) {
+    w.key("component_sigma").begin_object();
+    w.key("g");
+    write_vec(w, components->g);
+    if (method == Method::kMirror) {
+      w.key("mirror_rad");
+      write_vec(w, components->mirror_rad);
+    }
+    w.key("w");
+    write_vec(w, components->w);
+    w.end_object();
+  }
+  write_cone(w, "cone_angles_arcsec", b.cone, as);
+  write_cone(w, "cone_angles_rad", b.cone, 1.0);
+  w.key("contributors").begin_array();
+  for (const auto& s : b.contributors) {
+    w.begin_object().field("name", s.name);
+    w.key("share")
+        .begin_object()
+        .field("dTTt_12", s.dTTt_12)
+        .field("dTTt_13", s.dTTt_13)
+        .field("dTTt_23", s.dTTt_23)
+        .field("east", s.east)
+        .field("north", s.north)
+        .field("total", s.total)
+        .field("up", s.up)
+        .end_object();
+    w.field("size", s.display.text()).end_object();
+  }
+  w.end_array();
+  if (b.correlation_share_total != 0.0) w.field("correlation_share_total", b.correlation_share_total);
+  w.key("dT");
+  write_mat(w, b.dT);
+  w.key("dTTt");
+  write_mat(w, b.dTTt);
+  w.field("total_rotation_arcsec", b.total / as).field("total_rotation_rad", b.total);
+  w.end_object();
+}
+
+void write_result(JsonWriter& w, const BudgetResult& r) {
+  w.begin_object();
+  w.key("T");
+  write_mat(w, r.orientation.T_earth_from_body);
+  if (r.combined) write_block(w, "combined", *r.combined);
+  w.field("latitude_deg", r.latitude_deg);
+  const double lin = r.check.linear_total_rotation_rad, exact = r.check.exact_total_rotation_rad;
+  w.key("linearization_check")
+      .begin_object()
+      .field("breaks_down", r.linearization_breaks_down())
+      .field("dalpha_rad", r.check.dalpha_rad)
+      .field("exact_total_rotation_rad", exact)
+      .field("first_order_limit_rad", kFirstOrderLimitRad)
+      .field("linear_total_rotation_rad", lin)
+      .field("one_sigma_beyond_first_order", r.beyond_first_order())
+      .field("relative_difference", std::max(lin, exact) > 0.0 ? std::abs(exact - lin) / std::max(lin, exact) : 0.0)
+      .field("tolerance", kLinearizationTolerance)
+      .key("x");
+  write_vec(w, r.check.x);
+  w.end_object();
+  w.field("method", method_name(r.method));
+  if (r.method == Method::kMirror) {
+    const Eigen::Vector4d deg = r.geometry.mirror_angles / unit::kDeg;
+    w.key("mirror_angles_deg")
+        .begin_object()
+        .field("alpha1", deg[0])
+        .field("alpha2", deg[2])
+        .field("theta1", deg[1])
+        .field("theta2", deg[3])
+        .end_object();
+  }
+  if (r.method == Method::kLevel) w.field("mirror_azimuth_deg", r.geometry.alpha_rad / unit::kDeg);
+  if (r.combined) write_block(w, "noise", *r.noise);
+  write_block(w, "one_sigma", r.one_sigma, &r.one_sigma_components, r.method);
+  w.field("orientation", r.orientation.name);
+  if (r.combined) {
+    w.key("parts").begin_object();
+    for (ErrorMeasure m : {ErrorMeasure::kAzimuth, ErrorMeasure::kEast, ErrorMeasure::kNorth, ErrorMeasure::kTotal, ErrorMeasure::kUp})
+      w.key(measure_name(m))
+          .begin_object()
+          .field("calibration_rad", measure_value(r.one_sigma, m))
+          .field("combined_arcsec", measure_value(*r.combined, m) / unit::kArcsec)
+          .field("combined_rad", measure_value(*r.combined, m))
+          .field("noise_rad", measure_value(*r.noise, m))
+          .field("quantization_rad", measure_value(*r.quantization_one_sigma, m))
+          .end_object();
+    w.end_object();
+  }
+  if (r.quantization)
+    write_block(w, "quantization", *r.quantization, &r.quantization_components, r.method,
+                r.quantization_attainable ? &*r.quantization_attainable : nullptr, &r);
+  if (r.combined) write_block(w, "quantization_one_sigma", *r.quantization_one_sigma);
+  w.key("sensitivity").begin_object();
+  w.key("dT");
+  write_rows(w, r.sensitivity.J_dT_dx);
+  w.key("dTTt");
+  write_rows(w, r.sensitivity.J_dTTt_dx);
+  if (r.method == Method::kLevel) {
+    w.key("dTTt_dalpha");
+    write_vec(w, r.sensitivity.J_dTTt_dalpha);
+    w.key("dT_dalpha");
+    write_vec(w, r.sensitivity.J_dT_dalpha);
+  }
+  w.key("inputs").begin_array();
+  for (const auto& name : alignment_input_names(r.method)) w.string(name);
+  w.end_array();
+  w.end_object();
+  write_block(w, "worst_case", r.worst_case, &r.worst_case_components, r.method);
+  w.end_object();
+}
+
+}  // namespace
+
+std::string budget_json_text(const BudgetRequest& req, const std::vector<BudgetResult>& results, const nlohmann::json& targets) {
+  std::string text;
+  text.reserve(8192 + 17000 * results.size());
+  JsonWriter w(text);
+  w.begin_object();
+  w.key("inputs").tree(budget_inputs_to_json(req));
+  w.field("isu_version", isu_version());
+  w.key("results").begin_array();
+  for (const auto& r : results) write_result(w, r);
+  w.end_array();
+  w.field("schema", "isu.budget/1");
+  if (!targets.is_null()) w.key("targets").tree(targets);
+  w.end_object();
+  if (!w.first_non_finite().empty()) throw std::runtime_error("refusing to write a non-finite number at " + w.first_non_finite());
+  return text;
+}
+
+nlohmann::json budget_to_json(const BudgetRequest& req, const std::vector<BudgetResult>& results) {
+  return nlohmann::json::parse(budget_json_text(req, results));
 }
 
 nlohmann::json target_answers_to_json(const BudgetTarget& t, const std::vector<BudgetResult>& results,
@@ -229,30 +296,6 @@ nlohmann::json target_answers_to_json(const BudgetTarget& t, const std::vector<B
           {"basis", "the combined one-sigma (calibration, quantization, noise) at the data time"},
           {"results", out}};
 }
-
-namespace {
-
-// The first non-finite number's JSON pointer, or false; the path is built only for the one found
-// (building it for every element took most of the check's time).
-bool find_non_finite(const nlohmann::json& j, std::string& where) {
-  if (j.is_number_float()) return !std::isfinite(j.get<double>());
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it)
-      if (find_non_finite(it.value(), where)) {
-        where.insert(0, "/" + it.key());
-        return true;
-      }
-  } else if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i)
-      if (find_non_finite(j[i], where)) {
-        where.insert(0, "/" + std::to_string(i));
-        return true;
-      }
-  }
-  return false;
-}
-
-}  // namespace
 
 void require_finite(const nlohmann::json& j, const std::string& path) {
   std::string where;

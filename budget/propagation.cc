@@ -29,26 +29,41 @@ double ratio(double a, double b) { return b > 0.0 ? a / b : 0.0; }
 // Shares from per-input "power" p (variance contribution, or bound contribution squared
 // where the measure is a root-sum-square of elements).
 void add_shares(ErrorBlock& b, const std::vector<PropagationInput>& inputs, const std::vector<Vec18>& p, const Vec18& total_p) {
+  // Each share is the input's power over the block's, for the three dT T^t elements and the
+  // four measures built from them: a multiplication by the block's reciprocal (one division per
+  // block, not per input; the shares move by an ulp at most).
+  const auto measures = [](const Vec18& q) {
+    Eigen::Matrix<double, 7, 1> m;
+    m << q[r(0, 1)], q[r(0, 2)], q[r(1, 2)], q[r(0, 1)] + q[r(0, 2)], q[r(1, 0)] + q[r(1, 2)], q[r(2, 0)] + q[r(2, 1)],
+        q[r(0, 1)] + q[r(0, 2)] + q[r(1, 2)];
+    return m;
+  };
+  const Eigen::Matrix<double, 7, 1> total = measures(total_p);
+  const Eigen::Matrix<double, 7, 1> inverse = (total.array() > 0.0).select(total.cwiseInverse(), 0.0);
+  b.contributors.reserve(inputs.size());
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const Vec18& q = p[i];
+    const Eigen::Matrix<double, 7, 1> share = measures(p[i]).cwiseProduct(inverse);
+    if (!(share.sum() > 0.0)) continue;
     ContributorShare s;
     s.name = inputs[i].name;
     s.display = inputs[i].display;
-    s.dTTt_12 = ratio(q[r(0, 1)], total_p[r(0, 1)]);
-    s.dTTt_13 = ratio(q[r(0, 2)], total_p[r(0, 2)]);
-    s.dTTt_23 = ratio(q[r(1, 2)], total_p[r(1, 2)]);
-    s.up = ratio(q[r(0, 1)] + q[r(0, 2)], total_p[r(0, 1)] + total_p[r(0, 2)]);
-    s.east = ratio(q[r(1, 0)] + q[r(1, 2)], total_p[r(1, 0)] + total_p[r(1, 2)]);
-    s.north = ratio(q[r(2, 0)] + q[r(2, 1)], total_p[r(2, 0)] + total_p[r(2, 1)]);
-    s.total = ratio(q[r(0, 1)] + q[r(0, 2)] + q[r(1, 2)], total_p[r(0, 1)] + total_p[r(0, 2)] + total_p[r(1, 2)]);
-    if (s.dTTt_12 + s.dTTt_13 + s.dTTt_23 + s.up + s.east + s.north + s.total > 0.0) b.contributors.push_back(s);
+    s.dTTt_12 = share[0];
+    s.dTTt_13 = share[1];
+    s.dTTt_23 = share[2];
+    s.up = share[3];
+    s.east = share[4];
+    s.north = share[5];
+    s.total = share[6];
+    b.contributors.push_back(s);
   }
-  // Shares equal to round-off (the same term of gyros 2 and 3 in a symmetric orientation) keep
-  // the inputs' order: the sort key is the share to 12 decimals, so the order does not flip
-  // with the last bit of the arithmetic.
-  const auto key = [](const ContributorShare& s) { return std::llround(s.total * 1e12); };
-  std::stable_sort(b.contributors.begin(), b.contributors.end(),
-                   [&](const ContributorShare& x, const ContributorShare& y) { return key(x) > key(y); });
+  std::vector<std::pair<long long, std::size_t>> order;  // (-key, position): ascending is the order wanted
+  order.reserve(b.contributors.size());
+  for (std::size_t i = 0; i < b.contributors.size(); ++i) order.emplace_back(-std::llround(b.contributors[i].total * 1e12), i);
+  std::sort(order.begin(), order.end());
+  std::vector<ContributorShare> sorted;
+  sorted.reserve(order.size());
+  for (const auto& [key, i] : order) sorted.push_back(b.contributors[i]);
+  b.contributors = std::move(sorted);
 }
 
 }  // namespace

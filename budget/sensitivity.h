@@ -17,7 +17,8 @@
 
 namespace isu {
 
-using Jacobian9 = Eigen::Matrix<double, 9, Eigen::Dynamic>;
+// At most 6 inputs (level and gyrocompass; 4 for mirror): kept in place, no heap.
+using Jacobian9 = Eigen::Matrix<double, 9, Eigen::Dynamic, Eigen::ColMajor, 9, 6>;
 
 struct AlignmentSensitivity {
   Mat3 T_computed = Mat3::Identity();  // T at the nominal inputs (equals the true T)

@@ -19,14 +19,16 @@ int budget_command(int argc, char** argv) {
   NoiseVarianceCache cache(req);
   for (auto& t : targets) t.answers = time_to_target(req, results, t.target, cache);
   const bool to_stdout = args.has("out") && args.value("out") == "-";
-  // Checked before anything is printed, so that neither the table nor the file shows a NaN as a result.
-  nlohmann::json j = budget_to_json(req, results);
-  for (const auto& t : targets) j["targets"].push_back(target_answers_to_json(t.target, results, t.answers));
-  require_finite(j);
+  // Written (streamed, compact) and checked before anything is printed, so that neither the table
+  // nor the file shows a NaN as a result.
+  nlohmann::json target_json;
+  for (const auto& t : targets) target_json.push_back(target_answers_to_json(t.target, results, t.answers));
+  std::string text = budget_json_text(req, results, target_json);
+  text += '\n';
   if (!args.flag("quiet") && !to_stdout) print_budget_table(std::cout, req, results, unit, targets);
   if (args.has("out")) {
     // Compact: the budget of many orientations is large, and the indentation would be 45 % of it.
-    write_output(args.value("out"), j.dump() + "\n", "--out");
+    write_output(args.value("out"), text, "--out");
     if (!to_stdout && !args.flag("quiet")) std::cout << "\nwrote " << args.value("out") << "\n";
   }
   return 0;

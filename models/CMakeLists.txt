@@ -13,6 +13,7 @@ add_library(isu_models
   instrument_spec_writer.cc
   spec_override.cc
   json_fields.cc
+  json_writer.cc
   noise_yaml.cc
   input_file.cc
   spectrum.cc

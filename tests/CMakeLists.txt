@@ -13,6 +13,7 @@ endfunction()
 
 isu_add_test(test_units)
 isu_add_test(test_json_fields)
+isu_add_test(test_json_writer)
 isu_add_test(test_orientation)
 isu_add_test(test_instrument_spec)
 isu_add_test(test_alignment_sensitivity)
