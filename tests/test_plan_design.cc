@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include "budget/budget.h"
@@ -53,6 +54,56 @@ const DesignResult& designed() {
     return design_plan(o);
   }();
   return r;
+}
+
+// The position model sums the environment's moments instead of the samples; the reference is
+// the sample-by-sample sum of gyro_pulse_rate and accel_pulse_rate, compared in value and in the
+// derivative (a Jet over every term) for every position of the standard plan, with every term
+// non-zero, dynamic coupling and misalignments included, on a skewed mounting.
+TEST(PlanInformation, ThePositionModelIsTheSampleBySampleSum) {
+  using JG = ceres::Jet<double, kGyroTermCount>;
+  using JA = ceres::Jet<double, kAccelTermCount>;
+  const CalibrationPlan plan = load_calibration_plan(plan_file("standard-24-with-rotations"));
+  InstrumentSpec spec = truth_spec();
+  const Mat3 R = Eigen::AngleAxisd(0.2, Vec3(1, -2, 3).normalized()).toRotationMatrix();
+  for (auto& g : spec.mounting.gyro) g = {R * g.input, R * g.spin, R * g.output};
+  for (auto& a : spec.mounting.accel) a = {R * a.input, R * a.cross1, R * a.cross2};
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01;
+  int turning = 0;
+  for (const auto& p : plan.positions) {
+    const PositionEnvironment env = position_environment(plan, p);
+    turning += env.a_body.size() > 1;
+    for (int k = 0; k < 3; ++k) {
+      GyroCoefficients<JG> cg;
+      for (int t = 0; t < kGyroTermCount; ++t)
+        cg[t] = JG(spec.nominal[gyro_index(k, t)] + 0.3 * n01(rng) * gyro_terms()[std::size_t(t)].display_unit_si, t);
+      JG by_sample(0.0);
+      for (std::size_t j = 0; j < env.a_body.size(); ++j)
+        by_sample += gyro_pulse_rate<JG>(spec.mounting.gyro[std::size_t(k)], cg, spec.gyro_pulse_weight_rad,
+                                         env.a_body[j].cast<JG>(), env.w_body[j].cast<JG>());
+      by_sample = by_sample / JG(double(env.a_body.size())) * JG(p.data_time_s);
+      const JG moments = predicted_gyro_pulses(env, spec, k, cg, p.data_time_s);
+      EXPECT_NEAR(moments.a, by_sample.a, 1e-12 * std::abs(by_sample.a) + 1e-9) << p.name << " gyro" << k + 1;
+      for (int t = 0; t < kGyroTermCount; ++t)
+        EXPECT_NEAR(moments.v[t], by_sample.v[t], 1e-11 * by_sample.v.cwiseAbs().maxCoeff()) << p.name << " gyro" << k + 1 << " term " << t;
+
+      AccelCoefficients<JA> ca;
+      for (int t = 0; t < kAccelTermCount; ++t)
+        ca[t] = JA(spec.nominal[accel_index(k, t)] + 0.3 * n01(rng) * accel_terms()[std::size_t(t)].display_unit_si, t);
+      ca[kAccelSecondOrder] += JA(50e-6 / 9.80665);  // a large enough square and cube law to matter
+      ca[kAccelThirdOrder] += JA(20e-6 / (9.80665 * 9.80665));
+      JA a_sample(0.0);
+      for (const Vec3& a : env.a_body)
+        a_sample += accel_pulse_rate<JA>(spec.mounting.accel[std::size_t(k)], ca, spec.accel_pulses_per_s_per_mps2, a.cast<JA>());
+      a_sample = a_sample / JA(double(env.a_body.size())) * JA(p.data_time_s);
+      const JA a_moments = predicted_accel_difference(env, spec, k, ca, p.data_time_s);
+      EXPECT_NEAR(a_moments.a, a_sample.a, 1e-12 * std::abs(a_sample.a) + 1e-9) << p.name << " accelerometer" << k + 1;
+      for (int t = 0; t < kAccelTermCount; ++t)
+        EXPECT_NEAR(a_moments.v[t], a_sample.v[t], 1e-11 * a_sample.v.cwiseAbs().maxCoeff()) << p.name << " accelerometer" << k + 1;
+    }
+  }
+  EXPECT_GT(turning, 0);
 }
 
 TEST(PlanInformation, TheJacobianIsTheFiniteDifferenceOfTheReadoutModel) {
