@@ -52,7 +52,7 @@ struct CalibrationInputs {
     one_sigma.push_back(p);
     p.size = bound;
     p.display = shown(bound, info);
-    bounds.push_back(p);
+    bounds.push_back(std::move(p));
   }
 };
 
@@ -78,7 +78,12 @@ CalibrationInputs calibration_inputs(const BudgetRequest& req, const BudgetResul
   in.one_sigma.reserve(kCoefficientCount + 1);
   in.bounds.reserve(kCoefficientCount + 1);
   const Eigen::Matrix<double, 18, kCoefficientCount> J = stack_through_components(s, r.components.J_x_dcoef);
+  // A coefficient that moves no output (a gyro's, in level alignment) adds exact zeros to every
+  // sum and never shows as a contributor: left out, unless correlations index the inputs by
+  // coefficient (calibration_covariance).
+  const bool keep_all = !spec.correlations.empty();
   for (int i = 0; i < kCoefficientCount; ++i) {
+    if (!keep_all && (J.col(i).array() == 0.0).all()) continue;
     PropagationInput p;
     p.name = coefficient_name_view(i);
     p.J = J.col(i);

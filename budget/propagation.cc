@@ -40,30 +40,23 @@ void add_shares(ErrorBlock& b, const std::vector<PropagationInput>& inputs, cons
   };
   const Eigen::Matrix<double, 7, 1> total = measures(total_p);
   const Eigen::Matrix<double, 7, 1> inverse = (total.array() > 0.0).select(total.cwiseInverse(), 0.0);
-  b.contributors.reserve(inputs.size());
+  // The shares first, then the order (a share equal to round-off to another keeps the inputs'
+  // order: the sort key is the share to 12 decimals, so the order does not flip with the last bit
+  // of the arithmetic), then the list in that order.
+  std::vector<Eigen::Matrix<double, 7, 1>> shares;
+  std::vector<std::pair<long long, std::size_t>> order;  // (-key, input): ascending is the order wanted
+  shares.reserve(inputs.size());
+  order.reserve(inputs.size());
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const Eigen::Matrix<double, 7, 1> share = measures(p[i]).cwiseProduct(inverse);
-    if (!(share.sum() > 0.0)) continue;
-    ContributorShare s;
-    s.name = inputs[i].name;
-    s.display = inputs[i].display;
-    s.dTTt_12 = share[0];
-    s.dTTt_13 = share[1];
-    s.dTTt_23 = share[2];
-    s.up = share[3];
-    s.east = share[4];
-    s.north = share[5];
-    s.total = share[6];
-    b.contributors.push_back(s);
+    shares.push_back(measures(p[i]).cwiseProduct(inverse));
+    if (shares.back().sum() > 0.0) order.emplace_back(-std::llround(shares.back()[6] * 1e12), i);
   }
-  std::vector<std::pair<long long, std::size_t>> order;  // (-key, position): ascending is the order wanted
-  order.reserve(b.contributors.size());
-  for (std::size_t i = 0; i < b.contributors.size(); ++i) order.emplace_back(-std::llround(b.contributors[i].total * 1e12), i);
   std::sort(order.begin(), order.end());
-  std::vector<ContributorShare> sorted;
-  sorted.reserve(order.size());
-  for (const auto& [key, i] : order) sorted.push_back(b.contributors[i]);
-  b.contributors = std::move(sorted);
+  b.contributors.reserve(order.size());
+  for (const auto& [key, i] : order) {
+    const auto& share = shares[i];
+    b.contributors.push_back({inputs[i].name, inputs[i].display, share[0], share[1], share[2], share[3], share[4], share[5], share[6]});
+  }
 }
 
 }  // namespace
