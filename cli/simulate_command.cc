@@ -92,7 +92,7 @@ int merge_command(int argc, char** argv) {
   for (const auto& f : files) parts.push_back(read_json_file(f, "--merge"));
   const nlohmann::json merged = merge_simulations(parts, files);
   require_finite(merged);
-  write_output(out, merged.dump(1) + "\n", "--out");
+  write_output(out, merged.dump() + "\n", "--out");  // compact, as isu simulate writes
   if (!quiet && out != "-") {
     print_table(merged);
     std::cout << "merged " << files.size() << " files into " << out << "\n";
@@ -142,10 +142,12 @@ int simulate_command(int argc, char** argv) {
   // keeps them: a merge needs them.
   if (args.flag("summary-only") && !shard.empty())
     throw InputError("--summary-only", "is not allowed with --shard; allowed: a shard carries every trial's error, which --merge needs");
-  const nlohmann::json j = simulation_to_json(config, preset, output, shard, !args.flag("summary-only"));
-  require_finite(j);  // never a NaN written as if it were a result
+  // The text (streamed, compact) is checked before anything is written or printed: never a NaN
+  // written as if it were a result. The table reads the summaries.
   const std::string out = args.value_or("out", "");
-  if (!out.empty()) write_output(out, j.dump(1) + "\n", "--out");
+  const std::string text = simulation_json_text(config, preset, output, shard, !args.flag("summary-only")) + "\n";
+  const nlohmann::json j = simulation_to_json(config, preset, output, shard, false);
+  if (!out.empty()) write_output(out, text, "--out");
   if (!args.flag("quiet") && out != "-") {
     std::cout << config.name << (config.description.empty() ? "" : ": " + config.description) << "\n";
     print_table(j);

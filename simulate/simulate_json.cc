@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <utility>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"
+#include "models/json_writer.h"
 #include "models/units.h"
 #include "models/version.h"
 
@@ -72,6 +76,63 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
   }
   j["results"] = std::move(results);
   return j;
+}
+
+namespace {
+
+// A result's summary members and its per-trial arrays, in the tree's key order.
+void write_result(JsonWriter& w, const nlohmann::json& summary, const SimResult& r) {
+  std::vector<std::pair<std::string, std::function<void()>>> arrays;
+  arrays.emplace_back("per_trial_arcsec", [&] {
+    w.begin_array();
+    for (const double e : r.per_trial_rad) w.number(e / unit::kArcsec);  // as simulation_to_json converts
+    w.end_array();
+  });
+  if (!r.per_trial_east_gyro_quanta.empty())
+    arrays.emplace_back("per_trial_east_gyro_count_error_quanta", [&] {
+      w.begin_array();
+      for (const double q : r.per_trial_east_gyro_quanta) w.number(q);
+      w.end_array();
+    });
+  std::sort(arrays.begin(), arrays.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  auto next = arrays.begin();
+  w.begin_object();
+  for (auto it = summary.begin(); it != summary.end(); ++it) {
+    for (; next != arrays.end() && next->first < it.key(); ++next) {
+      w.key(next->first);
+      next->second();
+    }
+    w.key(it.key()).tree(it.value());
+  }
+  for (; next != arrays.end(); ++next) {
+    w.key(next->first);
+    next->second();
+  }
+  w.end_object();
+}
+
+}  // namespace
+
+std::string simulation_json_text(const SimConfig& config, const std::string& preset, const SimOutput& output,
+                                 const std::string& shard, bool per_trial) {
+  nlohmann::json summary = simulation_to_json(config, preset, output, shard, false);
+  summary["inputs"]["per_trial"] = per_trial;
+  std::string text;
+  JsonWriter w(text);
+  w.begin_object();
+  for (auto it = summary.begin(); it != summary.end(); ++it) {
+    w.key(it.key());
+    if (it.key() != "results" || !per_trial) {
+      w.tree(it.value());
+      continue;
+    }
+    w.begin_array();
+    for (std::size_t i = 0; i < output.results.size(); ++i) write_result(w, it.value()[i], output.results[i]);
+    w.end_array();
+  }
+  w.end_object();
+  if (!w.first_non_finite().empty()) throw std::runtime_error("refusing to write a non-finite number at " + w.first_non_finite());
+  return text;
 }
 
 namespace {

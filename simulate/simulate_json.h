@@ -21,6 +21,13 @@ namespace isu {
 nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
                                   const std::string& shard, bool per_trial = true);
 
+// The same document as compact text, with every trial's error (per_trial) streamed into it
+// rather than built as a tree first (with 10^5 trials those arrays are most of the document and,
+// as a tree, most of `isu simulate`'s time): the bytes of simulation_to_json(...).dump(). Throws
+// std::runtime_error naming the first non-finite number, as require_finite does.
+std::string simulation_json_text(const SimConfig& config, const std::string& preset, const SimOutput& output,
+                                 const std::string& shard, bool per_trial = true);
+
 // Merges shard outputs of one configuration (the same inputs, trial blocks that together
 // cover every trial once) into the whole run. Throws InputError naming the file otherwise.
 nlohmann::json merge_simulations(const std::vector<nlohmann::json>& parts, const std::vector<std::string>& files);

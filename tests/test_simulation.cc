@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "models/json_writer.h"
+
 #include "budget/budget.h"
 #include "models/input_error.h"
 #include "models/units.h"
@@ -311,6 +313,36 @@ TEST(Simulation, SimpleAverageErrorIsTheLfPredictionErrorClosedForm) {
         for (double x : r.per_trial_rad) s += x * x;
         EXPECT_NEAR(std::sqrt(s / double(r.per_trial_rad.size())) / unit::kArcsec, expected, 0.1) << dt;
       }
+  }
+}
+
+// The streamed text is the tree's compact dump, byte for byte, with and without every trial's
+// error, for two presets (fig5-13 has the east gyro's count errors too); a NaN in a trial's error is refused with its pointer.
+TEST(Simulation, TheStreamedTextIsTheTreesDump) {
+  for (const char* name : {"fig5-13", "table5-2"}) {
+    SimConfig c = quick_config(name, 7);
+    const SimOutput out = run_simulation(c, 0, 7, 1);
+    bool east = false;
+    for (const auto& r : out.results) east = east || !r.per_trial_east_gyro_quanta.empty();
+    if (std::string(name) == "fig5-13") EXPECT_TRUE(east);
+    for (bool per_trial : {true, false}) {
+      const std::string text = simulation_json_text(c, name, out, "", per_trial);
+      EXPECT_TRUE(text == simulation_to_json(c, name, out, "", per_trial).dump()) << name << " per_trial " << per_trial;
+      EXPECT_EQ(nlohmann::json::parse(text)["results"][0].contains("per_trial_arcsec"), per_trial);
+    }
+    SimOutput bad = out;
+    bad.results[1].per_trial_rad[3] = std::nan("");
+    try {
+      simulation_json_text(c, name, bad, "", true);
+      ADD_FAILURE() << "a NaN was written";
+    } catch (const std::runtime_error& e) {
+      // The summaries come before the per-trial array in key order: the first non-finite number is
+      // the rms the NaN makes; require_finite on the tree names the same.
+      std::string where;
+      ASSERT_TRUE(find_non_finite(simulation_to_json(c, name, bad, "", true), where));
+      EXPECT_EQ(std::string(e.what()), "refusing to write a non-finite number at " + where);
+      EXPECT_NE(where.find("/results/1/"), std::string::npos) << where;
+    }
   }
 }
 
