@@ -28,7 +28,7 @@ int budget_command(int argc, char** argv) {
   if (!args.flag("quiet") && !to_stdout) print_budget_table(std::cout, req, results, unit, targets);
   if (args.has("out")) {
     // Compact: the budget of many orientations is large, and the indentation would be 45 % of it.
-    write_output(args.value("out"), text, "--out");
+    write_output(args.value("out"), std::move(text), "--out");
     if (!to_stdout && !args.flag("quiet")) std::cout << "\nwrote " << args.value("out") << "\n";
   }
   return 0;

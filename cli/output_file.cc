@@ -259,7 +259,13 @@ void check_output_directory(const std::string& path, const std::string& option) 
 }
 
 void write_output(const std::string& path, std::string_view contents, const std::string& option) {
-  write_outputs({{path, std::string(contents), option}});
+  write_output(path, std::string(contents), option);
+}
+
+void write_output(const std::string& path, std::string&& contents, const std::string& option) {
+  std::vector<OutputItem> items;
+  items.push_back({path, std::move(contents), option});
+  write_outputs(items);
 }
 
 void write_outputs(const std::vector<OutputItem>& items) {

@@ -29,6 +29,12 @@ void check_output_directory(const std::string& path, const std::string& option);
 // Writes `contents` to `path` by the rules above. Throws InputError for a path that cannot be an
 // output (checked again: the file system may have changed) and OutputError when writing fails.
 void write_output(const std::string& path, std::string_view contents, const std::string& option = "");
+// The same, taking the text over (a large output is not copied: a copy of a budget's or a
+// simulation's megabytes is fresh pages, and a page fault costs microseconds here).
+void write_output(const std::string& path, std::string&& contents, const std::string& option = "");
+inline void write_output(const std::string& path, const char* contents, const std::string& option = "") {
+  write_output(path, std::string_view(contents), option);
+}
 
 // A folder output (isu report --dir) built beside its target, as ".NAME.isu-tmp.PID", and renamed in
 // by commit(): a run that fails midway leaves the old folder as it was. An existing target is replaced

@@ -324,7 +324,9 @@ TEST(Simulation, TheStreamedTextIsTheTreesDump) {
     const SimOutput out = run_simulation(c, 0, 7, 1);
     bool east = false;
     for (const auto& r : out.results) east = east || !r.per_trial_east_gyro_quanta.empty();
-    if (std::string(name) == "fig5-13") EXPECT_TRUE(east);
+    if (std::string(name) == "fig5-13") {
+      EXPECT_TRUE(east);
+    }
     for (bool per_trial : {true, false}) {
       const std::string text = simulation_json_text(c, name, out, "", per_trial);
       EXPECT_TRUE(text == simulation_to_json(c, name, out, "", per_trial).dump()) << name << " per_trial " << per_trial;
