@@ -21,13 +21,6 @@ SizeDisplay display(double si, const TermInfo& info) {
 
 SizeDisplay display_arcsec(double rad) { return {rad / unit::kArcsec, "arcsec", "", 0.0}; }
 
-Vec18 stack(const Jacobian9& dT, const Jacobian9& dTTt, const Eigen::Vector4d& column) {
-  Vec18 v;
-  v.head<9>() = dT.lazyProduct(column);
-  v.tail<9>() = dTTt.lazyProduct(column);
-  return v;
-}
-
 // The 18 rows (dT, then dT T^t) per unit of each component input, times the components'
 // sensitivity to each of `m` inputs: 18 x m, one small product per case instead of one per input.
 // Only level and gyrocompass alignment read the components: 6 inputs, a fixed-size product.
@@ -68,7 +61,7 @@ CalibrationInputs calibration_inputs(const BudgetRequest& req, const BudgetResul
     for (int k = 0; k < 4; ++k) {
       PropagationInput p;
       p.name = names[k];
-      p.J = stack(s.J_dT_dx, s.J_dTTt_dx, Eigen::Vector4d::Unit(k));
+      p.J << s.J_dT_dx.col(k), s.J_dTTt_dx.col(k);
       const bool az = k % 2 == 0;
       in.add(p, az ? spec.autocollimator_azimuth_sigma_rad : spec.autocollimator_zenith_sigma_rad,
              az ? spec.autocollimator_azimuth_bound() : spec.autocollimator_zenith_bound(), shown_arcsec, 0);

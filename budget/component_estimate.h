@@ -2,8 +2,9 @@
 // Chart 6-1 preprocessing as a computation: the true readouts of every instrument (from
 // the true coefficients, in the true environment), then the estimates of g.B_k and w.B_k
 // from those readouts with the calibrated coefficients. Templated on the scalar: with
-// double it gives exact component errors (for Monte Carlo and tests), with ceres::Jet
-// the Chart 6-2 sensitivities (sensitivity.cc). No Ceres here.
+// double it gives exact component errors (for Monte Carlo and tests); with a 66-wide
+// ceres::Jet it is the reference that the tests hold sensitivity.cc's block-by-block
+// Chart 6-2 sensitivities to. No Ceres here.
 //
 // Returns x = [(g_est - g_true).B_k / g, (w_est - w_true).B_k / W] for k = 1..3.
 #include <array>

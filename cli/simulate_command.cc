@@ -145,9 +145,9 @@ int simulate_command(int argc, char** argv) {
   // The text (streamed, compact) is checked before anything is written or printed: never a NaN
   // written as if it were a result. The table reads the summaries.
   const std::string out = args.value_or("out", "");
-  std::string text = simulation_json_text(config, preset, output, shard, !args.flag("summary-only"));
+  const nlohmann::json j = simulation_summary_json(config, preset, output, shard, !args.flag("summary-only"));
+  std::string text = simulation_json_text(j, output);
   text += '\n';
-  const nlohmann::json j = simulation_to_json(config, preset, output, shard, false);
   if (!out.empty()) write_output(out, std::move(text), "--out");
   if (!args.flag("quiet") && out != "-") {
     std::cout << config.name << (config.description.empty() ? "" : ": " + config.description) << "\n";

@@ -57,7 +57,7 @@ void JsonWriter::begin_value() {
 JsonWriter& JsonWriter::open(bool object) {
   begin_value();
   out_ += object ? '{' : '[';
-  levels_.push_back({object, false, {}, 0});
+  levels_.push_back({object, {}, 0});
   return *this;
 }
 
@@ -73,14 +73,13 @@ JsonWriter& JsonWriter::key(std::string_view k) {
   if (levels_.empty() || !levels_.back().object || after_key_) throw std::logic_error("JsonWriter: a key outside an object");
   Level& top = levels_.back();
   // nlohmann::json keeps an object's members in a std::map: the text lists them in that order.
-  if (top.has_key && !(std::string_view(top.last_key) < k))
+  if (top.count > 0 && !(std::string_view(top.last_key) < k))
     throw std::logic_error("JsonWriter: key \"" + std::string(k) + "\" after \"" + top.last_key +
                            "\"; an object's keys go in std::map order, as nlohmann::json writes them");
   if (top.count++ > 0) out_ += ',';
   append_string(out_, k);
   out_ += ':';
   top.last_key.assign(k);
-  top.has_key = true;
   after_key_ = true;
   return *this;
 }

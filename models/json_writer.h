@@ -50,8 +50,7 @@ class JsonWriter {
  private:
   struct Level {
     bool object = false;
-    bool has_key = false;   // object: a key was written (last_key is valid)
-    std::string last_key;   // object: the current member's key
+    std::string last_key;   // object: the current member's key (valid once count > 0)
     long long count = 0;    // members or elements begun so far
   };
   JsonWriter& open(bool object);

@@ -40,12 +40,8 @@ void parallel_for(int count, int threads, const Body& body) {
     }
   };
   // On more than one thread the bodies run on the process's workers and the caller waits
-  // (worker_pool.h says why).
-  if (threads == 1) {
-    worker();
-  } else {
-    run_on_workers(threads, worker);
-  }
+  // (worker_pool.h says why); one copy runs on the caller.
+  run_on_workers(threads, worker);
   if (failure) std::rethrow_exception(failure);
 }
 

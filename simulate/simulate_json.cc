@@ -33,8 +33,12 @@ void set_east_gyro_summary(nlohmann::json& r, const std::vector<double>& quanta,
   if (per_trial) r["per_trial_east_gyro_count_error_quanta"] = quanta;
 }
 
-nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                  const std::string& shard, bool per_trial) {
+namespace {
+
+// The document; `arrays`: with every trial's error (when per_trial), or without them, for the
+// summaries and the streamed text.
+nlohmann::json simulation_document(const SimConfig& config, const std::string& preset, const SimOutput& output,
+                                   const std::string& shard, bool per_trial, bool arrays) {
   nlohmann::json j;
   j["schema"] = "isu.simulate/1";
   j["isu_version"] = isu_version();
@@ -70,12 +74,24 @@ nlohmann::json simulation_to_json(const SimConfig& config, const std::string& pr
     std::vector<double> arcsec;
     arcsec.reserve(r.per_trial_rad.size());
     for (const double e : r.per_trial_rad) arcsec.push_back(e / unit::kArcsec);
-    set_summary(x, arcsec, per_trial);
-    if (!r.per_trial_east_gyro_quanta.empty()) set_east_gyro_summary(x, r.per_trial_east_gyro_quanta, per_trial);
+    set_summary(x, arcsec, per_trial && arrays);
+    if (!r.per_trial_east_gyro_quanta.empty()) set_east_gyro_summary(x, r.per_trial_east_gyro_quanta, per_trial && arrays);
     results.push_back(std::move(x));
   }
   j["results"] = std::move(results);
   return j;
+}
+
+}  // namespace
+
+nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
+                                  const std::string& shard, bool per_trial) {
+  return simulation_document(config, preset, output, shard, per_trial, true);
+}
+
+nlohmann::json simulation_summary_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
+                                       const std::string& shard, bool per_trial) {
+  return simulation_document(config, preset, output, shard, per_trial, false);
 }
 
 namespace {
@@ -113,10 +129,8 @@ void write_result(JsonWriter& w, const nlohmann::json& summary, const SimResult&
 
 }  // namespace
 
-std::string simulation_json_text(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                 const std::string& shard, bool per_trial) {
-  nlohmann::json summary = simulation_to_json(config, preset, output, shard, false);
-  summary["inputs"]["per_trial"] = per_trial;
+std::string simulation_json_text(const nlohmann::json& summary, const SimOutput& output) {
+  const bool per_trial = summary.at("inputs").at("per_trial").get<bool>();
   std::string text;
   JsonWriter w(text);
   w.begin_object();

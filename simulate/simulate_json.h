@@ -21,12 +21,17 @@ namespace isu {
 nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
                                   const std::string& shard, bool per_trial = true);
 
-// The same document as compact text, with every trial's error (per_trial) streamed into it
-// rather than built as a tree first (with 10^5 trials those arrays are most of the document and,
-// as a tree, most of `isu simulate`'s time): the bytes of simulation_to_json(...).dump(). Throws
-// std::runtime_error naming the first non-finite number, as require_finite does.
-std::string simulation_json_text(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                 const std::string& shard, bool per_trial = true);
+// The same document without the per-trial arrays (inputs.per_trial still says whether the
+// written document carries them): what the text table reads, and what the text is written from.
+nlohmann::json simulation_summary_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
+                                       const std::string& shard, bool per_trial = true);
+
+// The document as compact text: the summary tree of `output` (simulation_summary_json) with every
+// trial's error streamed into it when its inputs.per_trial says so, rather than built as a tree
+// first (with 10^5 trials those arrays are most of the document and of its time): the bytes of
+// simulation_to_json(...).dump(). Throws std::runtime_error naming the first non-finite number,
+// as require_finite does.
+std::string simulation_json_text(const nlohmann::json& summary, const SimOutput& output);
 
 // Merges shard outputs of one configuration (the same inputs, trial blocks that together
 // cover every trial once) into the whole run. Throws InputError naming the file otherwise.

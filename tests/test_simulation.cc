@@ -328,14 +328,14 @@ TEST(Simulation, TheStreamedTextIsTheTreesDump) {
       EXPECT_TRUE(east);
     }
     for (bool per_trial : {true, false}) {
-      const std::string text = simulation_json_text(c, name, out, "", per_trial);
+      const std::string text = simulation_json_text(simulation_summary_json(c, name, out, "", per_trial), out);
       EXPECT_TRUE(text == simulation_to_json(c, name, out, "", per_trial).dump()) << name << " per_trial " << per_trial;
       EXPECT_EQ(nlohmann::json::parse(text)["results"][0].contains("per_trial_arcsec"), per_trial);
     }
     SimOutput bad = out;
     bad.results[1].per_trial_rad[3] = std::nan("");
     try {
-      simulation_json_text(c, name, bad, "", true);
+      simulation_json_text(simulation_summary_json(c, name, bad, "", true), bad);
       ADD_FAILURE() << "a NaN was written";
     } catch (const std::runtime_error& e) {
       // The summaries come before the per-trial array in key order: the first non-finite number is
