@@ -62,6 +62,15 @@ endif()
 file(ARCHIVE_EXTRACT INPUT ${PROJECT_SOURCE_DIR}/tests/data/xsens-mti/xsens-mti.tar.xz DESTINATION ${PROJECT_BINARY_DIR}/test-data/xsens-mti)
 set(ISU_XSENS_DIR ${PROJECT_BINARY_DIR}/test-data/xsens-mti)
 
+# The build tree's id (made once, kept across reconfigures): the solver module holds it and the
+# loader refuses a module without it, a copy from another build (calibration/solver_module_file.h).
+if(NOT EXISTS ${PROJECT_BINARY_DIR}/isu_build_id.txt)
+  string(RANDOM LENGTH 32 ALPHABET 0123456789abcdef ISU_NEW_BUILD_ID)
+  file(WRITE ${PROJECT_BINARY_DIR}/isu_build_id.txt "${ISU_NEW_BUILD_ID}")
+endif()
+file(READ ${PROJECT_BINARY_DIR}/isu_build_id.txt ISU_BUILD_ID)
+string(STRIP "${ISU_BUILD_ID}" ISU_BUILD_ID)
+
 add_subdirectory(models)
 add_subdirectory(imu_log)
 add_subdirectory(caltime)

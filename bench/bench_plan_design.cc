@@ -3,6 +3,7 @@
 // random directions: 98), every static at seven dwell times and every turn at eight.
 #include <benchmark/benchmark.h>
 
+#include "calibration/calibration_data.h"
 #include "calibration/plan_design.h"
 
 namespace {
@@ -22,5 +23,23 @@ void BM_DesignPlanFullModelHundredCandidates(benchmark::State& state) {
   state.counters["candidates"] = candidates;
 }
 BENCHMARK(BM_DesignPlanFullModelHundredCandidates)->Unit(benchmark::kMillisecond);
+
+// Issue 29's datasheet design: the tactical MEMS of cases/instruments with its own noise terms in the
+// source's laboratory (isu design-plan --spec tactical-mems.json --target gyro.bias=0.3deg/h), the
+// 78 default candidates (572 design points).
+void BM_DesignPlanTacticalDatasheetNoise(benchmark::State& state) {
+  isu::DesignOptions o;
+  o.spec = isu::load_instrument_spec(std::string(ISU_SOURCE_DIR) + "/cases/instruments/tactical-mems.json", "bench");
+  o.noise = isu::noise_spectra(isu::NoiseModel::kSpec, "source");
+  for (auto& t : isu::parse_coefficient_targets("gyro.bias=0.3deg/h", "bench")) o.targets.push_back(t);
+  int positions = 0;
+  for (auto _ : state) {
+    const isu::DesignResult r = isu::design_plan(o);
+    positions = int(r.plan.positions.size());
+    benchmark::DoNotOptimize(r.total_time_s);
+  }
+  state.counters["positions"] = positions;
+}
+BENCHMARK(BM_DesignPlanTacticalDatasheetNoise)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -26,6 +26,20 @@ def commands(isu, work, source):
         ("simulate", [isu, "simulate", "--out", os.path.join(work, "sim.json"), "--quiet"], 5),
         ("verify", [isu, "verify", "--quiet"], 5),
         ("report", [isu, "report", "--dir", os.path.join(work, "report"), "--quiet"], 5),
+    ] + xsens_commands(isu, work, source)
+
+
+def xsens_commands(isu, work, source):
+    """The table-less calibration of the real Xsens log (issue 28's goal: 0.07 s whole process), with
+    its reading alone (allan over its first 40 s) beside it, when the build tree has the log unpacked."""
+    xsens = os.path.join(source, "build", "test-data", "xsens-mti")
+    if not os.path.isdir(xsens):
+        return []
+    log = ["--log-gyro", os.path.join(xsens, "xsens_gyro.txt"), "--log-accel", os.path.join(xsens, "xsens_acc.txt"),
+           "--log-format", "time=s,gyro=rate:counts,accelerometer=acceleration:counts"]
+    return [
+        ("calibrate-xsens-log", [isu, "calibrate", *log, "--gravity", "9.81744m/s^2", "--out", os.path.join(work, "xcal.json"), "--quiet"], 15),
+        ("read-xsens-log", [isu, "allan", *log, "--start", "0", "--end", "40", "--quiet"], 15),
     ]
 
 

@@ -6,6 +6,7 @@ add_library(isu_budget
   alignment_geometry.cc
   sensitivity.cc
   error_measures.cc
+  attitude_errors.cc
   propagation.cc
   noise_budget.cc
   budget.cc

@@ -236,6 +236,10 @@ BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& or
     const std::vector<PropagationInput>& inputs = bounds ? both.bounds : both.one_sigma;
     const Eigen::MatrixXd cov = bounds ? Eigen::MatrixXd() : calibration_covariance(req, inputs, method);
     ErrorBlock block = bounds ? propagate_worst_case(inputs) : propagate_one_sigma(inputs, cov);
+    if (const auto map = attitude_error_map(orientation.T_earth_from_body)) {
+      if (bounds) r.attitude_worst_case = attitude_worst_case(inputs, *map);
+      else r.attitude_one_sigma = attitude_one_sigma(inputs, cov, *map);
+    }
     ComponentErrors comps;
     if (method == Method::kMirror) {
       for (int k = 0; k < 4; ++k) comps.mirror_rad[k] = inputs[std::size_t(k)].size;
@@ -267,6 +271,8 @@ BudgetResult compute_budget_case(const BudgetRequest& req, const Orientation& or
 
 bool BudgetResult::linearization_breaks_down() const {
   const double lin = check.linear_total_rotation_rad, exact = check.exact_total_rotation_rad;
+  // Both at round-off (a spec of noise terms only has no worst-case inputs: 6e-17 against 0).
+  if (std::max(std::abs(lin), std::abs(exact)) < 1e-12) return false;
   return std::abs(exact - lin) > kLinearizationTolerance * std::max(std::abs(lin), std::abs(exact));
 }
 

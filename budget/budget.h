@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "budget/alignment_geometry.h"
+#include "budget/attitude_errors.h"
 #include "budget/propagation.h"
 #include "budget/noise_budget.h"
 #include "budget/sensitivity.h"
@@ -29,6 +30,8 @@ struct BudgetRequest {
   // spectra; the source's Appendix A by default), and the bubble-level model of the tilt.
   CaltimeSpectra spectra = source_spectra();
   BubbleModel bubble = BubbleModel::kNone;
+  // The laboratory `spectra` stands for, as the budget's header and JSON name it.
+  std::string laboratory = "the source's laboratory (Appendix A: pier tilt and vibration)";
 
   // The earth within its limits (models/earth.h), a rotation for every orientation
   // (rotation_defect), a valid spec (InstrumentSpec::IsValid: ranges, mounting, correlations), a data
@@ -63,6 +66,9 @@ struct BudgetResult {
   ComponentSensitivity components;
   ErrorBlock one_sigma, worst_case;
   ComponentErrors one_sigma_components, worst_case_components;
+  // The calibration part as roll, pitch and heading errors (budget/attitude_errors.h); none where
+  // the orientation's pitch is ±90 deg (B1 vertical).
+  std::optional<AttitudeAngles> attitude_one_sigma, attitude_worst_case;
   std::optional<ErrorBlock> quantization;
   ComponentErrors quantization_components;
   // The worst case of the quantization that a set of readout errors within their bounds can

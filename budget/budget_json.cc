@@ -25,6 +25,9 @@ nlohmann::json budget_inputs_to_json(const BudgetRequest& req) {
   inputs["gravity_m_s2"] = req.earth.gravity_m_s2;
   inputs["earth_rate_deg_h"] = req.earth.earth_rate_rad_s / unit::kDegPerHour;
   inputs["aids"] = aids_to_string(req.aids);
+  inputs["laboratory"] = req.laboratory;
+  inputs["autocollimator"] = {{"azimuth_one_sigma_arcsec", req.spec.autocollimator_azimuth_sigma_rad / unit::kArcsec},
+                              {"rule", "level alignment's azimuth is the autocollimator's: no data time changes it"}};
   if (req.dt_s) {
     inputs["dt_min"] = *req.dt_s / unit::kMinute;
     nlohmann::json noise;
@@ -49,7 +52,8 @@ nlohmann::json budget_inputs_to_json(const BudgetRequest& req) {
                       {"coefficients", held}};
   nlohmann::json methods = nlohmann::json::array(), orientations = nlohmann::json::array();
   for (Method m : req.methods) methods.push_back(method_name(m));
-  for (const auto& o : req.orientations) orientations.push_back({{"name", o.name}, {"T", mat(o.T_earth_from_body)}});
+  for (const auto& o : req.orientations)
+    orientations.push_back({{"name", o.name}, {"T", mat(o.T_earth_from_body)}, {"description", orientation_description(o)}});
   inputs["methods"] = methods;
   inputs["orientations"] = orientations;
   const auto defaulted = req.spec.defaulted_bounds();
@@ -180,6 +184,23 @@ void write_result(JsonWriter& w, const BudgetResult& r) {
   w.begin_object();
   w.key("T");
   write_mat(w, r.orientation.T_earth_from_body);
+  {
+    // Roll, pitch and heading (budget/attitude_errors.h): the orientation's angles and the
+    // calibration part's errors of each; "defined": false where the pitch is ±90 deg.
+    const AttitudeAngles a = attitude_angles(r.orientation.T_earth_from_body);
+    auto angles = [&](const char* key, const AttitudeAngles& e) {
+      w.key(key).begin_object().field("heading", e.heading / unit::kArcsec).field("pitch", e.pitch / unit::kArcsec)
+          .field("roll", e.roll / unit::kArcsec).end_object();
+    };
+    w.key("attitude").begin_object();
+    w.field("convention", "yaw (heading), pitch, roll (Z-Y-X) of B1 forward, B3 down from north-east-down");
+    w.field("defined", r.attitude_one_sigma.has_value());
+    w.key("nominal_deg").begin_object().field("heading", a.heading / unit::kDeg).field("pitch", a.pitch / unit::kDeg)
+        .field("roll", a.roll / unit::kDeg).end_object();
+    if (r.attitude_one_sigma) angles("one_sigma_arcsec", *r.attitude_one_sigma);
+    if (r.attitude_worst_case) angles("worst_case_arcsec", *r.attitude_worst_case);
+    w.end_object();
+  }
   if (r.combined) write_block(w, "combined", *r.combined);
   w.field("latitude_deg", r.latitude_deg);
   const double lin = r.check.linear_total_rotation_rad, exact = r.check.exact_total_rotation_rad;
@@ -280,6 +301,8 @@ nlohmann::json target_answers_to_json(const BudgetTarget& t, const std::vector<B
                         {"met", a.dt_s.has_value()},
                         {"calibration_rad", a.calibration_rad},
                         {"floor_rad", a.floor_rad}};
+    // Level alignment's azimuth is the autocollimator's: no data time changes it.
+    if (results[i].method == Method::kLevel && t.measure == ErrorMeasure::kAzimuth) e["given_by"] = "autocollimator";
     if (a.dt_s) {
       e["dt_s"] = *a.dt_s;
       e["dt_min"] = *a.dt_s / unit::kMinute;

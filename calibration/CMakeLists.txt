@@ -8,12 +8,23 @@ add_library(isu_calibration
   calibration_simulation.cc
   calibration_solve.cc
   solver_module.cc
+  solver_module_file.cc
   reduced_equations.cc
   tableless_calibration.cc
+  tableless_solve.cc
+  least_squares_covariance.cc
+  rotation_preintegration.cc
+  gyro_direction_fit.cc
+  log_plausibility.cc
+  tableless_spec.cc
   tableless_json.cc
   log_readings.cc
   plan_information.cc
   plan_design.cc
+  plan_design_evaluation.cc
+  plan_design_points.cc
+  plan_design_relaxation.cc
+  plan_design_rounding.cc
   plan_design_targets.cc
 )
 add_library(isu::calibration ALIAS isu_calibration)
@@ -22,3 +33,5 @@ target_link_libraries(isu_calibration PUBLIC isu::budget isu::caltime isu::imu_l
 target_compile_definitions(isu_calibration PRIVATE ISU_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
   ISU_INSTALL_MODULE_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/isu/isu_solver.so"
   ISU_BUILD_MODULE_PATH="${PROJECT_BINARY_DIR}/lib/isu/isu_solver.so")
+# The build tree's id, which the solver module must hold (solver_module_file.h).
+set_source_files_properties(solver_module_file.cc PROPERTIES COMPILE_DEFINITIONS ISU_BUILD_ID="${ISU_BUILD_ID}")

@@ -60,9 +60,26 @@ Eigen::VectorXd example_truth() {
   return v;
 }
 
+const char* noise_model_name(NoiseModel model) {
+  switch (model) {
+    case NoiseModel::kNone: return "none";
+    case NoiseModel::kSource: return "source";
+    case NoiseModel::kSpectra: return "spectra";
+    case NoiseModel::kSpec: return "spec";
+  }
+  return "none";
+}
+
 std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json) {
   if (model == NoiseModel::kSource) return source_spectra();
   if (model == NoiseModel::kSpectra) return parse_spectra(spectra_json, "noise_spectra");
+  if (model == NoiseModel::kSpec) {
+    // The spec's own terms only: a kind the spec gives no noise has none (not the source's Table A-1).
+    CaltimeSpectra s = laboratory_spectra(spectra_json, "laboratory");
+    s.gyro_noise = Spectrum();
+    s.accelerometer_noise = Spectrum();
+    return s;
+  }
   return std::nullopt;
 }
 
@@ -70,7 +87,7 @@ CalibrationReadings load_readings(const std::string& path, const std::string& fi
 
 CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& path) {
   const JsonObject root(j, path);
-  root.allow_only({"schema", "isu_version", "comment", "plan", "instrument", "noise", "noise_spectra", "quantization", "accel_string_bias", "positions",
+  root.allow_only({"schema", "isu_version", "comment", "plan", "instrument", "noise", "noise_spectra", "laboratory", "quantization", "accel_string_bias", "positions",
                    "truth", "seed"});
   if (root.has("schema") && root.get_string("schema") != "isu.readings/1")
     throw InputError(root.path("schema"), "unknown schema; allowed: isu.readings/1");
@@ -83,9 +100,11 @@ CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& p
     if (n == "none") r.noise = NoiseModel::kNone;
     else if (n == "source") r.noise = NoiseModel::kSource;
     else if (n == "spectra") r.noise = NoiseModel::kSpectra;
-    else throw InputError(root.path("noise"), "\"" + excerpt(n) + "\"; allowed: none, source, spectra (with noise_spectra)");
+    else if (n == "spec") r.noise = NoiseModel::kSpec;
+    else throw InputError(root.path("noise"), "\"" + excerpt(n) + "\"; allowed: none, source, spectra (with noise_spectra), spec (with laboratory)");
   }
   if (r.noise == NoiseModel::kSpectra) r.noise_spectra = root.raw("noise_spectra");
+  if (r.noise == NoiseModel::kSpec) r.noise_spectra = root.has("laboratory") ? root.raw("laboratory") : nlohmann::json("source");
   r.spectra = noise_spectra(r.noise, r.noise_spectra);
   if (root.has("quantization")) {
     if (!root.raw("quantization").is_boolean()) throw InputError(root.path("quantization"), "expected true or false");
@@ -143,8 +162,9 @@ nlohmann::json readings_to_json(const CalibrationReadings& r) {
   j["isu_version"] = isu_version();
   j["plan"] = r.plan_json;
   j["instrument"] = spec_to_json(r.instrument);
-  j["noise"] = r.noise == NoiseModel::kNone ? "none" : r.noise == NoiseModel::kSource ? "source" : "spectra";
+  j["noise"] = noise_model_name(r.noise);
   if (r.noise == NoiseModel::kSpectra) j["noise_spectra"] = r.noise_spectra;
+  if (r.noise == NoiseModel::kSpec) j["laboratory"] = r.noise_spectra;
   j["quantization"] = r.quantized;
   j["accel_string_bias"] = format_number(r.accel_string_bias_hz) + " Hz";
   nlohmann::json positions = nlohmann::json::array();

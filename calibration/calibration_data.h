@@ -27,8 +27,12 @@ struct PositionReadings {
   std::optional<std::array<double, 3>> gyro_sigma_counts, accel_sigma_counts;
 };
 
-// none; the source's Appendix A spectra; or a spectra file (isu.spectra/1), embedded in the readings.
-enum class NoiseModel { kNone, kSource, kSpectra };
+// none (quantization only); the source's Appendix A spectra; a spectra file (isu.spectra/1),
+// embedded in the readings; or the spec's own datasheet noise terms in a laboratory (kSpec: the
+// instrument's noise from its spec only, the laboratory's tilt and vibration from `laboratory`).
+enum class NoiseModel { kNone, kSource, kSpectra, kSpec };
+// "none", "source", "spectra", "spec"
+const char* noise_model_name(NoiseModel model);
 
 struct CalibrationReadings {
   nlohmann::json plan_json;
@@ -36,7 +40,9 @@ struct CalibrationReadings {
   InstrumentSpec instrument;  // pulse weights and mounting (its one-sigmas are not used)
   NoiseModel noise = NoiseModel::kNone;
   bool quantized = true;  // the counts are read to the counters' resolution (sets the whitening)
-  nlohmann::json noise_spectra;  // the isu.spectra/1 object, for kSpectra (kept to be written back)
+  // For kSpectra: the isu.spectra/1 object; for kSpec: the laboratory ("source", "none" or an
+  // isu.spectra/1 object whose tilt and vibration are used). Kept to be written back.
+  nlohmann::json noise_spectra;
   std::optional<CaltimeSpectra> spectra;  // the noise parsed once, as the solve whitens with it (none for kNone)
   double accel_string_bias_hz = 10000.0;  // each string's frequency at zero input
   std::vector<PositionReadings> positions;
@@ -47,8 +53,11 @@ struct CalibrationReadings {
 nlohmann::json parameters_to_json(const Eigen::VectorXd& display_values, const char* value_key = "value");
 Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string& label);
 
-// The spectra of a noise model: the source's, the given isu.spectra/1 object parsed, or none.
+// The spectra of a noise model: the source's, the given isu.spectra/1 object parsed, the
+// laboratory alone (kSpec: the instrument noise is the spec's), or none.
 std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json);
+
+// laboratory_spectra() and laboratory_description(): caltime/caltime.h.
 
 CalibrationReadings load_readings(const std::string& path, const std::string& field = "readings");
 // The same from parsed JSON; `label` names the source in messages.

@@ -37,7 +37,10 @@ ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p,
   // A count read from a random phase errs by -f or 1 - f (f the fractional part of the true
   // count, in units of the resolution): variance f (1 - f), 1/6 on average. Gyro: whole
   // pulses; accelerometer: two strings, each to 0.1 pulse: 2 x 0.01 / 6.
-  const double qg = quantization ? 1.0 / 6.0 : 0.0, qa = quantization ? 2.0 * 0.01 / 6.0 : 0.0;
+  // An instrument without a pulse output has no count quantization (its counts are isu's
+  // bookkeeping weight, simulate-calibration reads them unrounded).
+  const double qg = quantization && inst.gyro_pulse_output ? 1.0 / 6.0 : 0.0;
+  const double qa = quantization && inst.accel_pulse_output ? 2.0 * 0.01 / 6.0 : 0.0;
   for (int k = 0; k < 3; ++k) {
     double ng = 0.0, na = 0.0;
     if (noise) {

@@ -43,6 +43,29 @@ namespace {
 std::string precise(double v) { return format_number(v, 15); }
 }  // namespace
 
+nlohmann::json readings_noise_json(const CalibrationReadings& rd) {
+  nlohmann::json j = {{"model", noise_model_name(rd.noise)}};
+  bool from_data = !rd.positions.empty();
+  for (const auto& p : rd.positions) from_data = from_data && p.gyro_sigma_counts && p.accel_sigma_counts;
+  std::string d;
+  switch (rd.noise) {
+    case NoiseModel::kNone: d = "none: quantization only"; break;
+    case NoiseModel::kSource: d = "the source's (Appendix A)"; break;
+    case NoiseModel::kSpectra: d = "the readings' spectra"; break;
+    case NoiseModel::kSpec: d = "the spec's own noise terms, in " + laboratory_description(rd.noise_spectra); break;
+  }
+  if (rd.noise == NoiseModel::kSpec) j["laboratory"] = rd.noise_spectra.is_string() ? rd.noise_spectra : nlohmann::json("file");
+  if (from_data) d = "each reading's own, measured from its samples";
+  j["description"] = d;
+  // The count error the weights assume: its average over instruments. For one instrument without
+  // noise, a count read from a random phase errs with variance f (1 - f), f the fractional part of
+  // its true count, which the solve cannot know to better than its own prediction (docs/calibration.md).
+  j["quantization"] = !rd.quantized ? std::string("counts not quantized")
+                                    : "whole-pulse gyro counts from a random phase: error variance 1/6 count^2, the average over "
+                                      "instruments (for one instrument without noise f(1 - f), f its fractional count: 0 to 1/4)";
+  return j;
+}
+
 double prior_one_sigma(const CalibrationReadings& rd, int i, const InstrumentSpec* prior) {
   return (prior ? prior->one_sigma[i] : rd.instrument.one_sigma[i]) / coefficient_info(i).display_unit_si;
 }
@@ -89,6 +112,7 @@ nlohmann::json calibration_to_json(const CalibrationReadings& rd, const Calibrat
   j["schema"] = "isu.calibration/1";
   j["isu_version"] = isu_version();
   j["plan"] = rd.plan.name;
+  j["noise"] = readings_noise_json(rd);
   nlohmann::json params = nlohmann::json::array();
   for (int i = 0; i < kCoefficientCount; ++i) {
     nlohmann::json p = {{"name", coefficient_name(i)}, {"unit", coefficient_info(i).display_unit},

@@ -89,4 +89,8 @@ nlohmann::json calibration_to_json(const CalibrationReadings& readings, const Ca
 // The prior one-sigma of coefficient i in display units: `prior`'s, else the readings' spec's.
 double prior_one_sigma(const CalibrationReadings& readings, int i, const InstrumentSpec* prior = nullptr);
 
+// The noise model a calibration weighed its readings with, and its count-error assumption, for
+// the isu.calibration/1 "noise" object: {"model", "laboratory", "description", "quantization"}.
+nlohmann::json readings_noise_json(const CalibrationReadings& rd);
+
 }  // namespace isu

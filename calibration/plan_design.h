@@ -23,7 +23,10 @@
 #include <nlohmann/json.hpp>
 
 #include "calibration/calibration_plan.h"
+#include "budget/alignment_method.h"
+#include "budget/budget.h"
 #include "caltime/caltime.h"
+#include "models/orientation.h"
 #include "models/instrument_spec.h"
 
 namespace isu {
@@ -61,6 +64,11 @@ struct DesignTarget {
   double sigma = 0.0; // display units (coefficients) or rad (budget)
   std::string unit;   // of sigma, as printed
   double unit_si = 1.0;  // sigma / unit_si is the printed number
+  // A budget target's alignment ("case2.gyrocompass.azimuth"): the calibration part is what a plan
+  // designs; the alignment's own noise and quantization over its data time are the rest of it.
+  std::optional<Orientation> orientation;
+  Method method = Method::kLevel;
+  ErrorMeasure measure = ErrorMeasure::kAzimuth;
 };
 
 // The target on one coefficient's one-sigma (display units): W its unit column.
@@ -71,6 +79,20 @@ std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, con
 // calibrated instrument (its calibration part) for the spec's mounting at `earth`.
 DesignTarget parse_budget_design_target(const std::string& text, const InstrumentSpec& spec, const Earth& earth,
                                         const std::string& field);
+
+inline constexpr std::size_t kMaxDesignTargets = 1000;
+
+// A budget target's alignment over its own data time: the noise and quantization one-sigma it adds
+// to the designed calibration part (isu budget --dt for the same spec, earth and laboratory), and
+// their root sum of squares with it.
+struct AlignmentParts {
+  double noise_rad = 0.0, quantization_rad = 0.0, combined_rad = 0.0;
+};
+// nullopt for a coefficient target (no alignment), or an alignment without a noise part (mirror).
+// `designed_rad`: the plan's one-sigma of the target's measure. InputError naming --alignment-time
+// for a data time outside the budget's range.
+std::optional<AlignmentParts> alignment_parts(const DesignTarget& target, double designed_rad, const InstrumentSpec& spec,
+                                              const Earth& earth, const CaltimeSpectra& laboratory, double data_time_s);
 
 struct DesignOptions {
   InstrumentSpec spec = default_instrument_spec();
@@ -85,8 +107,11 @@ struct DesignOptions {
   // source's spec, the Chart 6-10 calibration one-sigmas: a plan that reaches all of them).
   bool prior_targets = false;
   std::optional<double> total_time_s;  // spend this best (A-optimal on the targets, or on the spec's one-sigmas)
-  double max_total_time_s = 7.0 * 86400.0;  // a target that needs more is refused, with its floor
-  int max_iterations = 1000;  // of the relaxation, over its five stages
+  // Limits a laboratory can run: a target that needs more table time, or more positions, is
+  // refused ("unreachable within ..."), with its floor and the time it would need.
+  double max_total_time_s = 8.0 * 3600.0;  // one working day of table time (--max-time)
+  int max_positions = 48;                  // --max-positions
+  int max_iterations = 400;  // of the relaxation, over its five stages
   // The least conditioning of a designed plan's information, per instrument, in its correlation
   // form (smallest over largest eigenvalue; the standard 24-position plan has 5e-3, the solve
   // refuses below 1e-14). A plan just observable enough meets its targets only on paper: its
@@ -111,8 +136,10 @@ struct DesignResult {
   CalibrationPlan plan;
   nlohmann::json plan_json;  // isu.plan/1
   double total_time_s = 0.0;           // the rounded plan: data, moves and settling
-  double relaxed_time_s = 0.0;         // the relaxation's best design found
-  double lower_bound_s = 0.0;          // no plan from these candidates meets the targets in less
+  double relaxed_time_s = 0.0;         // the relaxation's best design found (not a bound: above the optimum)
+  // No plan from these candidates meets the targets in less (a Lagrangian bound of the relaxation,
+  // which any whole plan is a point of): never above total_time_s.
+  double lower_bound_s = 0.0;
   Eigen::VectorXd predicted_sigma;     // display units, every coefficient
   std::vector<TargetOutcome> targets;
   int candidates = 0, design_points = 0, iterations = 0;

@@ -103,7 +103,28 @@ DesignTarget parse_budget_design_target(const std::string& text, const Instrumen
   t.sigma = sigma;
   t.unit = "arcsec";
   t.unit_si = unit::kArcsec;
+  t.orientation = orientation.front();
+  t.method = method;
+  t.measure = measure;
   return t;
+}
+
+std::optional<AlignmentParts> alignment_parts(const DesignTarget& t, double designed_rad, const InstrumentSpec& spec, const Earth& earth,
+                                              const CaltimeSpectra& laboratory, double data_time_s) {
+  if (!t.orientation) return std::nullopt;
+  BudgetRequest req;
+  req.spec = spec;
+  req.earth = earth;
+  req.dt_s = data_time_s;
+  req.spectra = laboratory;
+  if (std::string why; !req.IsValid(&why)) throw InputError("--alignment-time", why);
+  const BudgetResult b = run_budget_case(req, *t.orientation, t.method);
+  if (!b.noise || !b.quantization_one_sigma) return std::nullopt;
+  AlignmentParts p;
+  p.noise_rad = measure_value(*b.noise, t.measure);
+  p.quantization_rad = measure_value(*b.quantization_one_sigma, t.measure);
+  p.combined_rad = std::sqrt(designed_rad * designed_rad + p.noise_rad * p.noise_rad + p.quantization_rad * p.quantization_rad);
+  return p;
 }
 
 }  // namespace isu

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "calibration/solver_module_file.h"
 #include "models/cases_dir.h"
 #include "models/input_error.h"
 
@@ -26,10 +27,9 @@ int min_log_level = -1;  // -1: leave glog's state alone; under load_mutex
 
 // The module at `path`, or nullptr with why it is not usable appended to `tried`.
 const SolverModule* try_load(const std::string& path, std::string& tried) {
-  tried += "\n  " + path + ": ";
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    tried += "no such file";
+  tried += (tried.empty() ? " " : "; ") + path + ": ";
+  if (const std::string why = check_solver_module_file(path); !why.empty()) {
+    tried += why;
     return nullptr;
   }
   // RTLD_LOCAL: the module's Ceres and its copy of isu's code stay its own.
@@ -43,7 +43,8 @@ const SolverModule* try_load(const std::string& path, std::string& tried) {
   auto entry = reinterpret_cast<Entry>(::dlsym(handle, "isu_solver_module_v1"));
   const SolverModule* m = entry ? entry() : nullptr;
   const SolverModule expected;
-  if (!m || m->abi != expected.abi || !std::equal(std::begin(m->sizes), std::end(m->sizes), std::begin(expected.sizes))) {
+  if (!m || m->abi != expected.abi || !std::equal(std::begin(m->sizes), std::end(m->sizes), std::begin(expected.sizes)) ||
+      !m->build_marker || m->build_marker != solver_module_build_marker()) {
     tried += "not this build's solver module (another version of isu)";
     ::dlclose(handle);
     return nullptr;
@@ -84,7 +85,7 @@ const SolverModule& solver_module() {
     }
   throw InputError("ISU_SOLVER_MODULE", std::string("the solver module ") + ISU_SOLVER_MODULE_NAME +
                                             " (Ceres) was not found or not usable; tried:" + tried +
-                                            "\nallowed: the path of this build's " ISU_SOLVER_MODULE_NAME
+                                            "; allowed: the path of this build's " ISU_SOLVER_MODULE_NAME
                                             " (an installed isu: PREFIX/lib/isu/" ISU_SOLVER_MODULE_NAME ")");
 }
 

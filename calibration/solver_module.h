@@ -9,23 +9,24 @@
 //      (PREFIX/bin/isu -> PREFIX/lib/isu), a build tree (build/cli/isu -> build/lib/isu), the Python
 //      module (two and three levels up are tried as well), as cases_dir.h finds the data;
 //   3. the install prefix the library was configured with, then the build tree it was built in.
-// A module from another build of isu (another table layout) is refused, and the next one tried.
+// Before dlopen sees a file it must be a regular file holding a complete ELF shared object with this
+// build's id (solver_module_file.h: a truncated copy would end in SIGBUS, a FIFO would block); a
+// module from another build of isu is refused, and the next one tried.
 #include "calibration/calibration_solve.h"
-#include "calibration/tableless_calibration.h"
 
 namespace isu {
 
 // The module's table. kAbi changes whenever this table or a type it passes changes; the sizes
 // catch a build whose types differ.
 struct SolverModule {
-  static constexpr int kAbi = 1;
+  static constexpr int kAbi = 3;
   int abi = kAbi;
-  std::size_t sizes[4] = {sizeof(CalibrationReadings), sizeof(CalibrationResult), sizeof(TablelessResult), sizeof(SolveOptions)};
+  std::size_t sizes[3] = {sizeof(CalibrationReadings), sizeof(CalibrationResult), sizeof(SolveOptions)};
   CalibrationResult (*calibrate)(const CalibrationReadings&, const SolveOptions&) = nullptr;
-  TablelessResult (*calibrate_without_table)(const ImuLog&, const TablelessOptions&) = nullptr;
-  TablelessResult (*calibrate_from_intervals)(const ImuLog&, StaticDetection, const TablelessOptions&) = nullptr;
   // glog's minimum level for Ceres's own log lines (3: none).
   void (*set_min_log_level)(int) = nullptr;
+  // solver_module_build_marker() of the build that made the module (solver_module_file.h).
+  const char* build_marker = nullptr;
 };
 
 // The module, loaded on the first call (thread-safe); throws InputError naming ISU_SOLVER_MODULE and

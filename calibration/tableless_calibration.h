@@ -12,18 +12,26 @@
 //   k and k+1 (quaternion Runge-Kutta of order 4 on the sample-to-sample linear interpolation of w)
 //   carry the gravity direction the calibrated accelerometers measure at k into the one at k+1:
 //   minimise sum_k |u_{k+1} - R_k^T u_k|^2.
-// Both by Ceres, with the covariance of every estimate: (J^T J)^-1 times the residual variance
-// s^2 = SSR / (n - p) (the fit's own scatter, since the intervals' noise is not white).
+// Both by Ceres. The covariance of every estimate is formed in scaled coordinates with two scales of
+// the noise (calibration/least_squares_covariance.h, docs/lab-data.md "The one-sigmas"): a priori
+// from each interval's own scatter (and, for the gyros, their white noise over each motion, the rest's
+// bias, the earth rate the rest cannot tell from a bias, the hand's jitter at the motion's ends and the
+// accelerometers' own calibration), a posteriori SSR / (n - p); by default the larger.
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "calibration/least_squares_covariance.h"
 #include "imu_log/imu_log.h"
 #include "imu_log/static_intervals.h"
 
 namespace isu {
+
+// T_a K_a of the 9 accelerometer parameters [a_yz, a_zy, a_zx, s_x, s_y, s_z, ...] (the gyros' T_g K_g
+// is gyro_triad_matrix, rotation_preintegration.h).
+Eigen::Matrix3d accel_triad_matrix(const double* p);
 
 struct TablelessOptions {
   StaticOptions detection;
@@ -31,6 +39,20 @@ struct TablelessOptions {
   int max_iterations = 200;
   // The automatic threshold (detection.threshold_multiple empty) tries these multiples of s_init.
   std::vector<double> candidate_multiples = {2, 3, 4, 5, 6, 7, 8, 9, 10};
+  // What the detector finds from the data unless given (each false keeps detection's own value):
+  // the window, tried at each of candidate_windows_s with each multiple; the initial rest
+  // (find_initial_rest_s); the shortest interval (one window). The detections with at least 5
+  // degrees of freedom left to the accelerometer fit compete; the one whose fit scatters least wins.
+  bool automatic_window = true, automatic_initial_rest = true, automatic_min_interval = true;
+  std::vector<double> candidate_windows_s = {0.5, 1.0, 2.0};
+  // Which noise scale the covariance takes (least_squares_covariance.h).
+  SigmaFrom sigma_from = SigmaFrom::kLarger;
+  // A parameter is weakly determined when its one-sigma exceeds this fraction of its physical scale
+  // (1 rad for an angle, |s| for a scale factor, one g for an accelerometer bias), or when it dominates
+  // the weakest direction of the scaled information and that direction's singular value is below
+  // weak_ratio times the largest.
+  double weak_fraction = 1e-2;
+  double weak_ratio = 1e-3;
   // Gravity from 1 to 100 m/s^2, the detection options, at least 1 iteration.
   bool IsValid(std::string* why) const;
 };
@@ -45,8 +67,22 @@ struct TriadCalibration {
   Eigen::VectorXd estimate, one_sigma;
   Eigen::MatrixXd covariance;
   double residual_rms = 0.0;  // m/s^2 (accelerometers) or rad (direction, gyros)
-  double residual_scale = 1.0;  // s, the residual one-sigma the covariance is scaled by
+  double residual_scale = 1.0;  // s = sqrt(SSR / (n - p)), the fit's own residual one-sigma
   int iterations = 0;
+  int passes = 0;  // gyros: passes over the log's samples (rotation_preintegration.h)
+  // The two scales of the noise: the one-sigmas a priori and a posteriori, and which `covariance` is.
+  Eigen::VectorXd one_sigma_prior, one_sigma_fit;
+  double prior_residual_scale = 0.0;  // the rms of the residuals' prior one-sigmas (m/s^2, or rad)
+  double fit_to_prior = 0.0;          // the fit's reduced chi^2 against the prior noise
+  int degrees_of_freedom = 0;         // n - p
+  bool can_judge_itself = true;       // n - p >= 5
+  std::string sigma_rule;             // which covariance is reported, and why
+  // Parameters the log leaves weakly determined, each with why and what would determine it.
+  struct Weak {
+    std::string name, reason, remedy;
+    double one_sigma = 0.0;
+  };
+  std::vector<Weak> weakly_determined;
 };
 
 struct IntervalResidual {
@@ -58,11 +94,17 @@ struct IntervalResidual {
 
 struct TablelessResult {
   StaticDetection detection;
+  // The detector's settings that found it (as given, or chosen: TablelessOptions).
+  double detection_window_s = 0.0, detection_initial_rest_s = 0.0, detection_min_interval_s = 0.0;
   TriadCalibration accel, gyro;
   std::vector<IntervalResidual> residuals;
   double gravity_rms_before = 0.0, gravity_rms_after = 0.0;  // m/s^2
   double sample_noise_m_s2 = 0.0;  // the rms per-sample scatter of |a| in the static intervals (m/s^2)
+  // The gyro parameters' covariance with the accelerometers' (12 x 9): the gyro fit carries the
+  // gravity directions the calibrated accelerometers measure.
+  Eigen::MatrixXd gyro_accel_covariance;
   std::vector<std::string> warnings;
+  std::vector<std::string> notes;  // what was chosen and why (the detector, the noise scale)
 };
 
 // Throws InputError for invalid options or a log too short, UnobservableError-like GeometryError

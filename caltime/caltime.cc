@@ -233,6 +233,37 @@ std::string noise_source_conflict(const InstrumentSpec& spec, const CaltimeSpect
   return "";
 }
 
+CaltimeSpectra laboratory_spectra(const nlohmann::json& lab, const std::string& label) {
+  CaltimeSpectra s = source_spectra();
+  if (lab.is_string() && lab.get<std::string>() == "source") return s;
+  if (lab.is_string() && lab.get<std::string>() == "none") {
+    s.angular_displacement = Spectrum();
+    s.environment_acceleration = Spectrum();
+    return s;
+  }
+  if (!lab.is_object())
+    throw InputError(label, excerpt(lab.dump()) + "; allowed: source (Appendix A's tilt and vibration), none, or a spectra file (isu.spectra/1)");
+  const CaltimeSpectra file = parse_spectra(lab, label);
+  // The instrument's own noise comes from its spec here: a laboratory file that gave one would
+  // leave two noises for one instrument.
+  if (file.gyro_noise_given || file.accelerometer_noise_given)
+    throw InputError(join_field(label, file.gyro_noise_given ? "gyro_noise" : "accelerometer_noise"),
+                     "given in a laboratory file; allowed: the laboratory's angular_displacement and environment_acceleration "
+                     "(the instrument's noise comes from its spec with --noise spec; a whole spectra file is --noise FILE)");
+  s.angular_displacement = file.angular_displacement;
+  s.environment_acceleration = file.environment_acceleration;
+  s.sensor_dynamics = file.sensor_dynamics;
+  s.gyro_bandwidth_hz = file.gyro_bandwidth_hz;
+  s.accel_bandwidth_hz = file.accel_bandwidth_hz;
+  return s;
+}
+
+std::string laboratory_description(const nlohmann::json& lab) {
+  if (lab.is_string() && lab.get<std::string>() == "source") return "the source's laboratory (Appendix A: pier tilt and vibration)";
+  if (lab.is_string() && lab.get<std::string>() == "none") return "a still laboratory (no pier tilt or vibration: --laboratory none)";
+  return "the laboratory of a spectra file (its tilt and vibration)";
+}
+
 Spectrum instrument_noise(const InstrumentSpec& spec, const CaltimeSpectra& s, int sensor) {
   if (const std::string why = noise_source_conflict(spec, s); !why.empty()) throw InputError("", why);
   const bool gyro = sensor < 3;

@@ -70,6 +70,14 @@ std::string noise_source_conflict(const InstrumentSpec& spec, const CaltimeSpect
 CaltimeSpectra load_spectra(const std::string& path, const std::string& field = "spectra");
 CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& label);
 
+// A laboratory: "source" (Appendix A's pier tilt and vibration), "none" (a still pier), or an
+// isu.spectra/1 object (its angular_displacement and environment_acceleration; one that gives an
+// instrument's noise is refused: that comes from the spec). The instrument noise parts are the
+// source's Table A-1 (the budget's fallback for a spec without noise terms); `label` names it.
+CaltimeSpectra laboratory_spectra(const nlohmann::json& laboratory, const std::string& label);
+// One line on a laboratory: "the source's laboratory (Appendix A: pier tilt and vibration)", ...
+std::string laboratory_description(const nlohmann::json& laboratory);
+
 struct CaltimeConditions {
   InstrumentSpec spec = default_instrument_spec();
   Earth earth = Earth::source_default();

@@ -11,7 +11,6 @@ namespace isu {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kKernelSeriesTerms = 12;  // (w f)^24 / 24! at w f <= 1: 1.6e-24
 constexpr int kCosSeriesTerms = 26;     // x^52 / 52! at x <= 6: 1e-27 (and kKernelSeriesTerms <= this)
 constexpr double kSeriesEnd = 6.0;      // x beyond: the continued fraction (about 40 steps at 6, thousands at 2)

@@ -14,6 +14,7 @@ add_library(isu_cli STATIC
   log_options.cc
   log_calibration_command.cc
   allan_command.cc
+  apply_calibration_command.cc
   simulate_command.cc
   report_command.cc
   import_noise_command.cc

@@ -1,8 +1,14 @@
 // isu allan --log FILE | --log-gyro FILE --log-accel FILE: the overlapping Allan deviation of each
 // channel of a static log and its IEEE Std 952 terms, as isu.allan/1, an instrument spec and a
 // spectra file (imu_log/allan_analysis.h).
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 
 #include "budget/budget_json.h"
 #include "cli/command_options.h"
@@ -12,6 +18,8 @@
 #include "cli/output_file.h"
 #include "cli/text_table.h"
 #include "imu_log/allan_analysis.h"
+#include "reports/chart.h"
+#include "reports/report_charts.h"
 #include "models/datasheet_noise.h"
 #include "models/input_error.h"
 #include "models/units.h"
@@ -19,9 +27,48 @@
 namespace isu {
 namespace {
 
+// The SVG gnuplot draws from a script (the data inline): the chart of --plot.
+std::string render_svg(const std::string& script, const std::string& field) {
+  if (!program_exists("gnuplot"))
+    throw InputError(field, "gnuplot was not found; allowed: install gnuplot (Debian's gnuplot-nox), or leave out --plot");
+  char dir_template[] = "/tmp/isu-plot-XXXXXX";
+  const char* dir = mkdtemp(dir_template);
+  if (!dir) throw InputError(field, "no temporary folder for gnuplot (" + std::string(std::strerror(errno)) + ")");
+  const std::string base = dir;
+  {
+    std::ofstream(base + "/chart.gp") << script;
+  }
+  const int rc = std::system(("gnuplot " + shell_quoted(base + "/chart.gp") + " > " + shell_quoted(base + "/chart.svg") + " 2> " +
+                              shell_quoted(base + "/gnuplot.log")).c_str());
+  std::ifstream in(base + "/chart.svg", std::ios::binary);
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ifstream log_in(base + "/gnuplot.log");
+  const std::string log((std::istreambuf_iterator<char>(log_in)), std::istreambuf_iterator<char>());
+  std::error_code ec;
+  std::filesystem::remove_all(base, ec);
+  if (rc != 0 || svg.find("<svg") == std::string::npos)
+    throw InputError(field, "gnuplot did not draw the chart: " + excerpt(log) + "; allowed: a working gnuplot (Debian's gnuplot-nox)");
+  return svg;
+}
+
+// "value +- sigma" with the one-sigma to two significant digits and the value to the same place.
+std::string value_and_sigma(double value, double sigma, const std::string& unit) {
+  if (!(sigma > 0.0)) return format_number(value, 4) + " " + unit;
+  const int place = int(std::floor(std::log10(sigma))) - 1;  // the second significant digit of sigma
+  const int decimals = std::max(0, -place);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.*f +- %.*f", decimals, value, decimals, sigma);
+  if (place > 0) {  // large numbers: round both to the place
+    const double q = std::pow(10.0, place);
+    std::snprintf(buf, sizeof buf, "%.0f +- %.0f", std::round(value / q) * q, std::round(sigma / q) * q);
+  }
+  return std::string(buf) + " " + unit;
+}
+
 // A term in the datasheet's units where the channel has units, else in the channel's own.
 std::string term_text(const ChannelAllan& c, const AllanTerm& t, double tau0) {
-  if (!t.fitted) return "-";
+  if (!t.fitted && !t.resolved) return "-";
+  if (!t.resolved) return "not resolved";
   if (c.unit == "rad/s" || c.unit == "m/s^2") {
     DatasheetNoise one;
     const std::string name = t.name;
@@ -32,11 +79,16 @@ std::string term_text(const ChannelAllan& c, const AllanTerm& t, double tau0) {
     if (name != "rate_ramp") {
       const auto j = datasheet_noise_to_json(one, c.gyro);
       for (const auto& [k, v] : j.items())
-        if (k != "sample_time" && k != "bias_instability_corner" && k != "bias_instability_low_corner")
-          return v.get<std::string>() + format_cell(" +- %.3g", 100.0 * t.one_sigma / t.value) + "%";
+        if (k != "sample_time" && k != "bias_instability_corner" && k != "bias_instability_low_corner") {
+          // The datasheet's unit: the value's text is "<number> <unit>"; the one-sigma scales with it.
+          const std::string text = v.get<std::string>();
+          const auto sp = text.find(' ');
+          const double shown = std::stod(text.substr(0, sp));
+          return value_and_sigma(shown, shown * t.one_sigma / t.value, text.substr(sp + 1));
+        }
     }
   }
-  return format_cell("%.4g", t.value) + format_cell(" +- %.2g ", t.one_sigma) + c.unit;
+  return value_and_sigma(t.value, t.one_sigma, c.unit);
 }
 
 }  // namespace
@@ -51,25 +103,50 @@ int allan_command(int argc, char** argv) {
   if (args.has("calibration")) cal = raw_to_physical_from_calibration(args.value("calibration"), "--calibration");
   const auto [start, end] = log_span_from_args(args);
   const auto channels = args.has("channels") ? split_commas(args.value("channels")) : std::vector<std::string>{};
-  const AllanAnalysis a = analyse_allan(log, channels, cal, start, end);
+  AllanOptions options;
+  options.refuse_motion = !args.flag("allow-motion");
+  if (args.has("deviation")) options.deviations = parse_deviations(args.value("deviation"), "--deviation");
+  if (args.has("taus")) options.taus = parse_tau_set(args.value("taus"), "--taus");
+  if (args.has("confidence")) {
+    // 0.95 or 95%.
+    std::string c = args.value("confidence");
+    const bool percent = !c.empty() && c.back() == '%';
+    if (percent) c.pop_back();
+    options.confidence = parse_number(c, "--confidence") / (percent ? 100.0 : 1.0);
+    if (std::string why; !options.IsValid(&why)) throw InputError("--confidence", "\"" + excerpt(args.value("confidence")) + "\"; allowed: a probability above 0 and below 1, e.g. 0.683 or 95%");
+  }
+  const AllanAnalysis a = analyse_allan(log, channels, cal, start, end, options);
   nlohmann::json j = allan_to_json(a);
   require_finite(j);
   std::vector<OutputItem> outputs;
   if (args.has("out")) outputs.push_back({args.value("out"), j.dump(1) + "\n", "--out"});
   if (args.has("spec-out")) outputs.push_back({args.value("spec-out"), spec_to_json(allan_noise_spec(a)).dump(2) + "\n", "--spec-out"});
   if (args.has("spectra-out")) outputs.push_back({args.value("spectra-out"), allan_spectra_json(a).dump(2) + "\n", "--spectra-out"});
+  if (args.has("yaml-out")) outputs.push_back({args.value("yaml-out"), allan_kalibr_yaml(a), "--yaml-out"});
+  if (args.has("plot")) outputs.push_back({args.value("plot"), render_svg(gnuplot_svg_script(allan_charts(a)), "--plot"), "--plot"});
   const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
   if (table) {
-    std::cout << "isu allan: " << a.source << ", " << format_cell("%.1f s", a.duration_s) << " at " << format_cell("%.4g s", a.tau0_s)
-              << " (overlapping Allan deviation, 68.3 % interval)\n";
-    std::vector<std::vector<std::string>> rows = {{"tau"}};
-    for (const auto& c : a.channels) rows[0].push_back(c.name + " (" + c.unit + ")");
-    for (std::size_t i = 0; i < a.channels.front().points.size(); ++i) {
-      std::vector<std::string> row = {format_cell("%.4g s", a.channels.front().points[i].tau_s)};
-      for (const auto& c : a.channels) row.push_back(format_cell("%.4g", c.points[i].deviation));
-      rows.push_back(row);
+    std::cout << "isu allan: " << a.source << ", " << format_cell("%.1f s", a.duration_s) << " at " << format_cell("%.4g s", a.tau0_s) << "\n";
+    for (std::size_t k = 0; k < options.deviations.size(); ++k) {
+      // Each deviation: the value, and its interval's half-widths at the confidence asked for, with
+      // the noise type identified at that tau (alpha: S_y ~ f^alpha).
+      std::cout << "\n" << deviation_name(options.deviations[k]) << " (" << tau_set_name(options.taus) << " tau; "
+                << format_number(100.0 * options.confidence, 4) << " % interval, Greenhall's edf for the noise type alpha identified at each tau):\n";
+      std::vector<std::vector<std::string>> rows = {{"tau"}};
+      for (const auto& c : a.channels) rows[0].push_back(c.name + " (" + c.unit + ")"), rows[0].push_back("interval"), rows[0].push_back("alpha");
+      const auto& first = a.channels.front().deviations[k].second;
+      for (std::size_t i = 0; i < first.size(); ++i) {
+        std::vector<std::string> row = {format_cell("%.4g s", first[i].tau_s)};
+        for (const auto& c : a.channels) {
+          const AllanPoint& p = c.deviations[k].second[i];
+          row.push_back(format_cell("%.4g", p.deviation));
+          row.push_back(std::string("-").append(format_cell("%.2g", p.deviation - p.low)).append(" +").append(format_cell("%.2g", p.high - p.deviation)));
+          row.push_back(std::to_string(p.alpha));
+        }
+        rows.push_back(row);
+      }
+      print_columns(std::cout, rows, 0);
     }
-    print_columns(std::cout, rows, 0);
     std::cout << "\nfitted IEEE Std 952 terms (one-sigma; - not in the fit):\n";
     std::vector<std::vector<std::string>> terms = {{"channel", "quantization", "random walk", "bias instability", "rate random walk", "rate ramp"}};
     for (const auto& c : a.channels) {
@@ -78,6 +155,9 @@ int allan_command(int argc, char** argv) {
       terms.push_back(row);
     }
     print_columns(std::cout, terms, 1);
+    for (const auto& c : a.channels)
+      for (const auto& t : c.fit.terms)
+        if (t.fitted && !t.resolved) std::cout << "  " << c.name << " " << t.name << ": " << t.note << "\n";
     if (!a.physical) std::cout << "(in counts: give --calibration CAL.json, from isu calibrate --log, for units, a spec and a spectra file)\n";
     std::cout << "(a rate ramp has no isu noise term: it is left out of the spec and the spectra file)\n";
   }

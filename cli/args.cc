@@ -109,6 +109,16 @@ double parse_number(const std::string& text, const std::string& option) {
                                                   "(no hexadecimal, no unit, no trailing text)");
 }
 
+double parse_number_or_quantity(const std::string& text, Dimension d, double bare_unit_si, const std::string& option,
+                                const std::string& examples) {
+  if (const auto v = parse_decimal(text)) return *v * bare_unit_si;
+  // "0x2d" is not 0 of the unit "x2d": a number whose prefix runs into a hexadecimal mark is none.
+  const std::size_t n = decimal_prefix_length(text);
+  if (n == 0 || (n < text.size() && (text[n] == 'x' || text[n] == 'X')))
+    throw InputError(option, "\"" + excerpt(text) + "\" is not a number; allowed: a number, bare or with its unit (" + examples + ")");
+  return parse_quantity(text, d, option, examples);
+}
+
 std::vector<std::string> split_commas(const std::string& s) {
   std::vector<std::string> out;
   std::size_t start = 0;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/command_options.h"
+#include "models/units.h"
 
 namespace isu {
 
@@ -38,6 +39,12 @@ std::string command_help(const CommandSpec& spec);
 // A decimal number, the whole text ("45", "-1.5e3"; not "0x2d", "45deg", " 45", "inf"); throws
 // InputError naming `option` and the value.
 double parse_number(const std::string& text, const std::string& option);
+
+// A number option that also takes a unit (issue 29): "48.1deg", "10min", "10 min"; a bare number
+// keeps the option's historical unit `bare_unit_si` (degrees for --latitude, minutes for --dt).
+// Returns SI; throws InputError naming `option`, the value and the units allowed (`examples`).
+double parse_number_or_quantity(const std::string& text, Dimension d, double bare_unit_si, const std::string& option,
+                                const std::string& examples);
 
 // "a,b,c" -> {"a", "b", "c"} (option values that list several choices).
 std::vector<std::string> split_commas(const std::string& s);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "models/input_error.h"
+#include "models/orientation.h"
 #include "models/units.h"
 
 namespace isu {
@@ -30,6 +31,20 @@ bool print_top_contributors(std::ostream& os, const ErrorBlock& b) {
   return shown > 0;
 }
 
+// Two significant digits in plain notation: 495524 -> "500000", 0.0123 -> "0.012".
+std::string two_digits(double v) {
+  if (v == 0.0 || !std::isfinite(v)) return fmt("%.2g", v);
+  const double e = std::floor(std::log10(std::abs(v)));
+  const double r = std::round(v / std::pow(10.0, e - 1)) * std::pow(10.0, e - 1);
+  return e >= 1 ? fmt("%.0f", r) : fmt(("%." + std::to_string(int(1 - e)) + "f").c_str(), r);
+}
+
+// A target as the user gave it ("1deg" from "total=1deg").
+std::string target_as_given(const BudgetTarget& t) {
+  const auto eq = t.text.find('=');
+  return eq == std::string::npos ? t.text : t.text.substr(eq + 1);
+}
+
 std::string minutes(double s) {
   return fmt(s < 60.0 ? "%.3g min" : "%.4g min", s / unit::kMinute);
 }
@@ -50,7 +65,15 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
      << fmt("%.5g", req.earth.earth_rate_rad_s / unit::kDegPerHour) << " deg/h, g "
      << fmt("%.6g", req.earth.gravity_m_s2) << " m/s^2, aids " << aids_to_string(req.aids);
   if (req.dt_s) os << ", data time " << minutes(*req.dt_s);
-  os << "\nangles in " << u.name << "\n\n";
+  os << "\n";
+  // What the budget assumes (issue 29): the laboratory of the noise part, what each case is, and
+  // where level alignment's azimuth comes from.
+  if (req.dt_s) os << "laboratory: " << req.laboratory << (req.bubble == BubbleModel::kNone ? "" : std::string(", bubble ") + bubble_name(req.bubble)) << "\n";
+  for (const auto& o : req.orientations) os << o.name << ": " << orientation_description(o) << "\n";
+  if (std::find(req.methods.begin(), req.methods.end(), Method::kLevel) != req.methods.end())
+    os << "level alignment: its azimuth is the autocollimator's (one-sigma "
+       << fmt("%.4g", req.spec.autocollimator_azimuth_sigma_rad / unit::kArcsec) << " arcsec, the spec's autocollimator.azimuth)\n";
+  os << "angles in " << u.name << "\n\n";
 
   std::vector<std::vector<std::string>> rows = {
       {"", "", "one-sigma", "", "", "", "worst case", "", "", ""},
@@ -59,12 +82,19 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
     rows[0].insert(rows[0].end(), {"quant. total", ""});
     rows[1].insert(rows[1].end(), {"bound", "attainable"});
   }
+  bool marked = false;
+  std::vector<std::vector<std::string>> roll_pitch_heading;
   for (const auto& r : results) {
+    // Where the first-order analysis breaks down at the worst-case inputs, its worst case is only
+    // an order of magnitude: two significant digits, marked.
+    const bool breaks = r.linearization_breaks_down();
+    marked = marked || breaks;
+    auto worst = [&](double rad) { return breaks ? two_digits(rad / u.rad) + "*" : angle(rad, u); };
     std::vector<std::string> row = {r.orientation.name, method_name(r.method),
                                     angle(r.one_sigma.cone.up, u), angle(r.one_sigma.cone.east, u),
                                     angle(r.one_sigma.cone.north, u), angle(r.one_sigma.total, u),
-                                    angle(r.worst_case.cone.up, u), angle(r.worst_case.cone.east, u),
-                                    angle(r.worst_case.cone.north, u), angle(r.worst_case.total, u)};
+                                    worst(r.worst_case.cone.up), worst(r.worst_case.cone.east),
+                                    worst(r.worst_case.cone.north), worst(r.worst_case.total)};
     // "none": the instruments have no pulse output, so there is no quantization to bound.
     if (req.dt_s) {
       const bool none = !req.spec.gyro_pulse_output && !req.spec.accel_pulse_output;
@@ -74,9 +104,32 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
     rows.push_back(row);
   }
   print_columns(os, rows, 2);
+  {
+    // The same calibration part as roll, pitch and heading errors (B1 forward, B3 down).
+    std::vector<std::vector<std::string>> att = {{"", "", "one-sigma", "", "", "worst case", "", ""},
+                                                 {"orientation", "method", "roll", "pitch", "heading", "roll", "pitch", "heading"}};
+    for (const auto& r : results) {
+      if (!r.attitude_one_sigma || !r.attitude_worst_case) {
+        att.push_back({r.orientation.name, method_name(r.method), "(B1 vertical: pitch 90 deg, roll and heading not separate)"});
+        continue;
+      }
+      const AttitudeAngles& s1 = *r.attitude_one_sigma;
+      const AttitudeAngles& w1 = *r.attitude_worst_case;
+      const bool breaks = r.linearization_breaks_down();
+      auto worst = [&](double rad) { return breaks ? two_digits(rad / u.rad) + "*" : angle(rad, u); };
+      att.push_back({r.orientation.name, method_name(r.method), angle(s1.roll, u), angle(s1.pitch, u), angle(s1.heading, u),
+                     worst(w1.roll), worst(w1.pitch), worst(w1.heading)});
+    }
+    roll_pitch_heading = std::move(att);
+  }
+  if (marked) os << "(*: the first-order analysis breaks down at the worst-case inputs: two significant digits; see the warnings below)\n";
   const auto defaulted = req.spec.defaulted_bounds();
   if (!defaulted.empty())
     os << "(worst case: " << defaulted.size() << " coefficients have no bound in the spec and use 3 x their one-sigma)\n";
+
+  os << "\nroll, pitch and heading errors of the calibration part (yaw-pitch-roll Z-Y-X of B1 forward, B3 down from "
+        "north-east-down):\n";
+  print_columns(os, roll_pitch_heading, 2);
 
   if (req.dt_s) {
     os << "\nparts over the data time of " << minutes(*req.dt_s) << " (one-sigma; quantization as a uniform error within its bound, "
@@ -111,13 +164,17 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
   }
 
   for (const auto& t : targets) {
-    os << "\ntime to " << measure_name(t.target.measure) << " <= " << angle(t.target.target_rad, u) << " " << u.name
-       << " (combined one-sigma):\n";
+    os << "\ntime to " << measure_name(t.target.measure) << " <= " << target_as_given(t.target) << " (" << angle(t.target.target_rad, u) << " "
+       << u.name << "; combined one-sigma):\n";
     for (std::size_t i = 0; i < results.size() && i < t.answers.size(); ++i) {
       const auto& r = results[i];
       const auto& a = t.answers[i];
       os << "  " << r.orientation.name << " " << method_name(r.method) << ": ";
-      if (a.dt_s && *a.dt_s <= kMinDataTimeS) {
+      if (r.method == Method::kLevel && t.target.measure == ErrorMeasure::kAzimuth) {
+        // No data time changes it: level alignment takes its azimuth from the autocollimator.
+        os << (a.dt_s ? "given by the autocollimator (met: " : "given by the autocollimator (not met: ") << angle(a.calibration_rad, u) << " "
+           << u.name << ")\n";
+      } else if (a.dt_s && *a.dt_s <= kMinDataTimeS) {
         os << "met already at the shortest data time searched, " << fmt("%.4g s", *a.dt_s) << "\n";
       } else if (a.dt_s) {
         os << minutes(*a.dt_s) << " (" << fmt("%.4g s", *a.dt_s) << ")\n";

@@ -45,12 +45,10 @@ int simulate_calibration_command(int argc, char** argv) {
       throw InputError("--seed", "\"" + excerpt(args.value("seed")) + "\"; allowed: a whole number from 0 to 2^53 (9007199254740992)");
     o.seed = std::uint64_t(s);
   }
-  const std::string noise = args.value_or("noise", "none");
-  {
-    const NoiseOption n = parse_noise_option(noise);
-    o.noise = n.model;
-    o.noise_spectra = n.spectra_json;
-  }
+  const NoiseOption noise_option = noise_option_from_args(args, instrument);
+  o.noise = noise_option.model;
+  o.noise_spectra = noise_option.spectra_json;
+  const std::string noise = noise_description(noise_option, instrument);
   const std::string q = args.value_or("quantization", "on");
   if (q != "on" && q != "off") throw InputError("--quantization", "\"" + excerpt(q) + "\"; allowed: on, off");
   o.quantization = q == "on";
@@ -68,17 +66,17 @@ int simulate_calibration_command(int argc, char** argv) {
     lo.seed = o.seed;
     lo.noise = o.noise;
     lo.noise_spectra = o.noise_spectra;
-    if (args.has("log-rate")) lo.sample_rate_hz = parse_number(args.value("log-rate"), "--log-rate");
+    if (args.has("log-rate")) lo.sample_rate_hz = parse_number_or_quantity(args.value("log-rate"), dim::kFrequency, 1.0, "--log-rate", "100, 100Hz, 1kHz");
     if (std::string why; !lo.IsValid(&why)) throw InputError("--log-rate", why);
     const ImuLog log = simulate_log(plan_json, plan_path, instrument, truth, lo);
     std::ostringstream text;
     write_imu_log(log, text);
     write_output(args.value("log-out"), text.str(), "--log-out");
     if (!args.flag("quiet") && args.value("log-out") != "-")
-      std::printf("isu simulate-calibration: %zu samples at %g Hz of \"%s\", noise %s, seed %llu -> %s (read it with --log-format "
+      std::printf("isu simulate-calibration: %zu samples at %g Hz of \"%s\", seed %llu -> %s; noise: %s (read it with --log-format "
                   "time=s,gyro=increment:counts,accelerometer=increment:counts)\n",
-                  log.size(), lo.sample_rate_hz, plan_json.value("name", plan_path).c_str(), noise.c_str(), (unsigned long long)o.seed,
-                  args.value("log-out").c_str());
+                  log.size(), lo.sample_rate_hz, plan_json.value("name", plan_path).c_str(), (unsigned long long)o.seed,
+                  args.value("log-out").c_str(), noise.c_str());
     return 0;
   }
   const CalibrationReadings r = simulate_readings(plan_json, plan_path, instrument, truth, o);
@@ -87,9 +85,9 @@ int simulate_calibration_command(int argc, char** argv) {
   require_finite(j);
   write_output(args.value("out"), j.dump(1) + "\n", "--out");
   if (!args.flag("quiet") && args.value("out") != "-")
-    std::printf("isu simulate-calibration: %zu positions of \"%s\", noise %s, quantization %s, seed %llu -> %s\n",
-                r.positions.size(), r.plan.name.c_str(), noise.c_str(), o.quantization ? "on" : "off", (unsigned long long)o.seed,
-                args.value("out").c_str());
+    std::printf("isu simulate-calibration: %zu positions of \"%s\", quantization %s, seed %llu -> %s; noise: %s\n",
+                r.positions.size(), r.plan.name.c_str(), o.quantization ? "on" : "off", (unsigned long long)o.seed,
+                args.value("out").c_str(), noise.c_str());
   return 0;
 }
 
@@ -109,7 +107,16 @@ int calibrate_command(int argc, char** argv) {
     const InstrumentSpec inst = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
     from_log = readings_from_log(log_from_args(args), plan_json, args.value("plan"), inst, static_options_from_args(args));
   }
-  const CalibrationReadings r = from_log ? from_log->readings : load_readings(args.value("readings"), "--readings");
+  CalibrationReadings r = from_log ? from_log->readings : load_readings(args.value("readings"), "--readings");
+  if (args.has("noise") || args.has("laboratory")) {
+    // The solve's weights under another noise model than the readings carry (what-if, or readings
+    // written by another tool): the readings' own noise is the default.
+    if (from_log) throw InputError(args.has("noise") ? "--noise" : "--laboratory", "given with a log; allowed: with --readings (a log's readings carry the noise of their samples)");
+    const NoiseOption n = noise_option_from_args(args, r.instrument);
+    r.noise = n.model;
+    r.noise_spectra = n.spectra_json;
+    r.spectra = noise_option_spectra(n);
+  }
   SolveOptions o;
   o.hold_unobservable = args.flag("hold-unobservable");
   o.robust = args.flag("robust");
@@ -149,6 +156,7 @@ int calibrate_command(int argc, char** argv) {
   if (table) {
     std::printf("isu calibrate: %s (%zu positions, %d readings), chi2 %.1f, %s\n", r.plan.name.c_str(), r.positions.size(),
                 res.residual_count, res.chi2, res.solver_report.c_str());
+    std::printf("noise: %s; %s\n", j["noise"]["description"].get<std::string>().c_str(), j["noise"]["quantization"].get<std::string>().c_str());
     std::printf("%-32s %14s %12s %-10s%s\n", "parameter", "estimate", "one-sigma", "unit", r.truth ? "       truth   error/sigma" : "");
     for (int i = 0; i < kCoefficientCount; ++i) {
       std::printf("%-32s %14.6g %12.3g %-10s", coefficient_name(i).c_str(), res.estimate[i], res.one_sigma[i], coefficient_info(i).display_unit);

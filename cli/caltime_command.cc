@@ -35,8 +35,8 @@ int caltime_command(int argc, char** argv) {
   check_command_outputs(args, command_spec("caltime"));
   CaltimeConditions c;
   if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"), "--spec");
-  for (const auto& s : args.values("set")) apply_override(c.spec, s, "--set");
-  if (args.has("latitude")) c.earth.latitude_rad = parse_number(args.value("latitude"), "--latitude") * unit::kDeg;
+  apply_overrides(c.spec, args.values("set"), "--set");
+  if (args.has("latitude")) c.earth.latitude_rad = parse_number_or_quantity(args.value("latitude"), dim::kAngle, unit::kDeg, "--latitude", "48.1, 48.1deg, 0.84rad");
   validate(c.earth, "--latitude", "--gravity", "--earth-rate");
   const CaltimeSpectra spectra = args.has("spectra") ? load_spectra(args.value("spectra"), "--spectra") : source_spectra();
   const auto sensors = choices(args, "sensor", "both", kAllSensors, sensor_name);
@@ -45,7 +45,8 @@ int caltime_command(int argc, char** argv) {
   const auto kernels = choices(args, "kernel", "exact", kAllKernels, kernel_name);
   std::vector<double> dt_s;
   for (const auto& d : split_commas(args.value_or("dt", "2,5,10,15,20,30,40,50"))) {
-    dt_s.push_back(data_time_s_from_minutes(parse_number(d, "--dt"), "--dt", d));
+    dt_s.push_back(data_time_s_from_minutes(parse_number_or_quantity(d, dim::kTime, unit::kMinute, "--dt", "10, 10min, 600s") / unit::kMinute,
+                                            "--dt", d));
   }
   std::string target_term;
   double target_value = 0.0;

@@ -9,13 +9,15 @@ namespace {
 std::vector<OptionSpec> budget_options() {
   return {
       {"spec", "FILE", "instrument spec (isu.instrument/1, docs/instrument-spec.md); default: the source's Chart 6-10 one-sigmas"},
-      {"orientation", "NAME|FILE", "case1, case2, case3, case4, all, or an orientation file; comma-separated or repeated; default: all", true},
-      {"latitude", "DEG", "geodetic latitude in degrees, -90 to 90; default: 45"},
+      {"orientation", "NAME|FILE", "case1, case2, case3, case4, all, ypr=YAW,PITCH,ROLL (degrees), or an orientation file; comma-separated or repeated; default: all", true},
+      {"latitude", "DEG", "geodetic latitude, -90 to 90 deg: a number of degrees, or with its unit (48.1deg, 0.84rad); default: 45"},
       {"method", "METHOD", "level, gyrocompass, mirror or all; comma-separated; default: level,gyrocompass"},
-      {"dt", "MINUTES", "data time in minutes (0.001 to 1e6): adds the readout quantization and the noise parts and their combined "
-                        "one-sigma; default: none"},
+      {"dt", "MINUTES", "data time, 0.001 to 1e6 min: a number of minutes, or with its unit (10min, 600s, 0.5h): adds the readout "
+                        "quantization and the noise parts and their combined one-sigma; default: none"},
       {"spectra", "FILE", "spectra file (isu.spectra/1) of the laboratory (and of the instruments' noise when the spec has none), "
                           "for the noise part; default: the source's Appendix A Tables A-1..A-3"},
+      {"laboratory", "LAB", "the laboratory of the noise part: source (Appendix A's pier tilt and vibration), none (a still pier) or a "
+                            "spectra file's tilt and vibration; the instruments' noise stays the spec's (or Table A-1); default: source"},
       {"bubble", "MODEL", "bubble-level compensation of the laboratory tilt in the noise part: none, model1 or model2; default: none"},
       {"set", "KEY=VALUE", "override a spec term with its unit, e.g. gyro.bias=0.01deg/h (repeatable)", true},
       {"earth-rate", "VALUE", "earth rate with its unit, 0.001 to 10000 deg/h; default: 15 deg/h (the source's)"},
@@ -67,7 +69,7 @@ std::vector<CommandSpec> make_specs() {
                 {"axis", "AXIS", "vertical, horizontal or both; default: both"},
                 {"bubble", "MODEL", "bubble-level compensation: none, model1, model2 or all; default: none"},
                 {"kernel", "KERNEL", "exact, report or both; default: exact"},
-                {"dt", "MINUTES,...", "data times in minutes (0.001 to 1e6); default: 2,5,10,15,20,30,40,50"},
+                {"dt", "MINUTES,...", "data times, 0.001 to 1e6 min: numbers of minutes, or each with its unit (10min, 600s); default: 2,5,10,15,20,30,40,50"},
                 {"target", "TERM=VALUE", "the shortest data time meeting a target, e.g. beta4=5e-6g or beta1=0.01deg/h"},
                 {"plan", "FILE", "caltime plan (isu.caltime-plan/1): the total data time of its positions"},
                 {"latitude", "DEG", "geodetic latitude in degrees; default: 45"},
@@ -97,6 +99,22 @@ std::vector<CommandSpec> make_specs() {
                 {"out", "FILE|-", "write the deviations and the fits (isu.allan/1)"},
                 {"spec-out", "FILE|-", "write the fitted noise as an instrument spec (isu.instrument/1)"},
                 {"spectra-out", "FILE|-", "write the fitted noise as a spectra file (isu.spectra/1)"},
+                {"deviation", "LIST", "the deviations: oadev (overlapping Allan), mdev (modified Allan), ohdev (overlapping Hadamard: blind "
+                                      "to a rate ramp), totdev (total), comma-separated; default: oadev"},
+                {"taus", "SET", "the tau set: octave, decade, all (every tau) or dense (20 per decade); default: octave"},
+                {"confidence", "P", "the intervals' two-sided probability, 0.683 (one sigma) or 95%; default: 0.683"},
+                {"allow-motion", "", "analyse a log that moves (refused otherwise, naming the moving spans)"},
+                {"yaml-out", "FILE|-", "write the fitted noise as the imu.yaml of Kalibr and allan_variance_ros (isu import-noise reads it)"},
+                {"plot", "FILE|-", "draw the deviations as an SVG (gnuplot): each channel's interval band, data and fit in one colour, the "
+                                   "slope guides and the read-off N, B, K; gyros in deg/h, accelerometers in ug"},
+                kQuiet})});
+
+  v.push_back({"apply-calibration", "",
+               "A raw IMU log in physical units through the triads of a table-less calibration (isu calibrate --log --out): "
+               "physical = matrix (raw - bias), written as text (t gx gy gz ax ay az; s, rad/s, m/s^2).",
+               join(log_options(), {
+                {"calibration", "FILE", "the isu.calibration/1 with triads (isu calibrate --log --out); required"},
+                {"out", "FILE|-", "the calibrated log to write, or - for standard output; required"},
                 kQuiet})});
 
   v.push_back({"simulate-calibration", "",
@@ -105,7 +123,10 @@ std::vector<CommandSpec> make_specs() {
                {{"plan", "FILE", "calibration plan (isu.plan/1); required"},
                 {"truth", "FILE", "the truth coefficients; default: isu's example truth"},
                 {"seed", "N", "random seed, a whole number from 0 to 2^53; default: 1"},
-                {"noise", "MODEL", "none, source (Appendix A) or a spectra file; default: none"},
+                {"noise", "MODEL", "the readings' noise: spec (the spec's own noise terms, in --laboratory), none (quantization only), source "
+                                  "(Appendix A) or a spectra file; default: spec when the spec has noise terms, else none"},
+                {"laboratory", "LAB", "with --noise spec: the laboratory's pier tilt and vibration: source (Appendix A), none, or a spectra "
+                                       "file's; default: source"},
                 {"quantization", "on|off", "readout quantization; default: on"},
                 {"spec", "FILE", "instrument spec (pulse weights, mounting); default: the source's Chart 6-10"},
                 {"out", "FILE|-", "the readings file to write, or - for standard output; required unless --log-out"},
@@ -119,16 +140,25 @@ std::vector<CommandSpec> make_specs() {
                "for isu budget; or from a raw IMU log without a rate table (docs/lab-data.md).",
                join(join({{"readings", "FILE", "readings (isu.readings/1); or give a log"}}, log_options()), {
                 {"plan", "FILE", "with a log: the rate table's plan (isu.plan/1) its positions follow, in order; without: no rate table"},
-                {"spec", "FILE", "with a log and a plan: the instrument's pulse weights and mounting; default: the source's Chart 6-10"},
+                {"spec", "FILE", "with a log and a plan: the instrument's pulse weights and mounting; with a log alone: the prior of the "
+                                 "terms a table-less calibration cannot see (g-sensitivity, compliance, ...), its mounting and noise, "
+                                 "for --spec-out; default: the source's Chart 6-10"},
                 {"gravity", "VALUE", "the local gravity magnitude with its unit, for a log; default: 9.80665 m/s^2"},
-                {"initial-static", "SECONDS", "the log begins at rest this long (the detector's reference); default: 30"},
-                {"static-window", "SECONDS", "the moving-variance window of the static detector; default: 2"},
+                {"initial-static", "SECONDS", "the log begins at rest this long (the detector's reference); default: without a plan, "
+                                              "found from the data; with a plan, 30"},
+                {"static-window", "SECONDS", "the moving-variance window of the static detector; default: without a plan, the best of "
+                                             "0.5, 1 and 2; with a plan, 2"},
                 {"static-threshold", "K", "still when the moving variance is below K times the initial rest's; default: the K, from 2 to 10, "
                                          "whose intervals fit gravity best"},
-                {"min-interval", "SECONDS", "the shortest static interval kept; default: 2"},
+                {"min-interval", "SECONDS", "the shortest static interval kept; default: without a plan, one window; with a plan, 2"},
+                {"sigma-from", "prior|fit|larger", "without a plan: the noise scale of the one-sigmas: each interval's own scatter "
+                                                   "(prior), the fit's residuals (fit) or the larger; default: larger"},
                 {"out", "FILE|-", "write the calibration (isu.calibration/1); default: none"},
                 {"spec-out", "FILE|-", "write the calibrated instrument spec (isu.instrument/1) for isu budget --spec"},
                 {"hold-unobservable", "", "hold the coefficients the plan cannot observe at their nominal values"},
+                {"noise", "MODEL", "with --readings: weigh the readings with this noise model instead of the one they carry: spec, none, "
+                                  "source or a spectra file"},
+                {"laboratory", "LAB", "with --noise spec: source (Appendix A), none or a spectra file; default: source"},
                 {"prior", "FILE", "the spec whose one-sigmas a held coefficient keeps in --spec-out; default: the readings' spec"},
                 {"robust", "", "Huber loss (scale 3) on the whitened residuals"},
                 {"reduced", "", "add the source's reduced-equation estimates (Section 2.1.1) for comparison"},
@@ -180,11 +210,16 @@ std::vector<CommandSpec> make_specs() {
   design.options.push_back({"budget-target", "CASE.METHOD.MEASURE=VALUE",
                             "a target one-sigma of the calibrated instrument's alignment budget (its calibration part), e.g. "
                             "case2.gyrocompass.azimuth=20arcsec; measures azimuth, level, up, east, north, total (repeatable)", true});
+  design.options.push_back({"alignment-time", "DURATION", "the data time of the alignment a --budget-target is for, whose noise and "
+                                                          "quantization are said beside the designed calibration part; default: 10 min"});
   design.options.push_back({"total-time", "DURATION", "instead of the shortest time: spend this table time best (A-optimal on the "
                                                       "targets, or on the spec's one-sigmas), e.g. 4h"});
   design.options.push_back({"prior-targets", "", "also hold every coefficient no target names to the spec's one-sigma (for the source's "
                                                  "spec: the Chart 6-10 calibration one-sigmas)"});
-  design.options.push_back({"max-total-time", "DURATION", "a target that needs more table time than this is refused, with its floor; default: 7 d"});
+  design.options.push_back({"max-time", "DURATION", "the most table time a plan may take (moves and settling included); a target that needs "
+                                                    "more is unreachable, with its floor; default: 8 h"});
+  design.options.push_back({"max-total-time", "DURATION", "the same as --max-time (its earlier name)"});
+  design.options.push_back({"max-positions", "N", "the most positions a plan may have; default: 48"});
   design.options.push_back({"table", "FILE", "the table: {\"table\": {\"axes\": 1|2|4, \"max_rate\", \"move_time\", \"settle_time\", "
                                              "\"max_dwell\"}}; default: four-axis, 12 deg/s, 30 s move, 30 s settle, 20 min dwell"});
   design.options.push_back({"candidates", "LIST", "candidate positions: axes, diagonals, rotations (comma-separated) or none; default: all three"});
@@ -193,7 +228,10 @@ std::vector<CommandSpec> make_specs() {
   design.options.push_back({"candidate-plan", "FILE", "also the positions of this plan (isu.plan/1) as candidates"});
   design.options.push_back({"dwell-times", "LIST", "static data times to choose from, e.g. 60s,2min,5min; default: 60,90,120,180,300,600,1200 s"});
   design.options.push_back({"turns", "LIST", "whole turns to choose from for turning positions; default: 1,2,3,5,7,10,15,20"});
-  design.options.push_back({"noise", "MODEL", "the readings' noise: none, source (Appendix A) or a spectra file; default: none"});
+  design.options.push_back({"noise", "MODEL", "the readings' noise: spec (the spec's own noise terms, in --laboratory), none (quantization only), source "
+                                  "(Appendix A) or a spectra file; default: spec when the spec has noise terms, else none"});
+  design.options.push_back({"laboratory", "LAB", "with --noise spec: the laboratory's pier tilt and vibration: source (Appendix A), none, or a spectra "
+                                       "file's; default: source"});
   design.options.push_back({"quantization", "on|off", "readout quantization; default: on"});
   design.options.push_back({"compare", "plans|none|FILES", "plans to compare with: the installed cases/plans, none, or files (comma-separated); default: plans"});
   design.options.push_back({"out", "FILE|-", "write the designed plan (isu.plan/1)"});
@@ -206,6 +244,7 @@ std::vector<CommandSpec> make_specs() {
                "Recomputes every published number of the source and compares (exit 1 when one fails).",
                {{"published", "DIR", "the folder of published records; default: the installed cases/published"},
                 {"summary", "", "print only the counts per chart as a Markdown table (docs/published-numbers.md is generated from it)"},
+                {"json", "", "print every record's outcome as JSON, at full precision (ours, printed, difference, ok)"},
                 kQuiet}});
   return v;
 }

@@ -13,5 +13,6 @@ int report_command(int argc, char** argv);
 int import_noise_command(int argc, char** argv);
 int allan_command(int argc, char** argv);
 int design_plan_command(int argc, char** argv);
+int apply_calibration_command(int argc, char** argv);
 
 }  // namespace isu

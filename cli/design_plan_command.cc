@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "budget/budget.h"
 #include "budget/budget_json.h"
 #include "calibration/plan_design.h"
 #include "calibration/plan_information.h"
@@ -88,9 +89,9 @@ int design_plan_command(int argc, char** argv) {
   check_command_outputs(args, command_spec("design-plan"));
   DesignOptions o;
   o.spec = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
-  for (const auto& s : args.values("set")) apply_override(o.spec, s, "--set");
+  apply_overrides(o.spec, args.values("set"), "--set");
   auto given = [&](const char* name) { return args.has(name) ? std::optional<std::string>(args.value(name)) : std::nullopt; };
-  o.earth = earth_from_text(args.has("latitude") ? parse_number(args.value("latitude"), "--latitude") : Earth::source_default().latitude_rad / unit::kDeg,
+  o.earth = earth_from_text(args.has("latitude") ? parse_number_or_quantity(args.value("latitude"), dim::kAngle, unit::kDeg, "--latitude", "48.1, 48.1deg, 0.84rad") / unit::kDeg : Earth::source_default().latitude_rad / unit::kDeg,
                             given("earth-rate"), given("gravity"), {"--latitude", "--gravity", "--earth-rate"});
   if (args.has("table")) o.table = parse_table_limits(read_json_file(args.value("table"), "--table"), args.value("table"));
   if (args.has("candidates")) {
@@ -116,8 +117,8 @@ int design_plan_command(int argc, char** argv) {
   if (args.has("candidate-plan")) o.candidates.given = load_calibration_plan(args.value("candidate-plan"), "--candidate-plan").positions;
   if (args.has("dwell-times")) o.candidates.dwell_s = parse_times(args.value("dwell-times"), "--dwell-times");
   if (args.has("turns")) o.candidates.turns = parse_turns(args.value("turns"), "--turns");
-  const NoiseOption noise = parse_noise_option(args.value_or("noise", "none"));
-  o.noise = noise_spectra(noise.model, noise.spectra_json);
+  const NoiseOption noise = noise_option_from_args(args, o.spec);
+  o.noise = noise_option_spectra(noise);
   const std::string q = args.value_or("quantization", "on");
   if (q != "on" && q != "off") throw InputError("--quantization", "\"" + excerpt(q) + "\"; allowed: on, off");
   o.quantization = q == "on";
@@ -125,7 +126,17 @@ int design_plan_command(int argc, char** argv) {
     for (auto& d : parse_coefficient_targets(t, "--target")) o.targets.push_back(d);
   for (const auto& t : args.values("budget-target")) o.targets.push_back(parse_budget_design_target(t, o.spec, o.earth, "--budget-target"));
   o.prior_targets = args.flag("prior-targets");
-  if (args.has("max-total-time")) o.max_total_time_s = parse_quantity(args.value("max-total-time"), dim::kTime, "--max-total-time", "24 h, 7 d");
+  // --max-time, and its earlier name --max-total-time (both kept: scripts use either).
+  if (args.has("max-time") && args.has("max-total-time"))
+    throw InputError("--max-total-time", "given with --max-time; allowed: one of them (the same limit)");
+  for (const char* name : {"max-time", "max-total-time"})
+    if (args.has(name)) o.max_total_time_s = parse_quantity(args.value(name), dim::kTime, std::string("--") + name, "8 h, 2 d");
+  if (args.has("max-positions")) {
+    const double n = parse_number(args.value("max-positions"), "--max-positions");
+    if (n != std::floor(n) || n < 1 || n > 100000)
+      throw InputError("--max-positions", "\"" + excerpt(args.value("max-positions")) + "\"; allowed: a whole number from 1 to 100000");
+    o.max_positions = int(n);
+  }
   if (args.has("total-time")) o.total_time_s = parse_quantity(args.value("total-time"), dim::kTime, "--total-time", "4 h, 90 min");
   if (o.targets.empty() && !o.total_time_s)
     throw InputError("--target", "missing; allowed: target one-sigmas (--target gyro.bias=0.01deg/h, --budget-target "
@@ -133,6 +144,17 @@ int design_plan_command(int argc, char** argv) {
   if (std::string why; !o.IsValid(&why)) throw InputError("", why);
 
   const DesignResult r = design_plan(o);
+
+  // A budget target is the calibration part of an alignment; over the alignment's own data time
+  // its noise and quantization add to it (isu budget --dt): said beside the target.
+  const double alignment_s = args.has("alignment-time")
+                                 ? parse_number_or_quantity(args.value("alignment-time"), dim::kTime, unit::kMinute, "--alignment-time", "10, 10min, 600s")
+                                 : 10.0 * unit::kMinute;
+  // The laboratory of the noise model (spec noise: --laboratory), else the source's.
+  const CaltimeSpectra laboratory = noise.model == NoiseModel::kSpec ? laboratory_spectra(noise.spectra_json, "--laboratory") : source_spectra();
+  std::vector<std::optional<AlignmentParts>> alignment(o.targets.size());
+  for (std::size_t k = 0; k < o.targets.size(); ++k)
+    alignment[k] = alignment_parts(o.targets[k], r.targets[k].predicted * o.targets[k].unit_si, o.spec, o.earth, laboratory, alignment_s);
 
   // The plans to compare with: the installed cases/plans, or the files given.
   std::vector<std::string> compare_files;
@@ -163,9 +185,25 @@ int design_plan_command(int argc, char** argv) {
   report["candidates"] = r.candidates;
   report["design_points"] = r.design_points;
   report["iterations"] = r.iterations;
+  report["noise"] = noise_json(noise, o.spec);
+  report["quantization"] = o.quantization && o.spec.gyro_pulse_output && o.spec.accel_pulse_output;
+  report["max_time_s"] = o.max_total_time_s;
+  report["max_positions"] = o.max_positions;
   nlohmann::json targets = nlohmann::json::array();
-  for (const auto& t : r.targets)
+  for (std::size_t k = 0; k < r.targets.size(); ++k) {
+    const auto& t = r.targets[k];
     targets.push_back({{"name", t.name}, {"unit", t.unit}, {"target", t.target}, {"predicted", t.predicted}, {"met", t.predicted <= t.target * (1 + 1e-9)}});
+    if (alignment[k]) {
+      const double u = o.targets[k].unit_si;
+      targets.back()["alignment"] = {{"data_time_s", alignment_s},
+                                     {"rule", "the designed calibration part with the alignment's noise and quantization one-sigma over its data "
+                                              "time (isu budget --dt), root sum of squares"},
+                                     {"noise", alignment[k]->noise_rad / u},
+                                     {"quantization", alignment[k]->quantization_rad / u},
+                                     {"combined", alignment[k]->combined_rad / u},
+                                     {"combined_met", alignment[k]->combined_rad <= o.targets[k].sigma * (1 + 1e-9)}};
+    }
+  }
   report["targets"] = targets;
   report["coefficients"] = coefficient_sigmas(r.predicted_sigma, std::vector<bool>(kCoefficientCount, true));
   nlohmann::json comp = nlohmann::json::array();
@@ -195,16 +233,21 @@ int design_plan_command(int argc, char** argv) {
       std::printf("isu design-plan: %zu positions, %.4g h of table time of the %.4g h given (moves and settling included), from %d "
                   "candidates (%d design points)\n",
                   r.plan.positions.size(), r.total_time_s / 3600.0, *o.total_time_s / 3600.0, r.candidates, r.design_points);
-    else std::printf("isu design-plan: %zu positions, %.4g h of table time (moves and settling included); the relaxation's best %.4g h, "
-                "and no plan from these %d candidates (%d design points) needs less than %.4g h\n",
-                r.plan.positions.size(), r.total_time_s / 3600.0, r.relaxed_time_s / 3600.0, r.candidates, r.design_points,
-                r.lower_bound_s / 3600.0);
+    else std::printf("isu design-plan: %zu positions, %.4g h of table time (moves and settling included); no plan from these %d "
+                     "candidates (%d design points) needs less than %.4g h (the relaxation's Lagrangian bound)\n",
+                     r.plan.positions.size(), r.total_time_s / 3600.0, r.candidates, r.design_points, r.lower_bound_s / 3600.0);
+    std::printf("noise: %s\n", noise_description(noise, o.spec).c_str());
     std::vector<std::vector<std::string>> rows;
     std::vector<std::string> head = {"target", "unit", "target 1-sigma", "designed"};
     for (const auto& c : comparisons) head.push_back(fs::path(c.file).stem().string());
     rows.push_back(head);
     for (std::size_t k = 0; k < r.targets.size(); ++k) {
-      std::vector<std::string> row = {r.targets[k].name, r.targets[k].unit, format_number(r.targets[k].target, 4), format_number(r.targets[k].predicted, 4)};
+      // The target as it was given ("0.3deg/h", "1.5e-6rad/s"), then its value in the unit column's.
+      const std::string& text = o.targets[k].text;
+      const auto eq = text.find('=');
+      std::string given = format_number(r.targets[k].target, 4);
+      if (eq != std::string::npos && text.substr(eq + 1) != given + r.targets[k].unit) given = text.substr(eq + 1) + " (" + given + ")";
+      std::vector<std::string> row = {r.targets[k].name, r.targets[k].unit, given, format_number(r.targets[k].predicted, 4)};
       for (const auto& c : comparisons) row.push_back(c.predicted[k] ? format_number(*c.predicted[k], 4) : "held");
       rows.push_back(row);
     }
@@ -214,6 +257,17 @@ int design_plan_command(int argc, char** argv) {
     std::ostringstream os;
     print_columns(os, rows, 2);
     std::fputs(os.str().c_str(), stdout);
+    for (std::size_t k = 0; k < r.targets.size(); ++k) {
+      if (!alignment[k]) continue;
+      const auto& t = r.targets[k];
+      const double u = o.targets[k].unit_si;
+      std::printf("%s: the plan designs its calibration part (%s %s); over a %s min alignment its noise adds %s %s and its quantization "
+                  "%s %s (isu budget --dt), %s %s in all%s\n",
+                  t.name.c_str(), format_number(t.predicted, 4).c_str(), t.unit.c_str(), format_number(alignment_s / unit::kMinute, 4).c_str(),
+                  format_number(alignment[k]->noise_rad / u, 4).c_str(), t.unit.c_str(), format_number(alignment[k]->quantization_rad / u, 4).c_str(),
+                  t.unit.c_str(), format_number(alignment[k]->combined_rad / u, 4).c_str(), t.unit.c_str(),
+                  alignment[k]->combined_rad > o.targets[k].sigma * (1 + 1e-9) ? ": above the target, which calibration alone cannot meet" : "");
+    }
     if (args.has("out")) std::printf("the plan: %s\n", args.value("out").c_str());
   }
   return 0;

@@ -9,9 +9,9 @@
 #include "cli/command_paths.h"
 #include "cli/commands.h"
 #include "cli/output_file.h"
-#include "models/datasheet_noise.h"
 #include "models/input_error.h"
-#include "models/noise_yaml.h"
+#include "models/json_fields.h"
+#include "models/noise_import.h"
 
 namespace isu {
 
@@ -31,14 +31,19 @@ int import_noise_command(int argc, char** argv) {
   const std::string yaml = positional.empty() ? args.value_or("yaml", "") : positional;
   if (yaml.empty()) throw InputError("import-noise", "no YAML file given; allowed: isu import-noise FILE.yaml --out spec.json");
   if (!args.has("out")) throw InputError("--out", "missing; allowed: --out FILE (the spec to write) or --out - (standard output)");
-  InstrumentSpec out = args.has("base") ? spec_from_noise_yaml(yaml, load_instrument_spec(args.value("base"), "--base"), yaml)
-                                        : noise_only_spec_from_yaml(yaml, yaml);
-  if (args.has("name")) out.name = args.value("name");
-  write_output(args.value("out"), spec_to_json(out).dump(2) + "\n", "--out");
+  const std::optional<nlohmann::json> base = args.has("base") ? std::optional<nlohmann::json>(read_json_file(args.value("base"), "--base"))
+                                                               : std::nullopt;
+  const NoiseImport imported = import_noise(yaml, base, args.has("base") ? args.value("base") : yaml,
+                                            args.has("name") ? std::optional<std::string>(args.value("name")) : std::nullopt);
+  write_output(args.value("out"), imported.spec_json.dump(2) + "\n", "--out");
+  // Remarks reach the terminal even with --quiet or --out -: standard error is for them.
+  for (const auto& r : imported.remarks) std::cerr << "isu import-noise: remark: " << r << "\n";
   if (args.value("out") != "-" && !args.flag("quiet")) {
-    std::cout << "isu import-noise: " << yaml << " -> " << args.value("out") << "\n"
-              << "  gyro:          " << datasheet_noise_to_json(out.noise[0], true).dump() << "\n"
-              << "  accelerometer: " << datasheet_noise_to_json(out.noise[3], false).dump() << "\n";
+    std::cout << "isu import-noise: " << yaml << (args.has("base") ? " into " + args.value("base") : std::string()) << " -> "
+              << args.value("out") << "\n";
+    for (const auto& t : imported.terms)
+      std::cout << "  " << t.kind << " " << t.term << ": " << t.action << " " << t.value
+                << (t.action == "replaced" ? " (was " + t.previous + ")" : t.action == "kept" ? " (the YAML has none)" : "") << "\n";
     if (!args.has("base"))
       std::cout << "  (no --base: every calibration one-sigma is zero; give --base SPEC to add the noise to a spec)\n";
   }

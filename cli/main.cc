@@ -36,6 +36,20 @@ std::string cli_wording(std::string message) {
   static const std::pair<const char*, const char*> kOptionOf[] = {
       {"SolveOptions.hold_unobservable", "--hold-unobservable"},
       {"SolveOptions.robust", "--robust"},
+      {"StaticOptions.window_s", "--static-window"},
+      {"StaticOptions.initial_static_s", "--initial-static"},
+      {"StaticOptions.min_interval_s", "--min-interval"},
+      {"StaticOptions.threshold_multiple", "--static-threshold"},
+      {"TablelessOptions.gravity_m_s2", "--gravity"},
+      {"DesignOptions.noise", "--noise"},
+      {"DesignOptions.targets", "--target"},
+      {"DesignOptions.total_time_s", "--total-time"},
+      {"DesignOptions.candidates.dwell_s", "--dwell-times"},
+      {"DesignOptions.candidates.turns", "--turns"},
+      {"DesignOptions.candidates.random", "--random"},
+      {"DesignOptions.max_positions", "--max-positions"},
+      {"DesignOptions.max_total_time_s", "--max-time"},
+      {"TablelessOptions.max_iterations", "the iteration limit"},
       {"BudgetRequest.spec.", "the spec (with --set): "},
       {"BudgetRequest.spectra: ", "--spec and --spectra: "},
       {"CaltimeConditions.spec.", "the spec (with --set): "},
@@ -64,6 +78,7 @@ int run_command(const std::string& command, int argc, char** argv) {
   if (command == "import-noise") return isu::import_noise_command(argc, argv);
   if (command == "allan") return isu::allan_command(argc, argv);
   if (command == "design-plan") return isu::design_plan_command(argc, argv);
+  if (command == "apply-calibration") return isu::apply_calibration_command(argc, argv);
   std::cerr << "isu: unknown command \"" << command << "\"; allowed: " << command_names() << ", help\n";
   return 2;
 }

@@ -7,18 +7,75 @@ namespace isu {
 
 NoiseOption parse_noise_option(const std::string& noise, const std::string& field) {
   NoiseOption o;
+  o.given = noise;
   if (noise == "none") return o;
   if (noise == "source") {
     o.model = NoiseModel::kSource;
     return o;
   }
+  if (noise == "spec") {
+    o.model = NoiseModel::kSpec;
+    o.spectra_json = "source";
+    return o;
+  }
   // A spectra file (isu.spectra/1): checked now.
   if (noise.find(".json") == std::string::npos && noise.find('/') == std::string::npos)
-    throw InputError(field, "\"" + excerpt(noise) + "\"; allowed: none, source, or a spectra file (isu.spectra/1)");
+    throw InputError(field, "\"" + excerpt(noise) + "\"; allowed: none, source, spec (the spec's own noise terms), or a spectra file (isu.spectra/1)");
   o.model = NoiseModel::kSpectra;
   o.spectra_json = read_json_file(noise, field);
   parse_spectra(o.spectra_json, noise);
   return o;
+}
+
+nlohmann::json laboratory_option(const std::string& lab) {
+  nlohmann::json j;
+  if (lab == "source" || lab == "none") j = lab;
+  else if (lab.find(".json") != std::string::npos || lab.find('/') != std::string::npos) j = read_json_file(lab, "--laboratory");
+  else throw InputError("--laboratory", "\"" + excerpt(lab) + "\"; allowed: source (Appendix A's pier tilt and vibration), none, or a spectra file (isu.spectra/1)");
+  laboratory_spectra(j, "--laboratory " + lab);  // checked now, named by the option
+  return j;
+}
+
+NoiseOption noise_option_from_args(const Args& args, const InstrumentSpec& spec) {
+  const bool has_terms = spec.has_instrument_noise();
+  NoiseOption o = args.has("noise") ? parse_noise_option(args.value("noise")) : parse_noise_option(has_terms ? "spec" : "none");
+  if (!args.has("noise")) o.given.clear();
+  if (o.model == NoiseModel::kSpec && !has_terms)
+    throw InputError("--noise", "spec, but the spec \"" + excerpt(spec.name) +
+                                    "\" has no noise terms (random_walk, bias_instability, ... of each instrument); allowed: none, source, a "
+                                    "spectra file, or a spec with noise terms (isu import-noise adds them)");
+  if (args.has("laboratory")) {
+    if (o.model != NoiseModel::kSpec)
+      throw InputError("--laboratory", "given with --noise " + std::string(noise_model_name(o.model)) +
+                                           "; allowed: with --noise spec only (source and a spectra file carry their own laboratory)");
+    o.spectra_json = laboratory_option(args.value("laboratory"));
+  }
+  return o;
+}
+
+std::optional<CaltimeSpectra> noise_option_spectra(const NoiseOption& n) { return noise_spectra(n.model, n.spectra_json); }
+
+std::string noise_description(const NoiseOption& n, const InstrumentSpec& spec) {
+  switch (n.model) {
+    case NoiseModel::kNone:
+      return std::string("none: quantization only") +
+             (n.given.empty() ? " (the spec has no noise terms)" : spec.has_instrument_noise() ? " (--noise none: the spec's own noise terms are left out)" : " (--noise none)");
+    case NoiseModel::kSource: return "the source's (Appendix A: Table A-1 gyro noise unless the spec has its own, pier tilt and vibration)";
+    case NoiseModel::kSpectra: return "a spectra file (" + n.given + ")";
+    case NoiseModel::kSpec: {
+      const bool g = spec.has_instrument_noise(InstrumentKind::kGyro), a = spec.has_instrument_noise(InstrumentKind::kAccelerometer);
+      const std::string kinds = g && a ? "gyros and accelerometers" : g ? "gyros only; the accelerometers have none" : "accelerometers only; the gyros have none";
+      return "the spec's own noise terms (" + kinds + "), in " + laboratory_description(n.spectra_json);
+    }
+  }
+  return "";
+}
+
+nlohmann::json noise_json(const NoiseOption& n, const InstrumentSpec& spec) {
+  nlohmann::json j = {{"model", noise_model_name(n.model)}, {"description", noise_description(n, spec)}};
+  if (n.model == NoiseModel::kSpec) j["laboratory"] = n.spectra_json.is_string() ? n.spectra_json : nlohmann::json("file");
+  if (n.model == NoiseModel::kSpectra) j["file"] = n.given;
+  return j;
 }
 
 }  // namespace isu

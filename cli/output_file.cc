@@ -177,7 +177,11 @@ Staged stage_regular(const Resolved& r, std::string_view contents, const std::st
   Staged s{{}, r.target, path, -1};
   int fd = -1;
   for (int attempt = 0; fd < 0; ++attempt) {
-    s.tmp = folder_of(r.target) / (r.target.filename().string() + ".tmp." + std::to_string(rd()));
+    // A short hidden name of its own (".isu-89abcdef.tmp"), not the target's name and more: a target
+    // name near the file system's limit (255 bytes) must still get a temporary beside it.
+    char name[32];
+    std::snprintf(name, sizeof name, ".isu-%08x.tmp", unsigned(rd()));
+    s.tmp = folder_of(r.target) / name;
     fd = ::open(s.tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 && (errno != EEXIST || attempt == 10)) fail(path, "cannot create the temporary file " + quoted(s.tmp.string()), errno);
   }
@@ -240,8 +244,15 @@ void check_output_path(const std::string& path, const std::string& option) { res
 void check_output_directory(const std::string& path, const std::string& option) {
   if (path.empty()) throw InputError(field_of(option), "an empty path; " + std::string(kAllowedFolder));
   fs::path p(path);
+  // Every name within the file system's limit (255 bytes), as the folder and its staging need.
+  for (const auto& part : p)
+    if (part.string().size() > 255)
+      throw InputError(field_of(option), quoted(path) + " has a name of " + std::to_string(part.string().size()) + " bytes; " + kAllowedFolder +
+                                             " (names of at most 255 bytes)");
   std::error_code ec;
   const auto status = fs::status(p, ec);  // follows links
+  const auto missing = [](const std::error_code& e) { return e == std::errc::no_such_file_or_directory || e == std::errc::not_a_directory; };
+  if (ec && !missing(ec)) throw InputError(field_of(option), quoted(path) + " cannot be used: " + ec.message() + "; " + kAllowedFolder);
   if (fs::exists(status)) {
     if (!fs::is_directory(status))
       throw InputError(field_of(option), quoted(path) + " is not a folder; " + kAllowedFolder);
@@ -251,7 +262,12 @@ void check_output_directory(const std::string& path, const std::string& option) 
   }
   // A new folder: its nearest existing ancestor must be a writable folder.
   fs::path ancestor = fs::absolute(p, ec).parent_path();
-  while (!ancestor.empty() && !fs::exists(fs::status(ancestor, ec)) && ancestor != ancestor.root_path()) ancestor = ancestor.parent_path();
+  while (!ancestor.empty() && !fs::exists(fs::status(ancestor, ec)) && ancestor != ancestor.root_path()) {
+    if (ec && !missing(ec))
+      throw InputError(field_of(option), quoted(path) + " cannot be created: " + quoted(ancestor.string()) + ": " + ec.message() + "; " +
+                                             kAllowedFolder);
+    ancestor = ancestor.parent_path();
+  }
   if (!fs::is_directory(fs::status(ancestor, ec)))
     throw InputError(field_of(option), quoted(path) + " cannot be created: " + quoted(ancestor.string()) + " is not a folder; " + kAllowedFolder);
   if (::access(ancestor.c_str(), W_OK | X_OK) != 0)
@@ -333,22 +349,15 @@ void check_distinct_paths(const std::vector<NamedPath>& outputs, const std::vect
   }
 }
 
-namespace {
-// ".NAME" + suffix, built by appending (see quoted()).
-std::string hidden_sibling(const fs::path& target, const char* suffix) {
-  std::string name(1, '.');
-  name += target.filename().string();
-  name += suffix;
-  return name;
-}
-}  // namespace
 
 StagedFolder::StagedFolder(const std::string& target, const std::string& option, const std::string& marker) : option_(option) {
   check_output_directory(target, option);
   std::error_code ec;
-  // A link to a folder: the folder it leads to is the one replaced; the link stays.
-  target_ = fs::weakly_canonical(fs::absolute(target), ec);
-  if (ec) target_ = fs::absolute(target);
+  // A link to a folder: the folder it leads to is the one replaced; the link stays. "rep/" is "rep".
+  fs::path named = fs::absolute(fs::path(target)).lexically_normal();
+  if (named.filename().empty()) named = named.parent_path();
+  target_ = fs::weakly_canonical(named, ec);
+  if (ec) target_ = named;
   if (fs::is_directory(target_, ec) && !fs::is_empty(target_, ec)) {
     const bool earlier_report = fs::exists(target_ / marker, ec) ||
                                 (fs::exists(target_ / "index.html", ec) && fs::exists(target_ / "budget.json", ec));
@@ -360,11 +369,22 @@ StagedFolder::StagedFolder(const std::string& target, const std::string& option,
       throw InputError(field_of(option), quoted(target) + " is the current folder or holds it; allowed: a folder elsewhere");
   }
   const fs::path parent = target_.parent_path();
-  const std::string prefix = hidden_sibling(target_, ".isu-tmp.");
+  // Missing parents are made (report --dir a/b/c/rep), as the docs promise.
+  if (!fs::is_directory(parent, ec)) {
+    fs::create_directories(parent, ec);
+    if (ec) throw OutputError("cannot write " + quoted(target) + ": cannot create the folder " + quoted(parent.string()) + ": " + ec.message());
+  }
+  // A short staging name of its own (".isu-tmp.PID"), not the target's name and more: a name near the
+  // file system's limit must still get one beside it.
+  const std::string prefix = ".isu-tmp.";
+  // Also the staging folders of isu before 0.4, ".NAME.isu-tmp.PID", that a killed run left.
+  std::string legacy(1, '.');  // appended, not operator+ (GCC 12 warns falsely, -Wrestrict, on that)
+  legacy.append(target_.filename().string()).append(".isu-tmp.");
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const auto pid = parse_decimal(name.substr(prefix.size()));
+    const std::size_t at = name.rfind(prefix, 0) == 0 ? prefix.size() : name.rfind(legacy, 0) == 0 ? legacy.size() : std::string::npos;
+    if (at == std::string::npos) continue;
+    const auto pid = parse_decimal(name.substr(at));
     if (pid && *pid > 0 && ::kill(pid_t(*pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
   }
   temporary_ = parent / (prefix + std::to_string(::getpid()));
@@ -383,7 +403,7 @@ void StagedFolder::commit() {
   std::error_code ec;
   fs::path old;
   if (fs::exists(fs::symlink_status(target_, ec))) {
-    old = target_.parent_path() / (hidden_sibling(target_, ".isu-old.") + std::to_string(::getpid()));
+    old = target_.parent_path() / (".isu-old." + std::to_string(::getpid()));
     fs::remove_all(old, ec);
     if (::rename(target_.c_str(), old.c_str()) != 0)
       fail(target_.string(), "cannot move the earlier folder aside to " + quoted(old.string()), errno);
@@ -412,8 +432,12 @@ void flush_standard_output() {
 void install_output_signal_cleanup() {
   std::signal(SIGINT, remove_temporary_and_reraise);
   std::signal(SIGTERM, remove_temporary_and_reraise);
-  // A closed pipe is an error to report (EPIPE), not a silent death by SIGPIPE.
+  // A closed pipe is an error to report (EPIPE), not a silent death by SIGPIPE; a file size limit
+  // (ulimit -f) likewise EFBIG, reported with exit 5 and the temporary file removed, not SIGXFSZ.
   std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);
+  std::signal(SIGHUP, remove_temporary_and_reraise);
+  std::signal(SIGQUIT, remove_temporary_and_reraise);
 }
 
 }  // namespace isu

@@ -36,7 +36,7 @@ inline void write_output(const std::string& path, const char* contents, const st
   write_output(path, std::string_view(contents), option);
 }
 
-// A folder output (isu report --dir) built beside its target, as ".NAME.isu-tmp.PID", and renamed in
+// A folder output (isu report --dir) built beside its target, as ".isu-tmp.PID", and renamed in
 // by commit(): a run that fails midway leaves the old folder as it was. An existing target is replaced
 // only if it is empty or an earlier report (it holds `marker`, or index.html and budget.json); any other
 // folder is refused, so that `--dir .` or `--dir ~` is never removed. Folders left by a run that was

@@ -18,6 +18,7 @@
 #include "cli/budget_request_args.h"
 #include "cli/log_options.h"
 #include "imu_log/allan_analysis.h"
+#include "cli/command_paths.h"
 #include "cli/commands.h"
 #include "models/cases_dir.h"
 #include "models/input_error.h"
@@ -29,13 +30,6 @@
 namespace isu {
 namespace fs = std::filesystem;
 namespace {
-
-// Single-quoted for /bin/sh.
-std::string shell_quoted(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 // The report marks its folder so that a later run knows it may replace it (cli/output_file.h).
 constexpr const char* kReportMarker = ".isu-report";
@@ -49,11 +43,6 @@ std::string read_log(const fs::path& log) {
     if (!line.empty()) lines.push_back(line);
   for (std::size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i) last += (last.empty() ? "" : " | ") + excerpt(lines[i]);
   return last.empty() ? "(gnuplot wrote nothing to its log)" : last;
-}
-
-bool program_exists(const std::string& program) {
-  if (program == "none") return false;
-  return std::system(("command -v " + shell_quoted(program) + " >/dev/null 2>&1").c_str()) == 0;
 }
 
 // Renders the scripts with one gnuplot per core, each on every n-th script; their logs are
@@ -78,7 +67,10 @@ void run_gnuplot(const std::string& gnuplot, const fs::path& build, const std::v
     fs::remove(p, ec);
   }
   write_output((build / "gnuplot.log").string(), log);
-  if (failed) throw std::runtime_error("gnuplot failed on the report's scripts: " + read_log(build / "gnuplot.log"));
+  // The program --gnuplot names does not render the scripts: bad input to fix (exit 2), not isu's fault.
+  if (failed)
+    throw InputError("--gnuplot", "\"" + excerpt(gnuplot) + "\" failed on the report's scripts: " + read_log(build / "gnuplot.log") +
+                                      "; allowed: a working gnuplot (Debian's gnuplot-nox), or --gnuplot none for the data and scripts alone");
 }
 
 // The command as run, for the page: "isu report --set 'gyro.bias=0.01 deg/h'".
@@ -133,7 +125,10 @@ int report_command(int argc, char** argv) {
   }
   if (args.flag("no-simulation")) trials = 0;
   const CaltimeSpectra& spectra = request.spectra;  // --spectra, read with the budget options
-  const std::string gnuplot = args.value_or("gnuplot", "gnuplot");
+  // A path with a folder in it ("./my-gnuplot") is taken from where isu was started: gnuplot runs in
+  // the report's staging folder.
+  std::string gnuplot = args.value_or("gnuplot", "gnuplot");
+  if (gnuplot.find('/') != std::string::npos) gnuplot = fs::absolute(gnuplot).lexically_normal().string();
   const bool pdf = args.flag("pdf");
   const std::string chromium = args.value_or("chromium", "chromium");
   if (pdf && !program_exists(chromium))

@@ -8,6 +8,8 @@
 #include <string>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "verify/published.h"
 #include "cli/args.h"
 #include "cli/commands.h"
@@ -71,14 +73,36 @@ int verify_command(int argc, char** argv) {
   SimulationVerifier simulation((std::filesystem::path(dir).parent_path() / "simulate").string());
   const auto outcomes = verify_records(load_published(dir, "--published"), std::ref(simulation));
   const bool summary = args.flag("summary");
+  if (args.flag("json")) {
+    // Every record's outcome at full precision, for scripts (and for reviewing a record's "ours").
+    nlohmann::json j = nlohmann::json::array();
+    int failed_json = 0;
+    for (const auto& o : outcomes) {
+      nlohmann::json e = {{"id", o.record.id}, {"chart", o.record.chart}, {"status", o.record.status},
+                          {"printed", o.record.printed}, {"ours", o.ours}, {"difference", o.difference},
+                          {"within", o.within}, {"ours_moved", o.ours_moved}, {"ok", o.ok}};
+      if (o.ranged) e["range"] = {o.low, o.high};
+      else e["tolerance"] = o.record.tolerance;
+      if (o.record.ours) e["recorded_ours"] = *o.record.ours;
+      failed_json += !o.ok;
+      j.push_back(std::move(e));
+    }
+    std::printf("%s\n", j.dump(1).c_str());
+    return failed_json ? 1 : 0;
+  }
   int failed = 0, reproduced = 0, known = 0;
   if (!args.flag("quiet") && !summary)
     std::printf("%-44s %-6s %13s %13s %11s %10s  %s\n", "record", "chart", "printed", "ours", "difference",
                 "tolerance", "status");
   for (const auto& o : outcomes) {
     const char* verdict;
+    std::string moved;
     if (o.ok) verdict = o.record.status == "reproduces" ? "reproduces" : "known-discrepancy";
-    else verdict = o.record.status == "reproduces" ? "FAIL: outside tolerance" : "FAIL: now agrees (update the record)";
+    else if (o.ours_moved) {
+      moved = "FAIL: isu's value moved from the recorded " + format_number(*o.record.ours, 9) + " by more than " +
+              format_number(o.record.ours_tolerance, 3);
+      verdict = moved.c_str();
+    } else verdict = o.record.status == "reproduces" ? "FAIL: outside tolerance" : "FAIL: now agrees (update the record)";
     failed += !o.ok;
     reproduced += o.ok && o.record.status == "reproduces";
     known += o.ok && o.record.status != "reproduces";

@@ -5,7 +5,10 @@ add_library(isu_imu_log
   imu_log.cc
   static_intervals.cc
   allan.cc
+  allan_deviations.cc
+  allan_edf.cc
   allan_analysis.cc
+  calibrated_log.cc
 )
 add_library(isu::imu_log ALIAS isu_imu_log)
 find_package(Threads REQUIRED)

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <tuple>
 
 #include <Eigen/Cholesky>
-#include <boost/math/distributions/chi_squared.hpp>
 
+#include "imu_log/allan_edf.h"
 #include "models/input_error.h"
 #include "models/units.h"
 
@@ -24,34 +26,29 @@ Eigen::Matrix<double, 1, kTerms> basis(double tau) {
 }  // namespace
 
 std::vector<AllanPoint> overlapping_allan(const Eigen::VectorXd& y, double tau0, double confidence) {
+  return allan_deviation(y, tau0, Deviation::kOverlappingAllan, TauSet::kOctave, confidence);
+}
+
+std::vector<AllanPoint> allan_deviation(const Eigen::VectorXd& y, double tau0, Deviation dev, TauSet taus, double confidence) {
   const std::size_t n = std::size_t(y.size());
   if (n < 4) throw InputError("allan", std::to_string(n) + " samples; allowed: at least 4");
   if (!(tau0 > 0.0)) throw InputError("allan", "sample time " + format_number(tau0) + " s; allowed: above 0");
-  // Phase (integrated rate) of the mean-removed samples: the deviation does not see a constant.
-  const double mean = y.mean();
-  std::vector<double> theta(n + 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) theta[i + 1] = theta[i] + (y[Eigen::Index(i)] - mean) * tau0;
+  if (!(confidence > 0.0 && confidence < 1.0)) throw InputError("allan", "confidence " + format_number(confidence) + "; allowed: above 0, below 1");
+  const std::vector<double> x = phase_of_rate(y, tau0);
+  const int d = dev == Deviation::kOverlappingHadamard ? 3 : 2;
   std::vector<AllanPoint> out;
-  const double M = double(n + 1);
-  for (std::size_t m = 1; 4 * m <= n; m *= 2) {
-    const std::size_t terms = n + 1 - 2 * m;
-    double s = 0.0;
-    for (std::size_t k = 0; k < terms; ++k) {
-      const double d = theta[k + 2 * m] - 2.0 * theta[k + m] + theta[k];
-      s += d * d;
-    }
-    const double tau = double(m) * tau0;
-    const double var = s / (2.0 * tau * tau * double(terms));
+  for (const std::size_t m : averaging_factors(n, taus, dev)) {
     AllanPoint p;
     p.m = m;
-    p.tau_s = tau;
-    p.deviation = std::sqrt(var);
-    const double md = double(m);
-    p.edf = std::max(1.0, (3.0 * (M - 1.0) / (2.0 * md) - 2.0 * (M - 2.0) / M) * 4.0 * md * md / (4.0 * md * md + 5.0));
-    const boost::math::chi_squared chi(p.edf);
-    const double a = 0.5 * (1.0 - confidence);
-    p.low = std::sqrt(var * p.edf / boost::math::quantile(chi, 1.0 - a));
-    p.high = std::sqrt(var * p.edf / boost::math::quantile(chi, a));
+    p.tau_s = double(m) * tau0;
+    const double var = deviation_variance(x, m, tau0, dev);
+    p.deviation = std::sqrt(std::max(var, 0.0));
+    // The Allan variance R(n) needs is this one, for the overlapping Allan deviation (at tau0 = 1).
+    const NoiseType nt = identify_noise(y, x, m, d, dev == Deviation::kOverlappingAllan ? std::optional<double>(var * tau0 * tau0) : std::nullopt);
+    p.alpha = nt.alpha;
+    p.noise_method = nt.method;
+    p.edf = std::max(1.0, deviation_edf(dev, nt.alpha, m, n + 1));
+    std::tie(p.low, p.high) = chi2_interval(p.deviation, p.edf, confidence);
     out.push_back(p);
   }
   return out;
@@ -135,6 +132,39 @@ AllanFit fit_allan_terms(const std::vector<AllanPoint>& pts) {
     const double var_sq = best_cov(c, c) * scale;  // of the square
     t.one_sigma = t.value > 0.0 ? std::sqrt(var_sq) / (2.0 * t.value) : std::sqrt(std::sqrt(var_sq));
     ++c;
+  }
+  // Which terms the log resolves: a term must dominate the fitted variance (half of it or more) at
+  // a measured tau and be known better than to 100 %.
+  const double tau_min = pts.front().tau_s, tau_max = pts.back().tau_s;
+  auto share = [&](int k, double tau, double value) {
+    AllanFit trial = best;
+    trial.terms[std::size_t(k)].value = value;
+    const double total = trial.fitted_variance(tau);
+    return total > 0.0 ? basis(tau)[k] * value * value / total : 0.0;
+  };
+  for (int k = 0; k < kTerms; ++k) {
+    AllanTerm& t = best.terms[std::size_t(k)];
+    double top = 0.0;
+    if (t.fitted && t.value > 0.0)
+      for (const auto& p : pts) top = std::max(top, share(k, p.tau_s, t.value));
+    t.resolved = t.fitted && t.value > 0.0 && top >= 0.5 && t.one_sigma < t.value;
+    if (t.resolved) continue;
+    // Where it would show: the tau, beyond the measured ones, at which a term of its size (its
+    // value, or its one-sigma when the fit left it out) would make half the variance.
+    const double size = std::max(t.value, t.one_sigma);
+    const bool rises = k >= 2;  // bias instability is flat, the random walks and the ramp rise with tau
+    std::optional<double> at;
+    if (size > 0.0)
+      for (int step = 1; step <= 120 && !at; ++step) {
+        const double tau = rises ? tau_max * std::pow(10.0, 0.05 * step) : tau_min * std::pow(10.0, -0.05 * step);
+        if (share(k, tau, size) >= 0.5) at = tau;
+      }
+    if (!rises) t.note = "not resolved: it would show below tau = " + format_number(tau_min, 3) + " s, the sample time (a faster log)";
+    else if (at)
+      t.note = "not resolved: it would show near tau = " + format_number(*at, 3) + " s, beyond the log's " + format_number(tau_max, 3) +
+               " s; needs a log of at least " + format_number(20.0 * *at, 3) + " s";
+    else t.note = "not resolved: beyond tau = " + format_number(tau_max, 3) + " s (a longer log)";
+    if (t.fitted && t.value > 0.0 && top >= 0.5) t.note = "not resolved: its one-sigma is above its value (a longer log)";
   }
   return best;
 }

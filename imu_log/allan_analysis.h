@@ -22,33 +22,62 @@ struct RawToPhysical {
   Eigen::Matrix3d gyro_matrix = Eigen::Matrix3d::Identity(), accel_matrix = Eigen::Matrix3d::Identity();
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), accel_bias = Eigen::Vector3d::Zero();
   std::string source;
+  std::string gyro_raw_unit, accel_raw_unit;  // the units of the log it was calibrated from ("" when not recorded)
+  std::string frame;                          // the calibrated frame, in words
 };
 // The "triads" block of an isu.calibration/1 file (isu calibrate --log --out): InputError naming the field.
 RawToPhysical raw_to_physical_from_calibration(const std::string& path, const std::string& field);
+// The same from the calibration's JSON, `label` naming it in messages.
+RawToPhysical raw_to_physical_from_json(const nlohmann::json& calibration, const std::string& label);
 
 struct ChannelAllan {
   std::string name;  // gx gy gz ax ay az
   bool gyro = true;
   std::string unit;  // rad/s, m/s^2, counts
-  std::vector<AllanPoint> points;
+  std::vector<AllanPoint> points;  // the overlapping Allan deviation at octave tau: what the fit uses
   AllanFit fit;
+  // Each deviation asked for, at the tau set asked for (AllanOptions).
+  std::vector<std::pair<Deviation, std::vector<AllanPoint>>> deviations;
+};
+
+// What to compute: the deviations (oadev, mdev, ohdev, totdev), their tau set and the intervals'
+// confidence (two-sided; 0.683 is one sigma).
+struct AllanOptions {
+  std::vector<Deviation> deviations = {Deviation::kOverlappingAllan};
+  TauSet taus = TauSet::kOctave;
+  double confidence = 0.683;
+  // A log that moves is refused (the Allan deviation of a turn is no instrument's noise): false
+  // analyses it anyway (--allow-motion).
+  bool refuse_motion = true;
+  bool IsValid(std::string* why) const;  // names the field: AllanOptions.confidence, ...
 };
 
 struct AllanAnalysis {
   std::string source;
+  AllanOptions options;
   double tau0_s = 0.0, duration_s = 0.0;
   bool physical = true;  // SI units (the log's, or through a calibration)
   std::vector<ChannelAllan> channels;
 };
 
+// The spans of a part of a log that move: where the moving variance norm (over 2 s, or a tenth of
+// the part when shorter) of the accelerometers or of the gyros exceeds ten times its median over the
+// part; spans closer than a window merged. Times in s.
+std::vector<std::pair<double, double>> moving_spans(const ImuLog& log, std::size_t begin, std::size_t end);
+
 // `channels`: names among gx gy gz ax ay az (empty: all six). `start_s`, `end_s`: the part of the log
 // to use (it must be still there), from its first sample when empty.
 AllanAnalysis analyse_allan(const ImuLog& log, const std::vector<std::string>& channels, const std::optional<RawToPhysical>& calibration,
-                            std::optional<double> start_s = {}, std::optional<double> end_s = {});
+                            std::optional<double> start_s = {}, std::optional<double> end_s = {}, const AllanOptions& options = {});
 
 nlohmann::json allan_to_json(const AllanAnalysis& a);
 // InputError when the analysis is in counts (no units to give a spec).
 InstrumentSpec allan_noise_spec(const AllanAnalysis& a);
 nlohmann::json allan_spectra_json(const AllanAnalysis& a);
+// The fitted noise as the imu.yaml Kalibr and allan_variance_ros write (each kind's random walk and
+// rate random walk, the root mean square over its channels, SI per sqrt(Hz); update_rate), which
+// isu import-noise reads back. A term the log does not resolve is written with its fitted value and
+// a comment saying so. InputError when the analysis is in counts.
+std::string allan_kalibr_yaml(const AllanAnalysis& a);
 
 }  // namespace isu

@@ -1,7 +1,7 @@
 #include "imu_log/imu_log.h"
 
 #include <fcntl.h>
-#include <sys/mman.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,6 +14,7 @@
 #include <cstring>
 #include <string_view>
 #include <exception>
+#include <memory>
 #include <thread>
 
 #include "models/input_error.h"
@@ -23,14 +24,20 @@ namespace isu {
 namespace {
 
 constexpr std::size_t kMiB = std::size_t(1) << 20;
-constexpr double kMaxLogValue = 1e15;
+// Nanosecond clocks since 1970 (robot logs) read 1.7e18; 1e19 is beyond any sensor or clock.
+constexpr double kMaxLogValue = 1e19;
 
-// The whole file, refused beyond the log limit or when it cannot be read: a regular file mapped
-// (no copy), anything else (a FIFO, a pipe) read.
+// The whole file, refused beyond the log limit or when it cannot be read. Read, never mapped: a
+// logger still writing, rotating or truncating its file must give a shorter text, not SIGBUS on a
+// page that no longer exists. A regular file is read into one buffer of its size (not zeroed
+// first); anything else (a FIFO, a pipe) in chunks. A FIFO is opened without waiting for a writer
+// and given kFifoWriterWaitMs for one to send something: a named pipe nothing writes would
+// otherwise hold isu for ever.
+constexpr int kFifoWriterWaitMs = 10000;
 class FileText {
  public:
   FileText(const std::string& path, const std::string& field) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) throw InputError(field, "cannot open file \"" + excerpt(path) + "\": " + std::strerror(errno));
     struct Closer {
       int fd;
@@ -38,20 +45,42 @@ class FileText {
     } closer{fd};
     struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(field, "\"" + excerpt(path) + "\" is a folder; allowed: a log file");
+    if (S_ISFIFO(st.st_mode)) {
+      pollfd p{fd, POLLIN, 0};
+      int ready;
+      do ready = ::poll(&p, 1, kFifoWriterWaitMs);
+      while (ready < 0 && errno == EINTR);
+      if (ready == 0)
+        throw InputError(field, "\"" + excerpt(path) + "\" is a FIFO that nothing wrote to in " + std::to_string(kFifoWriterWaitMs / 1000) +
+                                    " s; allowed: a log file, or a pipe or FIFO a program is writing");
+    }
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // from here on, read as it comes
     const std::size_t limit = max_log_bytes();
     const auto too_large = [&] {
       return InputError(field, "file \"" + excerpt(path) + "\" is larger than " + std::to_string(limit / kMiB) +
                                    " MiB; allowed: at most that (set ISU_MAX_LOG_MB for a larger log)");
     };
+    const auto read_error = [&] {
+      return InputError(field, "cannot read file \"" + excerpt(path) + "\": " + std::strerror(errno));
+    };
     if (S_ISREG(st.st_mode)) {
       if (std::size_t(st.st_size) > limit) throw too_large();
-      size_ = std::size_t(st.st_size);
-      if (size_ == 0) return;
-      void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
-      if (m == MAP_FAILED) throw InputError(field, "cannot read file \"" + excerpt(path) + "\": " + std::strerror(errno));
-      ::madvise(m, size_, MADV_SEQUENTIAL | MADV_WILLNEED);
-      map_ = m;
-      data_ = static_cast<const char*>(m);
+      const std::size_t capacity = std::size_t(st.st_size);
+      if (capacity == 0) return;
+      buffer_.reset(new char[capacity]);
+      ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+      // Up to the size fstat gave: a file that grows meanwhile is read as it was then, one that
+      // shrinks as far as it still goes.
+      while (size_ < capacity) {
+        const ssize_t n = ::read(fd, buffer_.get() + size_, capacity - size_);
+        if (n < 0) {
+          if (errno == EINTR) continue;
+          throw read_error();
+        }
+        if (n == 0) break;
+        size_ += std::size_t(n);
+      }
+      data_ = buffer_.get();
       return;
     }
     char chunk[1 << 16];
@@ -59,7 +88,7 @@ class FileText {
       const ssize_t n = ::read(fd, chunk, sizeof chunk);
       if (n < 0) {
         if (errno == EINTR) continue;
-        throw InputError(field, "cannot read file \"" + excerpt(path) + "\": " + std::strerror(errno));
+        throw read_error();
       }
       if (n == 0) break;
       if (owned_.size() + std::size_t(n) > limit) throw too_large();
@@ -68,16 +97,13 @@ class FileText {
     data_ = owned_.data();
     size_ = owned_.size();
   }
-  ~FileText() {
-    if (map_) ::munmap(map_, size_);
-  }
   FileText(const FileText&) = delete;
   FileText& operator=(const FileText&) = delete;
   std::string_view view() const { return {data_ ? data_ : "", size_}; }
 
  private:
   std::string owned_;
-  void* map_ = nullptr;
+  std::unique_ptr<char[]> buffer_;
   const char* data_ = nullptr;
   std::size_t size_ = 0;
 };
@@ -95,7 +121,10 @@ bool parse_field(const char* b, const char* e, double& v) {
   if (b == e) return false;
   const char c = *b;
   if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.')) return false;
-  if (c == '+') ++b;
+  if (c == '+') {
+    ++b;  // "+1.5", never "+-1.5" (from_chars would read the minus)
+    if (b == e || !(std::isdigit(static_cast<unsigned char>(*b)) || *b == '.')) return false;
+  }
   const auto r = std::from_chars(b, e, v, std::chars_format::general);
   return r.ec == std::errc() && r.ptr == e && std::isfinite(v);
 }
@@ -155,7 +184,7 @@ void parse_chunk(const char* begin, const char* end, std::size_t first_line, boo
         throw InputError(where(), "\"" + excerpt(std::string(fs, q)) + "\" is not a decimal number; allowed: numbers such as 0.01, -3.2e4");
       // Beyond any sensor's output or clock (and where the moving variance would overflow).
       if (std::abs(v) > kMaxLogValue)
-        throw InputError(where(), "\"" + excerpt(std::string(fs, q)) + "\" is out of range; allowed: magnitudes up to 1e15");
+        throw InputError(where(), "\"" + excerpt(std::string(fs, q)) + "\" is out of range; allowed: magnitudes up to 1e19");
       if (++count <= expected) t.values.push_back(v);
       while (q < eol && is_separator(*q)) ++q;
     }
@@ -294,6 +323,20 @@ double ImuLog::sample_time_s() const {
   return d[d.size() / 2];
 }
 
+namespace {
+
+// Sample intervals a recorded log can have: 1 us (1 MHz) to one day; times in the wrong unit
+// (nanoseconds read as seconds) give 1e-11 s, which no IMU samples at.
+void check_sample_time(const ImuLog& log, const std::string& path) {
+  if (log.size() < 2) return;
+  const double ts = log.sample_time_s();
+  if (!(ts >= 1e-6) || ts > 86400.0)
+    throw InputError(excerpt(path), "a median sample interval of " + format_number(ts, 3) +
+                                        " s; allowed: 1e-6 s to 1 day (is the time unit right? --log-format time=s, ms, us or ns)");
+}
+
+}  // namespace
+
 ImuLog read_imu_log(const std::string& path, const LogFormat& f) {
   if (std::string why; !f.IsValid(&why)) throw InputError("--log-format", why);
   const FileText text(path, "--log");
@@ -305,14 +348,34 @@ ImuLog read_imu_log(const std::string& path, const LogFormat& f) {
   log.accel_unit = unit_label(f.accel, false);
   log.gyro_counts = f.gyro.counts;
   log.accel_counts = f.accel.counts;
+  check_sample_time(log, path);
   return log;
 }
 
 ImuLog read_imu_log_pair(const std::string& gyro_path, const std::string& accel_path, const LogFormat& f) {
   if (std::string why; !f.IsValid(&why)) throw InputError("--log-format", why);
-  const FileText gtext(gyro_path, "--log-gyro"), atext(accel_path, "--log-accel");
-  const Table g = parse_table(gtext.view(), gyro_path, 4);
-  const Table a = parse_table(atext.view(), accel_path, 4);
+  // The two files read and parsed side by side (each below the size that parse_table splits across
+  // threads); an error is the gyro file's first, as one thread would give it.
+  Table g, a;
+  std::exception_ptr gyro_error;
+  std::thread gyro_thread([&] {
+    try {
+      const FileText gtext(gyro_path, "--log-gyro");
+      g = parse_table(gtext.view(), gyro_path, 4);
+    } catch (...) {
+      gyro_error = std::current_exception();
+    }
+  });
+  std::exception_ptr accel_error;
+  try {
+    const FileText atext(accel_path, "--log-accel");
+    a = parse_table(atext.view(), accel_path, 4);
+  } catch (...) {
+    accel_error = std::current_exception();
+  }
+  gyro_thread.join();
+  if (gyro_error) std::rethrow_exception(gyro_error);
+  if (accel_error) std::rethrow_exception(accel_error);
   ImuLog log;
   log.source = gyro_path + " and " + accel_path;
   fill(g, column_map(f, g, {"t", "x", "y", "z"}, gyro_path), gyro_path, f, true, false, log, true);
@@ -335,6 +398,7 @@ ImuLog read_imu_log_pair(const std::string& gyro_path, const std::string& accel_
   log.accel_unit = unit_label(f.accel, false);
   log.gyro_counts = f.gyro.counts;
   log.accel_counts = f.accel.counts;
+  check_sample_time(log, gyro_path);
   return log;
 }
 

@@ -1,8 +1,8 @@
 // The description of a log's columns (docs/lab-data.md, "Log formats"): a JSON file
 // (isu.log-format/1) or the same keys inline, comma-separated.
-#include <algorithm>
-
 #include "imu_log/imu_log.h"
+
+#include <algorithm>
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"
@@ -102,9 +102,22 @@ LogFormat parse_log_format(const std::string& text, const std::string& field) {
       items.emplace_back(part.substr(0, eq), part.substr(eq + 1));
     }
   }
+  std::vector<std::string> given;
   for (const auto& [key, value] : items) {
     const std::string at = label == field ? field + " " + key : join_field(label, key);
-    if (key == "time") f.time_unit_s = parse_quantity("1 " + value, dim::kTime, at, "s, ms, us");
+    // Each key once: "time=s,time=ms" would leave the last to win unseen.
+    const std::string canonical = key == "accel" ? "accelerometer" : key;
+    if (std::find(given.begin(), given.end(), canonical) != given.end())
+      throw InputError(at, "given twice; allowed: each of time, gyro, accelerometer, columns once");
+    given.push_back(canonical);
+    if (key == "time") {
+      // The time units of recorded logs: seconds, milli-, micro- and nanoseconds (robot logs stamp ns).
+      static const std::vector<std::pair<std::string, double>> kTimeUnits = {{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}, {"ns", 1e-9}};
+      const std::string& unit = value;  // clang 14 cannot capture a structured binding
+      const auto it = std::find_if(kTimeUnits.begin(), kTimeUnits.end(), [&](const auto& u) { return u.first == unit; });
+      if (it == kTimeUnits.end()) throw InputError(at, "\"" + excerpt(value) + "\"; allowed: s, ms, us, ns");
+      f.time_unit_s = it->second;
+    }
     else if (key == "gyro") f.gyro = channel(value, true, at);
     else if (key == "accelerometer" || key == "accel") f.accel = channel(value, false, at);
     else if (key == "columns") f.columns = split(value, ':');

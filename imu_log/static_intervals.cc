@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "models/input_error.h"
 #include "models/units.h"
@@ -27,14 +28,14 @@ void moments(const Eigen::Matrix<double, Eigen::Dynamic, 3>& x, std::size_t b, s
 }  // namespace
 
 bool StaticOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& field, double v, const char* allowed) {
+  auto fail = [&](const std::string& field, double v, const std::string& allowed) {
     if (why) *why = "StaticOptions." + field + ": " + format_number(v) + "; allowed: " + allowed;
     return false;
   };
   for (const auto& [name, v] : {std::pair<const char*, double>{"window_s", window_s}, {"initial_static_s", initial_static_s},
                                 {"min_interval_s", min_interval_s}})
     if (!(v > 0.0) || !std::isfinite(v) || v > 1e6) return fail(name, v, "above 0 s, at most 1e6 s");
-  if (window_s > initial_static_s) return fail("window_s", window_s, "at most initial_static_s (the window must fit in the initial rest)");
+  if (window_s > initial_static_s) return fail("window_s", window_s, "at most the initial rest, " + format_number(initial_static_s) + " s (the window must fit in it)");
   if (threshold_multiple && (!(*threshold_multiple > 0.0) || *threshold_multiple > 1e6))
     return fail("threshold_multiple", *threshold_multiple, "above 0, at most 1e6");
   return true;
@@ -45,36 +46,86 @@ std::vector<double> moving_variance_norm(const Eigen::Matrix<double, Eigen::Dyna
   std::vector<double> out(n, 0.0);
   if (n == 0) return out;
   w = std::max<std::size_t>(3, std::min(w | 1, n - (n % 2 == 0 ? 1 : 0)));
-  const Eigen::RowVector3d centre = x.colwise().mean();  // running sums about the mean: no cancellation
-  std::vector<Eigen::Vector3d> s1(n + 1, Eigen::Vector3d::Zero()), s2(n + 1, Eigen::Vector3d::Zero());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d v = (x.row(Eigen::Index(i)) - centre).transpose();
-    s1[i + 1] = s1[i] + v;
-    s2[i + 1] = s2[i] + v.cwiseProduct(v);
-  }
+  // Sums over a window that slides one sample at a time, about the signal's mean (no cancellation);
+  // re-summed from scratch every 4096 steps so that rounding does not accumulate.
+  const Eigen::RowVector3d centre = x.colwise().mean();
   const std::size_t h = w / 2;
+  Eigen::Vector3d s1 = Eigen::Vector3d::Zero(), s2 = Eigen::Vector3d::Zero();
+  std::size_t b = std::numeric_limits<std::size_t>::max();
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t b = std::min(i > h ? i - h : 0, n - w), e = b + w;
-    const Eigen::Vector3d m = (s1[e] - s1[b]) / double(w);
-    const Eigen::Vector3d var = ((s2[e] - s2[b]) / double(w) - m.cwiseProduct(m)).cwiseMax(0.0) * (double(w) / double(w - 1));
+    const std::size_t nb = std::min(i > h ? i - h : 0, n - w);
+    if (b == std::numeric_limits<std::size_t>::max() || (nb != b && nb % 4096 == 0)) {
+      s1.setZero();
+      s2.setZero();
+      for (std::size_t j = nb; j < nb + w; ++j) {
+        const Eigen::Vector3d v = (x.row(Eigen::Index(j)) - centre).transpose();
+        s1 += v;
+        s2 += v.cwiseProduct(v);
+      }
+      b = nb;
+    }
+    while (b < nb) {
+      const Eigen::Vector3d out_v = (x.row(Eigen::Index(b)) - centre).transpose(), in_v = (x.row(Eigen::Index(b + w)) - centre).transpose();
+      s1 += in_v - out_v;
+      s2 += in_v.cwiseProduct(in_v) - out_v.cwiseProduct(out_v);
+      ++b;
+    }
+    const Eigen::Vector3d m = s1 / double(w);
+    const Eigen::Vector3d var = (s2 / double(w) - m.cwiseProduct(m)).cwiseMax(0.0) * (double(w) / double(w - 1));
     out[i] = var.norm();
   }
   return out;
 }
 
+double find_initial_rest_s(const ImuLog& log, double window_s) {
+  const std::size_t n = log.size();
+  const double ts = log.sample_time_s();
+  const std::size_t w = std::max<std::size_t>(3, std::size_t(std::lround(window_s / ts)) | 1);
+  const double t0 = log.t_s.front(), span = log.t_s.back() - t0;
+  if (n < 4 * w)
+    throw InputError("initial static interval", "a log of " + seconds(span) + " is too short to find its initial rest with a " +
+                                                    seconds(window_s) + " window; allowed: a log that begins at rest for a few seconds");
+  const std::vector<double> sa = moving_variance_norm(log.accel, w);
+  const double head = std::min(5.0, 0.2 * span);
+  const std::size_t head_end = std::max<std::size_t>(w, std::size_t(std::upper_bound(log.t_s.begin(), log.t_s.end(), t0 + head) - log.t_s.begin()));
+  std::vector<double> first(sa.begin(), sa.begin() + std::ptrdiff_t(std::min(head_end, n)));
+  std::nth_element(first.begin(), first.begin() + std::ptrdiff_t(first.size() / 2), first.end());
+  const double reference = first[first.size() / 2];
+  std::size_t i = 0;
+  while (i < n && sa[i] <= 10.0 * reference) ++i;
+  if (i == n)
+    throw InputError("initial static interval", "the log never moves (its moving variance stays within 10 times that of its first " +
+                                                    seconds(head) + "); allowed: a log that begins at rest and then is turned");
+  const double rest = log.t_s[i] - t0 - 0.5 * double(w) * ts;
+  if (rest < 2.0 * window_s)
+    throw InputError("initial static interval", "the log moves " + seconds(std::max(0.0, rest)) +
+                                                    " after it begins; allowed: a log that begins at rest for at least two windows (" +
+                                                    seconds(2.0 * window_s) + "), or give --initial-static");
+  return rest;
+}
+
+std::size_t static_window_samples(double sample_time_s, double window_s) {
+  return std::max<std::size_t>(3, std::size_t(std::lround(window_s / sample_time_s)) | 1);
+}
+
 StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& o, double k) {
+  if (std::string why; !o.IsValid(&why)) throw InputError("", why);
+  const double ts = log.sample_time_s();
+  return detect_static_intervals(log, o, k, ts, moving_variance_norm(log.accel, static_window_samples(ts, o.window_s)));
+}
+
+StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& o, double k, double ts, const std::vector<double>& sa) {
   if (std::string why; !o.IsValid(&why)) throw InputError("", why);
   StaticDetection d;
   d.multiple = k;
-  const double ts = log.sample_time_s();
   const std::size_t n = log.size();
-  d.window_samples = std::max<std::size_t>(3, std::size_t(std::lround(o.window_s / ts)) | 1);
+  d.window_samples = static_window_samples(ts, o.window_s);
+  if (sa.size() != n) throw InputError("", "detect_static_intervals: the moving variance has " + std::to_string(sa.size()) + " samples for a log of " + std::to_string(n));
   const std::size_t init_end = std::size_t(std::upper_bound(log.t_s.begin(), log.t_s.end(), log.t_s[0] + o.initial_static_s) - log.t_s.begin());
   if (init_end < d.window_samples || init_end >= n)
     throw InputError("initial static interval", seconds(o.initial_static_s) + " against a log of " + seconds(log.t_s.back() - log.t_s[0]) +
                                                     "; allowed: a log that begins at rest for T_init (at least one window, " +
                                                     seconds(o.window_s) + ") and moves after");
-  const std::vector<double> sa = moving_variance_norm(log.accel, d.window_samples);
   // s_init: the variance norm of the initial rest taken as a whole (Tedaldi's reference).
   Eigen::Vector3d m, va, gyro_rest, vg;
   moments(log.accel, 0, init_end, m, va);

@@ -58,6 +58,19 @@ struct StaticDetection {
 // Throws InputError when T_init does not fit in the log or is not still (its own variance is the
 // reference, so a log that starts moving cannot be calibrated this way).
 StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& options, double multiple);
+// The same with the log's sample time (log.sample_time_s(), a median over the log) and the
+// accelerometers' moving variance norm over the options' window (moving_variance_norm of log.accel
+// over static_window_samples) already formed: a search over thresholds forms them once.
+StaticDetection detect_static_intervals(const ImuLog& log, const StaticOptions& options, double multiple, double sample_time_s,
+                                        const std::vector<double>& accel_variance_norm);
+// The window in samples that detect_static_intervals uses for `window_s` (odd, at least 3).
+std::size_t static_window_samples(double sample_time_s, double window_s);
+
+// The log's initial rest found from the data: the time from the first sample to where the moving
+// variance norm (over `window_s`) first exceeds 10 times its median over the log's first 5 s (or
+// first fifth, if shorter), less half a window. InputError when that is under 2 windows (the log
+// does not begin at rest).
+double find_initial_rest_s(const ImuLog& log, double window_s);
 
 // The moving variance norm s(t) of a 3-channel signal over a centred window of w samples (odd),
 // O(N) with running sums; the first and last w/2 samples take the nearest full window.

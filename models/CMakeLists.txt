@@ -14,6 +14,7 @@ add_library(isu_models
   spec_override.cc
   json_fields.cc
   json_writer.cc
+  noise_import.cc
   noise_yaml.cc
   input_file.cc
   spectrum.cc

@@ -1,5 +1,6 @@
 #include "models/datasheet_noise.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "models/input_error.h"
@@ -102,7 +103,7 @@ nlohmann::json datasheet_noise_to_json(const DatasheetNoise& n, bool gyro) {
   }
   if (n.rate_random_walk > 0.0)
     j[nm.rate_random_walk] = gyro ? text(n.rate_random_walk / (unit::kDegPerHour / std::sqrt(unit::kHour)), "deg/h/sqrt(h)")
-                                  : text(n.rate_random_walk, "m/s^2/sqrt(s)");
+                                  : text(n.rate_random_walk / (1e-6 * unit::kStandardGravity / std::sqrt(unit::kHour)), "ug/sqrt(h)");
   if (n.quantization > 0.0) {
     j["quantization"] = gyro ? text(n.quantization / unit::kArcsec, "arcsec") : text(n.quantization, "m/s");
     j["sample_time"] = text(n.sample_time_s, "s");

@@ -18,13 +18,20 @@ class InputError : public std::runtime_error {
   std::string field_;
 };
 
-// A value as a message quotes it: up to 80 characters as it is; longer, its first 60 (cut at a whole
-// UTF-8 character) and "...", so that the message stays one line.
+// A value as a message quotes it: up to 80 characters as it is; longer, its first 30 and its last 40
+// (each cut at a whole UTF-8 character) about "...", so that the message stays one line and a path
+// keeps its file name ("/a/very/long/folder/.../and/the/file.json").
 inline std::string excerpt(std::string_view text) {
   if (text.size() <= 80) return std::string(text);
-  std::size_t cut = 60;
-  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
-  return std::string(text.substr(0, cut)) + "...";
+  const auto continuation = [&](std::size_t i) { return (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80; };
+  std::size_t head = 30;
+  while (head > 0 && continuation(head)) --head;
+  std::size_t tail = text.size() - 40;
+  while (tail < text.size() && continuation(tail)) ++tail;
+  // Appended, not operator+ (GCC 12 warns falsely, -Wrestrict, on that).
+  std::string out(text.substr(0, head));
+  out.append("...").append(text.substr(tail));
+  return out;
 }
 
 // The path of `key` inside the field labelled `label`: a label is "file.json" or "file.json: a.b",

@@ -110,6 +110,10 @@ InstrumentSpec load_instrument_spec(const std::string& path, const std::string& 
 // bias, scale_factor, second_order, third_order, misalignment) or a fine term name.
 // Also autocollimator.azimuth=VALUE and autocollimator.zenith=VALUE (with .bound).
 void apply_override(InstrumentSpec& spec, const std::string& assignment, const std::string& field = "set");
+// Each of `assignments` in order; one key given twice ("gyro.bias=1deg/h" and "gyro.bias=2deg/h", the
+// last of which would win unseen) is refused naming both. A kind's key and one instrument's
+// (gyro.bias, gyro2.bias) are different keys: the instrument's overrides the kind's.
+void apply_overrides(InstrumentSpec& spec, const std::vector<std::string>& assignments, const std::string& field = "set");
 
 // The spec as JSON, in the input format (display units), for the budget's "inputs".
 nlohmann::json spec_to_json(const InstrumentSpec& spec);

@@ -6,7 +6,7 @@
 // The source's mounting, reconstructed from its error equations (docs/mounting.md):
 //   gyro 1: I = B1, S = B2, O = B3
 //   gyro 2: I = B2, S = B3, O = B1
-//   gyro 3: I = B3, S = B2, O = B1
+//   gyro 3: I = B3, S = B2, O = -B1 (the source fixes O up to its sign; -B1 is right-handed)
 //   accelerometer k: A = B_k, cross axes the other two body axes in increasing order.
 #include <array>
 #include <string>

@@ -44,12 +44,12 @@ bool is_yaml_path(const std::string& path) {
 }
 
 namespace {
-InstrumentSpec read_noise_yaml(const std::string& path, const InstrumentSpec& base, const std::string& field);
+YamlNoiseTerms read_noise_yaml(const std::string& path, const std::string& field);
 }  // namespace
 
-InstrumentSpec spec_from_noise_yaml(const std::string& path, const InstrumentSpec& base, const std::string& field) {
+YamlNoiseTerms read_noise_yaml_terms(const std::string& path, const std::string& field) {
   try {
-    return read_noise_yaml(path, base, field);
+    return read_noise_yaml(path, field);
   } catch (const YAML::Exception& e) {
     // A key that is not a plain scalar (a list or a map as a key) and the like.
     throw InputError(excerpt(path), "unreadable YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg +
@@ -57,8 +57,24 @@ InstrumentSpec spec_from_noise_yaml(const std::string& path, const InstrumentSpe
   }
 }
 
+InstrumentSpec spec_from_noise_yaml(const std::string& path, const InstrumentSpec& base, const std::string& field) {
+  const YamlNoiseTerms t = read_noise_yaml_terms(path, field);
+  InstrumentSpec spec = base;
+  // Each term the YAML gives replaces the base's, for every instrument of its kind; the base's
+  // other terms (a bias instability, a quantization: Kalibr's YAML has none) stay.
+  for (int k = 0; k < 6; ++k) {
+    DatasheetNoise& n = spec.noise[std::size_t(k)];
+    const auto& rw = k < 3 ? t.gyro_random_walk : t.accel_random_walk;
+    const auto& rrw = k < 3 ? t.gyro_rate_random_walk : t.accel_rate_random_walk;
+    if (rw) n.random_walk = *rw;
+    if (rrw) n.rate_random_walk = *rrw;
+  }
+  if (std::string why; !spec.IsValid(&why, excerpt(path))) throw InputError("", why);
+  return spec;
+}
+
 namespace {
-InstrumentSpec read_noise_yaml(const std::string& path, const InstrumentSpec& base, const std::string& field) {
+YamlNoiseTerms read_noise_yaml(const std::string& path, const std::string& field) {
   std::string text = read_yaml_input_file(path, field);
   // OpenCV's FileStorage header ("%YAML:1.0", as OpenVINS writes its kalibr_imu_chain.yaml) is not a
   // YAML 1.2 directive: read it as the comment it is meant to be.
@@ -85,34 +101,38 @@ InstrumentSpec read_noise_yaml(const std::string& path, const InstrumentSpec& ba
                          "accelerometer_noise_density, accelerometer_random_walk (SI per sqrt(Hz)) and update_rate (Hz)");
   std::vector<std::string> allowed = kNoiseKeys;
   allowed.insert(allowed.end(), kOtherKeys.begin(), kOtherKeys.end());
+  std::vector<std::string> seen;
   for (const auto& kv : imu) {
     const std::string key = kv.first.as<std::string>();
+    // yaml-cpp keeps both of a key given twice and answers with the first: refuse it, as the JSON
+    // reader refuses a duplicate key.
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      throw InputError(at + "." + key, "given twice (line " + std::to_string(kv.first.Mark().line + 1) + "); allowed: each key once");
+    seen.push_back(key);
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     const std::string guess = did_you_mean(key, allowed);
     throw InputError(at + "." + key, "unknown key" + (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)") +
                                          "; allowed: gyroscope_noise_density, gyroscope_random_walk, accelerometer_noise_density, "
                                          "accelerometer_random_walk, update_rate, rostopic, T_i_b, time_offset, model");
   }
-  DatasheetNoise gyro, accel;
-  if (imu["gyroscope_noise_density"]) gyro.random_walk = number(imu, "gyroscope_noise_density", at);
-  if (imu["gyroscope_random_walk"]) gyro.rate_random_walk = number(imu, "gyroscope_random_walk", at);
-  if (imu["accelerometer_noise_density"]) accel.random_walk = number(imu, "accelerometer_noise_density", at);
-  if (imu["accelerometer_random_walk"]) accel.rate_random_walk = number(imu, "accelerometer_random_walk", at);
+  YamlNoiseTerms t;
+  if (imu["gyroscope_noise_density"]) t.gyro_random_walk = number(imu, "gyroscope_noise_density", at);
+  if (imu["gyroscope_random_walk"]) t.gyro_rate_random_walk = number(imu, "gyroscope_random_walk", at);
+  if (imu["accelerometer_noise_density"]) t.accel_random_walk = number(imu, "accelerometer_noise_density", at);
+  if (imu["accelerometer_random_walk"]) t.accel_rate_random_walk = number(imu, "accelerometer_random_walk", at);
   if (imu["update_rate"]) {
     const double rate = number(imu, "update_rate", at);
     if (!(rate > 0.0)) throw InputError(at + ".update_rate", "0 Hz; allowed: an update rate above 0 Hz");
   }
   // Each density must be within the range a spec allows for its dimension (models/units.h).
-  const auto check = [&](const char* key, double v, Dimension d) { check_quantity_range(v, d, at + "." + key, format_number(v)); };
-  check("gyroscope_noise_density", gyro.random_walk, dim::kAngleRandomWalk);
-  check("gyroscope_random_walk", gyro.rate_random_walk, dim::kRateRandomWalk);
-  check("accelerometer_noise_density", accel.random_walk, dim::kVelocityRandomWalk);
-  check("accelerometer_random_walk", accel.rate_random_walk, dim::kAccelRandomWalk);
-
-  InstrumentSpec spec = base;
-  for (int k = 0; k < 6; ++k) spec.noise[std::size_t(k)] = k < 3 ? gyro : accel;
-  if (std::string why; !spec.IsValid(&why, excerpt(path))) throw InputError("", why);
-  return spec;
+  const auto check = [&](const char* key, const std::optional<double>& v, Dimension d) {
+    if (v) check_quantity_range(*v, d, at + "." + key, format_number(*v));
+  };
+  check("gyroscope_noise_density", t.gyro_random_walk, dim::kAngleRandomWalk);
+  check("gyroscope_random_walk", t.gyro_rate_random_walk, dim::kRateRandomWalk);
+  check("accelerometer_noise_density", t.accel_random_walk, dim::kVelocityRandomWalk);
+  check("accelerometer_random_walk", t.accel_rate_random_walk, dim::kAccelRandomWalk);
+  return t;
 }
 }  // namespace
 

@@ -9,14 +9,22 @@
 // IEEE Std 952's N and K: the values carry over unchanged, and isu's one-sided spectra are 2 N^2 and
 // 2 (K / 2 pi)^2 / f^2. Kalibr's discrete-time sigmas (sigma / sqrt(dt), sigma sqrt(dt)) are not what
 // the file holds. docs/instrument-spec.md, "From a Kalibr or allan_variance_ros YAML".
+#include <optional>
 #include <string>
 
 #include "models/instrument_spec.h"
 
 namespace isu {
 
-// The noise terms of the YAML at `path` put into `base` (replacing its noise terms for every
-// instrument), named after the file unless `base` has a name. Known keys besides the noise terms
+// The terms a YAML gives (SI), each absent when the file has no such key.
+struct YamlNoiseTerms {
+  std::optional<double> gyro_random_walk, gyro_rate_random_walk, accel_random_walk, accel_rate_random_walk;
+};
+YamlNoiseTerms read_noise_yaml_terms(const std::string& path, const std::string& field);
+
+// The noise terms of the YAML at `path` put into `base`: each term the YAML gives replaces the
+// base's for every instrument of its kind; the base's other terms (bias instability, quantization:
+// the YAML has none) stay. Known keys besides the noise terms
 // (rostopic, T_i_b, time_offset, model) are read and left; any other key, a value that is not a
 // number zero or more (update_rate above 0), and a YAML that does not parse are InputErrors naming
 // the file, the key and the value.

@@ -1,6 +1,7 @@
 #include "models/orientation.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -105,14 +106,34 @@ Mat3 matrix_from_yaw_pitch_roll(double yaw_rad, double pitch_rad, double roll_ra
 Orientation parse_orientation_argument(const std::string& argument, double latitude_rad, const std::string& field) {
   for (int c = 1; c <= 4; ++c)
     if (argument == "case" + std::to_string(c)) return nominal_case(c, latitude_rad);
+  if (argument.rfind("ypr=", 0) == 0) {
+    // Inline yaw, pitch and roll (the file's yaw_pitch_roll_deg): "ypr=0,0,90deg", each in degrees
+    // unless it carries its own angle unit, within ten turns.
+    std::vector<double> v;
+    std::size_t start = 4;
+    for (;;) {
+      const auto c = argument.find(',', start);
+      const std::string item = argument.substr(start, c == std::string::npos ? std::string::npos : c - start);
+      double x = 0.0;
+      if (const auto bare = parse_decimal(item)) x = *bare * unit::kDeg;
+      else if (decimal_prefix_length(item) > 0) x = parse_quantity(item, dim::kAngle, field, "deg, rad, arcsec");
+      else throw InputError(field, "\"" + excerpt(argument) + "\": \"" + excerpt(item) + "\" is not an angle; allowed: ypr=YAW,PITCH,ROLL in degrees, e.g. ypr=0,0,90deg");
+      if (!(std::abs(x) <= 3600.0 * unit::kDeg)) throw InputError(field, "\"" + excerpt(argument) + "\": " + excerpt(item) + "; allowed: within ten turns (3600 deg)");
+      v.push_back(x);
+      if (c == std::string::npos) break;
+      start = c + 1;
+    }
+    if (v.size() != 3) throw InputError(field, "\"" + excerpt(argument) + "\" has " + std::to_string(v.size()) + " angles; allowed: ypr=YAW,PITCH,ROLL, three angles");
+    return Orientation{argument, matrix_from_yaw_pitch_roll(v[0], v[1], v[2])};
+  }
   const std::string file_label = argument;
   // Not a case and no such file: say what is allowed, not only "cannot open file".
   if (std::error_code ec; !std::filesystem::exists(argument, ec)) {
     const std::string guess = did_you_mean(argument, {"case1", "case2", "case3", "case4", "all"});
     throw InputError(field, "\"" + excerpt(argument) + "\" is neither an orientation case nor a file" +
                                 (guess.empty() ? "" : " (did you mean \"" + excerpt(guess) + "\"?)") +
-                                "; allowed: case1, case2, case3, case4, all, or an orientation file (JSON with T, "
-                                "yaw_pitch_roll_deg or quaternion)");
+                                "; allowed: case1, case2, case3, case4, all, ypr=YAW,PITCH,ROLL (degrees), or an orientation "
+                                "file (JSON with T, yaw_pitch_roll_deg or quaternion)");
   }
   const nlohmann::json j = read_json_file(argument, field);
   const JsonObject obj(j, file_label);
@@ -142,6 +163,19 @@ std::vector<Orientation> parse_orientation_arguments(const std::vector<std::stri
   std::vector<Orientation> out;
   for (const auto& n : names) out.push_back(parse_orientation_argument(n, latitude_rad, field));
   return out;
+}
+
+std::string orientation_description(const Orientation& o) {
+  // Each earth axis in body components is a row of T: named as a body axis where it is one.
+  auto axis = [&](int row) {
+    const Vec3 v = o.T_earth_from_body.row(row).transpose();
+    for (int j = 0; j < 3; ++j)
+      if (std::abs(std::abs(v[j]) - 1.0) < 1e-9) return std::string(v[j] < 0 ? "-B" : "B") + std::to_string(j + 1);
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f) in B1, B2, B3", v[0], v[1], v[2]);
+    return std::string(buf);
+  };
+  return "up " + axis(0) + ", north " + axis(2);
 }
 
 }  // namespace isu

@@ -45,7 +45,11 @@ Mat3 matrix_from_quaternion(double w, double x, double y, double z, const std::s
 // T = T_UEN_from_NED * Rz(yaw) * Ry(pitch) * Rx(roll).
 Mat3 matrix_from_yaw_pitch_roll(double yaw_rad, double pitch_rad, double roll_rad);
 
-// "case1".."case4", or a JSON file {"T": [[..],[..],[..]]}, {"yaw_pitch_roll_deg": [y, p, r]}
+// One line on an orientation for a budget's header: "up B3, north B2", or the body components of
+// an earth axis that is no body axis.
+std::string orientation_description(const Orientation& o);
+
+// "case1".."case4", "ypr=YAW,PITCH,ROLL" (degrees, or each with its angle unit), or a JSON file {"T": [[..],[..],[..]]}, {"yaw_pitch_roll_deg": [y, p, r]}
 // or {"quaternion": [w, x, y, z]}, with an optional "name".
 Orientation parse_orientation_argument(const std::string& argument, double latitude_rad, const std::string& field = "orientation");
 // Each of `words` as parse_orientation_argument reads it; none, or "all" alone, is the four cases.

@@ -77,4 +77,20 @@ void apply_override(InstrumentSpec& spec, const std::string& assignment, const s
   }
 }
 
+void apply_overrides(InstrumentSpec& spec, const std::vector<std::string>& assignments, const std::string& field) {
+  std::vector<std::string> keys;
+  for (std::size_t i = 0; i < assignments.size(); ++i) {
+    const std::string& a = assignments[i];
+    std::string key = a.substr(0, a.find('='));
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    for (std::size_t k = 0; k < keys.size(); ++k)
+      if (keys[k] == key)
+        throw InputError(field, "\"" + excerpt(key) + "\" is set twice, \"" + excerpt(assignments[k]) + "\" and \"" + excerpt(a) +
+                                    "\"; allowed: each key once");
+    keys.push_back(key);
+    apply_override(spec, a, field);
+  }
+}
+
 }  // namespace isu

@@ -320,11 +320,13 @@ ParsedQuantity parse_quantity_text(std::string_view text, const std::string& fie
   if (first == std::string::npos) throw InputError(field, "empty value; expected a number with its unit");
   s = s.substr(first, s.find_last_not_of(" \t") - first + 1);
   const std::size_t n = decimal_prefix_length(s);
-  if (n == 0) throw InputError(field, "\"" + excerpt(s) + "\" does not start with a finite decimal number");
+  if (n == 0)
+    throw InputError(field, "\"" + excerpt(s) + "\" does not start with a finite decimal number; allowed: a decimal number and its unit, e.g. 10 min, 0.01 deg/h");
   if (n < s.size() && (s[n] == 'x' || s[n] == 'X') && s.find_first_of("0123456789") == n - 1)
     throw InputError(field, "\"" + excerpt(s) + "\" is hexadecimal; allowed: decimal numbers such as 16 or 1.6e1, with a unit");
   const double number = std::strtod(s.substr(0, n).c_str(), nullptr);
-  if (!std::isfinite(number)) throw InputError(field, "\"" + excerpt(s) + "\" is not a finite number");
+  if (!std::isfinite(number))
+    throw InputError(field, "\"" + excerpt(s) + "\" is not a finite number; allowed: a finite decimal number and its unit, e.g. 10 min, 0.01 deg/h");
   std::string rest = s.substr(n);
   const auto r0 = rest.find_first_not_of(" \t");
   rest = r0 == std::string::npos ? std::string() : rest.substr(r0);

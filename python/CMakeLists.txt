@@ -11,11 +11,13 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 pybind11_add_module(isu_python MODULE NO_EXTRAS isu_module.cc)  # no LTO: GCC 12 warns falsely under it
 set_target_properties(isu_python PROPERTIES OUTPUT_NAME isu LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(isu_python PRIVATE isu::isu)
+# The interpreter the module is built for, for the tests elsewhere that import it (the hostile suite).
+set(ISU_MODULE_PYTHON ${Python3_EXECUTABLE} CACHE INTERNAL "the Python the isu module is built for")
 install(TARGETS isu_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 
 if(ISU_BUILD_TESTS)
   add_test(NAME python_unittest COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -v)
-  set_tests_properties(python_unittest PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISU_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISU_BINARY=$<TARGET_FILE:isu>")
+  set_tests_properties(python_unittest PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISU_SOURCE_DIR=${PROJECT_SOURCE_DIR};ISU_BINARY=$<TARGET_FILE:isu>;ISU_XSENS_DIR=${ISU_XSENS_DIR}")
   add_test(NAME python_example_what_if COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/notebook_what_if.py --no-plot)
   set_tests_properties(python_example_what_if PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
                        PASS_REGULAR_EXPRESSION "0\\.1 deg/h +3505\\.84")

@@ -19,11 +19,16 @@
 #include "budget/budget_json.h"
 #include "calibration/calibration_simulation.h"
 #include "calibration/calibration_solve.h"
+#include "calibration/tableless_calibration.h"
+#include "calibration/tableless_json.h"
+#include "calibration/tableless_spec.h"
 #include "caltime/caltime.h"
+#include "imu_log/calibrated_log.h"
 #include "caltime/caltime_json.h"
 #include "models/data_time.h"
 #include "models/enum_names.h"
 #include "models/input_error.h"
+#include "models/input_file.h"
 #include "models/json_fields.h"
 #include "models/orientation.h"
 #include "models/units.h"
@@ -41,8 +46,32 @@ namespace {
 
 // A JSON input given as a dict (or list) in Python.
 nlohmann::json json_of(const py::handle& value) {
-  const std::string text = py::module_::import("json").attr("dumps")(value).cast<std::string>();
+  // NumPy arrays (as isu's own results hold) as lists.
+  const py::cpp_function as_list([](const py::object& o) -> py::object {
+    if (py::hasattr(o, "tolist")) return o.attr("tolist")();
+    throw py::type_error("not JSON serialisable");
+  });
+  // allow_nan=False: JSON has no NaN or infinity, and json.dumps would write them as bare words.
+  std::string text;
+  try {
+    text = py::module_::import("json").attr("dumps")(value, py::arg("default") = as_list, py::arg("allow_nan") = false).cast<std::string>();
+  } catch (const py::error_already_set& e) {
+    if (!e.matches(PyExc_ValueError)) throw;
+    throw InputError("the dict given", "holds a NaN or an infinity; allowed: finite numbers");
+  }
+  // The same limit as an input file (ISU_MAX_INPUT_MB, 64 MiB by default), checked before it is read.
+  if (text.size() > max_input_bytes())
+    throw InputError("the dict given", std::to_string(text.size() >> 20) + " MiB as JSON; allowed: at most " +
+                                           std::to_string(max_input_bytes() >> 20) + " MiB (ISU_MAX_INPUT_MB raises it)");
   return parse_json_text(text, "");
+}
+
+// A list argument's length, checked before any of it is used: a list of a million entries would run
+// for minutes. The limits are docs/hardening.md's.
+constexpr std::size_t kMaxListEntries = 1000;    // set=, target=
+constexpr std::size_t kMaxDataTimes = 10000;     // dt_min= of caltime
+void check_list_length(const std::string& field, std::size_t n, std::size_t max) {
+  if (n > max) throw InputError(field, std::to_string(n) + " entries; allowed: at most " + std::to_string(max));
 }
 
 std::vector<std::string> words(const py::handle& value, const std::string& field) {
@@ -62,6 +91,7 @@ std::vector<std::string> words(const py::handle& value, const std::string& field
 }
 
 InstrumentSpec spec_of(const py::handle& spec, const std::vector<std::string>& set) {
+  check_list_length("set", set.size(), kMaxListEntries);
   InstrumentSpec s;
   if (spec.is_none()) {
     s = default_instrument_spec();
@@ -73,7 +103,7 @@ InstrumentSpec spec_of(const py::handle& spec, const std::vector<std::string>& s
   } else {
     throw InputError("spec", "expected \"chart6-10\", a spec file's path or a dict (isu.instrument/1)");
   }
-  for (const auto& assignment : set) apply_override(s, assignment);
+  apply_overrides(s, set);
   return s;
 }
 
@@ -178,6 +208,7 @@ py::object py_budget(const py::object& spec, const py::object& orientation, doub
   if (dt_min) req.dt_s = data_time_s_from_minutes(*dt_min, "dt_min", format_number(*dt_min));
   if (spectra) req.spectra = load_spectra(*spectra, "spectra");
   if (bubble) req.bubble = parse_bubble(*bubble, "bubble");
+  check_list_length("target", target.size(), kMaxListEntries);
   std::vector<BudgetTarget> targets;
   for (const auto& t : target) targets.push_back(parse_budget_target(t, "target"));
   const auto results = run_budget(req);
@@ -200,6 +231,7 @@ py::object py_caltime(const py::object& spec, std::optional<std::string> spectra
   const auto bubbles = choices_of(bubble, "bubble", kAllBubbles, bubble_name);
   const auto kernels = choices_of(kernel, "kernel", kAllKernels, kernel_name);
   if (dt_min.empty()) throw InputError("dt_min", "empty; allowed: data times from 0.001 to 1e6 minutes");
+  check_list_length("dt_min", dt_min.size(), kMaxDataTimes);
   std::vector<double> dt_s;
   for (double m : dt_min) dt_s.push_back(data_time_s_from_minutes(m, "dt_min", format_number(m)));
   std::optional<std::pair<std::string, double>> goal;
@@ -220,9 +252,10 @@ py::object py_caltime(const py::object& spec, std::optional<std::string> spectra
   return to_python(j);
 }
 
-py::object py_calibrate(const py::object& readings, const py::object& plan, const py::object& truth, const std::string& noise,
+py::object py_calibrate(const py::object& readings, const py::object& plan, const py::object& truth, const py::object& noise_arg,
                      bool quantization, unsigned long long seed, const py::object& spec, bool hold_unobservable, bool robust) {
-  if (readings.is_none() == plan.is_none()) throw InputError("readings", "give readings (a file or a dict) or a plan to simulate, not both or neither");
+  if (readings.is_none() && plan.is_none()) throw InputError("readings", "missing; allowed: readings (a file or a dict) or a plan to simulate");
+  if (!readings.is_none() && !plan.is_none()) throw InputError("readings", "given with a plan; allowed: readings or a plan to simulate, not both");
   CalibrationReadings r;
   if (!readings.is_none()) {
     r = py::isinstance<py::str>(readings) ? load_readings(readings.cast<std::string>()) : parse_readings(json_of(readings), "readings");
@@ -232,11 +265,16 @@ py::object py_calibrate(const py::object& readings, const py::object& plan, cons
     SimulationOptions o;
     o.seed = seed;
     o.quantization = quantization;
+    const InstrumentSpec inst = spec_of(spec, {});
+    // As the command line: the spec's own noise terms (in the source's laboratory) when it has
+    // them, else none, unless asked.
+    const std::string noise = noise_arg.is_none() ? (inst.has_instrument_noise() ? "spec" : "none") : noise_arg.cast<std::string>();
     if (noise == "none") o.noise = NoiseModel::kNone;
     else if (noise == "source") o.noise = NoiseModel::kSource;
-    else throw InputError("noise", "\"" + excerpt(noise) + "\"; allowed: none, source");
+    else if (noise == "spec" && inst.has_instrument_noise()) o.noise = NoiseModel::kSpec, o.noise_spectra = "source";
+    else throw InputError("noise", "\"" + excerpt(noise) + "\"; allowed: none, source, spec (a spec with noise terms)");
     const Eigen::VectorXd t = truth.is_none() ? example_truth() : parameters_from_json(json_of(truth), "truth");
-    r = simulate_readings(plan_json, label, spec_of(spec, {}), t, o);
+    r = simulate_readings(plan_json, label, inst, t, o);
   }
   SolveOptions so;
   so.hold_unobservable = hold_unobservable;
@@ -251,6 +289,77 @@ py::object py_calibrate(const py::object& readings, const py::object& plan, cons
   out["one_sigma"] = py::array_t<double>(res.one_sigma.size(), res.one_sigma.data());
   if (r.truth) out["truth"] = py::array_t<double>(r.truth->size(), r.truth->data());  // simulated readings know it
   return out;
+}
+
+// A raw log from its file(s) and format, as the command line's --log/--log-gyro/--log-accel/--log-format.
+ImuLog log_of(const std::optional<std::string>& log, const std::optional<std::string>& log_gyro, const std::optional<std::string>& log_accel,
+              const std::optional<std::string>& log_format) {
+  const LogFormat format = log_format ? parse_log_format(*log_format, "log_format") : LogFormat{};
+  if (log && (log_gyro || log_accel)) throw InputError("log", "given with log_gyro/log_accel; allowed: one file (log) or two (log_gyro and log_accel)");
+  if (log) return read_imu_log(*log, format);
+  if (!log_gyro || !log_accel) throw InputError(log_gyro ? "log_accel" : "log_gyro", "missing; allowed: log_gyro with log_accel, or log");
+  if (*log_gyro == *log_accel) throw InputError("log_accel", "\"" + excerpt(*log_accel) + "\" is the same file as log_gyro; allowed: two files");
+  return read_imu_log_pair(*log_gyro, *log_accel, format);
+}
+
+double gravity_of(const py::handle& g) {
+  if (g.is_none()) return 9.80665;
+  if (py::isinstance<py::str>(g)) return parse_quantity(g.cast<std::string>(), dim::kAcceleration, "gravity", "9.81744 m/s^2, 1 g");
+  return g.cast<double>();
+}
+
+// isu calibrate --log without a rate table: isu.calibration/1 as a dict, with "spec" (the calibrated
+// isu.instrument/1, the unseen terms held at `spec`'s prior) and the triads' covariances as arrays.
+py::object py_calibrate_log(std::optional<std::string> log, std::optional<std::string> log_gyro, std::optional<std::string> log_accel,
+                            std::optional<std::string> log_format, const py::object& gravity, const std::string& sigma_from,
+                            const py::object& spec) {
+  const ImuLog l = log_of(log, log_gyro, log_accel, log_format);
+  TablelessOptions o;
+  o.gravity_m_s2 = gravity_of(gravity);
+  if (sigma_from == "prior") o.sigma_from = SigmaFrom::kPrior;
+  else if (sigma_from == "fit") o.sigma_from = SigmaFrom::kFit;
+  else if (sigma_from == "larger") o.sigma_from = SigmaFrom::kLarger;
+  else throw InputError("sigma_from", "\"" + excerpt(sigma_from) + "\"; allowed: prior, fit, larger");
+  if (std::string why; !o.IsValid(&why)) throw InputError("", why);
+  const InstrumentSpec prior = spec_of(spec, {});
+  check_calibrated_frame_mounting(prior.mounting, "spec");
+  TablelessResult r;
+  {
+    py::gil_scoped_release release;
+    r = calibrate_without_table(l, o);
+  }
+  nlohmann::json j = tableless_to_json(l, o, r);
+  j["spec"] = spec_to_json(tableless_calibrated_spec(r, prior, l.source, !spec.is_none(), "spec"));
+  require_finite(j);
+  py::dict out = to_python(j).cast<py::dict>();
+  out["accelerometer_covariance"] = py::cast(r.accel.covariance);
+  out["gyro_covariance"] = py::cast(r.gyro.covariance);
+  return out;
+}
+
+// isu apply-calibration: the log in physical units, {"t": (n,), "gyro": (n, 3) rad/s, "accelerometer": (n, 3) m/s^2}.
+py::object py_apply_calibration(std::optional<std::string> log, std::optional<std::string> log_gyro, std::optional<std::string> log_accel,
+                                std::optional<std::string> log_format, const py::object& calibration) {
+  if (calibration.is_none()) throw InputError("calibration", "missing; allowed: an isu.calibration/1 file or dict (isu.calibrate_log)");
+  RawToPhysical cal;
+  if (py::isinstance<py::str>(calibration)) {
+    cal = raw_to_physical_from_calibration(calibration.cast<std::string>(), "calibration");
+  } else {
+    // A dict of isu.calibrate_log holds NumPy arrays besides its JSON: only the triads and the log's units matter.
+    if (!py::isinstance<py::dict>(calibration)) throw InputError("calibration", "expected a file's path or a dict (isu.calibrate_log)");
+    const py::dict d = calibration.cast<py::dict>();
+    py::dict part;
+    for (const char* key : {"triads", "log"})
+      if (d.contains(key)) part[key] = d[key];
+    cal = raw_to_physical_from_json(json_of(part), "calibration");
+  }
+  const ImuLog out = apply_calibration(log_of(log, log_gyro, log_accel, log_format), cal, "calibration");
+  py::dict d;
+  d["t"] = py::array_t<double>(py::ssize_t(out.size()), out.t_s.data());
+  d["gyro"] = py::cast(Eigen::MatrixXd(out.gyro));
+  d["accelerometer"] = py::cast(Eigen::MatrixXd(out.accel));
+  d["frame"] = cal.frame;
+  return d;
 }
 
 py::object py_simulate(std::optional<std::string> preset, const py::object& config, std::optional<int> trials,
@@ -305,8 +414,17 @@ PYBIND11_MODULE(isu, m) {
   m.def("calibrate", &isu::py_calibrate,
         "The Ceres calibration solve (isu.calibration/1 as a dict, with estimate, one_sigma and covariance arrays), from "
         "readings or from a plan whose readings are simulated.",
-        "readings"_a = py::none(), "plan"_a = py::none(), "truth"_a = py::none(), "noise"_a = "none", "quantization"_a = true,
+        "readings"_a = py::none(), "plan"_a = py::none(), "truth"_a = py::none(), "noise"_a = py::none(), "quantization"_a = true,
         "seed"_a = 1ull, "spec"_a = py::none(), "hold_unobservable"_a = false, "robust"_a = false);
+  m.def("calibrate_log", &isu::py_calibrate_log,
+        "The calibration of a raw IMU log without a rate table (isu.calibration/1 as a dict, with the calibrated instrument spec "
+        "under \"spec\" and the triads' covariances as arrays), as isu calibrate --log.",
+        "log"_a = py::none(), "log_gyro"_a = py::none(), "log_accel"_a = py::none(), "log_format"_a = py::none(), "gravity"_a = py::none(),
+        "sigma_from"_a = "larger", "spec"_a = py::none());
+  m.def("apply_calibration", &isu::py_apply_calibration,
+        "A raw IMU log in physical units through a table-less calibration's triads (t, gyro in rad/s, accelerometer in m/s^2), "
+        "as isu apply-calibration.",
+        "log"_a = py::none(), "log_gyro"_a = py::none(), "log_accel"_a = py::none(), "log_format"_a = py::none(), "calibration"_a = py::none());
   m.def("simulate", &isu::py_simulate, "The Monte Carlo alignment simulation of Section 5 (isu.simulate/1 as a dict).",
         "preset"_a = py::none(), "config"_a = py::none(), "trials"_a = py::none(), "seed"_a = py::none(), "threads"_a = py::none());
 }

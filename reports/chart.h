@@ -13,6 +13,18 @@ struct Series {
   std::string title;
   std::vector<double> x, y;
   bool points = false;  // markers only: published values
+  int color = 0;        // 0: gnuplot's own sequence; 1..: one colour of isu's palette (a channel's data, band and fit share it)
+  bool dashed = false;  // a guide (a slope), not data
+  // A band (a confidence interval): drawn between low and high at x, filled and transparent; y unused.
+  std::vector<double> low, high;
+  bool is_band() const { return !low.empty(); }
+};
+
+// A text at a point of the chart (a value read off a curve).
+struct ChartLabel {
+  double x = 0.0, y = 0.0;
+  std::string text;
+  bool right = false;  // the text ends at the point (near the chart's right edge)
 };
 
 struct Chart {
@@ -22,6 +34,7 @@ struct Chart {
   bool x_from_zero = false, y_from_zero = false;  // linear axes that start at 0, as the source draws them
   double x_min = 0.0, x_max = 0.0;  // > 0: the log x axis spans these (use_log_x_where_it_spans_decades)
   std::vector<Series> series;
+  std::vector<ChartLabel> labels;
   // Bars (a breakdown): one value per label; `series` is then empty.
   std::vector<std::string> bar_labels;
   std::vector<double> bar_values;
@@ -39,6 +52,9 @@ void use_log_x_where_it_spans_decades(Chart& chart, double decades);
 std::string chart_data(const Chart& chart);
 // The gnuplot script, run from the report folder.
 std::string gnuplot_script(const Chart& chart);
+// One self-contained SVG script for charts side by side (a multiplot, one row each), the data
+// inline, written to standard output: `isu allan --plot`.
+std::string gnuplot_svg_script(const std::vector<Chart>& charts);
 
 // The files of a report, relative path -> contents; the command writes them (atomically).
 using ReportFiles = std::vector<std::pair<std::string, std::string>>;

@@ -366,8 +366,11 @@ SimEstimate estimate_simulation(const SimConfig& config, int trials) {
         e.work_units += scenarios * n * intervals * (substeps + double(run.estimators.size()) * double(run.word_bits.size()));
       }
   }
-  // Each row keeps one double per trial and about 256 bytes of its own (names, window, vectors).
-  e.memory_bytes = e.result_count * (8.0 * n + 256.0);
+  // What a run holds at its peak, measured (issue 31: the estimate was 13 times below the resident
+  // size): each row's per-trial values through the estimators, the summary and the JSON tree written
+  // from them (about 40 bytes a trial), and about 4 KiB of its own in that tree (names, window,
+  // quantization, statistics); 20000 rows of 10 and of 100 trials: 4.0 and 7.2 KiB a row resident.
+  e.memory_bytes = e.result_count * (40.0 * n + 4096.0) + 32.0 * (1u << 20);
   return e;
 }
 

@@ -4,7 +4,6 @@
 # (Ceres, its own copy of isu's parts) stays local to it.
 add_library(isu_solver MODULE
   ceres_calibrate.cc
-  ceres_tableless.cc
   module_entry.cc
 )
 set_target_properties(isu_solver PROPERTIES PREFIX "" OUTPUT_NAME isu_solver
@@ -16,5 +15,6 @@ target_link_options(isu_solver PRIVATE -Wl,--exclude-libs,ALL -Wl,--version-scri
 if(NOT ISU_SANITIZE AND NOT ISU_FUZZ)
   target_link_options(isu_solver PRIVATE -Wl,--no-undefined)
 endif()
+set_source_files_properties(module_entry.cc PROPERTIES COMPILE_DEFINITIONS ISU_BUILD_ID="${ISU_BUILD_ID}")
 set_property(TARGET isu_solver APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 install(TARGETS isu_solver LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/isu)

@@ -4,13 +4,15 @@
 #include "calibration/solver_module.h"
 #include "solver/ceres_solvers.h"
 
+// This build's id in the module's bytes, where the loader looks for it before dlopen.
+extern "C" __attribute__((used, visibility("hidden"))) const char isu_solver_build_marker[] = "isu-solver-build-id:" ISU_BUILD_ID;
+
 extern "C" __attribute__((visibility("default"))) const isu::SolverModule* isu_solver_module_v1() {
   static const isu::SolverModule table = [] {
     isu::SolverModule t;
     t.calibrate = &isu::solver::calibrate;
-    t.calibrate_without_table = &isu::solver::calibrate_without_table;
-    t.calibrate_from_intervals = &isu::solver::calibrate_from_intervals;
     t.set_min_log_level = [](int level) { FLAGS_minloglevel = level; };
+    t.build_marker = isu_solver_build_marker;
     return t;
   }();
   return &table;

@@ -74,7 +74,7 @@ TEST(Architecture, NoIncludeRunsTheWrongWay) {
 
 TEST(Architecture, CeresOnlyWhereItDifferentiatesOrSolves) {
   const std::set<std::string> allowed = {"budget/sensitivity.cc", "caltime/noise_integral.cc", "calibration/plan_information.cc",
-                                         "solver/ceres_calibrate.cc", "solver/ceres_tableless.cc"};
+                                         "solver/ceres_calibrate.cc", "calibration/tableless_solve.cc"};
   for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "solver", "simulate", "verify", "reports", "cli"})
     for (const auto& entry : fs::directory_iterator(fs::path(ISU_SOURCE_DIR) / part)) {
       std::ifstream in(entry.path());
@@ -100,7 +100,10 @@ std::string objects_loaded_by(const std::string& args) {
 
 TEST(Architecture, ProgramDoesNotLoadTheSolver) {
   // A command that does not solve starts without Ceres and its shared libraries.
-  for (const std::string args : {"--version", "budget --out arch_budget.json --quiet"}) {
+  // Nor does a table-less calibration, whose fits need no solver library (calibration/tableless_solve.cc).
+  const std::string xsens = "calibrate --quiet --log-gyro " + std::string(ISU_XSENS_DIR) + "/xsens_gyro.txt --log-accel " + std::string(ISU_XSENS_DIR) +
+                            "/xsens_acc.txt --log-format time=s,gyro=rate:counts,accelerometer=acceleration:counts --out arch_xsens.json";
+  for (const std::string& args : {std::string("--version"), std::string("budget --out arch_budget.json --quiet"), xsens}) {
     const std::string loaded = objects_loaded_by(args);
     ASSERT_NE(loaded.find("libstdc++"), std::string::npos) << "LD_DEBUG listed nothing:\n" << loaded;
     for (const char* lib : {"isu_solver.so", "libglog", "libcholmod", "liblapack", "libgflags"})

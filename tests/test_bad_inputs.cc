@@ -218,7 +218,8 @@ TEST(BadInput, VerifyNeedsRecordsEachWithItsOwnId) {
   fs::create_directories(empty);
   fs::create_directories(twice);
   const std::string records = R"({"records": [{"id": "x.1", "chart": "2-1", "quantity": {"kind": "caltime_quantization", "term": "beta2"},
-                                  "printed": 1, "tolerance": 1, "status": "known-discrepancy", "reason": "test"}]})";
+                                  "printed": 1, "tolerance": 1, "status": "known-discrepancy", "reason": "test",
+                                  "ours": 2, "ours_tolerance": 0.001}]})";
   write((twice / "a.json").string(), records);
   write((twice / "b.json").string(), records);
   expect_one_clear_message({

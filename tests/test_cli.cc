@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
@@ -125,8 +126,8 @@ TEST(Cli, MisspeltOptionsSuggestTheNearestAndUnknownOnesListTheAllowed) {
 }
 
 TEST(Cli, NumbersAreStrictDecimals) {
-  for (const char* args : {"budget --latitude 0x2d", "budget --latitude 45deg", "budget --latitude ' 45'", "budget --latitude inf",
-                                  "simulate --trials 0x10", "simulate --seed 1e", "budget --dt 1,5", "caltime --dt 10min",
+  for (const char* args : {"budget --latitude 0x2d", "budget --latitude 45m", "budget --latitude ' 45'", "budget --latitude inf",
+                                  "simulate --trials 0x10", "simulate --seed 1e", "budget --dt 1,5", "caltime --dt 10m/s",
                                   "budget --set gyro.bias=0x10deg/h", "budget --set 'gyro.bias=0X1p3 deg/h'"}) {
     const CommandRun r = run(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
@@ -134,8 +135,10 @@ TEST(Cli, NumbersAreStrictDecimals) {
   }
   EXPECT_NE(run("budget --latitude 0x2d").out.find("not a number"), std::string::npos);
   EXPECT_NE(run("budget --set gyro.bias=0x10deg/h").out.find("hexadecimal"), std::string::npos);
+  // A number with its unit (issue 29): 45deg is 45, 10min is 10.
   for (const char* args : {"budget --quiet --latitude -45.5", "budget --quiet --latitude=4.5e1", "budget --quiet --latitude +45",
-                                  "budget --quiet --set gyro.bias=.1deg/h --set gyro.bias=1e-1deg/h"})
+                           "budget --quiet --latitude 45deg", "caltime --dt 10min,600s",
+                                  "budget --quiet --set gyro.bias=.1deg/h", "budget --quiet --set gyro.bias=1e-1deg/h"})
     EXPECT_EQ(run(args).status, 0) << args;
 }
 
@@ -322,21 +325,66 @@ TEST(Cli, VerifyFailsOnAMissedNumberAndOnAKnownDiscrepancyThatNowAgrees) {
   const std::string dir = temp("published");
   std::system(("mkdir -p " + dir).c_str());
   const std::string q = R"({"kind": "T", "orientation": "case1", "row": 1, "col": 3})";  // = 1
-  auto write_record = [&](const std::string& status, double printed) {
+  auto write_record = [&](const std::string& status, double printed, const std::string& pinned = "") {
     write(dir + "/r.json", std::string(R"({"records": [{"id": "x", "chart": "3-2", "quantity": )") + q +
                                R"(, "printed": )" + std::to_string(printed) + R"(, "tolerance": 0.001, "status": ")" +
-                               status + R"(", "reason": "test"}]})");
+                               status + R"(", "reason": "test")" + pinned + "}]}");
   };
   write_record("reproduces", 1.0);
   EXPECT_EQ(run("verify --published " + dir).status, 0);
   write_record("reproduces", 0.9);
   EXPECT_EQ(run("verify --published " + dir).status, 1);
-  write_record("known-discrepancy", 0.9);
+  write_record("known-discrepancy", 0.9, R"(, "ours": 1.0, "ours_tolerance": 1e-9)");
   EXPECT_EQ(run("verify --published " + dir).status, 0);
-  write_record("known-discrepancy", 1.0);
+  write_record("known-discrepancy", 1.0, R"(, "ours": 1.0, "ours_tolerance": 1e-9)");
   const CommandRun r = run("verify --published " + dir);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("now agrees"), std::string::npos) << r.out;
+}
+
+// A known discrepancy pins isu's own value: without "ours" it is refused, and a change of isu's
+// number beyond "ours_tolerance" fails although the record still disagrees with the printed value.
+TEST(Cli, VerifyFailsWhenIsusOwnValueOnAKnownDiscrepancyMoves) {
+  const std::string dir = temp("published-pinned");
+  std::system(("mkdir -p " + dir).c_str());
+  const std::string q = R"({"kind": "T", "orientation": "case1", "row": 1, "col": 3})";  // = 1
+  auto write_record = [&](const std::string& pinned) {
+    write(dir + "/r.json", std::string(R"({"records": [{"id": "x", "chart": "3-2", "quantity": )") + q +
+                               R"(, "printed": 0.5, "tolerance": 0.001, "status": "known-discrepancy", "reason": "test")" +
+                               pinned + "}]}");
+  };
+  write_record("");
+  CommandRun r = run("verify --published " + dir);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("records[0].ours: missing required field"), std::string::npos) << r.out;
+  write_record(R"(, "ours": 1.0, "ours_tolerance": 1e-9)");
+  EXPECT_EQ(run("verify --published " + dir).status, 0);
+  write_record(R"(, "ours": 1.2, "ours_tolerance": 1e-3)");  // as if isu's number had moved by 0.2
+  r = run("verify --published " + dir);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("isu's value moved from the recorded 1.2"), std::string::npos) << r.out;
+  write_record(R"(, "ours": 1.0, "ours_tolerance": -1)");
+  EXPECT_EQ(run("verify --published " + dir).status, 2);
+}
+
+// The source's Chart 6-4 coefficient of gyro 3 is G3.B1, minus isu's misalignment_O (its output axis is
+// -B1): the record compares the source's coefficient, which differs from the printed -0.407 only in
+// the last digit.
+TEST(Cli, VerifyComparesGyroThreesOutputMisalignmentWithTheSourcesSign) {
+  const std::string path = temp("verify-all.json");
+  ASSERT_EQ(std::system((std::string(ISU_BINARY) + " verify --json --published " + std::string(ISU_SOURCE_DIR) +
+                         "/cases/published > " + path).c_str()), 0);
+  const auto j = nlohmann::json::parse(read(path));
+  bool found = false;
+  for (const auto& e : j)
+    if (e["id"] == "chart6-4.case2.w3.gyro3.misalignment_O") {
+      found = true;
+      EXPECT_NEAR(e["ours"].get<double>(), -1.0 / std::sqrt(6.0), 1e-12);
+      EXPECT_NEAR(e["difference"].get<double>(), -1.0 / std::sqrt(6.0) + 0.407, 1e-12);
+    }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(j.size(), 949u);
+  for (const auto& e : j) EXPECT_TRUE(e["ok"].get<bool>()) << e.dump();
 }
 
 TEST(Cli, VerifyReproducesThePublishedNumbers) {

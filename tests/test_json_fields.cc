@@ -33,17 +33,22 @@ TEST(JsonFields, BracketsInsideStringsDoNotCount) {
 
 TEST(JsonFields, ExcerptsStayShortAndWholeCharacters) {
   EXPECT_EQ(excerpt(std::string(80, 'x')), std::string(80, 'x'));
-  EXPECT_EQ(excerpt(std::string(81, 'x')), std::string(60, 'x') + "...");
+  EXPECT_EQ(excerpt(std::string(81, 'x')), std::string(30, 'x') + "..." + std::string(40, 'x'));
   EXPECT_EQ(json_excerpt(nlohmann::json::parse("[1,2,3]")), "[1,2,3]");
   const auto long_array = nlohmann::json(std::vector<int>(500, 1));
-  EXPECT_EQ(json_excerpt(long_array).size(), 63u);
-  EXPECT_EQ(json_excerpt(long_array).substr(60), "...");
-  // 30 square-root signs (3 bytes each) and the quote: the cut backs off to a whole character.
+  EXPECT_EQ(json_excerpt(long_array).size(), 73u);
+  EXPECT_EQ(json_excerpt(long_array).substr(30, 3), "...");
+  // A long path keeps its file name.
+  const std::string path = "/" + std::string(120, 'f') + "/the-instrument.json";
+  EXPECT_EQ(excerpt(path).substr(excerpt(path).size() - 19), "the-instrument.json");
+  // 30 square-root signs (3 bytes each) and the quotes: each cut backs off to a whole character.
   std::string roots;
   for (int i = 0; i < 30; ++i) roots += "\xE2\x88\x9A";
   const std::string e = json_excerpt(nlohmann::json(roots));
-  EXPECT_EQ(e.substr(e.size() - 3), "...");
-  EXPECT_EQ((e.size() - 3 - 1) % 3, 0u) << e;  // the opening quote, then whole 3-byte characters
+  const std::size_t dots = e.find("...");
+  ASSERT_NE(dots, std::string::npos) << e;
+  EXPECT_EQ((dots - 1) % 3, 0u) << e;                  // the opening quote, then whole 3-byte characters
+  EXPECT_EQ((e.size() - dots - 3 - 1) % 3, 0u) << e;  // whole characters, then the closing quote
 }
 
 }  // namespace

@@ -100,10 +100,12 @@ TEST(ModernCli, ImportNoiseTurnsEachToolsYamlIntoTheSameTermsInASpec) {
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(read(out));
   // 1.7e-4 rad/s/sqrt(Hz) = 1.7e-4 rad/sqrt(s) = 1.7e-4 x 57.29578 x 60 deg/sqrt(h); 2e-6 x 206264.8 x 60 deg/h/sqrt(h).
-  const auto& g = j["gyro"]["instruments"][0]["datasheet"];
+  // In the compact form (one datasheet per kind), as a spec is written by hand (issue 29).
+  EXPECT_FALSE(j["gyro"].contains("instruments")) << j.dump();
+  const auto& g = j["gyro"]["datasheet"];
   EXPECT_EQ(g["angle_random_walk"], "0.584416951 deg/sqrt(h)") << g.dump();
   EXPECT_EQ(g["rate_random_walk"], "24.75177675 deg/h/sqrt(h)") << g.dump();
-  const auto& a = j["accelerometer"]["instruments"][2]["datasheet"];
+  const auto& a = j["accelerometer"]["datasheet"];
   EXPECT_EQ(a["velocity_random_walk"], "0.09 m/s/sqrt(h)") << a.dump();  // 1.5e-3 m/s/sqrt(s) x 60
   // The written spec reads back and budgets like the YAML itself.
   const auto from_json = run("budget --spec " + out + " --dt 5 --orientation case1 --out -");
@@ -118,8 +120,8 @@ TEST(ModernCli, ImportNoiseTurnsEachToolsYamlIntoTheSameTermsInASpec) {
   ASSERT_EQ(run("import-noise --yaml " + kCases + "noise/allan-variance-ros-imu.yaml --base " + kCases +
                 "instruments/chart6-10.json --out " + based + " --quiet").status, 0);
   const auto jb = nlohmann::json::parse(read(based));
-  EXPECT_EQ(jb["gyro"]["instruments"][0]["one_sigma"]["bias"], "0.1 deg/h");
-  EXPECT_TRUE(jb["gyro"]["instruments"][1]["datasheet"].contains("angle_random_walk"));
+  EXPECT_EQ(jb["gyro"]["one_sigma"]["bias"], "0.1 deg/h");  // as the base wrote it
+  EXPECT_TRUE(jb["gyro"]["datasheet"].contains("angle_random_walk"));  // for all three, in the kind's datasheet
   // The nested imu0 form with the OpenCV header.
   EXPECT_EQ(run("import-noise " + kCases + "noise/kalibr-imu-chain.yaml --out - --quiet").status, 0);
 }

@@ -296,7 +296,7 @@ TEST(OutputPaths, SeveralOutputsAreAllWrittenOrNone) {
   std::ifstream in(a);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "old");
-  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   // Both writable: both written.
   const fs::path b = d / "b.json";
   isu::write_outputs({{a.string(), "new", "--out"}, {b.string(), "spec", "--spec-out"}});

@@ -9,6 +9,7 @@
 #include "caltime/caltime.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
+#include "models/mounting.h"
 #include "models/units.h"
 #include "verify/published_spectra.h"
 
@@ -108,7 +109,8 @@ Eigen::Matrix<double, 18, Eigen::Dynamic> stacked_alignment(const BudgetResult& 
 
 std::vector<PublishedRecord> load_published(const std::string& dir, const std::string& field) {
   namespace fs = std::filesystem;
-  if (!fs::is_directory(dir)) throw InputError(field, "\"" + excerpt(dir) + "\" is not a directory");
+  if (!fs::is_directory(dir))
+    throw InputError(field, "\"" + excerpt(dir) + "\" is not a directory; allowed: a folder of published records (cases/published)");
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir))
     if (entry.path().extension() == ".json") files.push_back(entry.path());
@@ -123,7 +125,8 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
     if (!recs.is_array()) throw InputError(root.path("records"), "expected an array of records");
     for (std::size_t i = 0; i < recs.size(); ++i) {
       const JsonObject r(recs[i], f.string() + ": records[" + std::to_string(i) + "]");
-      r.allow_only({"id", "chart", "quantity", "printed", "printed_text", "tolerance", "status", "reason", "note"});
+      r.allow_only({"id", "chart", "quantity", "printed", "printed_text", "tolerance", "status", "reason", "note", "ours",
+                    "ours_tolerance"});
       PublishedRecord rec;
       rec.file = f.filename().string();
       rec.id = r.get_string("id");
@@ -148,6 +151,13 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
         throw InputError(r.path("status"), "\"" + excerpt(rec.status) + "\"; allowed: reproduces, known-discrepancy");
       if (rec.status == "known-discrepancy") rec.reason = r.get_string("reason");
       else if (r.has("reason")) rec.reason = r.get_string("reason");
+      if (rec.status == "known-discrepancy" || r.has("ours") || r.has("ours_tolerance")) {
+        // A known discrepancy must pin isu's own value: without it a regression of any size passes.
+        rec.ours = r.get_number("ours");
+        rec.ours_tolerance = r.get_number("ours_tolerance");
+        if (!(rec.ours_tolerance >= 0))
+          throw InputError(r.path("ours_tolerance"), format_number(rec.ours_tolerance) + " is negative; allowed: zero or more");
+      }
       out.push_back(rec);
     }
   }
@@ -205,13 +215,25 @@ double evaluate_one_sigma(const JsonObject& q) {
   return (matrix == "dT" ? r.one_sigma.dT : r.one_sigma.dTTt)((e % 9) / 3, e % 3);
 }
 
+// The source states a gyro misalignment as G_k.B_j, B_j the body axis along which isu's spin or output
+// axis lies; isu's angle tilts the input axis toward that axis itself (docs/mounting.md), so where the
+// mounting points it along -B_j the source's coefficient is minus isu's (gyro 3's output axis, -B1).
+double source_sign(int flat) {
+  if (flat >= kInstrumentsPerKind * kGyroTermCount) return 1.0;
+  const std::string name = coefficient_info(flat).name;
+  const GyroAxes axes = source_mounting().gyro[std::size_t(flat / kGyroTermCount)];  // a copy: the mounting is a temporary
+  if (name == "misalignment_O") return axes.output.sum();
+  if (name == "misalignment_S") return axes.spin.sum();
+  return 1.0;
+}
+
 double evaluate_error_coefficient(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "component", "coefficient"});
   const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
   const int c = component_index(q.get_string("component"), q.path("component"));
   const int flat = coefficient_index(q.get_string("coefficient"));
   if (flat < 0) throw InputError(q.path("coefficient"), "unknown coefficient \"" + q.get_string("coefficient") + "\"");
-  return r.components.J_x_dcoef(c, flat) * source_unit(flat).second;
+  return source_sign(flat) * r.components.J_x_dcoef(c, flat) * source_unit(flat).second;
 }
 
 double evaluate_worst_coefficient(const JsonObject& q) {
@@ -366,7 +388,8 @@ std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& re
       o.high = ranged->high;
       o.difference = o.ours - rec.printed;
       o.within = rec.printed >= o.low && rec.printed <= o.high;
-      o.ok = (rec.status == "reproduces") == o.within;
+      o.ours_moved = rec.ours && !(std::abs(o.ours - *rec.ours) <= rec.ours_tolerance);
+      o.ok = (rec.status == "reproduces") == o.within && !o.ours_moved;
       out.push_back(o);
       continue;
     }
@@ -375,7 +398,8 @@ std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& re
     o.ours = evaluate_published_quantity(rec.quantity, rec.file + ": " + rec.id);
     o.difference = o.ours - rec.printed;
     o.within = std::abs(o.difference) <= rec.tolerance;
-    o.ok = (rec.status == "reproduces") == o.within;
+    o.ours_moved = rec.ours && !(std::abs(o.ours - *rec.ours) <= rec.ours_tolerance);
+    o.ok = (rec.status == "reproduces") == o.within && !o.ours_moved;
     out.push_back(o);
   }
   return out;

@@ -25,6 +25,10 @@ struct PublishedRecord {
   std::string tolerance_rule;
   std::string status;  // "reproduces" or "known-discrepancy"
   std::string reason;
+  // isu's own value when the record was last reviewed, and how far it may move (absolute): required
+  // of a known discrepancy, which would otherwise pass at any size of disagreement.
+  std::optional<double> ours;
+  double ours_tolerance = 0.0;
 };
 
 // Quantities that need more than the budget engine (the simulation) are evaluated by a
@@ -41,7 +45,8 @@ struct VerifyOutcome {
   bool within = false;      // |difference| <= tolerance, or printed in [low, high]
   bool ranged = false;      // judged by a range (tolerance_rule)
   double low = 0.0, high = 0.0;
-  bool ok = false;          // reproduces and within, or known-discrepancy and outside
+  bool ours_moved = false;  // isu's value left [record.ours -+ record.ours_tolerance]
+  bool ok = false;          // reproduces and within, or known-discrepancy and outside; and not moved
 };
 
 // Reads every *.json in `dir` (each {"records": [...]}), strictly.

@@ -94,6 +94,8 @@ class Budget(unittest.TestCase):
             (dict(spec={"gyro": {"bogus": 1}}), "bogus"),
             (dict(orientation=np.eye(2)), "3 x 3"),
             (dict(earth_rate="15 m"), "earth_rate"),
+            # A dict beyond the input limit (ISU_MAX_INPUT_MB, 64 MiB) is refused before it is read.
+            (dict(spec={"schema": "isu.instrument/1", "comment": "x" * (65 << 20)}), "MiB"),
         ]
         for kwargs, word in cases:
             with self.subTest(**{k: str(v) for k, v in kwargs.items()}):
@@ -187,3 +189,49 @@ class Simulate(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+XSENS = os.environ.get("ISU_XSENS_DIR")
+XSENS_FORMAT = "time=s,gyro=rate:counts,accelerometer=acceleration:counts"
+
+
+@unittest.skipUnless(XSENS, "ISU_XSENS_DIR not set")
+class RawLog(unittest.TestCase):
+    def xsens(self):
+        return dict(log_gyro=os.path.join(XSENS, "xsens_gyro.txt"), log_accel=os.path.join(XSENS, "xsens_acc.txt"),
+                    log_format=XSENS_FORMAT)
+
+    def test_calibrate_log_gives_the_command_lines_numbers_and_a_spec(self):
+        c = isu.calibrate_log(**self.xsens(), gravity="9.81744 m/s^2")
+        self.assertEqual(c["schema"], "isu.calibration/1")
+        self.assertEqual(c["spec"]["schema"], "isu.instrument/1")
+        self.assertEqual(c["accelerometer_covariance"].shape, (9, 9))
+        self.assertEqual(c["gyro_covariance"].shape, (12, 12))
+        if BINARY:
+            j = cli_json("calibrate", "--log-gyro", self.xsens()["log_gyro"], "--log-accel", self.xsens()["log_accel"],
+                         "--log-format", XSENS_FORMAT, "--gravity", "9.81744m/s^2")
+            for p, q in zip(c["parameters"], j["parameters"]):
+                self.assertEqual(p["name"], q["name"])
+                self.assertAlmostEqual(p["estimate"], q["estimate"], delta=1e-12 * max(1.0, abs(q["estimate"])))
+                self.assertAlmostEqual(p["one_sigma"], q["one_sigma"], delta=1e-9 * q["one_sigma"])
+
+    def test_apply_calibration_turns_counts_into_units(self):
+        c = isu.calibrate_log(**self.xsens(), gravity=9.81744)
+        a = isu.apply_calibration(**self.xsens(), calibration=c)
+        self.assertEqual(a["gyro"].shape, (len(a["t"]), 3))
+        # At rest (the first 40 s) the calibrated accelerometers read gravity, the gyros almost nothing.
+        rest = a["t"] < a["t"][0] + 40
+        g = np.linalg.norm(a["accelerometer"][rest].mean(axis=0))
+        self.assertAlmostEqual(g, 9.81744, delta=0.01)
+        self.assertLess(np.linalg.norm(a["gyro"][rest].mean(axis=0)), 1e-3)
+
+    def test_bad_input(self):
+        with self.assertRaises(ValueError) as e:
+            isu.budget(set=["gyro.bias=0.1deg/h", "gyro.bias=0.2deg/h"])
+        self.assertIn("set twice", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            isu.calibrate_log(**self.xsens(), sigma_from="both")
+        self.assertIn("sigma_from", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            isu.calibrate_log(log_gyro=self.xsens()["log_gyro"], log_accel=self.xsens()["log_gyro"])
+        self.assertIn("same file", str(e.exception))

@@ -1,0 +1,139 @@
+#include "calibration/tableless_spec.h"
+
+#include <cmath>
+
+#include <Eigen/LU>
+
+#include "calibration/rotation_preintegration.h"
+#include "models/input_error.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+constexpr int kAccelParams = 9, kGyroParams = 12, kTriadParams = kAccelParams + kGyroParams;
+
+// The Chart 6-1 terms the triads determine: per accelerometer bias, scale factor, misalignment_1, _2;
+// per gyro bias, scale factor, misalignment_S, _O. x: accelerometer 9, gyro 9, gyro bias 3.
+// A bias read in counts is taken about its estimate, over the estimate's scale: its nominal is 0
+// (the counts' zero is the encoding's, no property of the sensor) and a scale-factor error then
+// does not carry the encoding's offset into it (the rate error at zero input is M db, whatever dM).
+Eigen::VectorXd map_terms(const Eigen::VectorXd& x, const Eigen::VectorXd& x_hat, bool accel_counts, bool gyro_counts, const Mounting& m) {
+  Eigen::VectorXd out(24);
+  const Eigen::Matrix3d Qa_hat = accel_triad_matrix(x_hat.data()).inverse();
+  const Eigen::Matrix3d Qg_hat = gyro_triad_matrix(x_hat.data() + 9).inverse();
+  const Eigen::Matrix3d Qa = accel_triad_matrix(x.data()).inverse();
+  const Eigen::Matrix3d Qg = gyro_triad_matrix(x.data() + 9).inverse();
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 q = Qa.row(k).transpose();
+    const AccelAxes& a = m.accel[std::size_t(k)];
+    const Vec3 A = q.normalized();
+    out[4 * k + 0] = accel_counts ? (x[6 + k] - x_hat[6 + k]) / Qa_hat.row(k).norm() : x[6 + k] / q.norm();  // D0, m/s^2
+    out[4 * k + 1] = std::log(q.norm());
+    out[4 * k + 2] = A.dot(a.cross1) / A.dot(a.input);
+    out[4 * k + 3] = A.dot(a.cross2) / A.dot(a.input);
+    const Vec3 r = Qg.row(k).transpose();
+    const GyroAxes& g = m.gyro[std::size_t(k)];
+    const Vec3 G = r.normalized();
+    out[12 + 4 * k + 0] = gyro_counts ? (x[18 + k] - x_hat[18 + k]) / Qg_hat.row(k).norm() : x[18 + k] / r.norm();  // R, rad/s
+    out[12 + 4 * k + 1] = std::log(r.norm());
+    out[12 + 4 * k + 2] = G.dot(g.spin) / G.dot(g.input);
+    out[12 + 4 * k + 3] = G.dot(g.output) / G.dot(g.input);
+  }
+  return out;
+}
+
+std::vector<int> mapped_indices() {
+  std::vector<int> idx;
+  for (int k = 0; k < 3; ++k)
+    for (int t : {kAccelBias, kAccelScaleFactor, kAccelMisalignment1, kAccelMisalignment2}) idx.push_back(accel_index(k, t));
+  for (int k = 0; k < 3; ++k)
+    for (int t : {kGyroBias, kGyroScaleFactor, kGyroMisalignmentS, kGyroMisalignmentO}) idx.push_back(gyro_index(k, t));
+  return idx;
+}
+
+}  // namespace
+
+void check_calibrated_frame_mounting(const Mounting& m, const std::string& prior_field) {
+  // The mounting's input axes must lie along the calibrated body axes, instrument k along B_k.
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 e = Vec3::Unit(k);
+    if (m.gyro[std::size_t(k)].input.dot(e) < 0.99 || m.accel[std::size_t(k)].input.dot(e) < 0.99)
+      throw InputError(prior_field, "its mounting puts instrument " + std::to_string(k + 1) + "'s input axis off B" + std::to_string(k + 1) +
+                                        "; allowed: a spec whose gyro k and accelerometer k have input axes along B_k (the calibrated "
+                                        "frame: B1 along the accelerometer x axis)");
+  }
+}
+
+TriadTerms triad_terms(const TablelessResult& r, const Mounting& m, const std::string& prior_field) {
+  check_calibrated_frame_mounting(m, prior_field);
+  Eigen::VectorXd x(kTriadParams);
+  x << r.accel.estimate, r.gyro.estimate;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(kTriadParams, kTriadParams);
+  C.topLeftCorner(kAccelParams, kAccelParams) = r.accel.covariance;
+  C.bottomRightCorner(kGyroParams, kGyroParams) = r.gyro.covariance;
+  if (r.gyro_accel_covariance.rows() == kGyroParams && r.gyro_accel_covariance.cols() == kAccelParams) {
+    C.bottomLeftCorner(kGyroParams, kAccelParams) = r.gyro_accel_covariance;
+    C.topRightCorner(kAccelParams, kGyroParams) = r.gyro_accel_covariance.transpose();
+  }
+  TriadTerms t;
+  t.index = mapped_indices();
+  const bool ac = r.accel.bias_unit.find("counts") != std::string::npos, gc = r.gyro.bias_unit.find("counts") != std::string::npos;
+  t.value = map_terms(x, x, ac, gc, m);
+  // Central differences, each step a thousandth of the parameter's own one-sigma (or of its size).
+  Eigen::MatrixXd J(t.value.size(), kTriadParams);
+  for (int i = 0; i < kTriadParams; ++i) {
+    const double sd = std::sqrt(std::max(0.0, C(i, i)));
+    const double h = sd > 0.0 ? 1e-3 * sd : 1e-9 * std::max(1.0, std::abs(x[i]));
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    J.col(i) = (map_terms(xp, x, ac, gc, m) - map_terms(xm, x, ac, gc, m)) / (2.0 * h);
+  }
+  t.covariance = J * C * J.transpose();
+  return t;
+}
+
+InstrumentSpec tableless_calibrated_spec(const TablelessResult& r, const InstrumentSpec& prior, const std::string& source, bool keep_pulse_output,
+                                         const std::string& prior_field) {
+  InstrumentSpec spec = prior;
+  spec.name = "calibrated without a rate table from " + source;
+  if (!keep_pulse_output) {
+    spec.gyro_pulse_output = spec.accel_pulse_output = false;
+    spec.gyro_pulse_weight_rad = kNominalGyroPulseWeightRad;
+    spec.accel_pulses_per_s_per_mps2 = kNominalAccelPulsesPerSPerMps2;
+    spec.gyro_quantization_pulses = spec.accel_quantization_pulses = 0.0;
+  }
+  const TriadTerms t = triad_terms(r, prior.mounting, prior_field);
+  std::vector<bool> seen(kCoefficientCount, false);
+  for (std::size_t j = 0; j < t.index.size(); ++j) {
+    const int i = t.index[j];
+    seen[std::size_t(i)] = true;
+    const TermInfo& info = coefficient_info(i);
+    // Scale factors are relative errors about the calibrated value: nominal 0 (and a bias in counts,
+    // map_terms).
+    spec.nominal[i] = std::string(info.group) == "scale_factor" ? 0.0 : t.value[Eigen::Index(j)];
+    spec.one_sigma[i] = std::sqrt(std::max(0.0, t.covariance(Eigen::Index(j), Eigen::Index(j))));
+    spec.bound[i] = 0.0;
+    spec.bound_given[std::size_t(i)] = false;
+  }
+  for (int i = 0; i < kCoefficientCount; ++i) spec.held[std::size_t(i)] = !seen[std::size_t(i)];
+  std::vector<Correlation> corr;
+  for (const auto& c : prior.correlations)
+    if (!seen[std::size_t(c.a)] && !seen[std::size_t(c.b)]) corr.push_back(c);
+  for (std::size_t a = 0; a < t.index.size(); ++a)
+    for (std::size_t b = a + 1; b < t.index.size(); ++b) {
+      const double d = std::sqrt(t.covariance(Eigen::Index(a), Eigen::Index(a)) * t.covariance(Eigen::Index(b), Eigen::Index(b)));
+      if (!(d > 0.0)) continue;
+      const double rho = std::max(-1.0, std::min(1.0, t.covariance(Eigen::Index(a), Eigen::Index(b)) / d));
+      if (std::abs(rho) >= 1e-3) corr.push_back({std::min(t.index[a], t.index[b]), std::max(t.index[a], t.index[b]), rho});
+    }
+  spec.correlations = corr;
+  if (std::string why; !spec.IsValid(&why, "the calibrated spec: "))
+    throw GeometryError("the calibrated spec is not valid (" + why + "); the log's calibration is too far from the Chart 6-1 models' range");
+  return spec;
+}
+
+}  // namespace isu
