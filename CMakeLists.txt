@@ -87,6 +87,26 @@ target_link_libraries(isu_all INTERFACE isu::models isu::imu_log isu::budget isu
 # Whatever links isu::isu gets the solver module built before it (it is loaded at run time).
 add_dependencies(isu_all isu_solver)
 
+# libisu.so: every engine part in one shared library, which another project links as isu::isu
+# from an installed package (cmake/install.cmake). It finds its data (PREFIX/share/isu) and the
+# solver module (PREFIX/lib/isu) beside itself at run time, wherever the prefix is moved; nothing
+# of this build's paths is compiled in. The program, the tests and the Python module link the
+# parts statically (start-up, and a build tree that can be copied as one program).
+set(isu_shared_parts isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_simulate isu_verify)
+add_library(isu_shared SHARED)
+foreach(part ${isu_shared_parts})  # the parts' own objects, compiled once (position-independent)
+  target_sources(isu_shared PRIVATE $<TARGET_OBJECTS:${part}>)
+endforeach()
+set_target_properties(isu_shared PROPERTIES OUTPUT_NAME isu VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib LINKER_LANGUAGE CXX)
+target_link_libraries(isu_shared PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
+target_include_directories(isu_shared PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/isu>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+add_dependencies(isu_shared isu_solver)
+
 # The data every build tree carries (build/share/isu/cases, refreshed by every build), as an
 # installed isu does (PREFIX/share/isu/cases): the programs find it beside themselves.
 add_custom_target(isu_data ALL

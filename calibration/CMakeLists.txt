@@ -29,9 +29,8 @@ add_library(isu_calibration
 )
 add_library(isu::calibration ALIAS isu_calibration)
 target_link_libraries(isu_calibration PUBLIC isu::budget isu::caltime isu::imu_log isu::models PRIVATE $<BUILD_INTERFACE:isu_ceres_jet> ${CMAKE_DL_LIBS} isu_warnings)
-# Where solver_module.cc looks for the module, besides $ISU_SOLVER_MODULE and beside its binary.
-target_compile_definitions(isu_calibration PRIVATE ISU_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
-  ISU_INSTALL_MODULE_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/isu/isu_solver.so"
-  ISU_BUILD_MODULE_PATH="${PROJECT_BINARY_DIR}/lib/isu/isu_solver.so")
+# Where solver_module.cc looks for the module besides $ISU_SOLVER_MODULE: beside the program or
+# library that holds it (PREFIX/lib/isu, PREFIX/LIBDIR/isu), never a path of this build.
+target_compile_definitions(isu_calibration PRIVATE ISU_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 # The build tree's id, which the solver module must hold (solver_module_file.h).
 set_source_files_properties(solver_module_file.cc PROPERTIES COMPILE_DEFINITIONS ISU_BUILD_ID="${ISU_BUILD_ID}")

@@ -61,12 +61,6 @@ std::vector<std::string> candidates() {
     if (std::string(ISU_INSTALL_LIBDIR) != "lib") out.push_back((fs::path(prefix) / ISU_INSTALL_LIBDIR / "isu" / ISU_SOLVER_MODULE_NAME).string());
 #endif
   }
-#ifdef ISU_INSTALL_MODULE_PATH
-  out.push_back(ISU_INSTALL_MODULE_PATH);
-#endif
-#ifdef ISU_BUILD_MODULE_PATH
-  out.push_back(ISU_BUILD_MODULE_PATH);
-#endif
   return out;
 }
 

@@ -23,7 +23,6 @@ add_library(isu_cli STATIC
 )
 find_package(CLI11 2.1 CONFIG REQUIRED)  # Debian's libcli11-dev; only args.cc includes it
 target_link_libraries(isu_cli PUBLIC isu::isu isu::reports PRIVATE CLI11::CLI11 isu_warnings)
-target_compile_definitions(isu_cli PRIVATE ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(isu main.cc)
 target_link_libraries(isu PRIVATE isu_cli isu_warnings)

@@ -245,9 +245,9 @@ int design_plan_command(int argc, char** argv) {
       // The target as it was given ("0.3deg/h", "1.5e-6rad/s"), then its value in the unit column's.
       const std::string& text = o.targets[k].text;
       const auto eq = text.find('=');
-      std::string given = format_number(r.targets[k].target, 4);
-      if (eq != std::string::npos && text.substr(eq + 1) != given + r.targets[k].unit) given = text.substr(eq + 1) + " (" + given + ")";
-      std::vector<std::string> row = {r.targets[k].name, r.targets[k].unit, given, format_number(r.targets[k].predicted, 4)};
+      std::string target_text = format_number(r.targets[k].target, 4);
+      if (eq != std::string::npos && text.substr(eq + 1) != target_text + r.targets[k].unit) target_text = text.substr(eq + 1) + " (" + target_text + ")";
+      std::vector<std::string> row = {r.targets[k].name, r.targets[k].unit, target_text, format_number(r.targets[k].predicted, 4)};
       for (const auto& c : comparisons) row.push_back(c.predicted[k] ? format_number(*c.predicted[k], 4) : "held");
       rows.push_back(row);
     }

@@ -68,7 +68,7 @@ void print_summary(const std::vector<VerifyOutcome>& outcomes) {
 
 int verify_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("verify"));
-  const std::string dir = args.value_or("published", cases_dir("published"));
+  const std::string dir = args.has("published") ? args.value("published") : cases_dir("published");
   // The simulation presets sit beside the published records (cases/simulate).
   SimulationVerifier simulation((std::filesystem::path(dir).parent_path() / "simulate").string());
   const auto outcomes = verify_records(load_published(dir, "--published"), std::ref(simulation));

@@ -8,10 +8,13 @@ foreach(part ${isu_parts})
   set_target_properties(isu_${part} PROPERTIES EXPORT_NAME ${part})
   install(DIRECTORY ${part}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isu/${part} FILES_MATCHING PATTERN "*.h")
 endforeach()
-set_target_properties(isu_all PROPERTIES EXPORT_NAME isu)
+# isu::isu is libisu.so (relocatable: it finds its data and solver module beside itself);
+# isu::parts links every part statically, as isu::models, isu::budget, ... do one by one.
+set_target_properties(isu_shared PROPERTIES EXPORT_NAME isu)
+set_target_properties(isu_all PROPERTIES EXPORT_NAME parts)
 set_target_properties(isu_warnings PROPERTIES EXPORT_NAME warnings)
 
-install(TARGETS isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_simulate isu_verify isu_all isu_warnings
+install(TARGETS isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_simulate isu_verify isu_all isu_shared isu_warnings
         EXPORT isuTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

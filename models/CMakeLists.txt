@@ -30,6 +30,4 @@ target_include_directories(isu_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(isu_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE yaml-cpp ${CMAKE_DL_LIBS} isu_warnings)
 
-# cases_dir.cc falls back to the source tree the program was built from.
-set_source_files_properties(cases_dir.cc PROPERTIES COMPILE_DEFINITIONS ISU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS ISU_VERSION="${PROJECT_VERSION}")

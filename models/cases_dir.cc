@@ -7,10 +7,6 @@
 
 #include "models/input_error.h"
 
-#ifndef ISU_SOURCE_DIR
-#define ISU_SOURCE_DIR "."
-#endif
-
 namespace isu {
 namespace fs = std::filesystem;
 namespace {
@@ -39,10 +35,15 @@ std::string data_dir() {
                                        "(an installed isu: PREFIX/share/isu)");
     return env;
   }
-  for (const std::string& prefix : prefixes_beside_this_binary())
+  const std::vector<std::string> prefixes = prefixes_beside_this_binary();
+  for (const std::string& prefix : prefixes)
     if (holds_cases(fs::path(prefix) / "share" / "isu")) return (fs::path(prefix) / "share" / "isu").string();
   if (holds_cases(".")) return ".";
-  return ISU_SOURCE_DIR;
+  // Never a path compiled in: a package moved to another prefix, or a build whose source tree is
+  // gone, must not read another tree's data (or none) unseen.
+  const std::string where = prefixes.empty() ? std::string("(the program's own path is unknown)") : "beside " + excerpt(this_binary().string());
+  throw InputError("ISU_DATA_DIR", "isu's data (share/isu/cases) was not found " + where +
+                                       "; allowed: set ISU_DATA_DIR to the folder that holds isu's cases/ (an installed isu: PREFIX/share/isu)");
 }
 
 std::vector<std::string> prefixes_beside_this_binary() {

@@ -5,16 +5,17 @@
 //   2. ../share/isu/cases beside the program or library that holds this code: an installed isu
 //      (PREFIX/bin/isu -> PREFIX/share/isu), a build tree (build/cli/isu -> build/share/isu, copied
 //      there by every build), the Python module (two and three levels up are tried as well);
-//   3. ./cases, when run from the top of a checkout;
-//   4. the source tree the program was built from.
-// So a build tree copied elsewhere, or an installed program whose source tree is gone, finds its data.
+//   3. ./cases, when run from the top of a checkout.
+// Never a path compiled in: a build tree copied elsewhere, or an installed package moved to another
+// prefix (libisu.so finds PREFIX/share/isu beside itself), finds its own data, and with none of
+// these InputError names ISU_DATA_DIR.
 #include <string>
 #include <vector>
 
 namespace isu {
 
 // The folder that holds cases/ (see above); throws InputError naming ISU_DATA_DIR when that is
-// set to a folder without cases/.
+// set to a folder without cases/, or when no data is found.
 std::string data_dir();
 
 // data_dir()/cases/SUB.

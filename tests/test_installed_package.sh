@@ -11,7 +11,7 @@ mkdir -p "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
-for f in bin/isu lib/isu/isu_solver.so lib/cmake/isu/isuConfig.cmake lib/cmake/isu/isuConfigVersion.cmake include/isu/budget/budget.h \
+for f in bin/isu lib/libisu.so lib/isu/isu_solver.so lib/cmake/isu/isuConfig.cmake lib/cmake/isu/isuConfigVersion.cmake include/isu/budget/budget.h \
          share/isu/cases/published share/doc/isu/LICENSE share/doc/isu/CITATION.cff; do
   [ -e "$work/prefix/$f" ] || fail "not installed: $f"
 done
@@ -26,6 +26,14 @@ grep -Eq '^gyro bias 0\.1 deg/h .* east +3505\.84 ' <<< "$out" || fail "what_if_
 # The bias term alone is bias / (Omega cos 45 deg): 0.1 / (15 x 0.70711) rad = 9.4281e-3 rad = 1944.68 arcsec.
 grep -Eq '^gyro bias 0\.1 deg/h .* bias alone +1944\.68 ' <<< "$out" || fail "what_if_budget: the closed form is not 1944.68 arcsec"
 [ "$(wc -l <<< "$out")" -eq 3 ] || fail "what_if_budget: expected three lines"
+# The calibration example reads the package's plan and solves with its solver module.
+check_calibrate_plan() {
+  grep -q '^plan standard-24-with-rotations: 144 readings$' <<< "$1" || fail "calibrate_plan: not the 24-position plan's 144 readings: $1"
+  grep -Eq '^gyro1 bias: estimate .* one-sigma [0-9.]+e-0[0-9] deg/h \([+-][0-4]\.[0-9]{2} sigma\)$' <<< "$1" \
+    || fail "calibrate_plan: the gyro-1 bias is not within 5 sigma: $1"
+}
+check_calibrate_plan "$("$work/examples/calibrate_plan")"
+cmake --install "$work/examples" --prefix "$work/prefix" > "$work/examples-install.log"
 
 # The installed program, run far from the source tree, finds its data beside itself.
 cd "$work"
@@ -61,4 +69,40 @@ grep -q "from $work/copied/share/isu/cases/published" "$work/copied-verify.txt" 
 [ -s "$work/copied-report/index.html" ] || fail "a copied build tree did not write its report"
 ISU_DATA_DIR="$work/nowhere" "$work/copied/cli/isu" verify > "$work/bad-env.txt" 2>&1 && fail "ISU_DATA_DIR without cases/ was accepted"
 grep -q 'ISU_DATA_DIR.*has no cases/ folder' "$work/bad-env.txt" || fail "ISU_DATA_DIR without cases/: unclear message"
+# The package is relocatable: nothing of this build's or the source's paths is in what is installed,
+# and the prefix moved elsewhere, with the build and source trees out of reach (a private mount
+# namespace with an empty tmpfs over each, where the system allows one), still runs its installed
+# examples, verify and calibrate from itself.
+for f in $(find "$work/prefix/bin" "$work/prefix/lib" -type f); do
+  ! grep -qF -e "$build" -e "$source/" "$f" || fail "$f holds a path of the build or source tree"
+done
+moved=$(mktemp -d /tmp/isu-moved-prefix.XXXXXX)
+[ -n "${ISU_KEEP_MOVED:-}" ] || trap 'rm -rf "$moved"' EXIT
+mv "$work/prefix" "$moved/prefix"
+p="$moved/prefix"
+cat > "$moved/run.sh" <<EOS
+set -euo pipefail
+cd "$moved"
+if [ -e "$source/CMakeLists.txt" ] || [ -e "$build/CMakeCache.txt" ]; then echo "trees: in reach"; else echo "trees: out of reach"; fi
+"$p/bin/what_if_budget" > what_if.txt
+"$p/bin/calibrate_plan" > calibrate_plan.txt
+LD_DEBUG=files "$p/bin/calibrate_plan" 2> calibrate_plan_loaded.txt > calibrate_plan_again.txt
+"$p/bin/isu" verify > verify.txt
+"$p/bin/isu" simulate-calibration --plan "$p/share/isu/cases/plans/small-bias-scale-misalignment.json" --out readings.json --quiet
+"$p/bin/isu" calibrate --readings readings.json --out calibration.json --quiet
+EOS
+if unshare --mount true 2> /dev/null; then
+  unshare --mount bash -c "mount -t tmpfs isu-hidden '$build' && mount -t tmpfs isu-hidden '$source' && bash '$moved/run.sh'" > "$moved/moved.txt" \
+    || fail "the moved prefix: $(cat "$moved/moved.txt")"
+  grep -q "trees: out of reach" "$moved/moved.txt" || fail "the build and source trees were not hidden"
+else
+  echo "the build and source trees stay in reach (no private mount namespace here); paths checked above" >&2
+  bash "$moved/run.sh" > "$moved/moved.txt" || fail "the moved prefix: $(cat "$moved/moved.txt")"
+fi
+grep -Eq '^gyro bias 0\.1 deg/h .* east +3505\.84 ' "$moved/what_if.txt" || fail "moved: what_if_budget"
+check_calibrate_plan "$(cat "$moved/calibrate_plan.txt")"
+grep -q "file=$p/lib/isu/isu_solver.so" "$moved/calibrate_plan_loaded.txt" || fail "moved: calibrate_plan did not load the moved solver module"
+grep -qF "$p/bin/../lib/libisu.so" "$moved/calibrate_plan_loaded.txt" || fail "moved: calibrate_plan did not load the moved libisu.so"
+grep -q "from $p/share/isu/cases/published: .* 0 failed" "$moved/verify.txt" || fail "moved: isu verify did not use the moved data"
+grep -q '"estimate"' "$moved/calibration.json" || fail "moved: isu calibrate wrote no estimate"
 echo "installed package: 1 passed, 0 failed"
