@@ -119,7 +119,7 @@ AllanFit fit_allan_terms(const std::vector<AllanPoint>& pts) {
     }
   }
   const char* names[kTerms] = {"quantization", "random_walk", "bias_instability", "rate_random_walk", "rate_ramp"};
-  for (int k = 0; k < kTerms; ++k) best.terms.push_back({names[k], 0.0, 0.0, false});
+  for (int k = 0; k < kTerms; ++k) best.terms.push_back({names[k], 0.0, 0.0, false, false, {}});
   if (!best_x.size()) return best;
   // The scatter beyond the weights' own, when the model fits worse than they say.
   const double scale = best.dof > 0 ? std::max(1.0, best.chi2 / best.dof) : 1.0;

@@ -38,7 +38,7 @@ class FileText {
  public:
   FileText(const std::string& path, const std::string& field) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    if (fd < 0) throw InputError(field, "cannot open file \"" + excerpt(path) + "\": " + std::strerror(errno));
+    if (fd < 0) throw_cannot_open(field, path, errno);
     struct Closer {
       int fd;
       ~Closer() { ::close(fd); }

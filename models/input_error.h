@@ -2,6 +2,8 @@
 // The one exception type for bad user input (JSON files, command-line values).
 // Its message names the field (a dotted path, prefixed by the file when known),
 // the offending value and what is allowed; `isu` prints it and exits with status 2.
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -18,6 +20,13 @@ class InputError : public std::runtime_error {
   std::string field_;
 };
 
+// Bad input of one kind the callers tell apart: a file or folder that does not exist (ENOENT). The
+// command line treats it as any bad input (exit 2); Python raises FileNotFoundError for it.
+class MissingFileError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // A value as a message quotes it: up to 80 characters as it is; longer, its first 30 and its last 40
 // (each cut at a whole UTF-8 character) about "...", so that the message stays one line and a path
 // keeps its file name ("/a/very/long/folder/.../and/the/file.json").
@@ -32,6 +41,15 @@ inline std::string excerpt(std::string_view text) {
   std::string out(text.substr(0, head));
   out.append("...").append(text.substr(tail));
   return out;
+}
+
+// "cannot open file "PATH": REASON" (the system's reason for `error_number`, an errno), as
+// MissingFileError for ENOENT and InputError otherwise.
+[[noreturn]] inline void throw_cannot_open(const std::string& field, const std::string& path, int error_number) {
+  std::string why("cannot open file \"");  // appended: GCC 12 warns falsely (-Wrestrict) on literal + string
+  why.append(excerpt(path)).append("\": ").append(std::strerror(error_number));
+  if (error_number == ENOENT) throw MissingFileError(field, why);
+  throw InputError(field, why);
 }
 
 // The path of `key` inside the field labelled `label`: a label is "file.json" or "file.json: a.b",

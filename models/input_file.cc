@@ -47,7 +47,7 @@ std::string read_limited(const std::string& path, const std::string& field, bool
   const char* format = json ? "JSON" : "YAML";
   const std::size_t limit = max_input_bytes();
   FileDescriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
-  if (file.fd < 0) throw InputError(field, "cannot open file \"" + excerpt(path) + "\": " + std::strerror(errno));
+  if (file.fd < 0) throw_cannot_open(field, path, errno);
   struct stat st {};
   if (::fstat(file.fd, &st) == 0 && S_ISDIR(st.st_mode))
     throw InputError(field, "\"" + excerpt(path) + "\" is a folder; allowed: a " + format + " file");

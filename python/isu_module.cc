@@ -391,14 +391,24 @@ py::object py_simulate(std::optional<std::string> preset, const py::object& conf
 PYBIND11_MODULE(isu, m) {
   m.doc() = "isu: error budgets for the laboratory calibration and alignment of strapdown inertial sensing units (docs/python.md)";
   m.attr("__version__") = isu::isu_version();
-  // Bad input and singular geometry are the caller's to fix: ValueError, with isu's message.
+  // Bad input and singular geometry are the caller's to fix: isu.InputError and isu.GeometryError,
+  // both ValueErrors (so that `except ValueError` keeps working), with isu's one-line message; a
+  // file that does not exist is FileNotFoundError, an output that cannot be written OSError.
+  static py::exception<isu::InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<isu::GeometryError> geometry_error(m, "GeometryError", PyExc_ValueError);
+  input_error.doc() = "Bad input: the message names the argument or field, the value and what is allowed.";
+  geometry_error.doc() = "A geometry the data cannot resolve (a singular orientation, an unobservable plan, a solve that did not converge).";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const isu::MissingFileError& e) {
+      PyErr_SetString(PyExc_FileNotFoundError, e.what());
     } catch (const isu::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(input_error.ptr(), e.what());
     } catch (const isu::GeometryError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(geometry_error.ptr(), e.what());
+    } catch (const isu::OutputError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
     }
   });
   using namespace pybind11::literals;

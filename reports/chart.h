@@ -16,7 +16,7 @@ struct Series {
   int color = 0;        // 0: gnuplot's own sequence; 1..: one colour of isu's palette (a channel's data, band and fit share it)
   bool dashed = false;  // a guide (a slope), not data
   // A band (a confidence interval): drawn between low and high at x, filled and transparent; y unused.
-  std::vector<double> low, high;
+  std::vector<double> low{}, high{};
   bool is_band() const { return !low.empty(); }
 };
 

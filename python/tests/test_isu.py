@@ -105,6 +105,34 @@ class Budget(unittest.TestCase):
                 self.assertNotIn("\n", str(e.exception))
 
 
+class Errors(unittest.TestCase):
+    """isu.InputError and isu.GeometryError are ValueErrors; a missing file is FileNotFoundError."""
+
+    def test_each_kind_of_error_has_its_class(self):
+        self.assertTrue(issubclass(isu.InputError, ValueError))
+        self.assertTrue(issubclass(isu.GeometryError, ValueError))
+        self.assertFalse(issubclass(isu.InputError, isu.GeometryError))
+        with self.assertRaises(isu.InputError) as e:
+            isu.budget(latitude=91)
+        self.assertIn("latitude", str(e.exception))
+        with self.assertRaises(isu.GeometryError) as e:
+            isu.budget(latitude=90, method="gyrocompass")
+        self.assertIn("singular", str(e.exception))
+        with tempfile.TemporaryDirectory() as d:
+            missing = os.path.join(d, "missing.json")
+            with self.assertRaises(FileNotFoundError) as e:
+                isu.budget(spec=missing)
+            self.assertIn("missing.json", str(e.exception))
+            with self.assertRaises(FileNotFoundError):
+                isu.calibrate_log(log=os.path.join(d, "missing.txt"))
+            # A file that exists but is not valid JSON is bad input, not a missing file.
+            bad = os.path.join(d, "bad.json")
+            with open(bad, "w") as f:
+                f.write("{")
+            with self.assertRaises(isu.InputError):
+                isu.budget(spec=bad)
+
+
 class Caltime(unittest.TestCase):
     def test_curves_with_arrays(self):
         c = isu.caltime(sensor="gyro", axis="vertical", dt_min=[5, 10, 20])
