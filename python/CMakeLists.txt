@@ -9,6 +9,13 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
 pybind11_add_module(isu_python MODULE NO_EXTRAS isu_module.cc)  # no LTO: GCC 12 warns falsely under it
+# The results' class (isu.Result) is Python source, embedded in the module as a string.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/result_class.py isu_result_class_py)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/result_class_py.h
+     "#pragma once\n// Generated from python/result_class.py by python/CMakeLists.txt.\n"
+     "inline constexpr const char* kResultClassPy = R\"PY(${isu_result_class_py})PY\";\n")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS result_class.py)
+target_include_directories(isu_python PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_target_properties(isu_python PROPERTIES OUTPUT_NAME isu LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(isu_python PRIVATE isu::isu)
 # The interpreter the module is built for, for the tests elsewhere that import it (the hostile suite).

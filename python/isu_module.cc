@@ -7,6 +7,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/eval.h>
 
 #include <filesystem>
 #include <optional>
@@ -33,6 +34,7 @@
 #include "models/orientation.h"
 #include "models/units.h"
 #include "models/version.h"
+#include "result_class_py.h"
 #include "simulate/sim_config.h"
 #include "simulate/simulate_json.h"
 #include "simulate/simulation.h"
@@ -193,6 +195,14 @@ py::object to_python(const nlohmann::json& j) {
   }
 }
 
+// --- The results: isu.Result, a dict shown short (python/result_class.py). ---
+
+py::object& result_class() {
+  static py::object* cls = new py::object();  // never destroyed: it outlives the interpreter's teardown order
+  return *cls;
+}
+py::object as_result(const py::object& d) { return result_class()(d); }
+
 // --- The functions. ---
 
 py::object py_budget(const py::object& spec, const py::object& orientation, double latitude, const py::object& method,
@@ -216,7 +226,7 @@ py::object py_budget(const py::object& spec, const py::object& orientation, doub
   NoiseVarianceCache cache(req);
   for (const auto& t : targets) j["targets"].push_back(target_answers_to_json(t, results, time_to_target(req, results, t, cache)));
   require_finite(j);
-  return to_python(j);
+  return as_result(to_python(j));
 }
 
 py::object py_caltime(const py::object& spec, std::optional<std::string> spectra, const py::object& sensor, const py::object& axis,
@@ -249,7 +259,7 @@ py::object py_caltime(const py::object& spec, std::optional<std::string> spectra
       }
   nlohmann::json j = {{"schema", "isu.caltime/1"}, {"isu_version", isu_version()}, {"curves", curves}};
   require_finite(j);
-  return to_python(j);
+  return as_result(to_python(j));
 }
 
 py::object py_calibrate(const py::object& readings, const py::object& plan, const py::object& truth, const py::object& noise_arg,
@@ -288,7 +298,7 @@ py::object py_calibrate(const py::object& readings, const py::object& plan, cons
   out["estimate"] = py::array_t<double>(res.estimate.size(), res.estimate.data());
   out["one_sigma"] = py::array_t<double>(res.one_sigma.size(), res.one_sigma.data());
   if (r.truth) out["truth"] = py::array_t<double>(r.truth->size(), r.truth->data());  // simulated readings know it
-  return out;
+  return as_result(out);
 }
 
 // A raw log from its file(s) and format, as the command line's --log/--log-gyro/--log-accel/--log-format.
@@ -334,7 +344,7 @@ py::object py_calibrate_log(std::optional<std::string> log, std::optional<std::s
   py::dict out = to_python(j).cast<py::dict>();
   out["accelerometer_covariance"] = py::cast(r.accel.covariance);
   out["gyro_covariance"] = py::cast(r.gyro.covariance);
-  return out;
+  return as_result(out);
 }
 
 // isu apply-calibration: the log in physical units, {"t": (n,), "gyro": (n, 3) rad/s, "accelerometer": (n, 3) m/s^2}.
@@ -382,7 +392,7 @@ py::object py_simulate(std::optional<std::string> preset, const py::object& conf
   }
   nlohmann::json j = simulation_to_json(c, name, output, "");
   require_finite(j);
-  return to_python(j);
+  return as_result(to_python(j));
 }
 
 }  // namespace
@@ -411,6 +421,14 @@ PYBIND11_MODULE(isu, m) {
       PyErr_SetString(PyExc_OSError, e.what());
     }
   });
+  {
+    py::dict scope;
+    scope["__builtins__"] = py::module_::import("builtins");
+    scope["__name__"] = "isu";  // so that the class reads isu.Result
+    py::exec(kResultClassPy, scope);
+    isu::result_class() = scope["Result"];
+    m.attr("Result") = scope["Result"];
+  }
   using namespace pybind11::literals;
   m.def("budget", &isu::py_budget,
         "The alignment error budget (isu.budget/1 as a dict): one result per orientation and method.",

@@ -133,6 +133,56 @@ class Errors(unittest.TestCase):
                 isu.budget(spec=bad)
 
 
+try:
+    import pandas  # noqa: F401  (Debian's python3-pandas: the test command installs it)
+    HAVE_PANDAS = True
+except ImportError:
+    HAVE_PANDAS = False
+
+
+class Results(unittest.TestCase):
+    """Results are dicts (isu.Result) with a short repr, an HTML table and to_frame()."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.budget = isu.budget()
+        cls.calibration = isu.calibrate(plan=os.path.join(SOURCE, "cases", "plans", "standard-24-with-rotations.json"))
+        cls.caltime = isu.caltime(dt_min=[5, 10, 20])
+        cls.simulation = isu.simulate(trials=20)
+
+    def test_a_result_is_a_dict_shown_in_a_few_lines(self):
+        for r in (self.budget, self.calibration, self.caltime, self.simulation):
+            with self.subTest(schema=r["schema"]):
+                self.assertIsInstance(r, dict)
+                self.assertIsInstance(r, isu.Result)
+                text = repr(r)
+                self.assertTrue(text.startswith("isu.Result(" + r["schema"]), text)
+                self.assertLessEqual(len(text.splitlines()), 14)
+                self.assertLess(len(text), 1000)
+                self.assertTrue(r._repr_html_().startswith("<table>"))
+        # The whole budget as a dict was 27 kB of repr for one case; every key is still there.
+        self.assertGreater(len(repr(dict(self.budget))), 10000)
+        self.assertIn("covariance: array (60, 60)", repr(self.calibration))
+
+    @unittest.skipUnless(HAVE_PANDAS, "pandas is not installed")
+    def test_to_frame_gives_one_row_per_result_coefficient_or_data_time(self):
+        b = self.budget.to_frame()
+        self.assertEqual(len(b), len(self.budget["results"]))  # 4 cases x 2 methods
+        self.assertEqual(len(b), 8)
+        case2 = b[(b.orientation == "case2") & (b.method == "gyrocompass")].iloc[0]
+        self.assertAlmostEqual(case2.one_sigma_east_arcsec, 3544.01, places=2)  # README's figure
+        c = self.calibration.to_frame()
+        self.assertEqual(len(c), 60)
+        np.testing.assert_array_equal(c["estimate"].to_numpy(), self.calibration["estimate"])
+        self.assertAlmostEqual(c.loc["gyro1.bias", "truth"], 0.5)
+        t = self.caltime.to_frame()
+        self.assertEqual(len(t), 3 * len(self.caltime["curves"]))
+        self.assertEqual(sorted(set(t.dt_s)), [300.0, 600.0, 1200.0])
+        s = self.simulation.to_frame()
+        self.assertEqual(len(s), len(self.simulation["results"]))
+        self.assertIn("rms_arcsec", s.columns)
+
+
 class Caltime(unittest.TestCase):
     def test_curves_with_arrays(self):
         c = isu.caltime(sensor="gyro", axis="vertical", dt_min=[5, 10, 20])
