@@ -50,8 +50,12 @@ std::vector<std::string> prefixes_beside_this_binary() {
   std::vector<std::string> out;
   const fs::path binary = this_binary();
   if (binary.empty()) return out;
-  fs::path up = binary.parent_path().parent_path();  // PREFIX/bin/isu -> PREFIX
-  for (int level = 0; level < 3 && !up.empty(); ++level, up = up.parent_path()) out.push_back(up.string());
+  // From the binary's own folder up five levels: a pip-installed package holds its data and module
+  // in its own folder (site-packages/isu/share/isu), an installed program one level up
+  // (PREFIX/bin/isu -> PREFIX), the Python module of an installed prefix four levels up
+  // (PREFIX/lib/python3/dist-packages/isu/_isu.so).
+  fs::path up = binary.parent_path();
+  for (int level = 0; level < 5 && !up.empty() && up != up.root_path(); ++level, up = up.parent_path()) out.push_back(up.string());
   return out;
 }
 

@@ -398,7 +398,7 @@ py::object py_simulate(std::optional<std::string> preset, const py::object& conf
 }  // namespace
 }  // namespace isu
 
-PYBIND11_MODULE(isu, m) {
+PYBIND11_MODULE(_isu, m) {
   m.doc() = "isu: error budgets for the laboratory calibration and alignment of strapdown inertial sensing units (docs/python.md)";
   m.attr("__version__") = isu::isu_version();
   // Bad input and singular geometry are the caller's to fix: isu.InputError and isu.GeometryError,

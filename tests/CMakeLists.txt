@@ -106,6 +106,8 @@ if(NOT ISU_SANITIZE)
   add_test(NAME installed_package
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_installed_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/installed-package)
+  # cmake --install reads the build tree that pip's build (python_pip_install) may be checking.
+  set_tests_properties(installed_package PROPERTIES RESOURCE_LOCK isu_build_tree)
 endif()
 
 # Every options struct validates itself, naming the field, and the engine calls it first.

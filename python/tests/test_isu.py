@@ -4,6 +4,7 @@ import json
 import math
 import os
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -103,6 +104,35 @@ class Budget(unittest.TestCase):
                     isu.budget(**kwargs)
                 self.assertIn(word, str(e.exception))
                 self.assertNotIn("\n", str(e.exception))
+
+
+class Package(unittest.TestCase):
+    """The package as pip installs it, and its message under another interpreter."""
+
+    def test_the_tests_import_the_installed_package(self):
+        prefix = os.environ.get("ISU_EXPECT_PREFIX")
+        if not prefix:
+            self.skipTest("run from the build tree (ISU_EXPECT_PREFIX unset)")
+        self.assertTrue(isu.__file__.startswith(prefix + os.sep), isu.__file__)
+
+    def test_a_module_built_for_another_python_says_which(self):
+        here = os.path.dirname(isu.__file__)
+        (built,) = [f for f in os.listdir(here) if f.startswith("_isu") and f.endswith(".so")]
+        with tempfile.TemporaryDirectory() as d:
+            os.mkdir(os.path.join(d, "isu"))
+            with open(os.path.join(here, "__init__.py")) as f, open(os.path.join(d, "isu", "__init__.py"), "w") as g:
+                g.write(f.read())
+            # The same module under another interpreter's name (CPython 3.9's) is not found by this one.
+            other = built.replace("cpython-%d%d" % sys.version_info[:2], "cpython-39")
+            self.assertNotEqual(other, built)
+            os.symlink(os.path.join(here, built), os.path.join(d, "isu", other))
+            p = subprocess.run([sys.executable, "-c", "import isu"], cwd=d, capture_output=True, text=True,
+                               env=dict(os.environ, PYTHONPATH=d))
+        self.assertNotEqual(p.returncode, 0)
+        last = p.stderr.strip().splitlines()[-1]
+        self.assertIn("built for another Python", last)
+        self.assertIn(other, last)
+        self.assertIn("%d.%d" % sys.version_info[:2], last)
 
 
 class Errors(unittest.TestCase):
