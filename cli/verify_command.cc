@@ -69,26 +69,12 @@ void print_summary(const std::vector<VerifyOutcome>& outcomes) {
 int verify_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("verify"));
   const std::string dir = args.has("published") ? args.value("published") : cases_dir("published");
-  // The simulation presets sit beside the published records (cases/simulate).
-  SimulationVerifier simulation((std::filesystem::path(dir).parent_path() / "simulate").string());
-  const auto outcomes = verify_records(load_published(dir, "--published"), std::ref(simulation));
+  const auto outcomes = verify_published(dir, "--published");
   const bool summary = args.flag("summary");
   if (args.flag("json")) {
     // Every record's outcome at full precision, for scripts (and for reviewing a record's "ours").
-    nlohmann::json j = nlohmann::json::array();
-    int failed_json = 0;
-    for (const auto& o : outcomes) {
-      nlohmann::json e = {{"id", o.record.id}, {"chart", o.record.chart}, {"status", o.record.status},
-                          {"printed", o.record.printed}, {"ours", o.ours}, {"difference", o.difference},
-                          {"within", o.within}, {"ours_moved", o.ours_moved}, {"ok", o.ok}};
-      if (o.ranged) e["range"] = {o.low, o.high};
-      else e["tolerance"] = o.record.tolerance;
-      if (o.record.ours) e["recorded_ours"] = *o.record.ours;
-      failed_json += !o.ok;
-      j.push_back(std::move(e));
-    }
-    std::printf("%s\n", j.dump(1).c_str());
-    return failed_json ? 1 : 0;
+    std::printf("%s\n", verify_outcomes_to_json(outcomes).dump(1).c_str());
+    return std::any_of(outcomes.begin(), outcomes.end(), [](const VerifyOutcome& o) { return !o.ok; }) ? 1 : 0;
   }
   int failed = 0, reproduced = 0, known = 0;
   if (!args.flag("quiet") && !summary)

@@ -33,6 +33,12 @@
 #include "models/json_fields.h"
 #include "models/orientation.h"
 #include "models/units.h"
+#include "imu_log/allan_analysis.h"
+#include "imu_log/allan_deviations.h"
+#include "models/noise_import.h"
+#include "models/cases_dir.h"
+#include "verify/published.h"
+#include "models/instrument_spec.h"
 #include "models/version.h"
 #include "result_class_py.h"
 #include "simulate/sim_config.h"
@@ -347,22 +353,24 @@ py::object py_calibrate_log(std::optional<std::string> log, std::optional<std::s
   return as_result(out);
 }
 
+// A table-less calibration (a file of isu calibrate --log, or the dict isu.calibrate_log returned) as
+// the triads that turn a log's counts into units.
+RawToPhysical raw_to_physical_of(const py::object& calibration) {
+  if (py::isinstance<py::str>(calibration)) return raw_to_physical_from_calibration(calibration.cast<std::string>(), "calibration");
+  // A dict of isu.calibrate_log holds NumPy arrays besides its JSON: only the triads and the log's units matter.
+  if (!py::isinstance<py::dict>(calibration)) throw InputError("calibration", "expected a file's path or a dict (isu.calibrate_log)");
+  const py::dict d = calibration.cast<py::dict>();
+  py::dict part;
+  for (const char* key : {"triads", "log"})
+    if (d.contains(key)) part[key] = d[key];
+  return raw_to_physical_from_json(json_of(part), "calibration");
+}
+
 // isu apply-calibration: the log in physical units, {"t": (n,), "gyro": (n, 3) rad/s, "accelerometer": (n, 3) m/s^2}.
 py::object py_apply_calibration(std::optional<std::string> log, std::optional<std::string> log_gyro, std::optional<std::string> log_accel,
                                 std::optional<std::string> log_format, const py::object& calibration) {
   if (calibration.is_none()) throw InputError("calibration", "missing; allowed: an isu.calibration/1 file or dict (isu.calibrate_log)");
-  RawToPhysical cal;
-  if (py::isinstance<py::str>(calibration)) {
-    cal = raw_to_physical_from_calibration(calibration.cast<std::string>(), "calibration");
-  } else {
-    // A dict of isu.calibrate_log holds NumPy arrays besides its JSON: only the triads and the log's units matter.
-    if (!py::isinstance<py::dict>(calibration)) throw InputError("calibration", "expected a file's path or a dict (isu.calibrate_log)");
-    const py::dict d = calibration.cast<py::dict>();
-    py::dict part;
-    for (const char* key : {"triads", "log"})
-      if (d.contains(key)) part[key] = d[key];
-    cal = raw_to_physical_from_json(json_of(part), "calibration");
-  }
+  const RawToPhysical cal = raw_to_physical_of(calibration);
   const ImuLog out = apply_calibration(log_of(log, log_gyro, log_accel, log_format), cal, "calibration");
   py::dict d;
   d["t"] = py::array_t<double>(py::ssize_t(out.size()), out.t_s.data());
@@ -370,6 +378,76 @@ py::object py_apply_calibration(std::optional<std::string> log, std::optional<st
   d["accelerometer"] = py::cast(Eigen::MatrixXd(out.accel));
   d["frame"] = cal.frame;
   return d;
+}
+
+// isu allan: the Allan analysis of a still log (isu.allan/1), with the noise spec it gives under
+// "spec" when the log is in units (or a calibration turns its counts into units).
+py::object py_allan(std::optional<std::string> log, std::optional<std::string> log_gyro, std::optional<std::string> log_accel,
+                    std::optional<std::string> log_format, const py::object& calibration, std::optional<double> start_s,
+                    std::optional<double> end_s, const py::object& channels, const py::object& deviation, std::optional<std::string> taus,
+                    double confidence, bool allow_motion) {
+  const ImuLog l = log_of(log, log_gyro, log_accel, log_format);
+  std::optional<RawToPhysical> cal;
+  if (!calibration.is_none()) cal = raw_to_physical_of(calibration);
+  const std::vector<std::string> names = channels.is_none() ? std::vector<std::string>{} : words(channels, "channels");
+  AllanOptions o;
+  o.refuse_motion = !allow_motion;
+  if (!deviation.is_none()) {
+    std::string text;
+    for (const auto& w : words(deviation, "deviation")) text += (text.empty() ? "" : ",") + w;
+    o.deviations = parse_deviations(text, "deviation");
+  }
+  if (taus) o.taus = parse_tau_set(*taus, "taus");
+  o.confidence = confidence;
+  if (std::string why; !o.IsValid(&why)) throw InputError("confidence", format_number(confidence) + "; allowed: a probability above 0 and below 1, e.g. 0.683 or 0.95");
+  AllanAnalysis a;
+  {
+    py::gil_scoped_release release;
+    a = analyse_allan(l, names, cal, start_s, end_s, o);
+  }
+  nlohmann::json j = allan_to_json(a);
+  if (a.physical) j["spec"] = spec_to_json(allan_noise_spec(a));
+  require_finite(j);
+  return as_result(to_python(j));
+}
+
+// isu import-noise: a Kalibr / allan_variance_ros imu.yaml as an instrument spec (isu.instrument/1),
+// into `base` (a file or a dict; none: a spec with no calibration terms). Remarks are warnings.
+py::object py_import_noise(const std::string& yaml, const py::object& base, std::optional<std::string> name) {
+  std::optional<nlohmann::json> base_json;
+  std::string label = yaml;
+  if (py::isinstance<py::str>(base)) {
+    label = base.cast<std::string>();
+    base_json = read_json_file(label, "base");
+  } else if (!base.is_none()) {
+    label = "base";
+    base_json = json_of(base);
+  }
+  const NoiseImport imported = import_noise(yaml, base_json, label, name);
+  const py::object warn = py::module_::import("warnings").attr("warn");
+  for (const auto& r : imported.remarks) warn("isu.import_noise: " + r, py::module_::import("builtins").attr("UserWarning"), 2);
+  return as_result(to_python(imported.spec_json));
+}
+
+// isu verify: every published record recomputed (isu.verify/1: the records as isu verify --json
+// writes them, and their counts).
+py::object py_verify(std::optional<std::string> published) {
+  std::vector<VerifyOutcome> outcomes;
+  {
+    py::gil_scoped_release release;
+    outcomes = verify_published(published.value_or(""), "published");
+  }
+  int reproduce = 0, known = 0, failed = 0;
+  for (const auto& o : outcomes) {
+    if (!o.ok) ++failed;
+    else if (o.record.status == "reproduces") ++reproduce;
+    else ++known;
+  }
+  nlohmann::json j = {{"schema", "isu.verify/1"}, {"isu_version", isu_version()},
+                      {"published", published.value_or(cases_dir("published"))},
+                      {"counts", {{"records", outcomes.size()}, {"reproduce", reproduce}, {"known_discrepancies", known}, {"failed", failed}}},
+                      {"records", verify_outcomes_to_json(outcomes)}};
+  return as_result(to_python(j));
 }
 
 py::object py_simulate(std::optional<std::string> preset, const py::object& config, std::optional<int> trials,
@@ -453,6 +531,16 @@ PYBIND11_MODULE(_isu, m) {
         "A raw IMU log in physical units through a table-less calibration's triads (t, gyro in rad/s, accelerometer in m/s^2), "
         "as isu apply-calibration.",
         "log"_a = py::none(), "log_gyro"_a = py::none(), "log_accel"_a = py::none(), "log_format"_a = py::none(), "calibration"_a = py::none());
+  m.def("allan", &isu::py_allan,
+        "The Allan analysis of a still raw log (isu.allan/1 as a dict, with the noise spec under \"spec\" when in units), as isu allan.",
+        "log"_a = py::none(), "log_gyro"_a = py::none(), "log_accel"_a = py::none(), "log_format"_a = py::none(),
+        "calibration"_a = py::none(), "start_s"_a = py::none(), "end_s"_a = py::none(), "channels"_a = py::none(),
+        "deviation"_a = py::none(), "taus"_a = py::none(), "confidence"_a = 0.683, "allow_motion"_a = false);
+  m.def("import_noise", &isu::py_import_noise,
+        "A Kalibr / allan_variance_ros imu.yaml as an instrument spec (isu.instrument/1 as a dict), into base; as isu import-noise.",
+        "yaml"_a, "base"_a = py::none(), "name"_a = py::none());
+  m.def("verify", &isu::py_verify, "Every published number of the source recomputed (isu.verify/1 as a dict), as isu verify --json.",
+        "published"_a = py::none());
   m.def("simulate", &isu::py_simulate, "The Monte Carlo alignment simulation of Section 5 (isu.simulate/1 as a dict).",
         "preset"_a = py::none(), "config"_a = py::none(), "trials"_a = py::none(), "seed"_a = py::none(), "threads"_a = py::none());
 }

@@ -77,8 +77,8 @@ class Result(dict):
                                 row["%s_%s" % (part, k)] = float(v[i])
                     rows.append(row)
             return pandas.DataFrame(rows)
-        for key in ("results", "curves", "parameters", "channels"):
+        for key in ("results", "curves", "parameters", "channels", "records"):
             if isinstance(self.get(key), list) and all(isinstance(x, dict) for x in self[key]):
                 return pandas.json_normalize([{k: v for k, v in x.items() if getattr(v, "ndim", 0) == 0} for x in self[key]])
-        raise ValueError("to_frame: this result (%s) has no list of rows; allowed: budget, calibration, caltime and "
-                         "simulation results" % schema)
+        raise ValueError("to_frame: this result (%s) has no list of rows; allowed: budget, calibration, caltime, simulation, "
+                         "allan and verify results" % schema)

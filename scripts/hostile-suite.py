@@ -230,11 +230,25 @@ PYTHON_CASES = [
     "isu.simulate(preset='table9-9')",
     "isu.simulate(threads=0)",
     "isu.simulate(config={{'trials': 'many'}})",
+    "isu.allan(log='{tmp}/nan.txt')",
+    "isu.allan(log='{tmp}/still.txt', confidence=2)",
+    "isu.allan(log='{tmp}/still.txt', taus='weekly')",
+    "isu.allan(log='{tmp}/still.txt', deviation='adev')",
+    "isu.allan(log='{tmp}/still.txt', channels='gq')",
+    "isu.allan(log='{tmp}/still.txt', start_s=1e9)",
+    "isu.allan(log='{tmp}/still.txt', calibration='{tmp}/bad.json')",
+    "isu.import_noise('{tmp}/imu-bad.yaml')",
+    "isu.import_noise('{tmp}/missing.yaml')",
+    "isu.import_noise('{tmp}/imu.yaml', base='{tmp}/bad.json')",
+    "isu.import_noise('{tmp}/imu.yaml', base=[1])",
+    "isu.verify(published='{tmp}/missing')",
+    "isu.verify(published='{tmp}')",
 ]
 PYTHON_VALID = [
     "isu.budget(orientation='case1', method='level')",
     "isu.caltime(dt_min=[5, 10])",
     "isu.simulate(trials=10)",
+    "isu.allan(log='{tmp}/still.txt')",
 ]
 
 

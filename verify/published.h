@@ -58,4 +58,12 @@ double evaluate_published_quantity(const nlohmann::json& quantity, const std::st
 
 std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records, const ExtraEvaluator& extra = {});
 
+// Every record in `dir` (the installed cases/published when empty) recomputed, with the simulation
+// presets beside it (DIR/../simulate) for the Monte Carlo records: what isu verify does.
+std::vector<VerifyOutcome> verify_published(const std::string& dir, const std::string& field = "published");
+
+// The outcomes as isu verify --json writes them: one object per record at full precision (id,
+// chart, status, printed, ours, difference, within, ours_moved, ok, and range or tolerance).
+nlohmann::json verify_outcomes_to_json(const std::vector<VerifyOutcome>& outcomes);
+
 }  // namespace isu

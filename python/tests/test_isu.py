@@ -304,6 +304,73 @@ XSENS_FORMAT = "time=s,gyro=rate:counts,accelerometer=acceleration:counts"
 
 
 @unittest.skipUnless(XSENS, "ISU_XSENS_DIR not set")
+class MoreCommands(unittest.TestCase):
+    """allan, import_noise and verify give what the command line gives."""
+
+    def xsens(self):
+        return dict(log_gyro=os.path.join(XSENS, "xsens_gyro.txt"), log_accel=os.path.join(XSENS, "xsens_acc.txt"),
+                    log_format=XSENS_FORMAT)
+
+    def test_allan_of_the_still_start_agrees_with_the_command_line(self):
+        c = isu.calibrate_log(**self.xsens(), gravity=9.81744)
+        a = isu.allan(**self.xsens(), calibration=c, end_s=51)
+        self.assertEqual(a["schema"], "isu.allan/1")
+        self.assertEqual([ch["channel"] for ch in a["channels"]], ["gx", "gy", "gz", "ax", "ay", "az"])
+        self.assertEqual(a["spec"]["schema"], "isu.instrument/1")
+        if BINARY:
+            with tempfile.TemporaryDirectory() as d:
+                cal = os.path.join(d, "cal.json")
+                subprocess.run([BINARY, "calibrate", "--quiet", "--log-gyro", self.xsens()["log_gyro"], "--log-accel",
+                                self.xsens()["log_accel"], "--log-format", XSENS_FORMAT, "--gravity", "9.81744m/s^2", "--out", cal],
+                               check=True)
+                j = cli_json("allan", "--log-gyro", self.xsens()["log_gyro"], "--log-accel", self.xsens()["log_accel"],
+                             "--log-format", XSENS_FORMAT, "--calibration", cal, "--end", "51")
+            for p, q in zip(a["channels"], j["channels"]):
+                ours = [d["deviation"] for d in p["deviations"]["oadev"]]
+                theirs = [d["deviation"] for d in q["deviations"]["oadev"]]
+                np.testing.assert_allclose(ours, theirs, rtol=1e-9)
+                self.assertEqual(sorted(p["terms"]), sorted(q["terms"]))
+        # A moving log is refused, naming the still part to use.
+        with self.assertRaises(isu.InputError) as e:
+            isu.allan(**self.xsens())
+        self.assertIn("moves from", str(e.exception))
+
+    def test_import_noise_gives_a_spec_the_budget_reads_and_warns_of_inflated_values(self):
+        with tempfile.TemporaryDirectory() as d:
+            yaml = os.path.join(d, "imu.yaml")
+            with open(yaml, "w") as f:
+                f.write("gyroscope_noise_density: 1.7e-4\ngyroscope_random_walk: 2e-6\n"
+                        "accelerometer_noise_density: 1.5e-3\naccelerometer_random_walk: 3e-5\nupdate_rate: 200\n")
+            with self.assertWarns(UserWarning) as w:
+                spec = isu.import_noise(yaml, name="from yaml")
+            self.assertIn("rate_random_walk", str(w.warning))
+            self.assertEqual((spec["schema"], spec["name"]), ("isu.instrument/1", "from yaml"))
+            self.assertEqual(isu.budget(spec=spec, orientation="case1")["schema"], "isu.budget/1")
+            if BINARY:
+                out = os.path.join(d, "spec.json")
+                subprocess.run([BINARY, "import-noise", yaml, "--name", "from yaml", "--out", out, "--quiet"], check=True,
+                               capture_output=True)
+                with open(out) as f:
+                    self.assertEqual(json.loads(json.dumps(dict(spec))), json.load(f))
+            with self.assertRaises(FileNotFoundError):
+                isu.import_noise(os.path.join(d, "missing.yaml"))
+
+    def test_verify_reproduces_the_published_numbers(self):
+        v = isu.verify()
+        self.assertEqual(v["schema"], "isu.verify/1")
+        self.assertEqual(v["counts"]["failed"], 0)
+        self.assertEqual(v["counts"]["records"], len(v["records"]))
+        self.assertGreaterEqual(v["counts"]["records"], 949)
+        self.assertEqual(v["counts"]["reproduce"] + v["counts"]["known_discrepancies"], v["counts"]["records"])
+        if BINARY:
+            p = subprocess.run([BINARY, "verify", "--json"], capture_output=True, text=True, check=True)
+            cli = json.loads(p.stdout)
+            self.assertEqual([r["id"] for r in v["records"]], [r["id"] for r in cli])
+            self.assertEqual([r["ours"] for r in v["records"]], [r["ours"] for r in cli])
+        if HAVE_PANDAS:
+            self.assertEqual(len(v.to_frame()), v["counts"]["records"])
+
+
 class RawLog(unittest.TestCase):
     def xsens(self):
         return dict(log_gyro=os.path.join(XSENS, "xsens_gyro.txt"), log_accel=os.path.join(XSENS, "xsens_acc.txt"),
