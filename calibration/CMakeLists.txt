@@ -26,6 +26,8 @@ add_library(isu_calibration
   plan_design_relaxation.cc
   plan_design_rounding.cc
   plan_design_targets.cc
+  plan_design_report.cc
+  noise_option.cc
 )
 add_library(isu::calibration ALIAS isu_calibration)
 target_link_libraries(isu_calibration PUBLIC isu::budget isu::caltime isu::imu_log isu::models PRIVATE $<BUILD_INTERFACE:isu_ceres_jet> ${CMAKE_DL_LIBS} isu_warnings)

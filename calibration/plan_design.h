@@ -53,6 +53,9 @@ struct CandidateOptions {
   std::vector<double> dwell_s = {60.0, 90.0, 120.0, 180.0, 300.0, 600.0, 1200.0};  // static dwell times
   std::vector<int> turns = {1, 2, 3, 5, 7, 10, 15, 20};                             // turning positions' whole turns
 };
+// "axes,diagonals,rotations" (any of them, or none) as the candidate kinds of `c`, the others off;
+// InputError naming `field` for another word.
+void set_candidate_kinds(const std::string& text, const std::string& field, CandidateOptions& c);
 
 // One target: tr(Wᵀ Σ W) ≤ sigma², Σ the coefficients' covariance in display units. A coefficient's
 // one-sigma has W = its unit column; a budget quantity's, the gradients of its dT·Tᵀ elements.

@@ -39,14 +39,15 @@ std::string vector_text(const Vec3& v) {
     if (std::abs(x) < 1e-12) return std::string("0");
     return format_number(x, 3);
   };
-  return "(" + c(v.x()) + ", " + c(v.y()) + ", " + c(v.z()) + ")";
+  // Appended, not "literal" + string (GCC 12 warns falsely, -Wrestrict, on that).
+  return std::string("(").append(c(v.x())).append(", ").append(c(v.y())).append(", ").append(c(v.z())).append(")");
 }
 
 PlanPosition static_position(const Vec3& up, double heading_deg) {
   PlanPosition p;
   p.T_mount = orientation_with_up(up, heading_deg * unit::kDeg);
   p.rotary_axis_body = p.T_mount.transpose() * Vec3::UnitX();
-  p.name = "up " + vector_text(up.normalized()) + ", heading " + format_number(heading_deg, 3) + " deg";
+  p.name = std::string("up ").append(vector_text(up.normalized())).append(", heading ").append(format_number(heading_deg, 3)).append(" deg");
   return p;
 }
 

@@ -1,6 +1,8 @@
 // The targets of a plan design: coefficient one-sigmas and alignment-budget one-sigmas, each as
 // the matrix W of tr(Wᵀ Σ W) <= sigma² (plan_design.h).
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include "budget/budget.h"
 #include "calibration/plan_design.h"
@@ -125,6 +127,19 @@ std::optional<AlignmentParts> alignment_parts(const DesignTarget& t, double desi
   p.quantization_rad = measure_value(*b.quantization_one_sigma, t.measure);
   p.combined_rad = std::sqrt(designed_rad * designed_rad + p.noise_rad * p.noise_rad + p.quantization_rad * p.quantization_rad);
   return p;
+}
+
+void set_candidate_kinds(const std::string& text, const std::string& field, CandidateOptions& c) {
+  if (text.empty()) throw InputError(field, "\"\" is not allowed; allowed: axes, diagonals, rotations, none (comma-separated)");
+  c.axes = c.diagonals = c.rotations = false;
+  std::stringstream in(text);
+  for (std::string kind; std::getline(in, kind, ',');) {
+    if (kind == "axes") c.axes = true;
+    else if (kind == "diagonals") c.diagonals = true;
+    else if (kind == "rotations") c.rotations = true;
+    else if (kind != "none")
+      throw InputError(field, "\"" + excerpt(kind) + "\" is not allowed; allowed: axes, diagonals, rotations, none (comma-separated)");
+  }
 }
 
 }  // namespace isu

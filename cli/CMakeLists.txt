@@ -18,7 +18,6 @@ add_library(isu_cli STATIC
   simulate_command.cc
   report_command.cc
   import_noise_command.cc
-  noise_option.cc
   design_plan_command.cc
 )
 find_package(CLI11 2.1 CONFIG REQUIRED)  # Debian's libcli11-dev; only args.cc includes it

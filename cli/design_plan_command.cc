@@ -7,6 +7,7 @@
 #include "budget/budget.h"
 #include "budget/budget_json.h"
 #include "calibration/plan_design.h"
+#include "calibration/plan_design_report.h"
 #include "calibration/plan_information.h"
 #include "cli/args.h"
 #include "cli/command_paths.h"
@@ -41,47 +42,6 @@ std::vector<int> parse_turns(const std::string& text, const std::string& field) 
   return out;
 }
 
-// A plan's predicted one-sigma of each target (nullopt: the plan holds a coefficient the target needs).
-struct PlanComparison {
-  std::string name, file;
-  double total_time_s = 0.0;
-  std::vector<std::optional<double>> predicted;  // printed units, per target
-  std::vector<std::string> unobserved;           // held: the plan does not observe them
-  Eigen::VectorXd sigma;                         // every coefficient's predicted one-sigma
-  std::vector<bool> estimated;                   // by the plan, less those it does not observe
-};
-
-PlanComparison compare_plan(const std::string& file, const DesignOptions& o, const CaltimeSpectra* noise) {
-  PlanComparison c;
-  c.file = file;
-  const CalibrationPlan plan = load_calibration_plan(file, "--compare");
-  c.name = plan.name;
-  c.total_time_s = plan_table_time_s(plan, o.table);
-  std::vector<int> unobserved;
-  const Eigen::MatrixXd C = predicted_covariance(plan, o.spec, noise, o.quantization, &unobserved);
-  std::vector<bool> est = estimated_coefficients(plan);
-  for (const int i : unobserved) est[std::size_t(i)] = false;
-  for (const int i : unobserved) c.unobserved.push_back(coefficient_name(i));
-  c.sigma = C.diagonal().cwiseMax(0.0).cwiseSqrt();
-  c.estimated = est;
-  for (const auto& t : o.targets) {
-    bool held = false;
-    for (int i = 0; i < kCoefficientCount; ++i) held = held || (t.W.row(i).norm() > 0 && !est[std::size_t(i)]);
-    if (held) c.predicted.push_back(std::nullopt);
-    else c.predicted.push_back(std::sqrt(std::max((t.W.transpose() * C * t.W).trace(), 0.0)) / t.unit_si);
-  }
-  return c;
-}
-
-// Every coefficient's predicted one-sigma; null where the plan holds it.
-nlohmann::json coefficient_sigmas(const Eigen::VectorXd& sigma, const std::vector<bool>& estimated) {
-  nlohmann::json out = nlohmann::json::array();
-  for (int i = 0; i < kCoefficientCount; ++i)
-    out.push_back({{"name", coefficient_name(i)}, {"unit", coefficient_info(i).display_unit},
-                   {"predicted_one_sigma", estimated[std::size_t(i)] ? nlohmann::json(sigma[i]) : nlohmann::json(nullptr)}});
-  return out;
-}
-
 }  // namespace
 
 int design_plan_command(int argc, char** argv) {
@@ -94,15 +54,7 @@ int design_plan_command(int argc, char** argv) {
   o.earth = earth_from_text(args.has("latitude") ? parse_number_or_quantity(args.value("latitude"), dim::kAngle, unit::kDeg, "--latitude", "48.1, 48.1deg, 0.84rad") / unit::kDeg : Earth::source_default().latitude_rad / unit::kDeg,
                             given("earth-rate"), given("gravity"), {"--latitude", "--gravity", "--earth-rate"});
   if (args.has("table")) o.table = parse_table_limits(read_json_file(args.value("table"), "--table"), args.value("table"));
-  if (args.has("candidates")) {
-    o.candidates.axes = o.candidates.diagonals = o.candidates.rotations = false;
-    for (const auto& c : split_commas(args.value("candidates"))) {
-      if (c == "axes") o.candidates.axes = true;
-      else if (c == "diagonals") o.candidates.diagonals = true;
-      else if (c == "rotations") o.candidates.rotations = true;
-      else if (c != "none") throw InputError("--candidates", "\"" + excerpt(c) + "\" is not allowed; allowed: axes, diagonals, rotations, none (comma-separated)");
-    }
-  }
+  if (args.has("candidates")) set_candidate_kinds(args.value("candidates"), "--candidates", o.candidates);
   if (args.has("random")) {
     const double n = parse_number(args.value("random"), "--random");
     if (n != std::floor(n) || n < 0 || n > 10000) throw InputError("--random", "\"" + excerpt(args.value("random")) + "\"; allowed: a whole number from 0 to 10000");
@@ -159,67 +111,15 @@ int design_plan_command(int argc, char** argv) {
   // The plans to compare with: the installed cases/plans, or the files given.
   std::vector<std::string> compare_files;
   const std::string compare = args.value_or("compare", "plans");
-  if (compare == "plans") {
-    for (const auto& e : fs::directory_iterator(cases_dir("plans")))
-      if (e.path().extension() == ".json") compare_files.push_back(e.path().string());
-    std::sort(compare_files.begin(), compare_files.end());
-  } else if (compare != "none") {
-    compare_files = split_commas(compare);
-  }
-  const CaltimeSpectra* noise_ptr = o.noise ? &*o.noise : nullptr;
-  std::vector<PlanComparison> comparisons;
-  for (const auto& f : compare_files) comparisons.push_back(compare_plan(f, o, noise_ptr));
-
-  nlohmann::json report;
-  report["schema"] = "isu.plan-design/1";
-  report["isu_version"] = isu_version();
-  report["total_time_s"] = r.total_time_s;
-  report["relaxed_time_s"] = r.relaxed_time_s;
-  report["lower_bound_s"] = r.lower_bound_s;
-  // How far the rounded plan may be from the best possible, and the relaxation from its bound.
-  report["above_bound"] = r.lower_bound_s > 0 ? r.total_time_s / r.lower_bound_s - 1.0 : 0.0;
-  report["relaxation_gap"] = r.relaxed_time_s > 0 ? 1.0 - r.lower_bound_s / r.relaxed_time_s : 0.0;
-  report["conditioning"] = r.conditioning;
-  report["min_conditioning"] = o.min_conditioning;
-  report["positions"] = r.plan.positions.size();
-  report["candidates"] = r.candidates;
-  report["design_points"] = r.design_points;
-  report["iterations"] = r.iterations;
-  report["noise"] = noise_json(noise, o.spec);
-  report["quantization"] = o.quantization && o.spec.gyro_pulse_output && o.spec.accel_pulse_output;
-  report["max_time_s"] = o.max_total_time_s;
-  report["max_positions"] = o.max_positions;
-  nlohmann::json targets = nlohmann::json::array();
-  for (std::size_t k = 0; k < r.targets.size(); ++k) {
-    const auto& t = r.targets[k];
-    targets.push_back({{"name", t.name}, {"unit", t.unit}, {"target", t.target}, {"predicted", t.predicted}, {"met", t.predicted <= t.target * (1 + 1e-9)}});
-    if (alignment[k]) {
-      const double u = o.targets[k].unit_si;
-      targets.back()["alignment"] = {{"data_time_s", alignment_s},
-                                     {"rule", "the designed calibration part with the alignment's noise and quantization one-sigma over its data "
-                                              "time (isu budget --dt), root sum of squares"},
-                                     {"noise", alignment[k]->noise_rad / u},
-                                     {"quantization", alignment[k]->quantization_rad / u},
-                                     {"combined", alignment[k]->combined_rad / u},
-                                     {"combined_met", alignment[k]->combined_rad <= o.targets[k].sigma * (1 + 1e-9)}};
-    }
-  }
-  report["targets"] = targets;
-  report["coefficients"] = coefficient_sigmas(r.predicted_sigma, std::vector<bool>(kCoefficientCount, true));
-  nlohmann::json comp = nlohmann::json::array();
-  for (const auto& c : comparisons) {
-    nlohmann::json ct = nlohmann::json::array();
-    bool meets = true;
-    for (std::size_t k = 0; k < c.predicted.size(); ++k) {
-      const bool met = c.predicted[k] && *c.predicted[k] <= r.targets[k].target * (1 + 1e-9);
-      meets = meets && met;
-      ct.push_back({{"name", r.targets[k].name}, {"predicted", c.predicted[k] ? nlohmann::json(*c.predicted[k]) : nlohmann::json(nullptr)}, {"met", met}});
-    }
-    comp.push_back({{"plan", c.name}, {"file", fs::path(c.file).filename().string()}, {"total_time_s", c.total_time_s}, {"meets_targets", meets}, {"targets", ct}, {"unobserved", c.unobserved},
-                    {"coefficients", coefficient_sigmas(c.sigma, c.estimated)}});
-  }
-  report["comparison"] = comp;
-  report["plan"] = r.plan_json;
+  if (compare == "plans") compare_files = plan_files(cases_dir("plans"));
+  else if (compare != "none") compare_files = split_commas(compare);
+  PlanDesignReportInputs in;
+  in.alignment_time_s = alignment_s;
+  in.alignment = alignment;
+  for (const auto& f : compare_files) in.comparisons.push_back(compare_plan(f, o));
+  in.noise = noise_json(noise, o.spec);
+  const nlohmann::json report = plan_design_report_json(o, r, in);
+  const std::vector<PlanComparison>& comparisons = in.comparisons;
   require_finite(report);
 
   std::vector<OutputItem> outputs;

@@ -1,38 +1,14 @@
 #pragma once
-// --noise MODEL and --laboratory LAB, shared by design-plan, simulate-calibration and calibrate:
-// the readings' noise is none (quantization only), source (Appendix A), a spectra file
-// (isu.spectra/1), or spec: the spec's own datasheet terms in a laboratory (source: Appendix A's
-// pier tilt and vibration, the default; none; or a spectra file's tilt and vibration). The default
-// is spec when the spec has noise terms, else none; either way the output says which.
-#include <string>
-
-#include <nlohmann/json.hpp>
-
-#include "calibration/calibration_data.h"
+// --noise MODEL and --laboratory LAB of a command (the model itself: calibration/noise_option.h).
+#include "calibration/noise_option.h"
 #include "cli/args.h"
-#include "models/instrument_spec.h"
 
 namespace isu {
 
-struct NoiseOption {
-  NoiseModel model = NoiseModel::kNone;
-  nlohmann::json spectra_json;  // kSpectra: the file, checked; kSpec: the laboratory ("source", "none" or a file's object)
-  std::string given;            // as given ("" when defaulted)
-};
-// One model from its text alone (no laboratory, no default): none, source, spec or a spectra file.
-NoiseOption parse_noise_option(const std::string& value, const std::string& field = "--noise");
-// --noise and --laboratory of a command, with the default for `spec`; checks that spec noise has
-// terms to come from and that --laboratory goes with spec noise only.
-NoiseOption noise_option_from_args(const Args& args, const InstrumentSpec& spec);
-// --laboratory's value as noise_spectra and laboratory_spectra take it: "source", "none", or the
-// spectra file's JSON (read); InputError naming --laboratory otherwise. Checked by laboratory_spectra.
-nlohmann::json laboratory_option(const std::string& value);
-
-// The spectra it stands for (nullopt for none).
-std::optional<CaltimeSpectra> noise_option_spectra(const NoiseOption& n);
-// One line for the output: "the spec's own noise terms (gyros, accelerometers) in the source's laboratory ...".
-std::string noise_description(const NoiseOption& n, const InstrumentSpec& spec);
-// The same as JSON: {"model", "laboratory" (spec only), "description"}.
-nlohmann::json noise_json(const NoiseOption& n, const InstrumentSpec& spec);
+// --noise and --laboratory of a command, with the default for `spec` (resolve_noise_option).
+inline NoiseOption noise_option_from_args(const Args& args, const InstrumentSpec& spec) {
+  const auto given = [&](const char* name) { return args.has(name) ? std::optional<std::string>(args.value(name)) : std::nullopt; };
+  return resolve_noise_option(given("noise"), given("laboratory"), spec);
+}
 
 }  // namespace isu

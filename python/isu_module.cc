@@ -20,6 +20,9 @@
 #include "budget/budget_json.h"
 #include "calibration/calibration_simulation.h"
 #include "calibration/calibration_solve.h"
+#include "calibration/plan_design.h"
+#include "calibration/plan_design_report.h"
+#include "calibration/noise_option.h"
 #include "calibration/tableless_calibration.h"
 #include "calibration/tableless_json.h"
 #include "calibration/tableless_spec.h"
@@ -450,6 +453,62 @@ py::object py_verify(std::optional<std::string> published) {
   return as_result(to_python(j));
 }
 
+// isu design-plan: the shortest calibration plan that meets target one-sigmas (isu.plan-design/1,
+// the --report document, whose "plan" is the plan isu simulate-calibration and calibrate take).
+py::object py_design_plan(const py::object& target, const py::object& budget_target, const py::object& spec,
+                          const std::vector<std::string>& set, double latitude, std::optional<std::string> noise,
+                          std::optional<std::string> laboratory, bool quantization, std::optional<int> max_positions,
+                          std::optional<double> max_time_s, std::optional<double> total_time_s, double alignment_time_s,
+                          const py::object& compare, std::optional<std::string> candidates, bool prior_targets) {
+  DesignOptions o;
+  o.spec = spec_of(spec, set);
+  o.earth = earth_from_text(latitude, std::nullopt, std::nullopt);
+  const NoiseOption n = resolve_noise_option(noise, laboratory, o.spec, "noise", "laboratory");
+  o.noise = noise_option_spectra(n);
+  o.quantization = quantization;
+  const auto targets = target.is_none() ? std::vector<std::string>{} : words(target, "target");
+  const auto budget_targets = budget_target.is_none() ? std::vector<std::string>{} : words(budget_target, "budget_target");
+  check_list_length("target", targets.size() + budget_targets.size(), kMaxListEntries);
+  for (const auto& t : targets)
+    for (auto& d : parse_coefficient_targets(t, "target")) o.targets.push_back(d);
+  for (const auto& t : budget_targets) o.targets.push_back(parse_budget_design_target(t, o.spec, o.earth, "budget_target"));
+  o.prior_targets = prior_targets;
+  if (candidates) set_candidate_kinds(*candidates, "candidates", o.candidates);
+  // Checked here to name the keywords (DesignOptions::IsValid names its own fields).
+  if (max_positions && (*max_positions < 1 || *max_positions > 100000))
+    throw InputError("max_positions", std::to_string(*max_positions) + "; allowed: a whole number from 1 to 100000");
+  if (max_time_s && !(*max_time_s > 0 && *max_time_s <= 365.0 * 86400))
+    throw InputError("max_time_s", format_number(*max_time_s) + " s; allowed: above 0, up to a year (31536000 s)");
+  if (total_time_s && !(*total_time_s > 0 && *total_time_s <= 365.0 * 86400))
+    throw InputError("total_time_s", format_number(*total_time_s) + " s; allowed: above 0, up to a year (31536000 s)");
+  if (max_positions) o.max_positions = *max_positions;
+  if (max_time_s) o.max_total_time_s = *max_time_s;
+  if (total_time_s) o.total_time_s = *total_time_s;
+  if (o.targets.empty() && !o.total_time_s)
+    throw InputError("target", "missing; allowed: target one-sigmas (target=\"gyro.bias=0.01deg/h\", budget_target="
+                               "\"case2.gyrocompass.azimuth=20arcsec\") or a total time to spend best (total_time_s=14400)");
+  if (!(alignment_time_s > 0 && alignment_time_s <= 1e8)) throw InputError("alignment_time_s", format_number(alignment_time_s) + "; allowed: above 0 s, up to 1e8 s");
+  if (std::string why; !o.IsValid(&why)) throw InputError("", why);
+  std::vector<std::string> files;
+  if (compare.is_none() || (py::isinstance<py::str>(compare) && compare.cast<std::string>() == "plans")) files = plan_files(cases_dir("plans"));
+  else if (!(py::isinstance<py::str>(compare) && compare.cast<std::string>() == "none")) files = words(compare, "compare");
+  DesignResult r;
+  PlanDesignReportInputs in;
+  {
+    py::gil_scoped_release release;
+    r = design_plan(o);
+    const CaltimeSpectra lab = n.model == NoiseModel::kSpec ? laboratory_spectra(n.spectra_json, "laboratory") : source_spectra();
+    in.alignment_time_s = alignment_time_s;
+    for (std::size_t k = 0; k < o.targets.size(); ++k)
+      in.alignment.push_back(alignment_parts(o.targets[k], r.targets[k].predicted * o.targets[k].unit_si, o.spec, o.earth, lab, alignment_time_s));
+    for (const auto& f : files) in.comparisons.push_back(compare_plan(f, o, "compare"));
+  }
+  in.noise = noise_json(n, o.spec);
+  nlohmann::json j = plan_design_report_json(o, r, in);
+  require_finite(j);
+  return as_result(to_python(j));
+}
+
 py::object py_simulate(std::optional<std::string> preset, const py::object& config, std::optional<int> trials,
                     std::optional<unsigned long long> seed, std::optional<int> threads) {
   if (preset && !config.is_none()) throw InputError("config", "give a preset or a config, not both");
@@ -539,6 +598,12 @@ PYBIND11_MODULE(_isu, m) {
   m.def("import_noise", &isu::py_import_noise,
         "A Kalibr / allan_variance_ros imu.yaml as an instrument spec (isu.instrument/1 as a dict), into base; as isu import-noise.",
         "yaml"_a, "base"_a = py::none(), "name"_a = py::none());
+  m.def("design_plan", &isu::py_design_plan,
+        "The shortest calibration plan that meets target one-sigmas (isu.plan-design/1 as a dict, the plan under \"plan\"), as isu design-plan.",
+        "target"_a = py::none(), "budget_target"_a = py::none(), "spec"_a = py::none(), "set"_a = std::vector<std::string>{},
+        "latitude"_a = 45.0, "noise"_a = py::none(), "laboratory"_a = py::none(), "quantization"_a = true,
+        "max_positions"_a = py::none(), "max_time_s"_a = py::none(), "total_time_s"_a = py::none(), "alignment_time_s"_a = 600.0,
+        "compare"_a = "plans", "candidates"_a = py::none(), "prior_targets"_a = false);
   m.def("verify", &isu::py_verify, "Every published number of the source recomputed (isu.verify/1 as a dict), as isu verify --json.",
         "published"_a = py::none());
   m.def("simulate", &isu::py_simulate, "The Monte Carlo alignment simulation of Section 5 (isu.simulate/1 as a dict).",

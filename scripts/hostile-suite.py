@@ -243,12 +243,28 @@ PYTHON_CASES = [
     "isu.import_noise('{tmp}/imu.yaml', base=[1])",
     "isu.verify(published='{tmp}/missing')",
     "isu.verify(published='{tmp}')",
+    "isu.design_plan()",
+    "isu.design_plan(target='gyro.bias=-1deg/h')",
+    "isu.design_plan(target='gyro.nonsense=1deg/h')",
+    "isu.design_plan(budget_target='case9.level.up=1arcsec')",
+    "isu.design_plan(target='gyro.bias=0.05deg/h', noise='loud')",
+    "isu.design_plan(target='gyro.bias=0.05deg/h', laboratory='none')",
+    "isu.design_plan(target='gyro.bias=0.05deg/h', max_positions=0)",
+    "isu.design_plan(target='gyro.bias=0.05deg/h', max_time_s=-1)",
+    "isu.design_plan(target='gyro.bias=0.05deg/h', alignment_time_s=float('nan'))",
+    "isu.design_plan(target='gyro.bias=0.05deg/h', compare=['{tmp}/missing.json'])",
+    "isu.design_plan(target='gyro.bias=0.05deg/h', candidates='sideways')",
+    "isu.design_plan(target=['gyro.bias=0.05deg/h'] * 2000)",
+    "isu.budget(latitude=[30, 45], dt_min=[5, 10, 20])",
+    "isu.budget(latitude=np.array(['a', 'b']))",
 ]
 PYTHON_VALID = [
     "isu.budget(orientation='case1', method='level')",
     "isu.caltime(dt_min=[5, 10])",
     "isu.simulate(trials=10)",
     "isu.allan(log='{tmp}/still.txt')",
+    "isu.design_plan(target='gyro.bias=0.05deg/h', compare='none')",
+    "isu.budget(latitude=np.array([30.0, 45.0]), orientation='case1')",
 ]
 
 
@@ -320,6 +336,7 @@ def run_case(tmp, cmd, opt, value):
 
 PYTHON_WRAPPER = """
 import functools, sys
+import numpy as np
 import isu
 try:
     {expr}

@@ -22,3 +22,39 @@ except ImportError as _e:
 
 for _cls in (GeometryError, InputError, Result):
     _cls.__module__ = "isu"
+
+
+def _over_arrays(function, names):
+    """`function` with the keywords `names` taking arrays too: an array (or list) there gives a NumPy
+    array of results, one per element, broadcast together where several are arrays
+    (isu.budget(latitude=np.array([30, 45, 60])) is three budgets)."""
+    import functools
+
+    @functools.wraps(function)
+    def over(*args, **kwargs):
+        import numpy as np
+        arrays = {}
+        for n in names:
+            if n in kwargs and np.ndim(kwargs[n]) > 0:
+                try:
+                    arrays[n] = np.asarray(kwargs[n], dtype=float)
+                except (TypeError, ValueError):
+                    raise InputError("%s: %r is not an array of numbers; allowed: a number or an array of numbers"
+                                     % (n, kwargs[n])) from None
+        if not arrays:
+            return function(*args, **kwargs)
+        try:
+            grid = np.broadcast(*arrays.values())
+        except ValueError:
+            raise InputError("%s: the arrays' shapes %s do not broadcast together; allowed: arrays of one shape, or one and "
+                             "scalars" % (", ".join(arrays), [a.shape for a in arrays.values()])) from None
+        out = np.empty(grid.shape, dtype=object)
+        for index, values in zip(np.ndindex(*grid.shape), grid):
+            out[index] = function(*args, **dict(kwargs, **{n: float(v) for n, v in zip(arrays, values)}))
+        return out
+    return over
+
+
+budget = _over_arrays(budget, ("latitude", "dt_min"))  # noqa: F405
+caltime = _over_arrays(caltime, ("latitude",))  # noqa: F405
+design_plan = _over_arrays(design_plan, ("latitude",))  # noqa: F405

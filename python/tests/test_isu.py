@@ -135,6 +135,53 @@ class Package(unittest.TestCase):
         self.assertIn("%d.%d" % sys.version_info[:2], last)
 
 
+class DesignPlan(unittest.TestCase):
+    def test_the_design_agrees_with_the_command_line(self):
+        d = isu.design_plan(target="gyro.bias=0.05deg/h")
+        self.assertEqual(d["schema"], "isu.plan-design/1")
+        self.assertTrue(all(t["met"] for t in d["targets"]))
+        self.assertEqual(d["plan"]["schema"], "isu.plan/1")
+        if BINARY:
+            with tempfile.TemporaryDirectory() as dd:
+                rep = os.path.join(dd, "report.json")
+                subprocess.run([BINARY, "design-plan", "--target", "gyro.bias=0.05deg/h", "--report", rep, "--quiet"], check=True)
+                with open(rep) as f:
+                    cli = json.load(f)
+            self.assertEqual(d["total_time_s"], cli["total_time_s"])
+            self.assertEqual([t["predicted"] for t in d["targets"]], [t["predicted"] for t in cli["targets"]])
+            self.assertEqual([c["plan"] for c in d["comparison"]], [c["plan"] for c in cli["comparison"]])
+        # The designed plan is one isu.calibrate takes: its gyro biases come out near their one-sigma.
+        c = isu.calibrate(plan=dict(d["plan"]))
+        sigmas = {p["name"]: p["one_sigma"] for p in c["parameters"]}
+        for t in d["targets"]:
+            self.assertLess(sigmas[t["name"]], 1.05 * t["target"])
+        with self.assertRaises(isu.InputError) as e:
+            isu.design_plan()
+        self.assertIn("target", str(e.exception))
+
+
+class KeywordArrays(unittest.TestCase):
+    def test_an_array_of_latitudes_is_an_array_of_budgets(self):
+        lat = np.array([30.0, 45.0, 60.0])
+        out = isu.budget(latitude=lat, orientation="case1", method="gyrocompass")
+        self.assertEqual(out.shape, (3,))
+        for phi, b in zip(lat, out):
+            one = isu.budget(latitude=float(phi), orientation="case1", method="gyrocompass")
+            self.assertEqual(b["results"][0]["one_sigma"]["cone_angles_arcsec"], one["results"][0]["one_sigma"]["cone_angles_arcsec"])
+        east = [b["results"][0]["one_sigma"]["cone_angles_arcsec"]["east"] for b in out]
+        self.assertLess(east[0], east[1])
+        self.assertLess(east[1], east[2])  # the east gyro's part grows as 1 / cos(latitude)
+
+    def test_two_arrays_broadcast_and_mismatched_ones_are_refused(self):
+        out = isu.budget(latitude=np.array([[30.0], [60.0]]), dt_min=[5.0, 10.0, 20.0], orientation="case1", method="level")
+        self.assertEqual(out.shape, (2, 3))
+        self.assertEqual(out[1, 2]["inputs"]["dt_min"], 20.0)
+        self.assertAlmostEqual(out[1, 2]["inputs"]["latitude_deg"], 60.0, places=9)
+        with self.assertRaises(isu.InputError) as e:
+            isu.budget(latitude=[30.0, 45.0], dt_min=[5.0, 10.0, 20.0])
+        self.assertIn("broadcast", str(e.exception))
+
+
 class Errors(unittest.TestCase):
     """isu.InputError and isu.GeometryError are ValueErrors; a missing file is FileNotFoundError."""
 

@@ -1,4 +1,4 @@
-#include "cli/noise_option.h"
+#include "calibration/noise_option.h"
 
 #include "models/input_error.h"
 #include "models/json_fields.h"
@@ -27,28 +27,29 @@ NoiseOption parse_noise_option(const std::string& noise, const std::string& fiel
   return o;
 }
 
-nlohmann::json laboratory_option(const std::string& lab) {
+nlohmann::json laboratory_option(const std::string& lab, const std::string& field) {
   nlohmann::json j;
   if (lab == "source" || lab == "none") j = lab;
-  else if (lab.find(".json") != std::string::npos || lab.find('/') != std::string::npos) j = read_json_file(lab, "--laboratory");
-  else throw InputError("--laboratory", "\"" + excerpt(lab) + "\"; allowed: source (Appendix A's pier tilt and vibration), none, or a spectra file (isu.spectra/1)");
-  laboratory_spectra(j, "--laboratory " + lab);  // checked now, named by the option
+  else if (lab.find(".json") != std::string::npos || lab.find('/') != std::string::npos) j = read_json_file(lab, field);
+  else throw InputError(field, "\"" + excerpt(lab) + "\"; allowed: source (Appendix A's pier tilt and vibration), none, or a spectra file (isu.spectra/1)");
+  laboratory_spectra(j, field + " " + lab);  // checked now, named by the option
   return j;
 }
 
-NoiseOption noise_option_from_args(const Args& args, const InstrumentSpec& spec) {
+NoiseOption resolve_noise_option(const std::optional<std::string>& noise, const std::optional<std::string>& laboratory,
+                                 const InstrumentSpec& spec, const std::string& noise_field, const std::string& laboratory_field) {
   const bool has_terms = spec.has_instrument_noise();
-  NoiseOption o = args.has("noise") ? parse_noise_option(args.value("noise")) : parse_noise_option(has_terms ? "spec" : "none");
-  if (!args.has("noise")) o.given.clear();
+  NoiseOption o = noise ? parse_noise_option(*noise, noise_field) : parse_noise_option(has_terms ? "spec" : "none", noise_field);
+  if (!noise) o.given.clear();
   if (o.model == NoiseModel::kSpec && !has_terms)
-    throw InputError("--noise", "spec, but the spec \"" + excerpt(spec.name) +
-                                    "\" has no noise terms (random_walk, bias_instability, ... of each instrument); allowed: none, source, a "
-                                    "spectra file, or a spec with noise terms (isu import-noise adds them)");
-  if (args.has("laboratory")) {
+    throw InputError(noise_field, "spec, but the spec \"" + excerpt(spec.name) +
+                                      "\" has no noise terms (random_walk, bias_instability, ... of each instrument); allowed: none, source, a "
+                                      "spectra file, or a spec with noise terms (isu import-noise adds them)");
+  if (laboratory) {
     if (o.model != NoiseModel::kSpec)
-      throw InputError("--laboratory", "given with --noise " + std::string(noise_model_name(o.model)) +
-                                           "; allowed: with --noise spec only (source and a spectra file carry their own laboratory)");
-    o.spectra_json = laboratory_option(args.value("laboratory"));
+      throw InputError(laboratory_field, "given with " + noise_field + " " + std::string(noise_model_name(o.model)) +
+                                             "; allowed: with " + noise_field + " spec only (source and a spectra file carry their own laboratory)");
+    o.spectra_json = laboratory_option(*laboratory, laboratory_field);
   }
   return o;
 }

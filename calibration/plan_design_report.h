@@ -1,0 +1,43 @@
+#pragma once
+// The document of isu design-plan --report (isu.plan-design/1, docs/plan-design.md): the designed
+// plan with its bound, its targets' predicted one-sigmas (with the alignment's noise and
+// quantization beside a budget target), every coefficient's predicted one-sigma, and the same
+// predictions for the plans it is compared with. The command line and the Python module both
+// build it here.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "calibration/plan_design.h"
+
+namespace isu {
+
+// A plan's predicted one-sigma of each target (nullopt: the plan holds a coefficient the target needs).
+struct PlanComparison {
+  std::string name, file;
+  double total_time_s = 0.0;
+  std::vector<std::optional<double>> predicted;  // printed units, per target
+  std::vector<std::string> unobserved;           // held: the plan does not observe them
+  Eigen::VectorXd sigma;                         // every coefficient's predicted one-sigma
+  std::vector<bool> estimated;                   // by the plan, less those it does not observe
+};
+
+// The plan in `file` under the design's spec, noise and quantization, against its targets.
+PlanComparison compare_plan(const std::string& file, const DesignOptions& options, const std::string& field = "--compare");
+
+// Every plan (*.json) of a folder, sorted by name: the shipped plans for `cases_dir("plans")`.
+std::vector<std::string> plan_files(const std::string& dir);
+
+struct PlanDesignReportInputs {
+  double alignment_time_s = 600.0;                         // a budget target's alignment data time
+  std::vector<std::optional<AlignmentParts>> alignment;    // per target: its alignment parts (budget targets)
+  std::vector<PlanComparison> comparisons;
+  nlohmann::json noise;                                    // {"model", "description", ...} of the readings' noise
+};
+
+nlohmann::json plan_design_report_json(const DesignOptions& options, const DesignResult& result, const PlanDesignReportInputs& in);
+
+}  // namespace isu
