@@ -102,8 +102,7 @@ set_target_properties(isu_shared PROPERTIES OUTPUT_NAME isu VERSION ${PROJECT_VE
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib LINKER_LANGUAGE CXX)
 target_link_libraries(isu_shared PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
-target_include_directories(isu_shared PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/isu>
+target_include_directories(isu_shared PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 add_dependencies(isu_shared isu_solver)
 

@@ -1,4 +1,5 @@
-# `cmake --install build --prefix P`: the libraries and their headers (P/include/isu/PART/*.h),
+# `cmake --install build --prefix P`: the libraries, the public headers (P/include/isu/*.h) and the
+# parts' headers they include (P/include/isu/internal/PART/*.h, cmake/install_headers.cmake),
 # the isu program, the data (P/share/isu/cases), the docs, and the CMake package, so that another
 # project writes find_package(isu 0.2 REQUIRED) and links isu::isu or a part (isu::budget, ...).
 include(CMakePackageConfigHelpers)
@@ -6,7 +7,6 @@ include(CMakePackageConfigHelpers)
 set(isu_parts models imu_log budget caltime calibration simulate verify)
 foreach(part ${isu_parts})
   set_target_properties(isu_${part} PROPERTIES EXPORT_NAME ${part})
-  install(DIRECTORY ${part}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isu/${part} FILES_MATCHING PATTERN "*.h")
 endforeach()
 # isu::isu is libisu.so (relocatable: it finds its data and solver module beside itself);
 # isu::parts links every part statically, as isu::models, isu::budget, ... do one by one.
@@ -20,6 +20,10 @@ install(TARGETS isu_models isu_imu_log isu_budget isu_caltime isu_calibration is
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS isu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The API line: only the public headers and what they include, their includes rewritten to
+# isu/internal/PART/NAME.h so that the consumer's path holds PREFIX/include alone.
+install(CODE "set(ISU_HEADER_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\")\nset(ISU_HEADER_INCLUDEDIR \"${CMAKE_INSTALL_INCLUDEDIR}\")")
+install(SCRIPT cmake/install_headers.cmake)
 install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/isu/cases)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES LICENSE CITATION.cff README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

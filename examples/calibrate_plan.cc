@@ -8,11 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include <isu/calibration/calibration_simulation.h>
-#include <isu/calibration/calibration_solve.h>
-#include <isu/models/cases_dir.h>
-#include <isu/models/json_fields.h>
-#include <isu/models/instrument_spec.h>
+#include <isu/calibration.h>
 
 int main() {
   using namespace isu;

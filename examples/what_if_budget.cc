@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include <isu/budget/budget.h>
-#include <isu/models/units.h>
+#include <isu/budget.h>
+
 
 int main() {
   using namespace isu;

@@ -23,10 +23,11 @@ add_library(isu_models
   version.cc
 )
 add_library(isu::models ALIAS isu_models)
-# Inside the tree headers are included as "part/name.h"; installed they live in include/isu/part/,
-# so both <isu/part/name.h> and "part/name.h" work for a project that links isu::models.
-target_include_directories(isu_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/isu>
+# Inside the tree headers are included as "part/name.h", the public API as <isu/name.h> (include/isu);
+# installed, the API is PREFIX/include/isu/*.h and the parts' headers it needs
+# PREFIX/include/isu/internal/part/ (cmake/install_headers.cmake): a consumer has only PREFIX/include
+# on its path.
+target_include_directories(isu_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(isu_models PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE yaml-cpp ${CMAKE_DL_LIBS} isu_warnings)
 

@@ -19,6 +19,7 @@ isu_add_test(test_instrument_spec)
 isu_add_test(test_alignment_sensitivity)
 isu_add_test(test_component_sensitivity)
 isu_add_test(test_models_scalar_types)
+isu_add_test(test_public_api)
 isu_add_test(test_propagation)
 isu_add_test(test_caltime)
 isu_add_test(test_modern_instrument)
@@ -48,7 +49,8 @@ if(ISU_PYTHON3)
   else()
     add_test(NAME hostile_suite COMMAND ${ISU_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/hostile-suite.py $<TARGET_FILE:isu> ${PROJECT_SOURCE_DIR})
   endif()
-  set_tests_properties(hostile_suite PROPERTIES TIMEOUT 1200)
+  # It imports build/python's module, which pip's build (python_pip_install) may be relinking.
+  set_tests_properties(hostile_suite PROPERTIES TIMEOUT 1200 RESOURCE_LOCK isu_build_tree)
 endif()
 
 isu_add_test(test_simulation)
@@ -109,6 +111,16 @@ if(NOT ISU_SANITIZE)
                    ${CMAKE_CURRENT_BINARY_DIR}/installed-package)
   # cmake --install reads the build tree that pip's build (python_pip_install) may be checking.
   set_tests_properties(installed_package PROPERTIES RESOURCE_LOCK isu_build_tree)
+endif()
+
+# The API reference of the public headers (Doxygen, Debian's doxygen; the test command installs it):
+# a warning of Doxygen fails the test.
+find_program(ISU_DOXYGEN doxygen)
+if(ISU_DOXYGEN)
+  configure_file(${PROJECT_SOURCE_DIR}/docs/api/Doxyfile.in ${PROJECT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(api_reference COMMAND ${ISU_DOXYGEN} ${PROJECT_BINARY_DIR}/Doxyfile
+                    COMMENT "The API reference: build/api/html/index.html")
+  add_test(NAME api_reference COMMAND ${ISU_DOXYGEN} ${PROJECT_BINARY_DIR}/Doxyfile)
 endif()
 
 # Every options struct validates itself, naming the field, and the engine calls it first.

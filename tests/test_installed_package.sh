@@ -11,11 +11,21 @@ mkdir -p "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
-for f in bin/isu lib/libisu.so lib/isu/isu_solver.so lib/cmake/isu/isuConfig.cmake lib/cmake/isu/isuConfigVersion.cmake include/isu/budget/budget.h \
+for f in bin/isu lib/libisu.so lib/isu/isu_solver.so lib/cmake/isu/isuConfig.cmake lib/cmake/isu/isuConfigVersion.cmake include/isu/isu.h \
+         include/isu/budget.h include/isu/internal/budget/budget.h \
          share/isu/cases/published share/doc/isu/LICENSE share/doc/isu/CITATION.cff; do
   [ -e "$work/prefix/$f" ] || fail "not installed: $f"
 done
 
+# The API line: the public headers and what they include, nothing else (the solver module's loader,
+# the command line's); every include inside resolves under PREFIX/include alone.
+for f in include/isu/internal/calibration/solver_module_file.h include/isu/internal/simulate/worker_pool.h include/isu/cli; do
+  [ ! -e "$work/prefix/$f" ] || fail "installed, although internal: $f"
+done
+[ -z "$(find "$work/prefix/include" -name '*.h' ! -path "$work/prefix/include/isu/*")" ] || fail "a header outside include/isu"
+! grep -rhoE '#include "[a-z_]+/[a-z_0-9]+\.h"' "$work/prefix/include/isu" | grep -v '"isu/' || fail "an installed include that is not isu/..."
+grep -q 'INTERFACE_INCLUDE_DIRECTORIES "${_IMPORT_PREFIX}/include"' "$work/prefix/lib/cmake/isu/isuTargets.cmake" \
+  || fail "isu::isu's include path is not PREFIX/include alone"
 cmake -S "$source/examples" -B "$work/examples" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release > "$work/examples-configure.log" \
   || { cat "$work/examples-configure.log"; fail "examples do not configure against the installed package"; }
 cmake --build "$work/examples" -j 2 > "$work/examples-build.log" || { cat "$work/examples-build.log"; fail "examples do not build"; }
