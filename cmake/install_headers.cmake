@@ -2,6 +2,7 @@
 # (include/isu/*.h -> PREFIX/include/isu/) and the closure of the parts' headers they include
 # (PART/NAME.h -> PREFIX/include/isu/internal/PART/NAME.h), each include of a part's header
 # rewritten to "isu/internal/PART/NAME.h". Nothing else of the tree is installed: the rest is internal.
+cmake_policy(PUSH)
 cmake_policy(SET CMP0057 NEW)  # if(IN_LIST) in a script
 set(parts models imu_log budget caltime calibration simulate verify)
 string(REPLACE ";" "|" parts_regex "${parts}")
@@ -38,3 +39,4 @@ list(LENGTH public n_public)
 list(LENGTH seen n_all)
 math(EXPR n_internal "${n_all} - ${n_public}")
 message(STATUS "isu headers: ${n_public} public, ${n_internal} internal")
+cmake_policy(POP)
