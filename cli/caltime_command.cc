@@ -59,28 +59,14 @@ int caltime_command(int argc, char** argv) {
 
   // Every curve is computed before anything is printed: a spectrum that diverges for one sensor is
   // refused with one message, not after half a table.
-  struct Row {
-    Sensor s;
-    SensorAxis a;
-    BubbleModel b;
-    KernelChoice k;
-    CaltimeCurve curve;
-    std::optional<TargetResult> target;
-  };
-  std::vector<Row> rows;
-  nlohmann::json curves = nlohmann::json::array();
-  for (Sensor s : sensors)
-    for (SensorAxis a : axes)
-      for (BubbleModel b : bubbles) {
-        const std::vector<double> allan = allan_deviation_curve(c, spectra, s, a, b, dt_s);  // the same for every kernel
-        for (KernelChoice k : kernels) {
-          Row row{s, a, b, k, caltime_curve(c, spectra, s, a, b, k, dt_s), std::nullopt};
-          if (!target_term.empty()) row.target = shortest_dt(c, spectra, s, a, b, k, target_term, target_value);
-          curves.push_back(caltime_curve_to_json(row.curve, allan, row.target));
-          require_finite(curves.back());  // checked before the table shows it
-          rows.push_back(std::move(row));
-        }
-      }
+  std::optional<std::pair<std::string, double>> target;
+  if (!target_term.empty()) target = std::make_pair(target_term, target_value);
+  const std::vector<CaltimeRow> rows = caltime_rows(c, spectra, sensors, axes, bubbles, kernels, dt_s, target);
+  const std::string spectra_label = args.value_or("spectra", "the source's Tables A-1, A-2, A-3");
+  const std::optional<nlohmann::json> plan_json =
+      plan ? std::optional<nlohmann::json>(caltime_plan_to_json(*plan, kernels.front())) : std::nullopt;
+  const nlohmann::json out = caltime_document(c, spectra, spectra_label, rows, plan_json);
+  require_finite(out);  // checked before the table shows it
   const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
   if (table) {
     std::printf("isu caltime: coefficient errors against data time (Charts 2-1..2-4); quantization worst case, noise one-sigma\n");
@@ -94,9 +80,9 @@ int caltime_command(int argc, char** argv) {
     };
     const auto relative = [](bool gyro, const CoefficientErrors& e) { return format_cell("%.4g ppm", (gyro ? e.beta2 : e.beta3) * 1e6); };
     std::vector<std::string> target_lines;
-    for (const Row& row : rows) {
-      const Sensor s = row.s;
-      const SensorAxis a = row.a;
+    for (const CaltimeRow& row : rows) {
+      const Sensor s = row.sensor;
+      const SensorAxis a = row.axis;
       const bool g = s == Sensor::kGyro;
       if (row.target) {
         const TargetResult& t = *row.target;
@@ -116,54 +102,27 @@ int caltime_command(int argc, char** argv) {
       for (std::size_t i = 0; i < dt_s.size(); ++i) {
         const auto& q = row.curve.quantization[i];
         const auto& n = row.curve.noise[i];
-        cells.push_back({sensor_name(s), axis_name(a), bubble_name(row.b), kernel_name(row.k), format_cell("%.4g min", dt_s[i] / 60),
+        cells.push_back({sensor_name(s), axis_name(a), bubble_name(row.bubble), kernel_name(row.kernel), format_cell("%.4g min", dt_s[i] / 60),
                          bias(g, q), relative(g, q), bias(g, n), relative(g, n)});
       }
     }
     print_columns(std::cout, cells, 4);
     for (const auto& l : target_lines) std::cout << l << "\n";
   }
-  nlohmann::json plan_json;
-  if (plan) {
-    plan_json = {{"name", plan->name}, {"kernel", kernel_name(kernels.front())}};
-    nlohmann::json positions = nlohmann::json::array();
-    if (table) std::printf("\nplan %s (%s kernel):\n", plan->name.c_str(), kernel_name(kernels.front()));
+  if (plan && table) {
+    std::printf("\nplan %s (%s kernel):\n", plan->name.c_str(), kernel_name(kernels.front()));
     for (const auto& p : plan->positions) {
       const auto& r = p.result;
-      nlohmann::json pj = {{"name", p.name}, {"sensor", sensor_name(p.sensor)}, {"axis", axis_name(p.axis)},
-                           {"bubble", bubble_name(p.bubble)}, {"term", p.term}, {"target", p.target}, {"count", p.count}};
-      for (const char* k : {"dt_quantization_s", "dt_noise_s", "dt_s"}) pj[k] = target_to_json(r)[k];
-      positions.push_back(pj);
-      if (table) {
-        if (r.dt_s)
-          std::printf("  %-40s %d x %8.2f min  (quantization %.2f min, noise %.2f min)\n", p.name.c_str(), p.count, *r.dt_s / 60,
-                      *r.dt_quantization_s / 60, *r.dt_noise_s / 60);
-        else
-          std::printf("  %-40s %d x  not reachable: the noise stays above %g within 1e7 s\n", p.name.c_str(), p.count, p.target);
-      }
+      if (r.dt_s)
+        std::printf("  %-40s %d x %8.2f min  (quantization %.2f min, noise %.2f min)\n", p.name.c_str(), p.count, *r.dt_s / 60,
+                    *r.dt_quantization_s / 60, *r.dt_noise_s / 60);
+      else
+        std::printf("  %-40s %d x  not reachable: the noise stays above %g within 1e7 s\n", p.name.c_str(), p.count, p.target);
     }
-    plan_json["positions"] = positions;
-    plan_json["total_s"] = std::isfinite(plan->total_s) ? nlohmann::json(plan->total_s) : nlohmann::json(nullptr);
-    if (table) {
-      if (std::isfinite(plan->total_s)) std::printf("  total data time %.1f min (%.2f h)\n", plan->total_s / 60, plan->total_s / 3600);
-      else std::printf("  total data time: not reachable (a target cannot be met)\n");
-    }
+    if (std::isfinite(plan->total_s)) std::printf("  total data time %.1f min (%.2f h)\n", plan->total_s / 60, plan->total_s / 3600);
+    else std::printf("  total data time: not reachable (a target cannot be met)\n");
   }
   if (args.has("out")) {
-    nlohmann::json out;
-    if (plan) out["plan"] = plan_json;
-    out["schema"] = "isu.caltime/1";
-    out["isu_version"] = isu_version();
-    out["inputs"] = {{"spec", spec_to_json(c.spec)},
-                     {"spectra", args.value_or("spectra", "the source's Tables A-1, A-2, A-3")},
-                     {"sensor_dynamics", spectra.sensor_dynamics},
-                     {"latitude_deg", c.earth.latitude_rad / unit::kDeg},
-                     {"table_rate_deg_h", c.table_rate_rad_s / unit::kDegPerHour},
-                     {"gyro_readout_pulses", c.gyro_readout_pulses},
-                     {"accel_readout_pulses", c.accel_readout_pulses},
-                     {"report_kernel_level", c.report_level}};
-    out["curves"] = curves;
-    require_finite(out);
     write_output(args.value("out"), out.dump(2) + "\n", "--out");
     if (table) std::printf("\nwrote %s\n", args.value("out").c_str());
   }

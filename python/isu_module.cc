@@ -255,18 +255,9 @@ py::object py_caltime(const py::object& spec, std::optional<std::string> spectra
   for (double m : dt_min) dt_s.push_back(data_time_s_from_minutes(m, "dt_min", format_number(m)));
   std::optional<std::pair<std::string, double>> goal;
   if (target) goal = parse_target(*target, "target");
-  nlohmann::json curves = nlohmann::json::array();
-  for (Sensor se : sensors)
-    for (SensorAxis a : axes)
-      for (BubbleModel b : bubbles) {
-        const std::vector<double> allan = allan_deviation_curve(c, s, se, a, b, dt_s);
-        for (KernelChoice k : kernels) {
-          std::optional<TargetResult> t;
-          if (goal) t = shortest_dt(c, s, se, a, b, k, goal->first, goal->second);
-          curves.push_back(caltime_curve_to_json(caltime_curve(c, s, se, a, b, k, dt_s), allan, t));
-        }
-      }
-  nlohmann::json j = {{"schema", "isu.caltime/1"}, {"isu_version", isu_version()}, {"curves", curves}};
+  const std::vector<CaltimeRow> rows = caltime_rows(c, s, sensors, axes, bubbles, kernels, dt_s, goal);
+  // The same document as isu caltime --out writes.
+  nlohmann::json j = caltime_document(c, s, spectra.value_or("the source's Tables A-1, A-2, A-3"), rows, std::nullopt);
   require_finite(j);
   return as_result(to_python(j));
 }

@@ -279,6 +279,9 @@ class Caltime(unittest.TestCase):
         for p, q in zip(c["curves"], j["curves"]):
             np.testing.assert_array_equal(p["noise"]["beta4"], q["noise"]["beta4"])
             self.assertEqual(p["target"]["dt_s"], q["target"]["dt_s"])
+        # One document, built once in the engine: the same as --out writes, key for key.
+        as_json = json.loads(json.dumps(dict(c), default=lambda a: a.tolist()))
+        self.assertEqual(as_json, j)
 
     def test_bad_input(self):
         with self.assertRaises(ValueError) as e:
