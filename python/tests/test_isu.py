@@ -182,6 +182,22 @@ class KeywordArrays(unittest.TestCase):
         self.assertIn("broadcast", str(e.exception))
 
 
+class Readme(unittest.TestCase):
+    def test_the_readmes_python_example_runs_as_written(self):
+        with open(os.path.join(SOURCE, "README.md"), encoding="utf-8") as f:
+            readme = f.read()
+        start = readme.index("```python\n", readme.index("From Python")) + len("```python\n")
+        code = readme[start:readme.index("```", start)]
+        cwd = os.getcwd()
+        try:
+            os.chdir(SOURCE)  # its paths are the checkout's
+            scope = {}
+            exec(compile(code, "README.md", "exec"), scope)
+        finally:
+            os.chdir(cwd)
+        self.assertEqual(scope["b"]["results"][0]["sensitivity"]["dT"].shape, (9, 6))
+
+
 class Errors(unittest.TestCase):
     """isu.InputError and isu.GeometryError are ValueErrors; a missing file is FileNotFoundError."""
 
