@@ -101,7 +101,9 @@ LD_DEBUG=files "$p/bin/calibrate_plan" 2> calibrate_plan_loaded.txt > calibrate_
 "$p/bin/isu" simulate-calibration --plan "$p/share/isu/cases/plans/small-bias-scale-misalignment.json" --out readings.json --quiet
 "$p/bin/isu" calibrate --readings readings.json --out calibration.json --quiet
 EOS
-if unshare --mount true 2> /dev/null; then
+# The probe mounts a tmpfs in a namespace of its own: a container may allow the namespace but not the mount.
+mkdir -p "$moved/probe"
+if unshare --mount sh -c "mount -t tmpfs isu-probe '$moved/probe'" 2> /dev/null; then
   unshare --mount bash -c "mount -t tmpfs isu-hidden '$build' && mount -t tmpfs isu-hidden '$source' && bash '$moved/run.sh'" > "$moved/moved.txt" \
     || fail "the moved prefix: $(cat "$moved/moved.txt")"
   grep -q "trees: out of reach" "$moved/moved.txt" || fail "the build and source trees were not hidden"
