@@ -29,7 +29,9 @@ class CMakeBuild(build_ext):
                                    "-DISU_BUILD_TESTS=OFF", "-DISU_BUILD_BENCHMARKS=OFF",
                                    "-DPython3_EXECUTABLE=" + sys.executable] + os.environ.get("CMAKE_ARGS", "").split())
         jobs = os.environ.get("ISU_BUILD_JOBS", str(os.cpu_count() or 1))
-        subprocess.check_call(["cmake", "--build", build_dir, "-j", jobs, "--target", "isu_python", "isu_solver", "isu_data"])
+        subprocess.check_call(["cmake", "--build", build_dir, "-j", jobs, "--target", "isu_python", "isu_solver"])
+        # Not isu_data: it re-copies the build tree's share/isu, which tests running beside may be reading;
+        # the package's data is copied from the source tree below.
         built = glob.glob(os.path.join(build_dir, "python", "isu", "_isu*.so"))
         suffix = os.path.splitext(self.get_ext_filename("_isu"))[0]
         mine = [p for p in built if os.path.basename(p).startswith(suffix)]
