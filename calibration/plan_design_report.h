@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "calibration/noise_option.h"
 #include "calibration/plan_design.h"
 
 namespace isu {
@@ -37,6 +38,15 @@ struct PlanDesignReportInputs {
   std::vector<PlanComparison> comparisons;
   nlohmann::json noise;                                    // {"model", "description", ...} of the readings' noise
 };
+
+// What the report adds to a design: each budget target's alignment parts over `alignment_time_s` in
+// the noise option's laboratory (spec noise: its own; else the source's), every plan of
+// `compare_files` predicted under the design's options, and the noise option's description.
+// `laboratory_field` and `compare_field` name the inputs in messages.
+PlanDesignReportInputs plan_design_report_inputs(const DesignOptions& options, const DesignResult& result, const NoiseOption& noise,
+                                                 double alignment_time_s, const std::vector<std::string>& compare_files,
+                                                 const std::string& laboratory_field = "--laboratory",
+                                                 const std::string& compare_field = "--compare");
 
 nlohmann::json plan_design_report_json(const DesignOptions& options, const DesignResult& result, const PlanDesignReportInputs& in);
 

@@ -97,29 +97,18 @@ int design_plan_command(int argc, char** argv) {
 
   const DesignResult r = design_plan(o);
 
-  // A budget target is the calibration part of an alignment; over the alignment's own data time
-  // its noise and quantization add to it (isu budget --dt): said beside the target.
   const double alignment_s = args.has("alignment-time")
                                  ? parse_number_or_quantity(args.value("alignment-time"), dim::kTime, unit::kMinute, "--alignment-time", "10, 10min, 600s")
                                  : 10.0 * unit::kMinute;
-  // The laboratory of the noise model (spec noise: --laboratory), else the source's.
-  const CaltimeSpectra laboratory = noise.model == NoiseModel::kSpec ? laboratory_spectra(noise.spectra_json, "--laboratory") : source_spectra();
-  std::vector<std::optional<AlignmentParts>> alignment(o.targets.size());
-  for (std::size_t k = 0; k < o.targets.size(); ++k)
-    alignment[k] = alignment_parts(o.targets[k], r.targets[k].predicted * o.targets[k].unit_si, o.spec, o.earth, laboratory, alignment_s);
-
   // The plans to compare with: the installed cases/plans, or the files given.
   std::vector<std::string> compare_files;
   const std::string compare = args.value_or("compare", "plans");
   if (compare == "plans") compare_files = plan_files(cases_dir("plans"));
   else if (compare != "none") compare_files = split_commas(compare);
-  PlanDesignReportInputs in;
-  in.alignment_time_s = alignment_s;
-  in.alignment = alignment;
-  for (const auto& f : compare_files) in.comparisons.push_back(compare_plan(f, o));
-  in.noise = noise_json(noise, o.spec);
+  const PlanDesignReportInputs in = plan_design_report_inputs(o, r, noise, alignment_s, compare_files);
   const nlohmann::json report = plan_design_report_json(o, r, in);
   const std::vector<PlanComparison>& comparisons = in.comparisons;
+  const std::vector<std::optional<AlignmentParts>>& alignment = in.alignment;
   require_finite(report);
 
   std::vector<OutputItem> outputs;

@@ -3,8 +3,6 @@
 #include <cstdio>
 #include <map>
 #include <vector>
-#include <filesystem>
-#include <functional>
 #include <string>
 #include <iostream>
 
@@ -15,7 +13,6 @@
 #include "cli/commands.h"
 #include "models/cases_dir.h"
 #include "models/units.h"
-#include "verify/published_simulation.h"
 
 namespace isu {
 namespace {

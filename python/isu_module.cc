@@ -488,13 +488,8 @@ py::object py_design_plan(const py::object& target, const py::object& budget_tar
   {
     py::gil_scoped_release release;
     r = design_plan(o);
-    const CaltimeSpectra lab = n.model == NoiseModel::kSpec ? laboratory_spectra(n.spectra_json, "laboratory") : source_spectra();
-    in.alignment_time_s = alignment_time_s;
-    for (std::size_t k = 0; k < o.targets.size(); ++k)
-      in.alignment.push_back(alignment_parts(o.targets[k], r.targets[k].predicted * o.targets[k].unit_si, o.spec, o.earth, lab, alignment_time_s));
-    for (const auto& f : files) in.comparisons.push_back(compare_plan(f, o, "compare"));
+    in = plan_design_report_inputs(o, r, n, alignment_time_s, files, "laboratory", "compare");
   }
-  in.noise = noise_json(n, o.spec);
   nlohmann::json j = plan_design_report_json(o, r, in);
   require_finite(j);
   return as_result(to_python(j));

@@ -323,15 +323,24 @@ def run_case(tmp, cmd, opt, value):
         return "exit 1", args, text
     if len(args) == 1:  # isu alone: its help, and exit 2 (no command)
         return ("refused well" if "usage" in text.lower() or "commands" in text.lower() else "no help"), args, text
+    return judge_refusal(text, CLI_NAMES), args, text
+
+
+# What a refusal must name: an option, a field, a file or a keyword.
+CLI_NAMES = r"--|\.json|\.yaml|\.txt|: [a-z_0-9]+[:.]| field| key|gyro|accelerometer|case|ISU_[A-Z_]+|command|log"
+PYTHON_NAMES = r"\.json|\.yaml|\.txt|[a-z_]+[:.]| field| key|gyro|accelerometer|case|log|dt_min|latitude|trials|threads|seed|set|target"
+
+
+def judge_refusal(text, names):
+    """A refusal is handled well when it is one line that says what is allowed and names what was wrong."""
     lines = [l for l in text.splitlines() if l.strip()]
     if len(lines) != 1:
-        return "not one line", args, text
-    line = lines[0]
-    if not re.search(r"allowed|expected|missing|not found|no such|cannot", line, re.IGNORECASE):
-        return "no allowed", args, text
-    if not re.search(r"--|\.json|\.yaml|\.txt|: [a-z_0-9]+[:.]| field| key|gyro|accelerometer|case|ISU_[A-Z_]+|command|log", line):
-        return "no name", args, text
-    return "refused well", args, text
+        return "not one line"
+    if not re.search(r"allowed|expected|missing|not found|no such|cannot", lines[0], re.IGNORECASE):
+        return "no allowed"
+    if not re.search(names, lines[0]):
+        return "no name"
+    return "refused well"
 
 
 PYTHON_WRAPPER = """
@@ -367,13 +376,7 @@ def run_python_case(tmp, expr, python_path):
     kind, _, message = text[len("REFUSED "):].partition(" ")
     if kind == "TypeError":  # pybind11's own: the signature that was expected, over several lines
         return ("refused well" if "incompatible" in message or "argument" in message else "no name"), ["python", expr], text
-    if "\n" in message:
-        return "not one line", ["python", expr], text
-    if not re.search(r"allowed|expected|missing|not found|no such|cannot", message, re.IGNORECASE):
-        return "no allowed", ["python", expr], text
-    if not re.search(r"\.json|\.yaml|\.txt|[a-z_]+[:.]| field| key|gyro|accelerometer|case|log|dt_min|latitude|trials|threads|seed|set|target", message):
-        return "no name", ["python", expr], text
-    return "refused well", ["python", expr], text
+    return judge_refusal(message, PYTHON_NAMES), ["python", expr], text
 
 
 def leftovers(folder):
