@@ -44,8 +44,9 @@ bool StaticOptions::IsValid(std::string* why) const {
 std::vector<double> moving_variance_norm(const Eigen::Matrix<double, Eigen::Dynamic, 3>& x, std::size_t w) {
   const std::size_t n = std::size_t(x.rows());
   std::vector<double> out(n, 0.0);
-  if (n == 0) return out;
-  w = std::max<std::size_t>(3, std::min(w | 1, n - (n % 2 == 0 ? 1 : 0)));
+  if (n < 2) return out;  // no variance from one sample
+  // The window fits in the signal: odd, 3 or more, at most n; a signal of two samples is its own window.
+  w = n == 2 ? 2 : std::max<std::size_t>(3, std::min(w | 1, n - (n % 2 == 0 ? 1 : 0)));
   // Sums over a window that slides one sample at a time, about the signal's mean (no cancellation);
   // re-summed from scratch every 4096 steps so that rounding does not accumulate.
   const Eigen::RowVector3d centre = x.colwise().mean();

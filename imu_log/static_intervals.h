@@ -73,7 +73,8 @@ std::size_t static_window_samples(double sample_time_s, double window_s);
 double find_initial_rest_s(const ImuLog& log, double window_s);
 
 // The moving variance norm s(t) of a 3-channel signal over a centred window of w samples (odd),
-// O(N) with running sums; the first and last w/2 samples take the nearest full window.
+// O(N) with running sums; the first and last w/2 samples take the nearest full window. A window longer
+// than the signal is shortened to fit it (a signal of one sample gives 0).
 std::vector<double> moving_variance_norm(const Eigen::Matrix<double, Eigen::Dynamic, 3>& x, std::size_t w);
 
 }  // namespace isu

@@ -95,6 +95,21 @@ TEST(LabLog, TheMovingVarianceMatchesADirectComputation) {
   }
 }
 
+TEST(LabLog, TheMovingVarianceOfASignalShorterThanItsWindowStaysInside) {
+  // Found by fuzz_imu_log: a two-sample log read past its end with the minimum window of three.
+  Eigen::Matrix<double, Eigen::Dynamic, 3> two(2, 3);
+  two << 1, 2, 3, 8, 5, 6;
+  const auto v2 = moving_variance_norm(two, 101);
+  ASSERT_EQ(v2.size(), 2u);
+  // The two samples' variance (n - 1 = 1): (7^2/2, 3^2/2, 3^2/2).
+  const double expected = Eigen::Vector3d(24.5, 4.5, 4.5).norm();
+  EXPECT_NEAR(v2[0], expected, 1e-12);
+  EXPECT_NEAR(v2[1], expected, 1e-12);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> one(1, 3);
+  one << 1, 2, 3;
+  EXPECT_EQ(moving_variance_norm(one, 3), std::vector<double>{0.0});
+}
+
 TEST(Tableless, TheXsensIntervalsAreTheInitialRestAndAboutFortyPositions) {
   const auto& d = xsens_result().detection;
   // The README: an initial static interval of about 50 s, then some forty hand-placed positions.
