@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "models/input_error.h"
@@ -157,6 +158,23 @@ BestObservation best_added_observation(const Eigen::MatrixXd& C, const std::vect
     }
   }
   return best;
+}
+
+std::optional<Eigen::MatrixXd> whitened_information_inverse(Eigen::MatrixXd J) {
+  const Eigen::Index n = J.cols();
+  if (J.rows() < n) return std::nullopt;
+  const Eigen::ColPivHouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(J);  // in place
+  const double r_max = n > 0 ? std::abs(qr.matrixR()(0, 0)) : 0.0;
+  const double r_min = n > 0 ? std::abs(qr.matrixR()(n - 1, n - 1)) : 0.0;
+  if (!(r_max > 0.0) || !(r_min > 1e-7 * r_max) || !std::isfinite(r_min / r_max)) return std::nullopt;
+  const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(n, n).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd R_inv = R.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd C_pivoted = R_inv * R_inv.transpose();
+  const auto& perm = qr.colsPermutation().indices();  // column k of J P is column perm[k] of J
+  Eigen::MatrixXd C(n, n);
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b < n; ++b) C(perm[a], perm[b]) = C_pivoted(a, b);
+  return C;
 }
 
 }  // namespace isu

@@ -13,6 +13,7 @@
 //   the larger:   C_prior max(1, rho), rho = r^T Sigma^-1 r / E[r^T Sigma^-1 r] (the fit's reduced
 //                 chi^2 against the prior noise; E = tr(Sigma^-1 (I - H) Sigma (I - H)), H the hat
 //                 matrix), so that residuals scattering more than the prior explains widen it.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,14 @@ struct LeastSquaresCovariance {
 // the null directions (`what` names the fit). Sigma must be symmetric positive semi-definite, n x n.
 LeastSquaresCovariance least_squares_covariance(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const Eigen::MatrixXd& Sigma,
                                                 SigmaFrom from, const std::vector<std::string>& names, const std::string& what);
+
+// (J^T J)^-1 of a whitened Jacobian J (n x p, n >= p), from its column-pivoted QR, J P = Q R:
+// (J^T J)^-1 = P R^-1 R^-T P^T. Singular as ceres::Covariance's DENSE_SVD decides it
+// (min_reciprocal_condition_number 1e-14 on J^T J: a ratio of R's extreme diagonal below 1e-7):
+// nullopt then, and for n < p. J's columns should be equilibrated (the calibration solve's unknowns are
+// scaled by the Jacobian's column norms at the start): raw columns 1e8 apart are judged singular. The
+// weighted calibration solve's covariance (solver/ceres_calibrate.cc); J is factored in place.
+std::optional<Eigen::MatrixXd> whitened_information_inverse(Eigen::MatrixXd J);
 
 // The parameters the data leave weakly determined: one-sigma above `fraction` of the parameter's
 // physical scale (`scale`, e.g. 1 rad, |s|, one g in raw units), or a weight of at least 0.5 in the

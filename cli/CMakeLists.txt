@@ -2,7 +2,6 @@
 add_library(isu_cli STATIC
   args.cc
   command_options.cc
-  output_file.cc
   command_paths.cc
   budget_request_args.cc
   text_table.cc

@@ -15,7 +15,7 @@
 #include "cli/command_paths.h"
 #include "cli/commands.h"
 #include "cli/log_options.h"
-#include "cli/output_file.h"
+#include "models/output_file.h"
 #include "cli/text_table.h"
 #include "imu_log/allan_analysis.h"
 #include "reports/chart.h"

@@ -6,7 +6,7 @@
 #include "cli/command_options.h"
 #include "cli/commands.h"
 #include "cli/log_options.h"
-#include "cli/output_file.h"
+#include "models/output_file.h"
 #include "imu_log/calibrated_log.h"
 #include "models/input_error.h"
 

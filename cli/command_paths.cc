@@ -1,19 +1,6 @@
 #include "cli/command_paths.h"
 
-#include <cstdlib>
-
 namespace isu {
-
-std::string shell_quoted(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-bool program_exists(const std::string& program) {
-  if (program == "none") return false;
-  return std::system(("command -v " + shell_quoted(program) + " >/dev/null 2>&1").c_str()) == 0;
-}
 
 void check_command_outputs(const Args& args, const CommandSpec& spec, const std::vector<NamedPath>& extra_inputs) {
   std::vector<NamedPath> outputs, inputs = extra_inputs;

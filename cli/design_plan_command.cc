@@ -13,7 +13,7 @@
 #include "cli/command_paths.h"
 #include "cli/commands.h"
 #include "cli/noise_option.h"
-#include "cli/output_file.h"
+#include "models/output_file.h"
 #include "cli/text_table.h"
 #include "models/cases_dir.h"
 #include "models/input_error.h"

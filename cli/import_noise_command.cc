@@ -8,7 +8,7 @@
 #include "cli/command_options.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
-#include "cli/output_file.h"
+#include "models/output_file.h"
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/noise_import.h"

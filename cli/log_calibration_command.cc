@@ -9,7 +9,7 @@
 #include "calibration/tableless_spec.h"
 #include "models/instrument_spec.h"
 #include "cli/log_options.h"
-#include "cli/output_file.h"
+#include "models/output_file.h"
 #include "cli/text_table.h"
 #include "models/input_error.h"
 #include "models/units.h"

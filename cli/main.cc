@@ -7,7 +7,7 @@
 #include "cli/args.h"
 #include "cli/command_options.h"
 #include "cli/commands.h"
-#include "cli/output_file.h"
+#include "models/output_file.h"
 #include "calibration/solver_module.h"
 #include "models/input_error.h"
 #include "models/version.h"

@@ -1,77 +1,19 @@
-// isu report: the charts and the report page (docs/report.md).
-#include <algorithm>
+// isu report: the charts and the report page (docs/report.md). The report itself is the engine's
+// (reports/report_run.h); the command maps its options and prints where it went.
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <functional>
-#include <future>
 #include <iostream>
 #include <string>
-#include <thread>
-#include <vector>
 
-#include "budget/budget_json.h"
-#include "caltime/caltime.h"
 #include "cli/args.h"
-#include "cli/output_file.h"
 #include "cli/budget_request_args.h"
-#include "cli/log_options.h"
-#include "imu_log/allan_analysis.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
-#include "models/cases_dir.h"
+#include "cli/log_options.h"
 #include "models/input_error.h"
-#include "models/version.h"
-#include "reports/report_charts.h"
-#include "reports/report_page.h"
-#include "verify/published_simulation.h"
+#include "reports/report_run.h"
 
 namespace isu {
-namespace fs = std::filesystem;
 namespace {
-
-// The report marks its folder so that a later run knows it may replace it (cli/output_file.h).
-constexpr const char* kReportMarker = ".isu-report";
-
-// The last lines of gnuplot's log, for the message: the log goes with the unfinished folder.
-std::string read_log(const fs::path& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  std::vector<std::string> lines;
-  while (std::getline(in, line))
-    if (!line.empty()) lines.push_back(line);
-  for (std::size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i) last += (last.empty() ? "" : " | ") + excerpt(lines[i]);
-  return last.empty() ? "(gnuplot wrote nothing to its log)" : last;
-}
-
-// Renders the scripts with one gnuplot per core, each on every n-th script; their logs are
-// joined into gnuplot.log (the warnings go there, not to the terminal).
-void run_gnuplot(const std::string& gnuplot, const fs::path& build, const std::vector<std::string>& scripts) {
-  const std::size_t n = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, std::max<std::size_t>(1, scripts.size()));
-  std::vector<std::future<int>> runs;
-  for (std::size_t part = 0; part < n; ++part) {
-    std::string cmd = "cd " + shell_quoted(build.string()) + " && " + shell_quoted(gnuplot);
-    for (std::size_t i = part; i < scripts.size(); i += n) cmd.append(" ").append(shell_quoted(scripts[i]));
-    cmd.append(" > gnuplot-").append(std::to_string(part)).append(".log 2>&1");
-    runs.push_back(std::async(std::launch::async, [cmd] { return std::system(cmd.c_str()); }));
-  }
-  bool failed = false;
-  for (auto& r : runs) failed |= r.get() != 0;
-  std::string log;
-  for (std::size_t part = 0; part < n; ++part) {
-    const fs::path p = build / ("gnuplot-" + std::to_string(part) + ".log");
-    std::ifstream in(p);
-    log.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    std::error_code ec;
-    fs::remove(p, ec);
-  }
-  write_output((build / "gnuplot.log").string(), log);
-  // The program --gnuplot names does not render the scripts: bad input to fix (exit 2), not isu's fault.
-  if (failed)
-    throw InputError("--gnuplot", "\"" + excerpt(gnuplot) + "\" failed on the report's scripts: " + read_log(build / "gnuplot.log") +
-                                      "; allowed: a working gnuplot (Debian's gnuplot-nox), or --gnuplot none for the data and scripts alone");
-}
 
 // The command as run, for the page: "isu report --set 'gyro.bias=0.01 deg/h'".
 std::string command_line(int argc, char** argv) {
@@ -84,140 +26,43 @@ std::string command_line(int argc, char** argv) {
   return line;
 }
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// index.html printed to PDF by headless Chromium: the page as a browser shows it, charts
-// included (they are embedded). The profile is a throwaway folder inside the staged report.
-void print_pdf(const std::string& chromium, const fs::path& folder) {
-  const fs::path profile = folder / ".chromium-profile";
-  const std::string cmd = shell_quoted(chromium) +
-                          " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking"
-                          " --disable-component-update --disable-sync --user-data-dir=" + shell_quoted(profile.string()) +
-                          " --no-pdf-header-footer --print-to-pdf=" + shell_quoted((folder / "report.pdf").string()) + " " +
-                          shell_quoted("file://" + fs::absolute(folder / "index.html").string()) + " > " +
-                          shell_quoted((folder / "chromium.log").string()) + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  fs::remove_all(profile);
-  if (status != 0 || !fs::exists(folder / "report.pdf") || fs::file_size(folder / "report.pdf") == 0)
-    throw std::runtime_error("headless Chromium did not print the page to PDF: " + read_log(folder / "chromium.log"));
-  fs::remove(folder / "chromium.log");
-}
-
 }  // namespace
 
 int report_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("report"));
-  const BudgetRequest request = budget_request_from_args(args);
-  const fs::path dir = args.value_or("dir", "report");
-  // Checks the folder (check_output_directory) and refuses one that is not an earlier report,
-  // before anything is computed.
-  StagedFolder staged(dir.string(), "--dir", kReportMarker);
-  const fs::path& build = staged.path();
-  int trials = 100;
+  ReportOptions o;
+  o.option_prefix = "--";
+  o.request = budget_request_from_args(args);
+  o.dir = args.value_or("dir", "report");
   if (args.has("trials")) {
     const double t = parse_number(args.value("trials"), "--trials");
     if (t != std::floor(t) || t < 1 || t > 100000)
       throw InputError("--trials", "\"" + excerpt(args.value("trials")) + "\" is not allowed; allowed: a whole number from 1 to 100000");
-    trials = int(t);
+    o.trials = int(t);
   }
-  if (args.flag("no-simulation")) trials = 0;
-  const CaltimeSpectra& spectra = request.spectra;  // --spectra, read with the budget options
-  // A path with a folder in it ("./my-gnuplot") is taken from where isu was started: gnuplot runs in
-  // the report's staging folder.
-  std::string gnuplot = args.value_or("gnuplot", "gnuplot");
-  if (gnuplot.find('/') != std::string::npos) gnuplot = fs::absolute(gnuplot).lexically_normal().string();
-  const bool pdf = args.flag("pdf");
-  const std::string chromium = args.value_or("chromium", "chromium");
-  if (pdf && !program_exists(chromium))
-    throw InputError("--pdf", "needs headless Chromium to print the page, and \"" + excerpt(chromium) +
-                                  "\" was not found; allowed: install Debian's chromium, or name the program with --chromium");
-  if (pdf && !program_exists(gnuplot))
-    throw InputError("--pdf", "a PDF without its charts is not made: gnuplot \"" + excerpt(gnuplot) +
-                                  "\" was not found; allowed: install gnuplot-nox, or leave out --pdf");
-
-  ReportContent content;
-  content.request = request;
-  content.inputs.spec_file = args.value_or("spec", "");
-  content.inputs.spectra_file = args.value_or("spectra", "");
-  content.inputs.sets = args.values("set");
-  content.inputs.log_file = args.value_or("log", "");
-  content.inputs.calibration_file = args.value_or("calibration", "");
-  content.inputs.command_line = command_line(argc, argv);
-  const std::string noise_label = content.inputs.noise_label(request);
-  content.budget = run_budget(request);
-  content.simulation_trials = trials;
-  const std::string published_dir = cases_dir("published"), presets_dir = cases_dir("simulate");
-  SimulationVerifier simulation(presets_dir);
-  const auto published = load_published(published_dir, "--published");
-  // The verification (most of it the Table 5 simulations) runs beside the charts that do not need
-  // it; the simulation charts below wait for it.
-  std::future<std::vector<VerifyOutcome>> verification =
-      std::async(std::launch::async, [&] { return verify_records(published, std::ref(simulation)); });
-
-  CaltimeConditions caltime;
-  caltime.spec = request.spec;
-  caltime.earth = request.earth;
-  content.chart_groups.emplace_back("Calibration-coefficient error against data time (Figures 2-1..2-6)",
-                                    calibration_time_charts(caltime, spectra, noise_label));
-  content.chart_groups.emplace_back("Alignment error against alignment time",
-                                    alignment_time_charts(request, content.budget, spectra,
-                                                          content.inputs.source_inputs(request) ? published : std::vector<PublishedRecord>{},
-                                                          noise_label));
-  content.chart_groups.emplace_back("One-sigma variance by contributing coefficient", contributor_charts(content.budget, 12));
-  content.chart_groups.emplace_back("Calibration plans: designed against standard (isu design-plan)",
-                                    plan_design_charts(request.spec, request.earth, cases_dir("plans")));
+  if (args.flag("no-simulation")) o.trials = 0;
+  o.gnuplot = args.value_or("gnuplot", "gnuplot");
+  o.pdf = args.flag("pdf");
+  o.chromium = args.value_or("chromium", "chromium");
+  o.inputs.spec_file = args.value_or("spec", "");
+  o.inputs.spectra_file = args.value_or("spectra", "");
+  o.inputs.sets = args.values("set");
+  o.inputs.log_file = args.value_or("log", "");
+  o.inputs.calibration_file = args.value_or("calibration", "");
+  o.inputs.command_line = command_line(argc, argv);
   if (has_log(args)) {
-    std::optional<RawToPhysical> cal;
-    if (args.has("calibration")) cal = raw_to_physical_from_calibration(args.value("calibration"), "--calibration");
-    const auto [start, end] = log_span_from_args(args);
-    content.chart_groups.emplace_back("Allan deviation from the log", allan_charts(analyse_allan(log_from_args(args), {}, cal, start, end)));
+    if (args.has("calibration")) o.calibration = raw_to_physical_from_calibration(args.value("calibration"), "--calibration");
+    std::tie(o.log_start_s, o.log_end_s) = log_span_from_args(args);
+    o.log = log_from_args(args);
   }
-  content.verification = verification.get();
-  if (trials > 0)
-    content.chart_groups.emplace_back("Monte Carlo alignment simulation (Figures 5-3..5-13, Tables 5-1..5-4)",
-                                      simulation_charts(trials, presets_dir, content.verification));
-
-  ReportFiles files;
-  std::vector<std::string> scripts;
-  for (const auto& [heading, charts] : content.chart_groups)
-    for (const auto& ch : charts) {
-      add_chart_files(ch, files);
-      scripts.push_back("charts/" + ch.name + ".gp");
-    }
-  nlohmann::json budget_json = budget_to_json(request, content.budget);
-  require_finite(budget_json);
-  files.emplace_back("budget.json", budget_json.dump(2) + "\n");
-
-  fs::create_directories(build / "data");
-  fs::create_directories(build / "charts");
-  files.emplace_back(kReportMarker, std::string("an isu report, written by isu ") + isu_version() + "; isu report --dir replaces this folder whole\n");
-  for (const auto& [path, text] : files) write_output((build / path).string(), text);
-
-  content.charts_rendered = program_exists(gnuplot);
-  if (content.charts_rendered) {
-    run_gnuplot(gnuplot, build, scripts);
-    for (const auto& s : scripts) {
-      const fs::path stem = build / fs::path(s).replace_extension("");
-      for (const char* ext : {".svg", ".png"})
-        if (!fs::exists(stem.string() + ext)) throw std::runtime_error("gnuplot did not write " + stem.string() + ext);
-      content.chart_svgs[stem.filename().string()] = read_text(stem.string() + ".svg");
-    }
-  } else {
-    content.note = "gnuplot (Debian package gnuplot-nox) was not found: the chart data and gnuplot scripts are written, the charts are not.";
-  }
-  write_output((build / "index.html").string(), report_page(content));
-  if (pdf) print_pdf(chromium, build);
-  staged.commit();
+  const ReportOutcome r = write_report(o);
   if (!args.flag("quiet")) {
-    std::cout << "isu report: " << scripts.size() << " charts, " << content.verification.size() << " verified records\n";
-    if (!content.charts_rendered)
+    std::cout << "isu report: " << r.charts << " charts, " << r.verified_records << " verified records\n";
+    if (!r.charts_rendered)
       std::cout << "gnuplot not found: wrote the chart data (data/) and gnuplot scripts (charts/) without rendering them; "
-                   "install gnuplot-nox, or run gnuplot charts/*.gp in " << dir.string() << "\n";
-    std::cout << "the page: " << (dir / "index.html").string() << "\n";
-    if (pdf) std::cout << "the PDF: " << (dir / "report.pdf").string() << "\n";
+                   "install gnuplot-nox, or run gnuplot charts/*.gp in " << r.dir << "\n";
+    std::cout << "the page: " << r.index_html << "\n";
+    if (o.pdf) std::cout << "the PDF: " << r.pdf << "\n";
   }
   return 0;
 }

@@ -17,6 +17,7 @@ add_library(isu_models
   noise_import.cc
   noise_yaml.cc
   input_file.cc
+  output_file.cc
   spectrum.cc
   test_table.cc
   cases_dir.cc

@@ -19,7 +19,7 @@ target_include_directories(isu_python PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/genera
 # The package isu/: __init__.py (python/isu/) and the compiled _isu beside it, in build/python/isu.
 set_target_properties(isu_python PROPERTIES OUTPUT_NAME _isu LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/isu)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/isu/__init__.py ${PROJECT_BINARY_DIR}/python/isu/__init__.py COPYONLY)
-target_link_libraries(isu_python PRIVATE isu::isu)
+target_link_libraries(isu_python PRIVATE isu::isu isu::reports)
 # The interpreter the module is built for, for the tests elsewhere that import it (the hostile suite).
 set(ISU_MODULE_PYTHON ${Python3_EXECUTABLE} CACHE INTERNAL "the Python the isu module is built for")
 install(TARGETS isu_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/isu)

@@ -43,6 +43,7 @@
 #include "verify/published.h"
 #include "models/instrument_spec.h"
 #include "models/version.h"
+#include "reports/report_run.h"
 #include "result_class_py.h"
 #include "simulate/sim_config.h"
 #include "simulate/simulate_json.h"
@@ -214,10 +215,11 @@ py::object as_result(const py::object& d) { return result_class()(d); }
 
 // --- The functions. ---
 
-py::object py_budget(const py::object& spec, const py::object& orientation, double latitude, const py::object& method,
-                  std::optional<double> dt_min, const std::vector<std::string>& set, std::optional<std::string> earth_rate,
-                  std::optional<std::string> gravity, std::optional<std::string> aids, std::optional<std::string> spectra,
-                  std::optional<std::string> bubble, const std::vector<std::string>& target) {
+// A budget's request from the keywords budget and report share.
+BudgetRequest budget_request_of(const py::object& spec, const py::object& orientation, double latitude, const py::object& method,
+                                std::optional<double> dt_min, const std::vector<std::string>& set, std::optional<std::string> earth_rate,
+                                std::optional<std::string> gravity, std::optional<std::string> aids, std::optional<std::string> spectra,
+                                std::optional<std::string> bubble) {
   BudgetRequest req;
   req.spec = spec_of(spec, set);
   req.earth = earth_from_text(latitude, earth_rate, gravity);
@@ -227,6 +229,14 @@ py::object py_budget(const py::object& spec, const py::object& orientation, doub
   if (dt_min) req.dt_s = data_time_s_from_minutes(*dt_min, "dt_min", format_number(*dt_min));
   if (spectra) req.spectra = load_spectra(*spectra, "spectra");
   if (bubble) req.bubble = parse_bubble(*bubble, "bubble");
+  return req;
+}
+
+py::object py_budget(const py::object& spec, const py::object& orientation, double latitude, const py::object& method,
+                  std::optional<double> dt_min, const std::vector<std::string>& set, std::optional<std::string> earth_rate,
+                  std::optional<std::string> gravity, std::optional<std::string> aids, std::optional<std::string> spectra,
+                  std::optional<std::string> bubble, const std::vector<std::string>& target) {
+  const BudgetRequest req = budget_request_of(spec, orientation, latitude, method, dt_min, set, earth_rate, gravity, aids, spectra, bubble);
   check_list_length("target", target.size(), kMaxListEntries);
   std::vector<BudgetTarget> targets;
   for (const auto& t : target) targets.push_back(parse_budget_target(t, "target"));
@@ -402,6 +412,52 @@ py::object py_allan(std::optional<std::string> log, std::optional<std::string> l
   nlohmann::json j = allan_to_json(a);
   if (a.physical) j["spec"] = spec_to_json(allan_noise_spec(a));
   require_finite(j);
+  return as_result(to_python(j));
+}
+
+// isu report: the report folder (index.html, budget.json, the charts, report.pdf with pdf=True), as
+// the command line writes it; returns where it went.
+py::object py_report(const std::string& dir, const py::object& spec, const py::object& orientation, double latitude,
+                     const py::object& method, std::optional<double> dt_min, const std::vector<std::string>& set,
+                     std::optional<std::string> spectra, int trials, const std::string& gnuplot, bool pdf, const std::string& chromium,
+                     std::optional<std::string> log, std::optional<std::string> log_gyro, std::optional<std::string> log_accel,
+                     std::optional<std::string> log_format, const py::object& calibration, std::optional<double> start_s,
+                     std::optional<double> end_s) {
+  ReportOptions o;
+  o.request = budget_request_of(spec, orientation, latitude, method, dt_min, set, std::nullopt, std::nullopt, std::nullopt, spectra,
+                                std::nullopt);
+  o.dir = dir;
+  if (trials < 0 || trials > 100000)
+    throw InputError("trials", std::to_string(trials) + " is not allowed; allowed: a whole number from 0 (no simulation) to 100000");
+  o.trials = trials;
+  o.gnuplot = gnuplot;
+  o.pdf = pdf;
+  o.chromium = chromium;
+  o.inputs.spec_file = py::isinstance<py::str>(spec) ? spec.cast<std::string>() : spec.is_none() ? "" : "a dict";
+  o.inputs.spectra_file = spectra.value_or("");
+  o.inputs.sets = set;
+  o.inputs.command_line = "isu.report(dir=" + py::repr(py::str(dir)).cast<std::string>() + ", ...) from Python";
+  if (log || log_gyro || log_accel) {
+    o.log = log_of(log, log_gyro, log_accel, log_format);
+    o.inputs.log_file = log ? *log : log_gyro.value_or("") + ", " + log_accel.value_or("");
+    if (!calibration.is_none()) {
+      o.calibration = raw_to_physical_of(calibration);
+      o.inputs.calibration_file = py::isinstance<py::str>(calibration) ? calibration.cast<std::string>() : "a dict";
+    }
+    o.log_start_s = start_s;
+    o.log_end_s = end_s;
+  } else if (!calibration.is_none() || start_s || end_s) {
+    throw InputError(!calibration.is_none() ? "calibration" : start_s ? "start_s" : "end_s",
+                     "given without a log; allowed: with log= (or log_gyro= and log_accel=), for the Allan charts");
+  }
+  ReportOutcome r;
+  {
+    py::gil_scoped_release release;
+    r = write_report(o);
+  }
+  nlohmann::json j = {{"schema", "isu.report/1"}, {"dir", r.dir}, {"index_html", r.index_html}, {"charts", r.charts},
+                      {"charts_rendered", r.charts_rendered}, {"verified_records", r.verified_records}};
+  if (!r.pdf.empty()) j["pdf"] = r.pdf;
   return as_result(to_python(j));
 }
 
@@ -581,6 +637,14 @@ PYBIND11_MODULE(_isu, m) {
         "log"_a = py::none(), "log_gyro"_a = py::none(), "log_accel"_a = py::none(), "log_format"_a = py::none(),
         "calibration"_a = py::none(), "start_s"_a = py::none(), "end_s"_a = py::none(), "channels"_a = py::none(),
         "deviation"_a = py::none(), "taus"_a = py::none(), "confidence"_a = 0.683, "allow_motion"_a = false);
+  m.def("report", &isu::py_report,
+        "The report folder (index.html, budget.json, charts, and report.pdf with pdf=True) as isu report writes it; returns "
+        "where it went (isu.report/1 as a dict).",
+        "dir"_a = "report", "spec"_a = py::none(), "orientation"_a = "all", "latitude"_a = 45.0, "method"_a = "level,gyrocompass",
+        "dt_min"_a = py::none(), "set"_a = std::vector<std::string>{}, "spectra"_a = py::none(), "trials"_a = 100,
+        "gnuplot"_a = "gnuplot", "pdf"_a = false, "chromium"_a = "chromium", "log"_a = py::none(), "log_gyro"_a = py::none(),
+        "log_accel"_a = py::none(), "log_format"_a = py::none(), "calibration"_a = py::none(), "start_s"_a = py::none(),
+        "end_s"_a = py::none());
   m.def("import_noise", &isu::py_import_noise,
         "A Kalibr / allan_variance_ros imu.yaml as an instrument spec (isu.instrument/1 as a dict), into base; as isu import-noise.",
         "yaml"_a, "base"_a = py::none(), "name"_a = py::none());

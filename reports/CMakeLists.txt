@@ -7,6 +7,8 @@ add_library(isu_reports
   report_page.cc
   report_inputs.cc
   plan_design_charts.cc
+  external_programs.cc
+  report_run.cc
 )
 add_library(isu::reports ALIAS isu_reports)
 target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log isu::calibration PRIVATE isu_warnings)

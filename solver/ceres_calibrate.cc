@@ -14,6 +14,7 @@
 
 #include "calibration/calibration_model.h"
 #include "calibration/calibration_simulation.h"
+#include "calibration/least_squares_covariance.h"
 #include "models/input_error.h"
 #include "models/units.h"
 #include "models/version.h"
@@ -206,30 +207,36 @@ void gauss_newton_start(Problem& P, const std::vector<bool>& held, Eigen::Vector
   }
 }
 
-}  // namespace
+// --- The steps of the solve, in order. ---
 
-namespace solver {
-
-CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& opt) {
-  const auto& plan = rd.plan;
+// Each position's environment, data time and reading one-sigmas (the whitening): the noise model's,
+// or, for readings reduced from a raw log, the noise measured from the samples.
+struct Whitening {
   std::vector<PositionEnvironment> envs;
   std::vector<double> dts;
   std::vector<ReadingSigmas> sig;
+};
+Whitening whitening(const CalibrationReadings& rd, bool quantization) {
+  const auto& plan = rd.plan;
+  Whitening w;
   const std::optional<CaltimeSpectra>& spectra = rd.spectra;  // parsed with the readings: the solve parses nothing
   NoiseSigmaMemo memo;
   for (std::size_t i = 0; i < plan.positions.size(); ++i) {
-    envs.push_back(position_environment(plan, plan.positions[i]));
-    dts.push_back(rd.positions[i].clock_counts / plan.clock_hz);
-    sig.push_back(reading_sigmas(plan, plan.positions[i], rd.instrument, spectra ? &*spectra : nullptr, opt.quantization, dts.back(), &memo));
-    // Readings reduced from a raw log carry their noise, measured from the samples.
+    w.envs.push_back(position_environment(plan, plan.positions[i]));
+    w.dts.push_back(rd.positions[i].clock_counts / plan.clock_hz);
+    w.sig.push_back(reading_sigmas(plan, plan.positions[i], rd.instrument, spectra ? &*spectra : nullptr, quantization, w.dts.back(), &memo));
     const PositionReadings& pr = rd.positions[i];
     if (pr.gyro_sigma_counts && pr.accel_sigma_counts)
-      for (int k = 0; k < 3; ++k) {
-        sig.back().gyro[std::size_t(k)] = std::sqrt((*pr.gyro_sigma_counts)[std::size_t(k)] * (*pr.gyro_sigma_counts)[std::size_t(k)] + 1e-12);
-        sig.back().accel[std::size_t(k)] = std::sqrt((*pr.accel_sigma_counts)[std::size_t(k)] * (*pr.accel_sigma_counts)[std::size_t(k)] + 1e-12);
+      for (std::size_t k = 0; k < 3; ++k) {
+        w.sig.back().gyro[k] = std::sqrt((*pr.gyro_sigma_counts)[k] * (*pr.gyro_sigma_counts)[k] + 1e-12);
+        w.sig.back().accel[k] = std::sqrt((*pr.accel_sigma_counts)[k] * (*pr.accel_sigma_counts)[k] + 1e-12);
       }
   }
-  CalibrationResult res;
+  return w;
+}
+
+// The coefficients the plan's "estimate" leaves out, held at their nominal values.
+void hold_what_the_plan_does_not_estimate(const CalibrationPlan& plan, CalibrationResult& res) {
   res.held.assign(kCoefficientCount, false);
   res.held_reason.assign(kCoefficientCount, "");
   for (int i = 0; i < kCoefficientCount; ++i) {
@@ -239,35 +246,45 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
       res.held_reason[std::size_t(i)] = "not estimated by the plan";
     }
   }
-  // Start from the nominal values (the prior) of the instrument description; equilibrate the
-  // unknowns with the column norms of the Jacobian there.
-  Eigen::VectorXd nominal(kCoefficientCount), scale = Eigen::VectorXd::Ones(kCoefficientCount);
-  for (int i = 0; i < kCoefficientCount; ++i) nominal[i] = rd.instrument.nominal[i] / coefficient_info(i).display_unit_si;
-  Eigen::VectorXd x = nominal;
-  // The Jacobian at the nominal in the equilibrated unknowns: the nominal one times the scales (the
-  // unknowns are c / scale), for the observability test and the first Gauss-Newton step, which so
-  // need no evaluation of their own (the differences are round-off of the product).
-  Eigen::MatrixXd J_start;
-  {
-    std::vector<bool> none(kCoefficientCount, false);
-    Problem P = build(rd, envs, dts, sig, x, scale, none, false);
-    const Eigen::MatrixXd J = dense_jacobian(P, none);
-    for (int i = 0; i < kCoefficientCount; ++i) {
-      const double n = J.col(i).norm();
-      if (n > 0.0) scale[i] = 1.0 / n;
-    }
-    x = nominal.cwiseQuotient(scale);
-    // The robust loss leaves the Jacobian at the start alone only where no residual is beyond its
-    // scale; with it, the start's Jacobian is evaluated.
-    if (!opt.robust) J_start = J * scale.asDiagonal();
-  }
+}
 
+// The start: the nominal values (the prior) of the instrument description, the unknowns
+// equilibrated with the column norms of the Jacobian there (x = c / scale). J_start is that Jacobian
+// in the equilibrated unknowns (the nominal one times the scales), for the observability test and
+// the first Gauss-Newton step, which so need no evaluation of their own; left empty under the robust
+// loss, which changes the Jacobian wherever a residual is beyond its scale.
+struct Start {
+  Eigen::VectorXd x, scale;
+  Eigen::MatrixXd J_start;
+};
+Start equilibrated_start(const CalibrationReadings& rd, const Whitening& w, bool robust) {
+  Start s;
+  Eigen::VectorXd nominal(kCoefficientCount);
+  s.scale = Eigen::VectorXd::Ones(kCoefficientCount);
+  for (int i = 0; i < kCoefficientCount; ++i) nominal[i] = rd.instrument.nominal[i] / coefficient_info(i).display_unit_si;
+  s.x = nominal;
+  std::vector<bool> none(kCoefficientCount, false);
+  Problem P = build(rd, w.envs, w.dts, w.sig, s.x, s.scale, none, false);
+  const Eigen::MatrixXd J = dense_jacobian(P, none);
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    const double n = J.col(i).norm();
+    if (n > 0.0) s.scale[i] = 1.0 / n;
+  }
+  s.x = nominal.cwiseQuotient(s.scale);
+  if (!robust) s.J_start = J * s.scale.asDiagonal();
+  return s;
+}
+
+// The problem over the coefficients the plan observes: an unobservable one is refused (GeometryError
+// naming it) or, with hold_unobservable, held and the test repeated.
+Problem observable_problem(const CalibrationReadings& rd, const Whitening& w, Start& s, const SolveOptions& opt, CalibrationResult& res) {
+  const auto& plan = rd.plan;
   Problem P;
   for (int attempt = 0;; ++attempt) {
     if (std::count(res.held.begin(), res.held.end(), false) == 0) break;  // all held: refused below
-    P = build(rd, envs, dts, sig, x, scale, res.held, opt.robust);
-    if (attempt > 0 || J_start.size() == 0) J_start = dense_jacobian(P, res.held);
-    const std::vector<int> bad = unobservable(J_start, res.held);
+    P = build(rd, w.envs, w.dts, w.sig, s.x, s.scale, res.held, opt.robust);
+    if (attempt > 0 || s.J_start.size() == 0) s.J_start = dense_jacobian(P, res.held);
+    const std::vector<int> bad = unobservable(s.J_start, res.held);
     if (bad.empty()) break;
     if (!opt.hold_unobservable || attempt == kCoefficientCount) {
       std::string names;
@@ -282,13 +299,15 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
       res.held_reason[std::size_t(i)] = "unobservable in this plan";
     }
   }
-
   if (std::count(res.held.begin(), res.held.end(), false) == 0)
     throw GeometryError("the plan \"" + excerpt(plan.name) + "\" observes none of the coefficients it estimates (" +
                         std::to_string(plan.positions.size()) +
                         " position(s)); add positions in other orientations, or rotations, that excite them");
-  // P is the problem of the last (observable) attempt.
-  gauss_newton_start(P, res.held, x, J_start);
+  return P;
+}
+
+// Ceres from the Gauss-Newton start; NotConvergedError when it ends without convergence.
+void solve_with_ceres(Problem& P, const SolveOptions& opt, const std::string& plan_name, CalibrationResult& res) {
   ceres::Solver::Options so;
   so.linear_solver_type =
       opt.linear_solver == SolveOptions::LinearSolver::kDenseQr ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
@@ -303,15 +322,16 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   res.solver_report = summary.BriefReport();
   res.iterations = int(summary.iterations.size());
   if (summary.termination_type != ceres::CONVERGENCE)
-    throw NotConvergedError("the calibration solve of the plan \"" + excerpt(plan.name) + "\" did not converge (" +
+    throw NotConvergedError("the calibration solve of the plan \"" + excerpt(plan_name) + "\" did not converge (" +
                             (summary.termination_type == ceres::NO_CONVERGENCE ? "no convergence" : "failure") + " after " +
                             std::to_string(res.iterations) + " iterations: " + excerpt(summary.message) +
                             "); raise SolveOptions.max_iterations (now " + std::to_string(opt.max_iterations) +
                             ") or relax its tolerances, or check the readings against their plan");
   res.termination = "convergence";
-  res.estimate = x.cwiseProduct(scale);
+}
 
-  // Residuals per position and sensor, in counts and normalised.
+// Residuals per position and sensor, in counts and normalised, and the fit's chi-square.
+void residuals_at_the_fit(Problem& P, const Whitening& w, CalibrationResult& res) {
   double cost = 0.0;
   std::vector<double> r;
   ceres::Problem::EvaluateOptions eo;
@@ -320,7 +340,7 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   for (std::size_t i = 0; i < r.size(); ++i) {
     ResidualEntry e = P.labels[i];
     const std::size_t pos = i / 6, k = (i % 6) / 2;
-    const double s = (i % 2 == 0) ? sig[pos].gyro[k] : sig[pos].accel[k];
+    const double s = (i % 2 == 0) ? w.sig[pos].gyro[k] : w.sig[pos].accel[k];
     e.normalized = -r[i];  // measured - predicted
     e.residual_counts = -r[i] * s;
     res.residuals.push_back(e);
@@ -328,40 +348,47 @@ CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& o
   }
   res.residual_count = int(r.size());
   res.degrees_of_freedom = res.residual_count - int(std::count(res.held.begin(), res.held.end(), false));
-  if (const std::string w = chi2_warning(res.chi2, res.degrees_of_freedom); !w.empty()) res.warnings.push_back(w);
+  if (const std::string warning = chi2_warning(res.chi2, res.degrees_of_freedom); !warning.empty()) res.warnings.push_back(warning);
+}
 
-  // Covariance of the free coefficients (ambient: held ones come out zero): (J^T J)^-1 of the
-  // whitened Jacobian at the fit (the robust loss applied, as ceres::Covariance takes it), from its
-  // column-pivoted QR, J P = Q R: (J^T J)^-1 = P R^-1 R^-T P^T. Singular as ceres::Covariance's
-  // DENSE_SVD decides it (min_reciprocal_condition_number 1e-14 on J^T J: a ratio of R's extreme
-  // diagonal below 1e-7). The SVD it replaced, with its own evaluation of the Jacobian, was a
-  // third of the solve; the two agree to round-off (tests/test_calibration.cc).
+// The covariance of the free coefficients at the fit (held ones come out zero), in display units:
+// whitened_information_inverse (calibration/least_squares_covariance.h) of the whitened Jacobian, the
+// robust loss applied as ceres::Covariance takes it.
+void covariance_at_the_fit(Problem& P, const Eigen::VectorXd& scale, const std::string& plan_name, CalibrationResult& res) {
   std::vector<int> free;
   for (int i = 0; i < kCoefficientCount; ++i)
     if (!res.held[std::size_t(i)]) free.push_back(i);
-  Eigen::MatrixXd J = free_columns(dense_jacobian(P, res.held), free);
-  const Eigen::ColPivHouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(J);  // in place
-  const Eigen::Index n = J.cols();
-  const double r_max = n > 0 ? std::abs(qr.matrixR()(0, 0)) : 0.0;
-  const double r_min = n > 0 && J.rows() >= n ? std::abs(qr.matrixR()(n - 1, n - 1)) : 0.0;
-  res.covariance = Eigen::MatrixXd::Zero(kCoefficientCount, kCoefficientCount);
-  if (!(r_max > 0.0) || !(r_min > 1e-7 * r_max) || !std::isfinite(r_min / r_max)) {
+  const std::optional<Eigen::MatrixXd> C = whitened_information_inverse(free_columns(dense_jacobian(P, res.held), free));
+  if (!C) {
     // Readings far from any fit can drive the solve where the information is singular, though the
     // plan observes every coefficient: that is bad readings (exit 2), not the plan's geometry.
     if (!res.warnings.empty())
       throw InputError("readings", "the covariance at the fit could not be computed (its information matrix is singular) and " +
                                        res.warnings.front() + "; allowed: readings of this plan and instrument");
-    throw GeometryError("the covariance of the plan \"" + excerpt(plan.name) + "\" could not be computed: its information matrix is singular");
+    throw GeometryError("the covariance of the plan \"" + excerpt(plan_name) + "\" could not be computed: its information matrix is singular");
   }
-  const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(n, n).triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd R_inv = R.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(n, n));
-  const Eigen::MatrixXd C_pivoted = R_inv * R_inv.transpose();
-  const auto& perm = qr.colsPermutation().indices();  // column k of J P is column perm[k] of J
-  for (Eigen::Index a = 0; a < n; ++a)
-    for (Eigen::Index b = 0; b < n; ++b) res.covariance(free[std::size_t(perm[a])], free[std::size_t(perm[b])]) = C_pivoted(a, b);
+  res.covariance = Eigen::MatrixXd::Zero(kCoefficientCount, kCoefficientCount);
+  for (std::size_t a = 0; a < free.size(); ++a)
+    for (std::size_t b = 0; b < free.size(); ++b) res.covariance(free[a], free[b]) = (*C)(Eigen::Index(a), Eigen::Index(b));
   res.covariance = scale.asDiagonal() * res.covariance * scale.asDiagonal();  // back to display units
   res.one_sigma = res.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+}
 
+}  // namespace
+
+namespace solver {
+
+CalibrationResult calibrate(const CalibrationReadings& rd, const SolveOptions& opt) {
+  const Whitening w = whitening(rd, opt.quantization);
+  CalibrationResult res;
+  hold_what_the_plan_does_not_estimate(rd.plan, res);
+  Start s = equilibrated_start(rd, w, opt.robust);
+  Problem P = observable_problem(rd, w, s, opt, res);  // the problem of the last (observable) attempt
+  gauss_newton_start(P, res.held, s.x, s.J_start);
+  solve_with_ceres(P, opt, rd.plan.name, res);
+  res.estimate = s.x.cwiseProduct(s.scale);
+  residuals_at_the_fit(P, w, res);
+  covariance_at_the_fit(P, s.scale, rd.plan.name, res);
   return res;
 }
 

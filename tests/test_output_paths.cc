@@ -1,4 +1,4 @@
-// What each kind of output path gets (cli/output_file.h, docs/hardening.md "Output paths"): a
+// What each kind of output path gets (models/output_file.h, docs/hardening.md "Output paths"): a
 // regular file is replaced atomically, a FIFO, socket or character device is written through and
 // never replaced, a link is followed and stays a link, a folder or a missing folder is refused
 // before any computation, and a lost output is an error, not exit 0. None of these tests touches
@@ -22,7 +22,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cli/output_file.h"
+#include "models/output_file.h"
 #include "models/input_error.h"
 #include "tests/cli_run.h"
 

@@ -437,6 +437,54 @@ class MoreCommands(unittest.TestCase):
             self.assertEqual(len(v.to_frame()), v["counts"]["records"])
 
 
+class Report(unittest.TestCase):
+    def test_the_report_folder_is_the_command_lines(self):
+        with tempfile.TemporaryDirectory() as d:
+            mine, cli = os.path.join(d, "py", "rep"), os.path.join(d, "cli")
+            r = isu.report(dir=mine, set=["gyro.bias=0.02deg/h"], dt_min=10, trials=0, gnuplot="none")
+            self.assertEqual(r["schema"], "isu.report/1")
+            self.assertEqual(r["dir"], mine)
+            self.assertFalse(r["charts_rendered"])
+            self.assertGreater(r["charts"], 10)
+            self.assertGreaterEqual(r["verified_records"], 949)
+            self.assertTrue(os.path.isfile(r["index_html"]))
+            self.assertNotIn("pdf", r)
+            if BINARY:
+                subprocess.run([BINARY, "report", "--quiet", "--set", "gyro.bias=0.02deg/h", "--dt", "10", "--no-simulation",
+                                "--gnuplot", "none", "--dir", cli], check=True)
+                for name in ["budget.json"] + sorted(os.listdir(os.path.join(cli, "data"))):
+                    path = name if name == "budget.json" else os.path.join("data", name)
+                    with open(os.path.join(mine, path)) as a, open(os.path.join(cli, path)) as b:
+                        self.assertEqual(a.read(), b.read(), path)
+                self.assertEqual(sorted(os.listdir(os.path.join(mine, "charts"))), sorted(os.listdir(os.path.join(cli, "charts"))))
+            # Run again with the built-in spec: the earlier report is replaced whole.
+            with open(os.path.join(mine, "budget.json")) as f:
+                before = f.read()
+            again = isu.report(dir=mine, trials=0, gnuplot="none")
+            with open(os.path.join(mine, "budget.json")) as f:
+                self.assertNotEqual(f.read(), before)
+            self.assertEqual(again["charts"], r["charts"])
+            self.assertEqual(sorted(os.listdir(os.path.join(d, "py"))), ["rep"])
+
+    def test_bad_input_names_the_keyword_and_leaves_no_folder(self):
+        with tempfile.TemporaryDirectory() as d:
+            other = os.path.join(d, "mine")
+            os.mkdir(other)
+            with open(os.path.join(other, "notes.txt"), "w") as f:
+                f.write("not a report")
+            with self.assertRaisesRegex(isu.InputError, "^dir: .*not an earlier isu report"):
+                isu.report(dir=other, trials=0, gnuplot="none")
+            with self.assertRaisesRegex(isu.InputError, "^trials: "):
+                isu.report(dir=os.path.join(d, "r1"), trials=-1, gnuplot="none")
+            with self.assertRaisesRegex(isu.InputError, "^pdf: needs headless Chromium"):
+                isu.report(dir=os.path.join(d, "r2"), trials=0, pdf=True, chromium="no-such-chromium")
+            with self.assertRaisesRegex(isu.InputError, "^calibration: given without a log"):
+                isu.report(dir=os.path.join(d, "r3"), trials=0, gnuplot="none", calibration="cal.json")
+            with self.assertRaises(FileNotFoundError):
+                isu.report(dir=os.path.join(d, "r4"), trials=0, gnuplot="none", log=os.path.join(d, "missing.csv"))
+            self.assertEqual(sorted(os.listdir(d)), ["mine"])
+            self.assertEqual(os.listdir(other), ["notes.txt"])
+
 class RawLog(unittest.TestCase):
     def xsens(self):
         return dict(log_gyro=os.path.join(XSENS, "xsens_gyro.txt"), log_accel=os.path.join(XSENS, "xsens_acc.txt"),
