@@ -310,50 +310,66 @@ TablelessResult calibrate_without_table(const ImuLog& log, const TablelessOption
   return res;
 }
 
-TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection detection, const TablelessOptions& o) {
-  TablelessResult res;
-  res.detection = std::move(detection);
-  const double g = o.gravity_m_s2;
-  const auto& iv = res.detection.intervals;
+}  // namespace tableless
+
+namespace {
+
+// --- The steps of calibrate_from_intervals, in order. ---
+
+// The index of the initial rest among the intervals (the gyro bias comes from it); refuses fewer than
+// 10 intervals and intervals that leave the rest out.
+std::size_t initial_rest_index(const StaticDetection& d) {
+  const auto& iv = d.intervals;
   if (iv.size() < 10)
     throw GeometryError(std::to_string(iv.size()) + " static intervals; allowed: at least 10 for the 9 accelerometer parameters");
   const auto rest_it = std::min_element(iv.begin(), iv.end(), [](const StaticInterval& a, const StaticInterval& b) { return a.begin < b.begin; });
-  if (rest_it->begin > res.detection.window_samples)
+  if (rest_it->begin > d.window_samples)
     throw InputError("initial static interval", "not among the intervals; allowed: intervals that include the log's initial rest");
+  return std::size_t(rest_it - iv.begin());
+}
 
-  check_triads_not_swapped(res.detection);
-
-  // Accelerometers.
-  AccelFit af = fit_accelerometers(iv, g, o.max_iterations);
-  const double* pa = af.p.data();
-  const Eigen::Matrix3d Ma = accel_triad_matrix(pa);
+// The accelerometer triad: its fit, and what the gyro step needs of it (each interval's gravity
+// direction, the noise of its mean and of its |a| - g).
+struct AccelStep {
+  AccelFit fit;
+  Eigen::Matrix3d M;
+  std::vector<Vec3> units, mean_var;  // per interval: calibrated gravity direction; variance of the raw mean
+  Eigen::VectorXd noise_var;          // per interval: the variance of its |a| - g
+  LeastSquaresCovariance cov;
+};
+AccelStep calibrate_accelerometer_triad(const ImuLog& log, const std::vector<StaticInterval>& iv, const TablelessOptions& o,
+                                        TablelessResult& res) {
+  const double g = o.gravity_m_s2;
+  AccelStep a;
+  a.fit = fit_accelerometers(iv, g, o.max_iterations);
+  const double* pa = a.fit.p.data();
+  a.M = accel_triad_matrix(pa);
   res.accel.names = {"a_yz", "a_zy", "a_zx", "s_x", "s_y", "s_z", "b_x", "b_y", "b_z"};
   const std::string araw = log.accel_counts ? log.accel_unit : std::string("m/s^2");
   res.accel.units = {"rad", "rad", "rad", "m/s^2 per " + araw, "m/s^2 per " + araw, "m/s^2 per " + araw, araw, araw, araw};
   // Each interval's |a| - g has the noise of its mean: u^T M Sigma_mean M^T u, from its own scatter.
   const std::size_t m_iv = iv.size();
-  Eigen::VectorXd accel_noise_var = Eigen::VectorXd::Zero(Eigen::Index(m_iv));
-  std::vector<Vec3> units(m_iv), mean_var(m_iv);
+  a.noise_var = Eigen::VectorXd::Zero(Eigen::Index(m_iv));
+  a.units.resize(m_iv);
+  a.mean_var.resize(m_iv);
   const double sample_time = log.sample_time_s();
   for (std::size_t k = 0; k < m_iv; ++k) {
-    units[k] = calibrated_accel(pa, iv[k].accel_mean).normalized();
-    mean_var[k] = mean_variance(log.accel, iv[k], log.accel_counts, sample_time);
-    const Vec3& var = mean_var[k];
-    const Vec3 mu = Ma.transpose() * units[k];
-    accel_noise_var[Eigen::Index(k)] = mu.cwiseProduct(mu).dot(var);
+    a.units[k] = calibrated_accel(pa, iv[k].accel_mean).normalized();
+    a.mean_var[k] = mean_variance(log.accel, iv[k], log.accel_counts, sample_time);
+    const Vec3 mu = a.M.transpose() * a.units[k];
+    a.noise_var[Eigen::Index(k)] = mu.cwiseProduct(mu).dot(a.mean_var[k]);
   }
-  LeastSquaresCovariance accel_cov;
   {
     Eigen::MatrixXd J;
     Eigen::VectorXd r;
-    gravity_jacobian(iv, g, af.p.data(), J, r);
-    accel_cov = least_squares_covariance(J, r, Eigen::MatrixXd(accel_noise_var.asDiagonal()), o.sigma_from, res.accel.names, "accelerometer");
+    gravity_jacobian(iv, g, pa, J, r);
+    a.cov = least_squares_covariance(J, r, Eigen::MatrixXd(a.noise_var.asDiagonal()), o.sigma_from, res.accel.names, "accelerometer");
   }
-  take_covariance(accel_cov, res.accel);
+  take_covariance(a.cov, res.accel);
   res.accel.estimate = Eigen::Map<const Eigen::VectorXd>(pa, 9);
-  res.accel.iterations = af.iterations;
+  res.accel.iterations = a.fit.iterations;
   res.accel.bias = Vec3(pa[6], pa[7], pa[8]);
-  res.accel.matrix = Ma;
+  res.accel.matrix = a.M;
   res.accel.bias_unit = araw;
   res.accel.matrix_unit = "m/s^2 per " + araw;
   res.accel.frame = "B1 along the calibrated accelerometer x axis, B2 in the plane of its x and y axes (Tedaldi's body frame)";
@@ -363,10 +379,10 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
   for (std::size_t k = 0; k < m_iv; ++k) {
     IntervalResidual r;
     r.interval = k;
-    r.gravity_before_m_s2 = calibrated_accel(af.guess.data(), iv[k].accel_mean).norm() - g;
+    r.gravity_before_m_s2 = calibrated_accel(a.fit.guess.data(), iv[k].accel_mean).norm() - g;
     r.gravity_after_m_s2 = calibrated_accel(pa, iv[k].accel_mean).norm() - g;
-    r.noise_m_s2 = std::sqrt(accel_noise_var[Eigen::Index(k)]);
-    noise += accel_noise_var[Eigen::Index(k)] * double(iv[k].samples());
+    r.noise_m_s2 = std::sqrt(a.noise_var[Eigen::Index(k)]);
+    noise += a.noise_var[Eigen::Index(k)] * double(iv[k].samples());
     before += r.gravity_before_m_s2 * r.gravity_before_m_s2;
     after += r.gravity_after_m_s2 * r.gravity_after_m_s2;
     res.residuals.push_back(r);
@@ -374,101 +390,123 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
   res.gravity_rms_before = std::sqrt(before / double(m_iv));
   res.gravity_rms_after = std::sqrt(after / double(m_iv));
   res.sample_noise_m_s2 = std::sqrt(noise / double(m_iv));
-  res.accel.prior_residual_scale = std::sqrt(accel_noise_var.mean());
+  res.accel.prior_residual_scale = std::sqrt(a.noise_var.mean());
+  return a;
+}
 
-  // Gyros: the bias from the initial rest, then the 9 parameters of T_g K_g.
-  const StaticInterval& rest = *rest_it;
-  const Vec3 bg = rest.gyro_mean;
+// The motions between consecutive intervals. Each is integrated from the last sample of one interval
+// to the first of the next (Tedaldi): as little static time as may be, since a real gyro's bias moves
+// with its orientation (the Xsens log's g-sensitivity: integrated from the intervals' middles its
+// residuals grow from 0.008 to 0.022 rad). The intervals are the still windows' centres, not widened
+// to the windows' reach, which on a turn's slow start would take in part of the turn and leave it out
+// of the integration (scale factors 0.4 % large on simulated hand turns).
+struct Motions {
   std::vector<DirectionMotion> motions;
-  std::vector<std::pair<std::size_t, std::size_t>> motion_intervals;  // (from, to)
-  // Each motion is integrated from the last sample of one interval to the first of the next (Tedaldi):
-  // as little static time as may be, since a real gyro's bias moves with its orientation (the Xsens
-  // log's g-sensitivity: integrated from the intervals' middles its residuals grow from 0.008 to
-  // 0.022 rad). The intervals are the still windows' centres, not widened to the windows' reach,
-  // which on a turn's slow start would take in part of the turn and leave it out of the integration
-  // (scale factors 0.4 % large on simulated hand turns).
-  for (std::size_t k = 0; k + 1 < m_iv; ++k) {
+  std::vector<std::pair<std::size_t, std::size_t>> intervals;  // (from, to)
+};
+Motions motions_between(const std::vector<StaticInterval>& iv, const std::vector<Vec3>& units) {
+  Motions m;
+  for (std::size_t k = 0; k + 1 < iv.size(); ++k) {
     const bool fwd = iv[k + 1].begin > iv[k].begin;
-    motions.push_back({fwd ? iv[k].end - 1 : iv[k].begin, fwd ? iv[k + 1].begin : iv[k + 1].end - 1, units[k], units[k + 1]});
-    motion_intervals.push_back({k, k + 1});
+    m.motions.push_back({fwd ? iv[k].end - 1 : iv[k].begin, fwd ? iv[k + 1].begin : iv[k + 1].end - 1, units[k], units[k + 1]});
+    m.intervals.push_back({k, k + 1});
   }
-  std::array<double, 9> pg{0, 0, 0, 0, 0, 0, 1, 1, 1};
-  if (log.gyro_counts) {
-    // Counts have no scale to start from. A turn about a fixed axis across gravity turns the gravity
-    // direction by its whole angle, s |sum of raw increments|: the ratios of the measured angles to the
-    // raw ones, at their upper fifth (axes that are not across gravity give less), then the best of a
-    // few scales about it.
-    std::vector<double> ratios;
-    for (const auto& m : motions) {
-      Vec3 sum = Vec3::Zero();
-      const std::ptrdiff_t step = m.e > m.b ? 1 : -1;
-      for (std::size_t i = m.b; i != m.e; i = std::size_t(std::ptrdiff_t(i) + step)) {
-        const std::size_t j = std::size_t(std::ptrdiff_t(i) + step);
-        sum += (0.5 * (log.gyro.row(Eigen::Index(i)) + log.gyro.row(Eigen::Index(j))).transpose() - bg) * (log.t_s[j] - log.t_s[i]);
-      }
-      const double alpha = std::acos(std::max(-1.0, std::min(1.0, m.u_before.dot(m.u_after))));
-      if (alpha > 0.2 && sum.norm() > 0.0) ratios.push_back(alpha / sum.norm());
-    }
-    double s0 = 1.0;
-    if (!ratios.empty()) {
-      std::sort(ratios.begin(), ratios.end());
-      s0 = ratios[std::min(ratios.size() - 1, std::size_t(0.8 * double(ratios.size())))];
-    }
-    double best_cost = std::numeric_limits<double>::infinity(), best_scale = s0;
-    for (const double f : {0.5, 0.7, 0.85, 1.0, 1.15, 1.4, 2.0}) {
-      const std::array<double, 9> p{0, 0, 0, 0, 0, 0, s0 * f, s0 * f, s0 * f};
-      const double c = direction_ssr(log, motions, bg, p);
-      if (c < best_cost) best_cost = c, best_scale = s0 * f;
-    }
-    pg[6] = pg[7] = pg[8] = best_scale;
-  }
-  const GyroDirectionFit gfit = fit_gyro_directions(log, motions, bg, pg, o.max_iterations);
-  pg = gfit.p;
-  res.gyro.iterations = gfit.iterations;
-  res.gyro.passes = gfit.passes;
-  const Eigen::Matrix3d Mg = gyro_triad_matrix(pg.data());
-  const std::string graw = log.gyro_counts ? log.gyro_unit : std::string("rad/s");
-  std::vector<std::string> gyro_names = {"g_yz", "g_zy", "g_xz", "g_zx", "g_xy", "g_yx", "k_x", "k_y", "k_z"};
+  return m;
+}
 
-  // The gyro fit's covariance, on the tangent components of each motion's residual (2 per motion: the
-  // residual of two unit vectors has no radial part to first order). The prior noise of those residuals:
-  const std::size_t nm = motions.size();
+}  // namespace
+
+namespace tableless {
+
+std::array<double, 9> gyro_fit_start(const ImuLog& log, const std::vector<DirectionMotion>& motions, const Vec3& bg) {
+  std::array<double, 9> pg{0, 0, 0, 0, 0, 0, 1, 1, 1};
+  if (!log.gyro_counts) return pg;
+  // Counts have no scale to start from. A turn about a fixed axis across gravity turns the gravity
+  // direction by its whole angle, s |sum of raw increments|: the ratios of the measured angles to the
+  // raw ones, at their upper fifth (axes that are not across gravity give less), then the best of a
+  // few scales about it.
+  std::vector<double> ratios;
+  for (const auto& m : motions) {
+    Vec3 sum = Vec3::Zero();
+    const std::ptrdiff_t step = m.e > m.b ? 1 : -1;
+    for (std::size_t i = m.b; i != m.e; i = std::size_t(std::ptrdiff_t(i) + step)) {
+      const std::size_t j = std::size_t(std::ptrdiff_t(i) + step);
+      sum += (0.5 * (log.gyro.row(Eigen::Index(i)) + log.gyro.row(Eigen::Index(j))).transpose() - bg) * (log.t_s[j] - log.t_s[i]);
+    }
+    const double alpha = std::acos(std::max(-1.0, std::min(1.0, m.u_before.dot(m.u_after))));
+    if (alpha > 0.2 && sum.norm() > 0.0) ratios.push_back(alpha / sum.norm());
+  }
+  double s0 = 1.0;
+  if (!ratios.empty()) {
+    std::sort(ratios.begin(), ratios.end());
+    s0 = ratios[std::min(ratios.size() - 1, std::size_t(0.8 * double(ratios.size())))];
+  }
+  double best_cost = std::numeric_limits<double>::infinity(), best_scale = s0;
+  for (const double f : {0.5, 0.7, 0.85, 1.0, 1.15, 1.4, 2.0}) {
+    const std::array<double, 9> p{0, 0, 0, 0, 0, 0, s0 * f, s0 * f, s0 * f};
+    const double c = direction_ssr(log, motions, bg, p);
+    if (c < best_cost) best_cost = c, best_scale = s0 * f;
+  }
+  pg[6] = pg[7] = pg[8] = best_scale;
+  return pg;
+}
+
+double end_jitter_variance(const ImuLog& log, const StaticInterval& v, bool at_end, const Eigen::Matrix3d& Mg, const Vec3& bg,
+                           const Eigen::Matrix3d& Q_rate, double ts) {
+  const std::size_t len = std::min<std::size_t>(v.samples(), std::max<std::size_t>(5, std::size_t(std::lround(1.0 / ts))));
+  const std::size_t b0 = at_end ? v.end - len : v.begin;
+  std::vector<Vec3> theta(len);
+  Vec3 acc = Vec3::Zero();
+  for (std::size_t i = 0; i < len; ++i) {
+    acc += Mg * (log.gyro.row(Eigen::Index(b0 + i)).transpose() - bg) * ts;
+    theta[i] = acc;
+  }
+  // Remove the best straight line per axis.
+  const double nlen = double(len), tm = 0.5 * (nlen - 1.0);
+  Vec3 mean = Vec3::Zero(), slope = Vec3::Zero();
+  double stt = 0.0;
+  for (std::size_t i = 0; i < len; ++i) mean += theta[i] / nlen;
+  for (std::size_t i = 0; i < len; ++i) {
+    slope += (double(i) - tm) * (theta[i] - mean);
+    stt += (double(i) - tm) * (double(i) - tm);
+  }
+  slope /= std::max(stt, 1e-300);
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < len; ++i) v2 += (theta[i] - mean - slope * (double(i) - tm)).squaredNorm();
+  v2 /= 3.0 * nlen;  // per axis
+  const double white = Q_rate.trace() / 3.0 * ts * (nlen * ts) / 15.0;
+  return std::max(0.0, v2 - white);
+}
+
+}  // namespace tableless
+
+namespace {
+
+// The prior noise of the gyro fit's residuals, on the tangent components of each motion's residual
+// (2 per motion: the residual of two unit vectors has no radial part to first order), with the
+// Jacobians of those residuals in the gyro triad's 9 parameters (Jg), the accelerometers' (G_a) and
+// the gyro bias (G_b), and the bias's own covariance.
+struct GyroResidualNoise {
+  Eigen::MatrixXd Jg, G_a, G_b, Sigma;
+  Eigen::VectorXd r;
+  Eigen::Matrix3d Sigma_b;
+};
+GyroResidualNoise gyro_residual_noise(const ImuLog& log, const std::vector<StaticInterval>& iv, std::size_t rest_index, const AccelStep& a,
+                                      const Motions& mv, const GyroDirectionFit& gfit, const Eigen::Matrix3d& Mg, const Vec3& bg,
+                                      const Eigen::MatrixXd& accel_covariance) {
+  const std::size_t m_iv = iv.size(), nm = mv.motions.size();
+  const double* pa = a.fit.p.data();
+  const StaticInterval& rest = iv[rest_index];
   const Eigen::Index n2 = Eigen::Index(2 * nm);
-  Eigen::MatrixXd Jg(n2, 9), G_a(n2, 9), G_b(n2, 3);
-  Eigen::VectorXd rg(n2);
-  Eigen::MatrixXd Sigma_g = Eigen::MatrixXd::Zero(n2, n2);
+  GyroResidualNoise out;
+  out.Jg.resize(n2, 9);
+  out.G_a.resize(n2, 9);
+  out.G_b.resize(n2, 3);
+  out.r.resize(n2);
+  out.Sigma = Eigen::MatrixXd::Zero(n2, n2);
   const double ts = log.sample_time_s();
   const Vec3 rest_var = floored_variance(rest.gyro_variance, log.gyro_counts);
   const Eigen::Matrix3d Q_rate = Mg * rest_var.asDiagonal() * Mg.transpose();  // per-sample rate covariance, (rad/s)^2
-  // The hand's jitter at each end of each interval: the rotation the gyros see in the second at that
-  // end, detrended, less what their own white noise gives there (a Brownian path detrended over T
-  // scatters T/15 of its diffusion): how far the orientation at the end, where a motion's integration
-  // starts, may stand from the interval's mean orientation, which its gravity direction stands for.
-  const auto end_jitter = [&](const StaticInterval& v, bool at_end) {
-    const std::size_t len = std::min<std::size_t>(v.samples(), std::max<std::size_t>(5, std::size_t(std::lround(1.0 / ts))));
-    const std::size_t b0 = at_end ? v.end - len : v.begin;
-    std::vector<Vec3> theta(len);
-    Vec3 acc = Vec3::Zero();
-    for (std::size_t i = 0; i < len; ++i) {
-      acc += Mg * (log.gyro.row(Eigen::Index(b0 + i)).transpose() - bg) * ts;
-      theta[i] = acc;
-    }
-    // Remove the best straight line per axis.
-    const double nlen = double(len), tm = 0.5 * (nlen - 1.0);
-    Vec3 mean = Vec3::Zero(), slope = Vec3::Zero();
-    double stt = 0.0;
-    for (std::size_t i = 0; i < len; ++i) mean += theta[i] / nlen;
-    for (std::size_t i = 0; i < len; ++i) {
-      slope += (double(i) - tm) * (theta[i] - mean);
-      stt += (double(i) - tm) * (double(i) - tm);
-    }
-    slope /= std::max(stt, 1e-300);
-    double v2 = 0.0;
-    for (std::size_t i = 0; i < len; ++i) v2 += (theta[i] - mean - slope * (double(i) - tm)).squaredNorm();
-    v2 /= 3.0 * nlen;  // per axis
-    const double white = Q_rate.trace() / 3.0 * ts * (nlen * ts) / 15.0;
-    return std::max(0.0, v2 - white);
-  };
   // The earth rate: the rest's mean holds it in the rest's orientation, each other position another
   // (orientations unknown: each position's earth rate a random vector of Omega^2/3 per axis). The
   // rest's part is common to every motion, as a bias error is (it joins the bias's covariance); each
@@ -479,44 +517,45 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
   std::vector<Eigen::Matrix3d> Sigma_u(m_iv);
   std::vector<Eigen::Matrix<double, 3, 9>> du_dpa(m_iv);
   for (std::size_t k = 0; k < m_iv; ++k) {
-    const Vec3 a = calibrated_accel(pa, iv[k].accel_mean);
-    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - units[k] * units[k].transpose();
-    Sigma_u[k] = P * Ma * mean_var[k].asDiagonal() * Ma.transpose() * P / a.squaredNorm();
+    const Vec3 acc = calibrated_accel(pa, iv[k].accel_mean);
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - a.units[k] * a.units[k].transpose();
+    Sigma_u[k] = P * a.M * a.mean_var[k].asDiagonal() * a.M.transpose() * P / acc.squaredNorm();
     du_dpa[k] = gravity_unit_jacobian(pa, iv[k].accel_mean);
   }
+  // The hand's jitter at each end of each interval (tableless::end_jitter_variance).
   std::vector<double> jitter_begin(m_iv), jitter_end(m_iv);
   for (std::size_t k = 0; k < m_iv; ++k) {
-    jitter_begin[k] = end_jitter(iv[k], false);
-    jitter_end[k] = end_jitter(iv[k], true);
+    jitter_begin[k] = tableless::end_jitter_variance(log, iv[k], false, Mg, bg, Q_rate, ts);
+    jitter_end[k] = tableless::end_jitter_variance(log, iv[k], true, Mg, bg, Q_rate, ts);
   }
   for (std::size_t k = 0; k < nm; ++k) {
-    const auto [i, j] = motion_intervals[k];
-    const DirectionMotion& mo = motions[k];
+    const auto [i, j] = mv.intervals[k];
+    const DirectionMotion& mo = mv.motions[k];
     const PreintegratedRotation& rot = gfit.rotations[k];
-    const Vec3 pred = rot.R.transpose() * units[i];
-    const Eigen::Matrix<double, 3, 2> E = tangent_basis(units[j]);
+    const Vec3 pred = rot.R.transpose() * a.units[i];
+    const Eigen::Matrix<double, 3, 2> E = tangent_basis(a.units[j]);
     const Eigen::Index row = Eigen::Index(2 * k);
-    Jg.middleRows(row, 2) = E.transpose() * direction_jacobian(mo, rot);
-    rg.segment(row, 2) = E.transpose() * direction_residual(mo, rot);
+    out.Jg.middleRows(row, 2) = E.transpose() * direction_jacobian(mo, rot);
+    out.r.segment(row, 2) = E.transpose() * direction_residual(mo, rot);
     // The accelerometers' parameters move both gravity directions (r = u_j - R^T u_i).
-    G_a.middleRows(row, 2) = E.transpose() * (du_dpa[j] - rot.R.transpose() * du_dpa[i]);
-    G_b.middleRows(row, 2) = E.transpose() * direction_bias_jacobian(mo, rot);
+    out.G_a.middleRows(row, 2) = E.transpose() * (du_dpa[j] - rot.R.transpose() * du_dpa[i]);
+    out.G_b.middleRows(row, 2) = E.transpose() * direction_bias_jacobian(mo, rot);
     // Noise of this motion alone: its white rate noise and the jitter at its two ends.
     const double T = std::abs(log.t_s[mo.e] - log.t_s[mo.b]);
-    const Eigen::Matrix3d Sp = skew3(pred), Su = skew3(units[j]);
+    const Eigen::Matrix3d Sp = skew3(pred), Su = skew3(a.units[j]);
     const Eigen::Matrix3d Sphi = Q_rate * ts * T;
     const bool fwd = mo.e > mo.b;
     const double jit_from = fwd ? jitter_end[i] : jitter_begin[i], jit_to = fwd ? jitter_begin[j] : jitter_end[j];
-    Sigma_g.block(row, row, 2, 2) +=
+    out.Sigma.block(row, row, 2, 2) +=
         E.transpose() * (Sp * (Sphi + jit_from * Eigen::Matrix3d::Identity()) * Sp.transpose() + jit_to * Su * Su.transpose()) * E;
   }
   const Vec3 bias_sigma = (rest_var / double(rest.samples())).cwiseSqrt();
   // The interval means' direction noise, shared by the two motions at each interval.
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n2, Eigen::Index(3 * m_iv));
   for (std::size_t k = 0; k < nm; ++k) {
-    const auto [i, j] = motion_intervals[k];
+    const auto [i, j] = mv.intervals[k];
     const Eigen::Matrix3d& R = gfit.rotations[k].R;
-    const Eigen::Matrix<double, 3, 2> E = tangent_basis(units[j]);
+    const Eigen::Matrix<double, 3, 2> E = tangent_basis(a.units[j]);
     B.block(Eigen::Index(2 * k), Eigen::Index(3 * j), 2, 3) += E.transpose();
     B.block(Eigen::Index(2 * k), Eigen::Index(3 * i), 2, 3) -= E.transpose() * R.transpose();
   }
@@ -524,12 +563,11 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
   // middle of the interval to halfway through the turn that leaves it, and from halfway through the
   // arriving turn to the middle of the next.
   Eigen::MatrixXd G_e = Eigen::MatrixXd::Zero(n2, Eigen::Index(3 * m_iv));
-  const std::size_t rest_index = std::size_t(rest_it - iv.begin());
   for (std::size_t k = 0; k < nm; ++k) {
-    const auto [i, j] = motion_intervals[k];
-    const DirectionMotion& mo = motions[k];
-    const Vec3 pred = gfit.rotations[k].R.transpose() * units[i];
-    const Eigen::Matrix<double, 3, 2> E = tangent_basis(units[j]);
+    const auto [i, j] = mv.intervals[k];
+    const DirectionMotion& mo = mv.motions[k];
+    const Vec3 pred = gfit.rotations[k].R.transpose() * a.units[i];
+    const Eigen::Matrix<double, 3, 2> E = tangent_basis(a.units[j]);
     const double t_from = log.t_s[mo.b], t_to = log.t_s[mo.e];
     const bool fwd = mo.e > mo.b;
     const double edge_from = fwd ? iv[i].t_end_s : iv[i].t_begin_s, edge_to = fwd ? iv[j].t_begin_s : iv[j].t_end_s;
@@ -543,16 +581,18 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
   for (std::size_t k = 0; k < m_iv; ++k) Sigma_means.block(Eigen::Index(3 * k), Eigen::Index(3 * k), 3, 3) = Sigma_u[k];
   // The bias: the rest mean's noise, and the earth rate it holds (Omega^2/3 per axis, in raw units).
   const Eigen::Matrix3d Mgi = Mg.inverse();
-  const Eigen::Matrix3d Sigma_b = Eigen::Matrix3d(bias_sigma.cwiseAbs2().asDiagonal()) + earth_var * Mgi * Mgi.transpose();
-  Sigma_g += B * Sigma_means * B.transpose() + G_a * res.accel.covariance * G_a.transpose() + G_b * Sigma_b * G_b.transpose() +
-             earth_var * G_e * G_e.transpose();
-  const LeastSquaresCovariance gyro_cov = least_squares_covariance(Jg, rg, Sigma_g, o.sigma_from, gyro_names, "gyro");
-  take_covariance(gyro_cov, res.gyro);
-  res.gyro.prior_residual_scale = std::sqrt(Sigma_g.diagonal().mean());
+  out.Sigma_b = Eigen::Matrix3d(bias_sigma.cwiseAbs2().asDiagonal()) + earth_var * Mgi * Mgi.transpose();
+  out.Sigma += B * Sigma_means * B.transpose() + out.G_a * accel_covariance * out.G_a.transpose() +
+               out.G_b * out.Sigma_b * out.G_b.transpose() + earth_var * G_e * G_e.transpose();
+  return out;
+}
 
-  // The gyro's triad adds its bias (the initial rest's mean: per-sample scatter over sqrt(samples)),
-  // which the fit used: the 12 x 12 covariance holds their correlation, and the triad's with the
-  // accelerometers' parameters (the gravity directions).
+// The gyro triad's 12 x 12 result: the 9 fitted parameters with the bias (the initial rest's mean:
+// per-sample scatter over sqrt(samples)), which the fit used; the covariance holds their correlation,
+// and the triad's with the accelerometers' parameters (the gravity directions).
+void assemble_gyro_triad(const ImuLog& log, const std::array<double, 9>& pg, const Vec3& bg, const std::vector<std::string>& gyro_names,
+                         const LeastSquaresCovariance& gyro_cov, const GyroResidualNoise& noise, SigmaFrom sigma_from, TablelessResult& res) {
+  const std::string graw = log.gyro_counts ? log.gyro_unit : std::string("rad/s");
   res.gyro.names = gyro_names;
   res.gyro.names.insert(res.gyro.names.end(), {"b_x", "b_y", "b_z"});
   res.gyro.units = {"rad", "rad", "rad", "rad", "rad", "rad", "rad/s per " + graw, "rad/s per " + graw, "rad/s per " + graw, graw, graw, graw};
@@ -562,100 +602,107 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
   cov.topLeftCorner(9, 9) = res.gyro.covariance;
   // Cross terms of the prior: dp = -A dr, dr holding G_b db and G_a dp_a. (Widened covariances keep
   // them: adding a positive multiple of the 9 x 9 block keeps the whole positive semi-definite.)
-  const double cross_scale = o.sigma_from == SigmaFrom::kFit ? std::sqrt(std::min(1.0, gyro_cov.fit_to_prior)) : 1.0;
-  const Eigen::MatrixXd cov_pb = -cross_scale * gyro_cov.response * G_b * Sigma_b;
+  const double cross_scale = sigma_from == SigmaFrom::kFit ? std::sqrt(std::min(1.0, gyro_cov.fit_to_prior)) : 1.0;
+  const Eigen::MatrixXd cov_pb = -cross_scale * gyro_cov.response * noise.G_b * noise.Sigma_b;
   cov.topRightCorner(9, 3) = cov_pb;
   cov.bottomLeftCorner(3, 9) = cov_pb.transpose();
-  cov.bottomRightCorner(3, 3) = Sigma_b;
+  cov.bottomRightCorner(3, 3) = noise.Sigma_b;
   res.gyro_accel_covariance = Eigen::MatrixXd::Zero(12, 9);
-  res.gyro_accel_covariance.topRows(9) = -cross_scale * gyro_cov.response * G_a * res.accel.covariance;
+  res.gyro_accel_covariance.topRows(9) = -cross_scale * gyro_cov.response * noise.G_a * res.accel.covariance;
   res.gyro.estimate = est;
   res.gyro.covariance = cov;
   res.gyro.one_sigma = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
   for (Eigen::VectorXd* v : {&res.gyro.one_sigma_prior, &res.gyro.one_sigma_fit}) {
     Eigen::VectorXd w(12);
-    w << *v, Sigma_b.diagonal().cwiseSqrt();
+    w << *v, noise.Sigma_b.diagonal().cwiseSqrt();
     *v = w;
   }
   res.gyro.bias = bg;
-  res.gyro.matrix = Mg;
+  res.gyro.matrix = gyro_triad_matrix(pg.data());
   res.gyro.bias_unit = graw;
   res.gyro.matrix_unit = "rad/s per " + graw;
   res.gyro.frame = res.accel.frame;
-  for (std::size_t k = 0; k < nm; ++k) res.residuals[k + 1].direction_rad = direction_residual(motions[k], gfit.rotations[k]).norm();
-  res.gyro.residual_rms = std::sqrt(gfit.ssr / double(nm));
+}
 
-  // What the log leaves weakly determined, and the position or turn that would determine it best.
-  {
-    const Eigen::VectorXd scales = parameter_scales(res.accel.names, res.accel.estimate, pa + 3, g);
-    const auto weak = weakly_determined(accel_cov, scales, o.weak_fraction, o.weak_ratio);
-    if (!weak.empty()) {
-      const auto dirs = cube_directions();
-      std::vector<Eigen::MatrixXd> rows;
-      const Eigen::Matrix3d Mi = Ma.inverse();
-      for (const auto& [d, name] : dirs) {
-        const GravityMagnitude gm{Mi * (g * d) + res.accel.bias, g};
-        rows.push_back(block_jacobian<GravityMagnitude, 1>(gm, pa));
-      }
-      std::vector<int> targets;
-      for (const auto& w : weak) targets.push_back(w.index);
-      std::vector<double> sorted(accel_noise_var.data(), accel_noise_var.data() + accel_noise_var.size());
-      std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
-      const BestObservation best = best_added_observation(res.accel.covariance, rows, sorted[sorted.size() / 2], targets);
-      for (std::size_t t = 0; t < weak.size(); ++t) {
-        TriadCalibration::Weak w{res.accel.names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma};
-        if (best.index >= 0)
-          w.remedy = "a position with gravity along " + dirs[std::size_t(best.index)].second + " of the accelerometer frame (one-sigma " +
-                     format_number(weak[t].one_sigma, 2) + " -> " + format_number(best.one_sigma_after[Eigen::Index(t)], 2) + ")";
-        res.accel.weakly_determined.push_back(w);
-      }
+// The accelerometer parameters the log leaves weakly determined, each with the position (gravity
+// along a cube direction of the accelerometer frame) that would determine it best.
+void weak_accelerometer_parameters(const AccelStep& a, double g, const TablelessOptions& o, TablelessResult& res) {
+  const double* pa = a.fit.p.data();
+  const Eigen::VectorXd scales = parameter_scales(res.accel.names, res.accel.estimate, pa + 3, g);
+  const auto weak = weakly_determined(a.cov, scales, o.weak_fraction, o.weak_ratio);
+  if (weak.empty()) return;
+  const auto dirs = cube_directions();
+  std::vector<Eigen::MatrixXd> rows;
+  const Eigen::Matrix3d Mi = a.M.inverse();
+  for (const auto& [d, name] : dirs) {
+    const GravityMagnitude gm{Mi * (g * d) + res.accel.bias, g};
+    rows.push_back(block_jacobian<GravityMagnitude, 1>(gm, pa));
+  }
+  std::vector<int> targets;
+  for (const auto& w : weak) targets.push_back(w.index);
+  std::vector<double> sorted(a.noise_var.data(), a.noise_var.data() + a.noise_var.size());
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+  const BestObservation best = best_added_observation(res.accel.covariance, rows, sorted[sorted.size() / 2], targets);
+  for (std::size_t t = 0; t < weak.size(); ++t) {
+    TriadCalibration::Weak w{res.accel.names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma};
+    if (best.index >= 0)
+      w.remedy = "a position with gravity along " + dirs[std::size_t(best.index)].second + " of the accelerometer frame (one-sigma " +
+                 format_number(weak[t].one_sigma, 2) + " -> " + format_number(best.one_sigma_after[Eigen::Index(t)], 2) + ")";
+    res.accel.weakly_determined.push_back(w);
+  }
+}
+
+// The gyro parameters the log leaves weakly determined, each with the turn (a quarter turn about a
+// frame axis from a face-down position not along it) that would determine it best.
+void weak_gyro_parameters(const std::array<double, 9>& pg, const Vec3& bg, const std::vector<std::string>& gyro_names,
+                          const LeastSquaresCovariance& gyro_cov, const GyroResidualNoise& noise, const TablelessOptions& o,
+                          TablelessResult& res) {
+  const Eigen::VectorXd scales = parameter_scales(gyro_names, res.gyro.estimate.head(9), pg.data() + 6, 0.0);
+  const auto weak = weakly_determined(gyro_cov, scales, o.weak_fraction, o.weak_ratio);
+  if (weak.empty()) return;
+  const Eigen::Matrix3d Mgi = gyro_triad_matrix(pg.data()).inverse();
+  ImuLog turn;
+  const std::size_t steps = 101;
+  turn.t_s.resize(steps);
+  turn.gyro.resize(Eigen::Index(steps), 3);
+  turn.accel = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(Eigen::Index(steps), 3);
+  std::vector<Eigen::MatrixXd> rows;
+  std::vector<std::string> labels;
+  const double pi = 3.14159265358979323846;
+  std::vector<ImuLog> turns;
+  turns.reserve(3);
+  for (int axis = 0; axis < 3; ++axis) {
+    ImuLog& lg = turns.emplace_back(turn);
+    for (std::size_t i = 0; i < steps; ++i) {
+      const double t = double(i) / double(steps - 1);  // one second, rate (pi/4)(1 - cos 2 pi t)
+      lg.t_s[i] = t;
+      const Vec3 w = Vec3::Unit(axis) * (pi / 4.0) * (1.0 - std::cos(2.0 * pi * t));
+      lg.gyro.row(Eigen::Index(i)) = (Mgi * w + bg).transpose();
+    }
+    for (int face = 0; face < 6; ++face) {
+      if (face / 2 == axis) continue;
+      const Vec3 u0 = Vec3::Unit(face / 2) * (face % 2 ? -1.0 : 1.0);
+      const PreintegratedRotation rot = preintegrate_rotation(pg.data(), lg, 0, steps - 1, bg);
+      const Vec3 u1 = rot.R.transpose() * u0;
+      rows.push_back(tangent_basis(u1).transpose() * direction_jacobian(DirectionMotion{0, steps - 1, u0, u1}, rot));
+      labels.push_back(std::string("a quarter turn about ") + char('x' + axis) + " from gravity along " + (face % 2 ? "-" : "+") +
+                       char('x' + face / 2));
     }
   }
-  {
-    const Eigen::VectorXd scales = parameter_scales(gyro_names, res.gyro.estimate.head(9), pg.data() + 6, 0.0);
-    const auto weak = weakly_determined(gyro_cov, scales, o.weak_fraction, o.weak_ratio);
-    if (!weak.empty()) {
-      // Candidate turns: a quarter turn about each frame axis from each face-down position not along it.
-      ImuLog turn;
-      const std::size_t steps = 101;
-      turn.t_s.resize(steps);
-      turn.gyro.resize(Eigen::Index(steps), 3);
-      turn.accel = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(Eigen::Index(steps), 3);
-      std::vector<Eigen::MatrixXd> rows;
-      std::vector<std::string> labels;
-      const double pi = 3.14159265358979323846;
-      std::vector<ImuLog> turns;
-      turns.reserve(3);
-      for (int axis = 0; axis < 3; ++axis) {
-        ImuLog& lg = turns.emplace_back(turn);
-        for (std::size_t i = 0; i < steps; ++i) {
-          const double t = double(i) / double(steps - 1);  // one second, rate (pi/4)(1 - cos 2 pi t)
-          lg.t_s[i] = t;
-          const Vec3 w = Vec3::Unit(axis) * (pi / 4.0) * (1.0 - std::cos(2.0 * pi * t));
-          lg.gyro.row(Eigen::Index(i)) = (Mgi * w + bg).transpose();
-        }
-        for (int face = 0; face < 6; ++face) {
-          if (face / 2 == axis) continue;
-          const Vec3 u0 = Vec3::Unit(face / 2) * (face % 2 ? -1.0 : 1.0);
-          const PreintegratedRotation rot = preintegrate_rotation(pg.data(), lg, 0, steps - 1, bg);
-          const Vec3 u1 = rot.R.transpose() * u0;
-          rows.push_back(tangent_basis(u1).transpose() * direction_jacobian(DirectionMotion{0, steps - 1, u0, u1}, rot));
-          labels.push_back(std::string("a quarter turn about ") + char('x' + axis) + " from gravity along " + (face % 2 ? "-" : "+") +
-                           char('x' + face / 2));
-        }
-      }
-      std::vector<int> targets;
-      for (const auto& w : weak) targets.push_back(w.index);
-      const BestObservation best = best_added_observation(res.gyro.covariance.topLeftCorner(9, 9), rows, Sigma_g.diagonal().mean(), targets);
-      for (std::size_t t = 0; t < weak.size(); ++t) {
-        TriadCalibration::Weak w{gyro_names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma};
-        if (best.index >= 0)
-          w.remedy = labels[std::size_t(best.index)] + " of the accelerometer frame (one-sigma " + format_number(weak[t].one_sigma, 2) + " -> " +
-                     format_number(best.one_sigma_after[Eigen::Index(t)], 2) + ")";
-        res.gyro.weakly_determined.push_back(w);
-      }
-    }
+  std::vector<int> targets;
+  for (const auto& w : weak) targets.push_back(w.index);
+  const BestObservation best = best_added_observation(res.gyro.covariance.topLeftCorner(9, 9), rows, noise.Sigma.diagonal().mean(), targets);
+  for (std::size_t t = 0; t < weak.size(); ++t) {
+    TriadCalibration::Weak w{gyro_names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma};
+    if (best.index >= 0)
+      w.remedy = labels[std::size_t(best.index)] + " of the accelerometer frame (one-sigma " + format_number(weak[t].one_sigma, 2) + " -> " +
+                 format_number(best.one_sigma_after[Eigen::Index(t)], 2) + ")";
+    res.gyro.weakly_determined.push_back(w);
   }
+}
+
+// Warnings on what the fits cannot say of themselves, and on a model that does not fit.
+void fit_warnings(TablelessResult& res) {
   for (const auto* t : {&res.accel, &res.gyro})
     if (!t->can_judge_itself)
       res.warnings.push_back(std::string("the ") + (t == &res.accel ? "accelerometer" : "gyro") + " fit has n - p = " +
@@ -666,6 +713,40 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
     res.warnings.push_back("the gravity-magnitude residual after calibration, " + format_number(res.gravity_rms_after, 3) +
                            " m/s^2, is more than 10 times the per-sample noise of the static intervals (" +
                            format_number(res.sample_noise_m_s2, 3) + " m/s^2): the model may not fit this unit");
+}
+
+}  // namespace
+
+namespace tableless {
+
+TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection detection, const TablelessOptions& o) {
+  TablelessResult res;
+  res.detection = std::move(detection);
+  const auto& iv = res.detection.intervals;
+  const std::size_t rest_index = initial_rest_index(res.detection);
+  check_triads_not_swapped(res.detection);
+
+  const AccelStep a = calibrate_accelerometer_triad(log, iv, o, res);
+
+  // Gyros: the bias from the initial rest, then the 9 parameters of T_g K_g.
+  const Vec3 bg = iv[rest_index].gyro_mean;
+  const Motions mv = motions_between(iv, a.units);
+  const GyroDirectionFit gfit = fit_gyro_directions(log, mv.motions, bg, gyro_fit_start(log, mv.motions, bg), o.max_iterations);
+  const std::array<double, 9> pg = gfit.p;
+  res.gyro.iterations = gfit.iterations;
+  res.gyro.passes = gfit.passes;
+  const std::vector<std::string> gyro_names = {"g_yz", "g_zy", "g_xz", "g_zx", "g_xy", "g_yx", "k_x", "k_y", "k_z"};
+  const GyroResidualNoise noise = gyro_residual_noise(log, iv, rest_index, a, mv, gfit, gyro_triad_matrix(pg.data()), bg, res.accel.covariance);
+  const LeastSquaresCovariance gyro_cov = least_squares_covariance(noise.Jg, noise.r, noise.Sigma, o.sigma_from, gyro_names, "gyro");
+  take_covariance(gyro_cov, res.gyro);
+  res.gyro.prior_residual_scale = std::sqrt(noise.Sigma.diagonal().mean());
+  assemble_gyro_triad(log, pg, bg, gyro_names, gyro_cov, noise, o.sigma_from, res);
+  for (std::size_t k = 0; k < mv.motions.size(); ++k) res.residuals[k + 1].direction_rad = direction_residual(mv.motions[k], gfit.rotations[k]).norm();
+  res.gyro.residual_rms = std::sqrt(gfit.ssr / double(mv.motions.size()));
+
+  weak_accelerometer_parameters(a, o.gravity_m_s2, o, res);
+  weak_gyro_parameters(pg, bg, gyro_names, gyro_cov, noise, o, res);
+  fit_warnings(res);
   return res;
 }
 
