@@ -46,6 +46,7 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
     throw InputError(root.path("schema"), "unknown schema \"" + root.get_string("schema") + "\"; allowed: isu.plan/1");
   CalibrationPlan plan;
   plan.name = root.has("name") ? root.get_string("name") : label;
+  if (root.has("comment")) plan.comment = root.get_string("comment");
   plan.earth = Earth::source_default();
   if (root.has("latitude_deg")) plan.earth.latitude_rad = root.get_number("latitude_deg", -90.0, 90.0, "deg") * unit::kDeg;
   if (root.has("gravity")) plan.earth.gravity_m_s2 = root.get_quantity("gravity", dim::kAcceleration, "1 g, 9.80665 m/s^2");
@@ -66,7 +67,7 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
   if (!arr.is_array() || arr.empty()) throw InputError(root.path("positions"), "expected a non-empty array of positions");
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const JsonObject o(arr[i], root.path("positions[" + std::to_string(i) + "]"));
-    o.allow_only({"name", "table_deg", "T", "yaw_pitch_roll_deg", "rotation", "data_time", "comment"});
+    o.allow_only({"name", "table_deg", "T", "yaw_pitch_roll_deg", "rotary_axis_body", "rotation", "data_time", "comment"});
     // With "T" or "yaw_pitch_roll_deg" the table turns about the up axis.
     PlanPosition p;
     p.name = o.has("name") ? o.get_string("name") : "position " + std::to_string(i + 1);
@@ -81,6 +82,8 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
       if (t.has("rotary")) angles.rotary_rad = t.get_number("rotary", -kMaxTableDeg, kMaxTableDeg, "deg") * unit::kDeg;
       if (t.has("outer")) angles.outer_rad = t.get_number("outer", -kMaxTableDeg, kMaxTableDeg, "deg") * unit::kDeg;
       if (t.has("inner")) angles.inner_rad = t.get_number("inner", -kMaxTableDeg, kMaxTableDeg, "deg") * unit::kDeg;
+      p.table_deg = std::array<double, 4>{t.has("trunnion") ? t.get_number("trunnion") : 0.0, t.has("rotary") ? t.get_number("rotary") : 0.0,
+                                          t.has("outer") ? t.get_number("outer") : 0.0, t.has("inner") ? t.get_number("inner") : 0.0};
       p.T_mount = table_orientation(angles, mount);
       p.rotary_axis_body = rotary_axis_body(angles, mount);
     } else if (o.has("T")) {
@@ -90,6 +93,15 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
       const auto v = o.get_number_array("yaw_pitch_roll_deg", 3, -kMaxTableDeg, kMaxTableDeg, "deg");
       p.T_mount = matrix_from_yaw_pitch_roll(v[0] * unit::kDeg, v[1] * unit::kDeg, v[2] * unit::kDeg);
       p.rotary_axis_body = p.T_mount.transpose() * Vec3::UnitX();
+      p.yaw_pitch_roll_deg = std::array<double, 3>{v[0], v[1], v[2]};
+    }
+    if (o.has("rotary_axis_body")) {
+      // A rotary axis of the body's own (a plan written from one built in code): a unit vector.
+      const auto a = o.get_number_array("rotary_axis_body", 3, -1.0, 1.0, "");
+      const Vec3 axis(a[0], a[1], a[2]);
+      if (!(std::abs(axis.norm() - 1.0) <= 1e-9))
+        throw InputError(o.path("rotary_axis_body"), "a vector of length " + format_number(axis.norm(), 12) + "; allowed: a unit vector (length 1 within 1e-9)");
+      p.rotary_axis_body = axis;
     }
     if (o.has("rotation")) {
       const JsonObject r = o.child("rotation");
@@ -116,6 +128,81 @@ CalibrationPlan parse_calibration_plan(const nlohmann::json& j, const std::strin
 
 CalibrationPlan load_calibration_plan(const std::string& path, const std::string& field) {
   return parse_calibration_plan(read_json_file(path, field), path);
+}
+
+namespace {
+
+// The rotary axis a position's form implies (what the reader sets before "rotary_axis_body").
+Vec3 implied_rotary_axis(const PlanPosition& p, const Earth& earth) {
+  if (p.table_deg) {
+    const auto& a = *p.table_deg;
+    const TableAngles angles{a[0] * unit::kDeg, a[1] * unit::kDeg, a[2] * unit::kDeg, a[3] * unit::kDeg};
+    return rotary_axis_body(angles, nominal_case(1, earth.latitude_rad).T_earth_from_body);
+  }
+  return p.T_mount.transpose() * Vec3::UnitX();  // the rotary axis is up
+}
+
+// A latitude in degrees that reads back (times the degree, as the reader takes it) as exactly
+// `latitude_rad`: the double next to latitude_rad / deg that does.
+double latitude_deg_of(double latitude_rad) {
+  const double x = latitude_rad / unit::kDeg;
+  if (x * unit::kDeg == latitude_rad) return x;
+  double up = x, down = x;
+  for (int i = 0; i < 8; ++i) {
+    up = std::nextafter(up, INFINITY);
+    down = std::nextafter(down, -INFINITY);
+    if (up * unit::kDeg == latitude_rad) return up;
+    if (down * unit::kDeg == latitude_rad) return down;
+  }
+  return x;
+}
+
+nlohmann::json number_array(const double* v, int n) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < n; ++i) a.push_back(v[i]);
+  return a;
+}
+
+}  // namespace
+
+nlohmann::json calibration_plan_to_json(const CalibrationPlan& plan) {
+  nlohmann::json j;
+  j["schema"] = "isu.plan/1";
+  j["name"] = plan.name;
+  if (!plan.comment.empty()) j["comment"] = plan.comment;
+  j["latitude_deg"] = latitude_deg_of(plan.earth.latitude_rad);
+  j["gravity"] = exact_quantity_text(plan.earth.gravity_m_s2, "m/s^2");
+  j["earth_rate"] = exact_quantity_text(plan.earth.earth_rate_rad_s, "rad/s");
+  j["clock"] = exact_quantity_text(plan.clock_hz, "Hz");
+  if (!plan.estimate_gyro.empty() || !plan.estimate_accelerometer.empty()) {
+    nlohmann::json e = nlohmann::json::object();
+    if (!plan.estimate_gyro.empty()) e["gyro"] = plan.estimate_gyro;
+    if (!plan.estimate_accelerometer.empty()) e["accelerometer"] = plan.estimate_accelerometer;
+    j["estimate"] = e;
+  }
+  nlohmann::json positions = nlohmann::json::array();
+  for (const PlanPosition& p : plan.positions) {
+    nlohmann::json q;
+    q["name"] = p.name;
+    if (p.table_deg) {
+      const auto& a = *p.table_deg;
+      q["table_deg"] = {{"trunnion", a[0]}, {"rotary", a[1]}, {"outer", a[2]}, {"inner", a[3]}};
+    } else if (p.yaw_pitch_roll_deg) {
+      q["yaw_pitch_roll_deg"] = number_array(p.yaw_pitch_roll_deg->data(), 3);
+    } else {
+      nlohmann::json T = nlohmann::json::array();
+      for (int row = 0; row < 3; ++row) T.push_back({p.T_mount(row, 0), p.T_mount(row, 1), p.T_mount(row, 2)});
+      q["T"] = T;
+    }
+    // The rotary axis matters to a turning position only (a static one never turns about it).
+    if (p.rate_rad_s != 0.0 && p.rotary_axis_body != implied_rotary_axis(p, plan.earth))
+      q["rotary_axis_body"] = number_array(p.rotary_axis_body.data(), 3);
+    if (p.rate_rad_s != 0.0) q["rotation"] = {{"rate", exact_quantity_text(p.rate_rad_s, "deg/s")}, {"turns", p.turns}};
+    else q["data_time"] = exact_quantity_text(p.data_time_s, "s");
+    positions.push_back(q);
+  }
+  j["positions"] = positions;
+  return j;
 }
 
 }  // namespace isu

@@ -27,17 +27,22 @@ double variance(const Spectrum& P, double dt, KernelChoice k, double bw, double 
 constexpr double kMaxSpectralDensitySi = 1e30;
 
 Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension expected, const char* examples) {
-  o.allow_only({"unit", "segments", "first_order", "datasheet", "comment"});
+  o.allow_only({"unit", "segments", "terms", "first_order", "datasheet", "comment"});
   Spectrum s;
   s.name = name;
-  if (o.has("segments") || o.has("first_order")) {
+  if (o.has("segments") || o.has("terms") || o.has("first_order")) {
     const std::string unit_text = o.get_string("unit");
     const double unit_si = parse_quantity("1 " + unit_text, expected, o.path("unit"), examples);
-    if (o.has("segments")) {
-      const auto& arr = o.raw("segments");
-      if (!arr.is_array()) throw InputError(o.path("segments"), "expected an array of segments");
+    // "segments": the pieces of one spectrum, end to end; "terms": power laws that are summed (each a
+    // process of its own, as isu writes a spectrum back), which may overlap.
+    for (const char* key : {"segments", "terms"}) {
+      if (!o.has(key)) continue;
+      const bool pieces = std::string(key) == "segments";
+      const auto& arr = o.raw(key);
+      if (!arr.is_array()) throw InputError(o.path(key), std::string("expected an array of ") + key);
+      const std::size_t first = s.segments.size();
       for (std::size_t i = 0; i < arr.size(); ++i) {
-        const JsonObject seg(arr[i], o.path("segments[" + std::to_string(i) + "]"));
+        const JsonObject seg(arr[i], o.path(std::string(key) + "[" + std::to_string(i) + "]"));
         seg.allow_only({"from", "to", "coefficient", "exponent"});
         PowerLawSegment p;
         p.f_lo_hz = seg.get_quantity("from", dim::kFrequency, "0 Hz");
@@ -68,7 +73,7 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
                                                           format_number(kMaxSpectralDensitySi) + " at each end of a segment");
         // Segments are pieces of one spectrum: two that overlap would be summed there, which a
         // table of power laws never means (sums of processes are first_order or datasheet terms).
-        for (std::size_t k = 0; k < s.segments.size(); ++k) {
+        for (std::size_t k = first; pieces && k < s.segments.size(); ++k) {
           const auto& q = s.segments[k];
           if (p.f_lo_hz < q.f_hi_hz && q.f_lo_hz < p.f_hi_hz)
             throw InputError(seg.path("from"), "this segment (" + format_si(p.f_lo_hz, dim::kFrequency) + " to " +
@@ -107,6 +112,50 @@ Spectrum read_spectrum(const JsonObject& o, const std::string& name, Dimension e
   }
   return s;
 }
+
+// One spectrum as read_spectrum reads it: its power laws as summed "terms" (a datasheet's white
+// noise and flicker overlap: they are sums of processes) and first-order terms, in the SI unit of
+// `d`; the random walk as a datasheet term in `walk_unit`.
+nlohmann::json spectrum_to_json(const Spectrum& s, Dimension d, const char* walk_unit) {
+  if (s.zero_below_hz > 0.0) throw std::logic_error("spectra_to_json: " + s.name + " is cut off below a frequency, which isu.spectra/1 cannot say");
+  const std::string unit = si_unit(d);
+  nlohmann::json j;
+  j["unit"] = unit;
+  nlohmann::json terms = nlohmann::json::array();
+  for (const auto& p : s.segments)
+    terms.push_back({{"from", exact_quantity_text(p.f_lo_hz, "Hz")},
+                     {"to", std::isinf(p.f_hi_hz) ? nlohmann::json("inf") : nlohmann::json(exact_quantity_text(p.f_hi_hz, "Hz"))},
+                     {"coefficient", number_in_unit(p.coeff, unit)},
+                     {"exponent", p.exponent}});
+  j["terms"] = terms;
+  if (!s.first_order.empty()) {
+    nlohmann::json f = nlohmann::json::array();
+    for (const auto& t : s.first_order) f.push_back({{"level", number_in_unit(t.level, unit)}, {"corner", exact_quantity_text(t.corner_hz, "Hz")}});
+    j["first_order"] = f;
+  }
+  if (s.random_walk > 0.0) {
+    if (walk_unit == nullptr) throw std::logic_error("spectra_to_json: " + s.name + " has a random walk, which only an instrument's noise has");
+    j["datasheet"] = {{"rate_random_walk", exact_quantity_text(s.random_walk, walk_unit)}};
+  }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json spectra_to_json(const CaltimeSpectra& s) {
+  nlohmann::json j;
+  j["schema"] = "isu.spectra/1";
+  if (s.gyro_noise_given) j["gyro_noise"] = spectrum_to_json(s.gyro_noise, dim::kRatePsd, "rad/s/sqrt(s)");
+  if (s.accelerometer_noise_given) j["accelerometer_noise"] = spectrum_to_json(s.accelerometer_noise, dim::kAccelPsd, "m/s^2/sqrt(s)");
+  j["angular_displacement"] = spectrum_to_json(s.angular_displacement, dim::kAnglePsd, nullptr);
+  j["environment_acceleration"] = spectrum_to_json(s.environment_acceleration, dim::kAccelPsd, "m/s^2/sqrt(s)");
+  j["sensor_dynamics"] = {{"enabled", s.sensor_dynamics},
+                          {"gyro_bandwidth", exact_quantity_text(s.gyro_bandwidth_hz, "Hz")},
+                          {"accelerometer_bandwidth", exact_quantity_text(s.accel_bandwidth_hz, "Hz")}};
+  return j;
+}
+
+namespace {
 
 double sensor_bandwidth(const CaltimeSpectra& s, Sensor sensor) {
   return s.sensor_dynamics ? (sensor == Sensor::kGyro ? s.gyro_bandwidth_hz : s.accel_bandwidth_hz) : 0.0;

@@ -69,6 +69,10 @@ Spectrum instrument_noise(const InstrumentSpec& spec, const CaltimeSpectra& s, i
 std::string noise_source_conflict(const InstrumentSpec& spec, const CaltimeSpectra& s);
 CaltimeSpectra load_spectra(const std::string& path, const std::string& field = "spectra");
 CaltimeSpectra parse_spectra(const nlohmann::json& j, const std::string& label);
+// The spectra as isu.spectra/1, in SI, read back by parse_spectra as exactly these (the instrument
+// noise parts only where the file gave them). A spectrum cut off below a frequency (zero_below_hz,
+// which no file gives) is a std::logic_error.
+nlohmann::json spectra_to_json(const CaltimeSpectra& s);
 
 // A laboratory: "source" (Appendix A's pier tilt and vibration), "none" (a still pier), or an
 // isu.spectra/1 object (its angular_displacement and environment_acceleration; one that gives an

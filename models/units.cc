@@ -211,6 +211,35 @@ std::string format_number(double v, int significant_digits) {
   return os.str();
 }
 
+std::string round_trip_number(double v) {
+  for (int digits = 15; digits <= 17; ++digits) {
+    const std::string t = format_number(v, digits);
+    if (const auto back = parse_decimal(t); back && *back == v) return t;
+  }
+  return format_number(v, 17);
+}
+
+double number_in_unit(double value_si, const std::string& unit_text) {
+  const ParsedQuantity one = parse_quantity_text("1 " + unit_text, "number_in_unit");
+  if (!(one.value_si > 0.0)) throw InputError("number_in_unit", "\"" + unit_text + "\" has no positive size; allowed: a unit");
+  const double factor = one.value_si;
+  // parse_quantity reads "<x> unit" as x * factor: the x next to value_si / factor that gives it back.
+  const double x = value_si / factor;
+  if (x * factor == value_si) return x;
+  double down = x, up = x;
+  for (int i = 0; i < 8; ++i) {
+    up = std::nextafter(up, INFINITY);
+    down = std::nextafter(down, -INFINITY);
+    if (up * factor == value_si) return up;
+    if (down * factor == value_si) return down;
+  }
+  return x;
+}
+
+std::string exact_quantity_text(double value_si, const std::string& unit_text) {
+  return round_trip_number(number_in_unit(value_si, unit_text)) + " " + unit_text;
+}
+
 std::string describe_dimension(Dimension d) {
   if (d == dim::kNone) return "dimensionless";
   if (d == dim::kAngle) return "an angle";
@@ -247,7 +276,8 @@ std::string si_unit(Dimension d) {
     side += name;
     const int a = std::abs(doubled);
     if (a == 2) return;
-    side += a % 2 == 0 ? "^" + std::to_string(a / 2) : "^(" + std::to_string(a) + "/2)";
+    // (std::string(...).append: GCC 12 warns falsely of overlap on "literal" + std::string here.)
+    side += a % 2 == 0 ? std::string("^").append(std::to_string(a / 2)) : std::string("^(").append(std::to_string(a)).append("/2)");
   };
   for (const auto& [name, e] : {std::pair<const char*, int>{"rad", d.angle}, {"m", d.length}, {"pulse", d.pulse}, {"s", d.time}})
     add(e > 0 ? up : down, name, e);

@@ -95,6 +95,16 @@ void check_quantity_range(double value_si, Dimension d, const std::string& field
 // A number for messages: shortest "%g"-style text (100, 0.5, 1.2e-05).
 std::string format_number(double v, int significant_digits = 6);
 
+// "<number> <unit_text>" that parse_quantity reads back as exactly `value_si` (the number found among
+// the doubles next to value_si / (1 unit_text), in the fewest digits that round-trip), for files isu
+// writes and reads again: a plan's gravity, earth rate and rates. Throws InputError for a unit_text
+// parse_quantity does not know.
+std::string exact_quantity_text(double value_si, const std::string& unit_text);
+// The number x with x * (1 unit_text) == value_si exactly, where one is near value_si / (1 unit_text).
+double number_in_unit(double value_si, const std::string& unit_text);
+// A number whose text reads back as exactly `v` (the fewest of 15..17 significant digits that do).
+std::string round_trip_number(double v);
+
 // Unit constants (SI values of common units), for code and tests.
 namespace unit {
 inline constexpr double kPi = 3.14159265358979323846;
