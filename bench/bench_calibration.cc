@@ -13,7 +13,7 @@ isu::CalibrationReadings readings(const char* plan, int positions) {
   if (positions > 0) j["positions"].erase(j["positions"].begin() + positions, j["positions"].end());
   isu::SimulationOptions o;
   o.noise = isu::NoiseModel::kSource;
-  return isu::simulate_readings(j, plan, isu::default_instrument_spec(), isu::example_truth(), o);
+  return isu::simulate_readings(isu::parse_calibration_plan(j, plan), isu::default_instrument_spec(), isu::example_truth(), o);
 }
 
 void BM_Solve24WithRotations(benchmark::State& state) {
@@ -43,7 +43,7 @@ void BM_SolveRepeatedLargePlan(benchmark::State& state) {
     }
   isu::SimulationOptions o;
   o.noise = isu::NoiseModel::kSource;
-  const auto r = isu::simulate_readings(j, "large-96 repeated", isu::default_instrument_spec(), isu::example_truth(), o);
+  const auto r = isu::simulate_readings(isu::parse_calibration_plan(j, "large-96 repeated"), isu::default_instrument_spec(), isu::example_truth(), o);
   for (auto _ : state) benchmark::DoNotOptimize(isu::calibrate(r, isu::SolveOptions()));
   state.counters["positions"] = double(j["positions"].size());
 }

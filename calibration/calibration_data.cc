@@ -70,6 +70,12 @@ const char* noise_model_name(NoiseModel model) {
   return "none";
 }
 
+std::optional<CaltimeSpectra> default_noise_spectra(NoiseModel model, const std::string& field) {
+  if (model == NoiseModel::kSpectra)
+    throw InputError(field, "noise model spectra without its spectra; allowed: the spectra file's isu.spectra/1, parsed (parse_spectra)");
+  return noise_spectra(model, "source");
+}
+
 std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json) {
   if (model == NoiseModel::kSource) return source_spectra();
   if (model == NoiseModel::kSpectra) return parse_spectra(spectra_json, "noise_spectra");
@@ -92,8 +98,7 @@ CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& p
   if (root.has("schema") && root.get_string("schema") != "isu.readings/1")
     throw InputError(root.path("schema"), "unknown schema; allowed: isu.readings/1");
   CalibrationReadings r;
-  r.plan_json = root.raw("plan");
-  r.plan = parse_calibration_plan(r.plan_json, path + ": plan");
+  r.plan = parse_calibration_plan(root.raw("plan"), path + ": plan");
   r.instrument = root.has("instrument") ? parse_instrument_spec(root.raw("instrument"), path + ": instrument") : default_instrument_spec();
   if (root.has("noise")) {
     const std::string n = root.get_string("noise");
@@ -103,9 +108,13 @@ CalibrationReadings parse_readings(const nlohmann::json& j, const std::string& p
     else if (n == "spec") r.noise = NoiseModel::kSpec;
     else throw InputError(root.path("noise"), "\"" + excerpt(n) + "\"; allowed: none, source, spectra (with noise_spectra), spec (with laboratory)");
   }
-  if (r.noise == NoiseModel::kSpectra) r.noise_spectra = root.raw("noise_spectra");
-  if (r.noise == NoiseModel::kSpec) r.noise_spectra = root.has("laboratory") ? root.raw("laboratory") : nlohmann::json("source");
-  r.spectra = noise_spectra(r.noise, r.noise_spectra);
+  if (r.noise == NoiseModel::kSpectra) r.spectra = noise_spectra(r.noise, root.raw("noise_spectra"));
+  if (r.noise == NoiseModel::kSpec) {
+    const nlohmann::json lab = root.has("laboratory") ? root.raw("laboratory") : nlohmann::json("source");
+    r.laboratory = laboratory_name(lab);
+    r.spectra = noise_spectra(r.noise, lab);
+  }
+  if (r.noise == NoiseModel::kSource) r.spectra = source_spectra();
   if (root.has("quantization")) {
     if (!root.raw("quantization").is_boolean()) throw InputError(root.path("quantization"), "expected true or false");
     r.quantized = root.raw("quantization").get<bool>();
@@ -160,11 +169,11 @@ nlohmann::json readings_to_json(const CalibrationReadings& r) {
   nlohmann::json j;
   j["schema"] = "isu.readings/1";
   j["isu_version"] = isu_version();
-  j["plan"] = r.plan_json;
+  j["plan"] = calibration_plan_to_json(r.plan);
   j["instrument"] = spec_to_json(r.instrument);
   j["noise"] = noise_model_name(r.noise);
-  if (r.noise == NoiseModel::kSpectra) j["noise_spectra"] = r.noise_spectra;
-  if (r.noise == NoiseModel::kSpec) j["laboratory"] = r.noise_spectra;
+  if (r.noise == NoiseModel::kSpectra && r.spectra) j["noise_spectra"] = spectra_to_json(*r.spectra);
+  if (r.noise == NoiseModel::kSpec && r.spectra) j["laboratory"] = laboratory_to_json(r.laboratory, *r.spectra);
   j["quantization"] = r.quantized;
   j["accel_string_bias"] = format_number(r.accel_string_bias_hz) + " Hz";
   nlohmann::json positions = nlohmann::json::array();

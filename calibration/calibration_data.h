@@ -35,15 +35,13 @@ enum class NoiseModel { kNone, kSource, kSpectra, kSpec };
 const char* noise_model_name(NoiseModel model);
 
 struct CalibrationReadings {
-  nlohmann::json plan_json;
   CalibrationPlan plan;
   InstrumentSpec instrument;  // pulse weights and mounting (its one-sigmas are not used)
   NoiseModel noise = NoiseModel::kNone;
   bool quantized = true;  // the counts are read to the counters' resolution (sets the whitening)
-  // For kSpectra: the isu.spectra/1 object; for kSpec: the laboratory ("source", "none" or an
-  // isu.spectra/1 object whose tilt and vibration are used). Kept to be written back.
-  nlohmann::json noise_spectra;
   std::optional<CaltimeSpectra> spectra;  // the noise parsed once, as the solve whitens with it (none for kNone)
+  // For kSpec: which laboratory the spectra's tilt and vibration are ("source", "none" or "file").
+  std::string laboratory = "source";
   double accel_string_bias_hz = 10000.0;  // each string's frequency at zero input
   std::vector<PositionReadings> positions;
   std::optional<Eigen::VectorXd> truth;  // display units, flat order (models/instrument_terms.h)
@@ -54,8 +52,12 @@ nlohmann::json parameters_to_json(const Eigen::VectorXd& display_values, const c
 Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string& label);
 
 // The spectra of a noise model: the source's, the given isu.spectra/1 object parsed, the
-// laboratory alone (kSpec: the instrument noise is the spec's), or none.
-std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json);
+// laboratory alone (kSpec, from "source", "none" or an isu.spectra/1 object: the instrument noise is
+// the spec's), or none. The readers of the readings and of the options call it.
+std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_or_laboratory);
+// The spectra a model stands for when none are given: the source's for kSource, the source's
+// laboratory for kSpec, none for kNone; kSpectra needs its file (InputError naming `field`).
+std::optional<CaltimeSpectra> default_noise_spectra(NoiseModel model, const std::string& field);
 
 // laboratory_spectra() and laboratory_description(): caltime/caltime.h.
 

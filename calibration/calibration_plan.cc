@@ -172,7 +172,7 @@ nlohmann::json calibration_plan_to_json(const CalibrationPlan& plan) {
   if (!plan.comment.empty()) j["comment"] = plan.comment;
   j["latitude_deg"] = latitude_deg_of(plan.earth.latitude_rad);
   j["gravity"] = exact_quantity_text(plan.earth.gravity_m_s2, "m/s^2");
-  j["earth_rate"] = exact_quantity_text(plan.earth.earth_rate_rad_s, "rad/s");
+  j["earth_rate"] = exact_quantity_text(plan.earth.earth_rate_rad_s, "deg/h");
   j["clock"] = exact_quantity_text(plan.clock_hz, "Hz");
   if (!plan.estimate_gyro.empty() || !plan.estimate_accelerometer.empty()) {
     nlohmann::json e = nlohmann::json::object();

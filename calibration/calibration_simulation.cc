@@ -54,18 +54,16 @@ ReadingSigmas reading_sigmas(const CalibrationPlan& plan, const PlanPosition& p,
   return s;
 }
 
-CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std::string& plan_label,
-                                      const InstrumentSpec& instrument, const Eigen::VectorXd& truth_display,
+CalibrationReadings simulate_readings(const CalibrationPlan& plan, const InstrumentSpec& instrument, const Eigen::VectorXd& truth_display,
                                       const SimulationOptions& o) {
   CalibrationReadings r;
-  r.plan_json = plan_json;
-  r.plan = parse_calibration_plan(plan_json, plan_label);
+  r.plan = plan;
   r.instrument = instrument;
   r.noise = o.noise;
   r.quantized = o.quantization;
-  r.noise_spectra = o.noise_spectra;
+  r.laboratory = o.laboratory;
   r.truth = truth_display;
-  r.spectra = noise_spectra(o.noise, o.noise_spectra);
+  r.spectra = o.spectra ? o.spectra : default_noise_spectra(o.noise, "SimulationOptions.spectra");
   const std::optional<CaltimeSpectra>& spectra = r.spectra;
   const Eigen::VectorXd truth = display_to_si(truth_display);
   // isu's own stream (models/random_stream.h), not std::normal_distribution, whose numbers differ

@@ -18,12 +18,14 @@ namespace isu {
 struct SimulationOptions {
   std::uint64_t seed = 1;
   NoiseModel noise = NoiseModel::kNone;
-  nlohmann::json noise_spectra;  // isu.spectra/1, for NoiseModel::kSpectra
+  // The noise model's spectra (parsed: parse_spectra, noise_spectra); none: the model's own
+  // (default_noise_spectra: kSpectra needs them). For kSpec, which laboratory they are.
+  std::optional<CaltimeSpectra> spectra;
+  std::string laboratory = "source";
   bool quantization = true;
 };
 
-CalibrationReadings simulate_readings(const nlohmann::json& plan_json, const std::string& plan_label,
-                                      const InstrumentSpec& instrument, const Eigen::VectorXd& truth_display,
+CalibrationReadings simulate_readings(const CalibrationPlan& plan, const InstrumentSpec& instrument, const Eigen::VectorXd& truth_display,
                                       const SimulationOptions& options);
 
 // One-sigma of each reading (counts) under the readings' noise model: quantization plus noise.

@@ -52,9 +52,9 @@ nlohmann::json readings_noise_json(const CalibrationReadings& rd) {
     case NoiseModel::kNone: d = "none: quantization only"; break;
     case NoiseModel::kSource: d = "the source's (Appendix A)"; break;
     case NoiseModel::kSpectra: d = "the readings' spectra"; break;
-    case NoiseModel::kSpec: d = "the spec's own noise terms, in " + laboratory_description(rd.noise_spectra); break;
+    case NoiseModel::kSpec: d = "the spec's own noise terms, in " + laboratory_description(rd.laboratory); break;
   }
-  if (rd.noise == NoiseModel::kSpec) j["laboratory"] = rd.noise_spectra.is_string() ? rd.noise_spectra : nlohmann::json("file");
+  if (rd.noise == NoiseModel::kSpec) j["laboratory"] = rd.laboratory;
   if (from_data) d = "each reading's own, measured from its samples";
   j["description"] = d;
   // The count error the weights assume: its average over instruments. For one instrument without

@@ -81,12 +81,11 @@ bool LogSimulationOptions::IsValid(std::string* why) const {
   return true;
 }
 
-ImuLog simulate_log(const nlohmann::json& plan_json, const std::string& label, const InstrumentSpec& inst, const Eigen::VectorXd& truth_display,
+ImuLog simulate_log(const CalibrationPlan& plan, const InstrumentSpec& inst, const Eigen::VectorXd& truth_display,
                     const LogSimulationOptions& o) {
   if (std::string why; !o.IsValid(&why)) throw InputError("", why);
-  const CalibrationPlan plan = parse_calibration_plan(plan_json, label);
   const Eigen::VectorXd truth = display_to_si(truth_display);
-  const std::optional<CaltimeSpectra> spectra = noise_spectra(o.noise, o.noise_spectra);
+  const std::optional<CaltimeSpectra> spectra = o.spectra ? o.spectra : default_noise_spectra(o.noise, "LogSimulationOptions.spectra");
   const double dt = 1.0 / o.sample_rate_hz;
   std::size_t total = 0;
   for (const auto& p : plan.positions) total += std::size_t(std::ceil((p.data_time_s + 2.0 * o.margin_s + o.transition_s) / dt)) + 2;
@@ -163,10 +162,9 @@ void write_imu_log(const ImuLog& log, std::ostream& out) {
   }
 }
 
-LogReadings readings_from_log(const ImuLog& log, const nlohmann::json& plan_json, const std::string& label, const InstrumentSpec& inst,
+LogReadings readings_from_log(const ImuLog& log, const CalibrationPlan& plan, const InstrumentSpec& inst,
                               const StaticOptions& detection) {
   LogReadings out;
-  const CalibrationPlan plan = parse_calibration_plan(plan_json, label);
   std::vector<double> multiples = detection.threshold_multiple ? std::vector<double>{*detection.threshold_multiple}
                                                                 : std::vector<double>{3, 4, 5, 6, 8, 10};
   std::optional<InputError> last;
@@ -177,7 +175,6 @@ LogReadings readings_from_log(const ImuLog& log, const nlohmann::json& plan_json
       const auto& iv = out.detection.intervals;
       const double ts = log.sample_time_s();
       CalibrationReadings& r = out.readings;
-      r.plan_json = plan_json;
       r.plan = plan;
       r.instrument = inst;
       r.noise = NoiseModel::kNone;

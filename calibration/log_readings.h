@@ -19,7 +19,7 @@ struct LogSimulationOptions {
   double margin_s = 5.0;      // still (or turning) time before and after each position's data time
   double transition_s = 6.0;  // the turn from one position to the next
   NoiseModel noise = NoiseModel::kSource;
-  nlohmann::json noise_spectra;
+  std::optional<CaltimeSpectra> spectra;  // the model's (none: default_noise_spectra)
   std::uint64_t seed = 1;
   // A sample rate of 1 to 10000 Hz, margins of at least 1 s (twice the detector's half-window),
   // transitions of 1 to 600 s.
@@ -29,8 +29,8 @@ struct LogSimulationOptions {
 // The samples of every plan position in order, each held for margin + data time + margin, with
 // transitions between them; gyro and accelerometer increments in pulses (white noise per sample
 // whose sum over a position has the noise model's one-sigma), from the truth coefficients.
-ImuLog simulate_log(const nlohmann::json& plan_json, const std::string& plan_label, const InstrumentSpec& instrument,
-                    const Eigen::VectorXd& truth_display, const LogSimulationOptions& options);
+ImuLog simulate_log(const CalibrationPlan& plan, const InstrumentSpec& instrument, const Eigen::VectorXd& truth_display,
+                    const LogSimulationOptions& options);
 
 // "t gx gy gz ax ay az" with a header, increments per sample (the reader's increment:counts).
 void write_imu_log(const ImuLog& log, std::ostream& out);
@@ -44,7 +44,7 @@ struct LogReadings {
 // The readings of each plan position from the log (in counts: pulses; in units: through the spec's
 // pulse weights). A position whose interval is missing, too short, or measures gravity more than
 // 10 deg from the plan's up is an InputError naming it.
-LogReadings readings_from_log(const ImuLog& log, const nlohmann::json& plan_json, const std::string& plan_label,
-                              const InstrumentSpec& instrument, const StaticOptions& detection);
+LogReadings readings_from_log(const ImuLog& log, const CalibrationPlan& plan, const InstrumentSpec& instrument,
+                              const StaticOptions& detection);
 
 }  // namespace isu

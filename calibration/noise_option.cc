@@ -15,25 +15,22 @@ NoiseOption parse_noise_option(const std::string& noise, const std::string& fiel
   }
   if (noise == "spec") {
     o.model = NoiseModel::kSpec;
-    o.spectra_json = "source";
     return o;
   }
   // A spectra file (isu.spectra/1): checked now.
   if (noise.find(".json") == std::string::npos && noise.find('/') == std::string::npos)
     throw InputError(field, "\"" + excerpt(noise) + "\"; allowed: none, source, spec (the spec's own noise terms), or a spectra file (isu.spectra/1)");
   o.model = NoiseModel::kSpectra;
-  o.spectra_json = read_json_file(noise, field);
-  parse_spectra(o.spectra_json, noise);
+  o.file = parse_spectra(read_json_file(noise, field), noise);
   return o;
 }
 
-nlohmann::json laboratory_option(const std::string& lab, const std::string& field) {
+LaboratoryNoise laboratory_option(const std::string& lab, const std::string& field) {
   nlohmann::json j;
   if (lab == "source" || lab == "none") j = lab;
   else if (lab.find(".json") != std::string::npos || lab.find('/') != std::string::npos) j = read_json_file(lab, field);
   else throw InputError(field, "\"" + excerpt(lab) + "\"; allowed: source (Appendix A's pier tilt and vibration), none, or a spectra file (isu.spectra/1)");
-  laboratory_spectra(j, field + " " + lab);  // checked now, named by the option
-  return j;
+  return LaboratoryNoise{laboratory_name(j), laboratory_spectra(j, field + " " + lab)};  // named by the option
 }
 
 NoiseOption resolve_noise_option(const std::optional<std::string>& noise, const std::optional<std::string>& laboratory,
@@ -49,12 +46,26 @@ NoiseOption resolve_noise_option(const std::optional<std::string>& noise, const 
     if (o.model != NoiseModel::kSpec)
       throw InputError(laboratory_field, "given with " + noise_field + " " + std::string(noise_model_name(o.model)) +
                                              "; allowed: with " + noise_field + " spec only (source and a spectra file carry their own laboratory)");
-    o.spectra_json = laboratory_option(*laboratory, laboratory_field);
+    o.laboratory = laboratory_option(*laboratory, laboratory_field);
   }
   return o;
 }
 
-std::optional<CaltimeSpectra> noise_option_spectra(const NoiseOption& n) { return noise_spectra(n.model, n.spectra_json); }
+std::optional<CaltimeSpectra> noise_option_spectra(const NoiseOption& n) {
+  switch (n.model) {
+    case NoiseModel::kNone: return std::nullopt;
+    case NoiseModel::kSource: return source_spectra();
+    case NoiseModel::kSpectra: return n.file;
+    case NoiseModel::kSpec: {
+      // The spec's own terms only: a kind the spec gives no noise has none (not the source's Table A-1).
+      CaltimeSpectra s = n.laboratory.spectra;
+      s.gyro_noise = Spectrum();
+      s.accelerometer_noise = Spectrum();
+      return s;
+    }
+  }
+  return std::nullopt;
+}
 
 std::string noise_description(const NoiseOption& n, const InstrumentSpec& spec) {
   switch (n.model) {
@@ -66,7 +77,7 @@ std::string noise_description(const NoiseOption& n, const InstrumentSpec& spec) 
     case NoiseModel::kSpec: {
       const bool g = spec.has_instrument_noise(InstrumentKind::kGyro), a = spec.has_instrument_noise(InstrumentKind::kAccelerometer);
       const std::string kinds = g && a ? "gyros and accelerometers" : g ? "gyros only; the accelerometers have none" : "accelerometers only; the gyros have none";
-      return "the spec's own noise terms (" + kinds + "), in " + laboratory_description(n.spectra_json);
+      return "the spec's own noise terms (" + kinds + "), in " + laboratory_description(n.laboratory.name);
     }
   }
   return "";
@@ -74,7 +85,7 @@ std::string noise_description(const NoiseOption& n, const InstrumentSpec& spec) 
 
 nlohmann::json noise_json(const NoiseOption& n, const InstrumentSpec& spec) {
   nlohmann::json j = {{"model", noise_model_name(n.model)}, {"description", noise_description(n, spec)}};
-  if (n.model == NoiseModel::kSpec) j["laboratory"] = n.spectra_json.is_string() ? n.spectra_json : nlohmann::json("file");
+  if (n.model == NoiseModel::kSpec) j["laboratory"] = n.laboratory.name;
   if (n.model == NoiseModel::kSpectra) j["file"] = n.given;
   return j;
 }

@@ -5,11 +5,10 @@
 // (isu.spectra/1), or spec: the spec's own datasheet terms in a laboratory (source: Appendix A's
 // pier tilt and vibration, the default; none; or a spectra file's tilt and vibration). The default
 // is spec when the spec has noise terms, else none; either way the output says which.
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
-
-#include <optional>
 
 #include "calibration/calibration_data.h"
 #include "models/instrument_spec.h"
@@ -18,8 +17,9 @@ namespace isu {
 
 struct NoiseOption {
   NoiseModel model = NoiseModel::kNone;
-  nlohmann::json spectra_json;  // kSpectra: the file, checked; kSpec: the laboratory ("source", "none" or a file's object)
-  std::string given;            // as given ("" when defaulted)
+  std::optional<CaltimeSpectra> file;  // kSpectra: the spectra file, parsed
+  LaboratoryNoise laboratory;              // kSpec: the laboratory (the source's unless given)
+  std::string given;                   // as given ("" when defaulted)
 };
 // One model from its text alone (no laboratory, no default): none, source, spec or a spectra file.
 NoiseOption parse_noise_option(const std::string& value, const std::string& field = "--noise");
@@ -29,11 +29,11 @@ NoiseOption parse_noise_option(const std::string& value, const std::string& fiel
 NoiseOption resolve_noise_option(const std::optional<std::string>& noise, const std::optional<std::string>& laboratory,
                                  const InstrumentSpec& spec, const std::string& noise_field = "--noise",
                                  const std::string& laboratory_field = "--laboratory");
-// A laboratory as noise_spectra and laboratory_spectra take it: "source", "none", or the spectra
-// file's JSON (read); InputError naming `field` otherwise. Checked by laboratory_spectra.
-nlohmann::json laboratory_option(const std::string& value, const std::string& field = "--laboratory");
+// A laboratory: "source", "none", or a spectra file (read and parsed); InputError naming `field` otherwise.
+LaboratoryNoise laboratory_option(const std::string& value, const std::string& field = "--laboratory");
 
-// The spectra it stands for (nullopt for none).
+// The spectra the readings are simulated and whitened with (nullopt for none; for spec the
+// laboratory's tilt and vibration alone: the instrument's noise is the spec's).
 std::optional<CaltimeSpectra> noise_option_spectra(const NoiseOption& n);
 // One line for the output: "the spec's own noise terms (gyros, accelerometers) in the source's laboratory ...".
 std::string noise_description(const NoiseOption& n, const InstrumentSpec& spec);

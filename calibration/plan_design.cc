@@ -303,10 +303,10 @@ DesignResult design_plan(const DesignOptions& o) {
                                  format_number(cost(n) / 3600.0, 3) + " h");
   }
 
-  // The plan, positions in candidate order, then by dwell.
+  // The plan, positions in candidate order, then by dwell (calibration_plan_to_json writes it as
+  // simulate-calibration and calibrate read it back: exactly this plan).
   res.plan = frame;
   res.plan.name = "designed plan";
-  nlohmann::json positions = nlohmann::json::array();
   std::map<std::string, int> used;
   for (std::size_t d = 0; d < D; ++d)
     for (int r = 0; r < int(n[d]); ++r) {
@@ -314,31 +314,12 @@ DesignResult design_plan(const DesignOptions& o) {
       const std::string base = p.name + (p.turns ? ", " + std::to_string(p.turns) + " turns" : ", " + format_number(p.data_time_s) + " s");
       const int k = ++used[base];
       p.name = base + (k > 1 ? " #" + std::to_string(k) : "");
-      nlohmann::json j;
-      j["name"] = p.name;
-      nlohmann::json T3 = nlohmann::json::array();
-      for (int row = 0; row < 3; ++row) T3.push_back({p.T_mount(row, 0), p.T_mount(row, 1), p.T_mount(row, 2)});
-      j["T"] = T3;
-      if (p.rate_rad_s != 0.0) j["rotation"] = {{"rate", format_number(p.rate_rad_s / unit::kDeg, 12) + " deg/s"}, {"turns", p.turns}};
-      else j["data_time"] = format_number(p.data_time_s, 12) + " s";
-      positions.push_back(j);
       res.plan.positions.push_back(p);
     }
   res.total_time_s = cost(n);
-  nlohmann::json plan;
-  plan["schema"] = "isu.plan/1";
-  plan["name"] = "designed plan";
-  plan["comment"] = "Designed by isu design-plan: " + std::to_string(res.plan.positions.size()) + " positions, " +
-                    format_number(res.total_time_s / 3600.0, 4) + " h of table time with moves and settling (" +
-                    format_number(o.table.move_s + o.table.settle_s) + " s a position).";
-  plan["latitude_deg"] = o.earth.latitude_rad / unit::kDeg;
-  plan["gravity"] = format_number(o.earth.gravity_m_s2, 12) + " m/s^2";
-  plan["earth_rate"] = format_number(o.earth.earth_rate_rad_s / unit::kDegPerHour, 12) + " deg/h";
-  plan["clock"] = format_number(o.clock_hz, 12) + " Hz";
-  plan["positions"] = positions;
-  res.plan_json = plan;
-  // Parsed back, so that the positions are exactly what simulate-calibration and calibrate read.
-  res.plan = parse_calibration_plan(plan, "designed plan");
+  res.plan.comment = "Designed by isu design-plan: " + std::to_string(res.plan.positions.size()) + " positions, " +
+                     format_number(res.total_time_s / 3600.0, 4) + " h of table time with moves and settling (" +
+                     format_number(o.table.move_s + o.table.settle_s) + " s a position).";
 
   const Eigen::MatrixXd C = predicted_covariance(res.plan, o.spec, noise, o.quantization);
   res.predicted_sigma = C.diagonal().cwiseMax(0.0).cwiseSqrt();

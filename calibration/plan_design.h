@@ -137,7 +137,6 @@ struct TargetOutcome {
 
 struct DesignResult {
   CalibrationPlan plan;
-  nlohmann::json plan_json;  // isu.plan/1
   double total_time_s = 0.0;           // the rounded plan: data, moves and settling
   double relaxed_time_s = 0.0;         // the relaxation's best design found (not a bound: above the optimum)
   // No plan from these candidates meets the targets in less (a Lagrangian bound of the relaxation,

@@ -56,13 +56,12 @@ std::vector<std::string> plan_files(const std::string& dir) {
 
 PlanDesignReportInputs plan_design_report_inputs(const DesignOptions& o, const DesignResult& r, const NoiseOption& noise,
                                                  double alignment_time_s, const std::vector<std::string>& compare_files,
-                                                 const std::string& laboratory_field, const std::string& compare_field) {
+                                                 const std::string& compare_field) {
   PlanDesignReportInputs in;
   in.alignment_time_s = alignment_time_s;
   // A budget target is the calibration part of an alignment; over the alignment's own data time
   // its noise and quantization add to it (isu budget --dt): said beside the target.
-  const CaltimeSpectra laboratory =
-      noise.model == NoiseModel::kSpec ? laboratory_spectra(noise.spectra_json, laboratory_field) : source_spectra();
+  const CaltimeSpectra laboratory = noise.model == NoiseModel::kSpec ? noise.laboratory.spectra : source_spectra();
   for (std::size_t k = 0; k < o.targets.size(); ++k)
     in.alignment.push_back(
         alignment_parts(o.targets[k], r.targets[k].predicted * o.targets[k].unit_si, o.spec, o.earth, laboratory, alignment_time_s));
@@ -121,7 +120,7 @@ nlohmann::json plan_design_report_json(const DesignOptions& o, const DesignResul
                     {"coefficients", coefficient_sigmas(c.sigma, c.estimated)}});
   }
   report["comparison"] = comp;
-  report["plan"] = r.plan_json;
+  report["plan"] = calibration_plan_to_json(r.plan);
   return report;
 }
 

@@ -42,10 +42,10 @@ struct PlanDesignReportInputs {
 // What the report adds to a design: each budget target's alignment parts over `alignment_time_s` in
 // the noise option's laboratory (spec noise: its own; else the source's), every plan of
 // `compare_files` predicted under the design's options, and the noise option's description.
-// `laboratory_field` and `compare_field` name the inputs in messages.
+// `compare_field` names the compared plans in messages (the laboratory was checked when the noise
+// option was read).
 PlanDesignReportInputs plan_design_report_inputs(const DesignOptions& options, const DesignResult& result, const NoiseOption& noise,
                                                  double alignment_time_s, const std::vector<std::string>& compare_files,
-                                                 const std::string& laboratory_field = "--laboratory",
                                                  const std::string& compare_field = "--compare");
 
 nlohmann::json plan_design_report_json(const DesignOptions& options, const DesignResult& result, const PlanDesignReportInputs& in);

@@ -307,10 +307,22 @@ CaltimeSpectra laboratory_spectra(const nlohmann::json& lab, const std::string& 
   return s;
 }
 
-std::string laboratory_description(const nlohmann::json& lab) {
-  if (lab.is_string() && lab.get<std::string>() == "source") return "the source's laboratory (Appendix A: pier tilt and vibration)";
-  if (lab.is_string() && lab.get<std::string>() == "none") return "a still laboratory (no pier tilt or vibration: --laboratory none)";
+std::string laboratory_name(const nlohmann::json& lab) {
+  if (lab.is_string() && (lab.get<std::string>() == "source" || lab.get<std::string>() == "none")) return lab.get<std::string>();
+  return "file";
+}
+
+std::string laboratory_description(const std::string& name) {
+  if (name == "source") return "the source's laboratory (Appendix A: pier tilt and vibration)";
+  if (name == "none") return "a still laboratory (no pier tilt or vibration: --laboratory none)";
   return "the laboratory of a spectra file (its tilt and vibration)";
+}
+
+nlohmann::json laboratory_to_json(const std::string& name, const CaltimeSpectra& s) {
+  if (name == "source" || name == "none") return name;
+  CaltimeSpectra lab = s;  // its tilt and vibration only: the instrument's noise is the spec's
+  lab.gyro_noise_given = lab.accelerometer_noise_given = false;
+  return spectra_to_json(lab);
 }
 
 Spectrum instrument_noise(const InstrumentSpec& spec, const CaltimeSpectra& s, int sensor) {

@@ -79,8 +79,18 @@ nlohmann::json spectra_to_json(const CaltimeSpectra& s);
 // instrument's noise is refused: that comes from the spec). The instrument noise parts are the
 // source's Table A-1 (the budget's fallback for a spec without noise terms); `label` names it.
 CaltimeSpectra laboratory_spectra(const nlohmann::json& laboratory, const std::string& label);
-// One line on a laboratory: "the source's laboratory (Appendix A: pier tilt and vibration)", ...
-std::string laboratory_description(const nlohmann::json& laboratory);
+// A laboratory parsed: which it is ("source", "none" or "file") and its spectra (laboratory_spectra:
+// the tilt and vibration, with the source's Table A-1 instrument parts).
+struct LaboratoryNoise {
+  std::string name = "source";
+  CaltimeSpectra spectra = source_spectra();
+};
+// "source", "none" or "file": which laboratory a laboratory's JSON form names.
+std::string laboratory_name(const nlohmann::json& laboratory);
+// One line on a laboratory by its name: "the source's laboratory (Appendix A: pier tilt and vibration)", ...
+std::string laboratory_description(const std::string& laboratory_name);
+// A laboratory written back: "source", "none", or (a file's) its tilt and vibration as isu.spectra/1.
+nlohmann::json laboratory_to_json(const std::string& laboratory_name, const CaltimeSpectra& spectra);
 
 struct CaltimeConditions {
   InstrumentSpec spec = default_instrument_spec();

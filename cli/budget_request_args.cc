@@ -47,9 +47,9 @@ BudgetRequest budget_request_from_args(const Args& args) {
     req.laboratory = "the laboratory of the spectra file " + args.value("spectra") + " (its tilt and vibration)";
   }
   if (args.has("laboratory")) {
-    const nlohmann::json j = laboratory_option(args.value("laboratory"));
-    req.spectra = laboratory_spectra(j, "--laboratory");
-    req.laboratory = laboratory_description(j);
+    const LaboratoryNoise lab = laboratory_option(args.value("laboratory"));
+    req.spectra = lab.spectra;
+    req.laboratory = laboratory_description(lab.name);
   }
   if (args.has("bubble")) req.bubble = parse_bubble(args.value("bubble"), "--bubble");
   return req;

@@ -29,7 +29,7 @@ int simulate_calibration_command(int argc, char** argv) {
   if (args.has("out") && args.has("log-out")) throw InputError("--log-out", "given with --out; allowed: one of them");
   check_command_outputs(args, command_spec("simulate-calibration"));
   const std::string plan_path = args.value("plan");
-  const nlohmann::json plan_json = read_json_file(plan_path, "--plan");
+  const CalibrationPlan plan = load_calibration_plan(plan_path, "--plan");
   const InstrumentSpec instrument = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
   Eigen::VectorXd truth = example_truth();
   if (args.has("truth")) {
@@ -47,7 +47,8 @@ int simulate_calibration_command(int argc, char** argv) {
   }
   const NoiseOption noise_option = noise_option_from_args(args, instrument);
   o.noise = noise_option.model;
-  o.noise_spectra = noise_option.spectra_json;
+  o.spectra = noise_option_spectra(noise_option);
+  o.laboratory = noise_option.laboratory.name;
   const std::string noise = noise_description(noise_option, instrument);
   const std::string q = args.value_or("quantization", "on");
   if (q != "on" && q != "off") throw InputError("--quantization", "\"" + excerpt(q) + "\"; allowed: on, off");
@@ -65,21 +66,21 @@ int simulate_calibration_command(int argc, char** argv) {
     LogSimulationOptions lo;
     lo.seed = o.seed;
     lo.noise = o.noise;
-    lo.noise_spectra = o.noise_spectra;
+    lo.spectra = o.spectra;
     if (args.has("log-rate")) lo.sample_rate_hz = parse_number_or_quantity(args.value("log-rate"), dim::kFrequency, 1.0, "--log-rate", "100, 100Hz, 1kHz");
     if (std::string why; !lo.IsValid(&why)) throw InputError("--log-rate", why);
-    const ImuLog log = simulate_log(plan_json, plan_path, instrument, truth, lo);
+    const ImuLog log = simulate_log(plan, instrument, truth, lo);
     std::ostringstream text;
     write_imu_log(log, text);
     write_output(args.value("log-out"), text.str(), "--log-out");
     if (!args.flag("quiet") && args.value("log-out") != "-")
       std::printf("isu simulate-calibration: %zu samples at %g Hz of \"%s\", seed %llu -> %s; noise: %s (read it with --log-format "
                   "time=s,gyro=increment:counts,accelerometer=increment:counts)\n",
-                  log.size(), lo.sample_rate_hz, plan_json.value("name", plan_path).c_str(), (unsigned long long)o.seed,
+                  log.size(), lo.sample_rate_hz, plan.name.c_str(), (unsigned long long)o.seed,
                   args.value("log-out").c_str(), noise.c_str());
     return 0;
   }
-  const CalibrationReadings r = simulate_readings(plan_json, plan_path, instrument, truth, o);
+  const CalibrationReadings r = simulate_readings(plan, instrument, truth, o);
   nlohmann::json j = readings_to_json(r);
   j["seed"] = o.seed;
   require_finite(j);
@@ -103,9 +104,9 @@ int calibrate_command(int argc, char** argv) {
   std::optional<LogReadings> from_log;
   if (has_log(args)) {
     // A rate table's log: its positions summed into readings, each with its noise from the samples.
-    const nlohmann::json plan_json = read_json_file(args.value("plan"), "--plan");
+    const CalibrationPlan plan = load_calibration_plan(args.value("plan"), "--plan");
     const InstrumentSpec inst = args.has("spec") ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
-    from_log = readings_from_log(log_from_args(args), plan_json, args.value("plan"), inst, static_options_from_args(args));
+    from_log = readings_from_log(log_from_args(args), plan, inst, static_options_from_args(args));
   }
   CalibrationReadings r = from_log ? from_log->readings : load_readings(args.value("readings"), "--readings");
   if (args.has("noise") || args.has("laboratory")) {
@@ -114,7 +115,7 @@ int calibrate_command(int argc, char** argv) {
     if (from_log) throw InputError(args.has("noise") ? "--noise" : "--laboratory", "given with a log; allowed: with --readings (a log's readings carry the noise of their samples)");
     const NoiseOption n = noise_option_from_args(args, r.instrument);
     r.noise = n.model;
-    r.noise_spectra = n.spectra_json;
+    r.laboratory = n.laboratory.name;
     r.spectra = noise_option_spectra(n);
   }
   SolveOptions o;

@@ -112,7 +112,7 @@ int design_plan_command(int argc, char** argv) {
   require_finite(report);
 
   std::vector<OutputItem> outputs;
-  if (args.has("out")) outputs.push_back({args.value("out"), r.plan_json.dump(1) + "\n", "--out"});
+  if (args.has("out")) outputs.push_back({args.value("out"), calibration_plan_to_json(r.plan).dump(1) + "\n", "--out"});
   if (args.has("report")) outputs.push_back({args.value("report"), report.dump(1) + "\n", "--report"});
   write_outputs(outputs);
 

@@ -16,7 +16,7 @@ int main() {
   const InstrumentSpec instrument = default_instrument_spec();  // the source's Chart 6-10 instrument
   SimulationOptions simulation;     // seed 1, quantization on, no further noise
   const Eigen::VectorXd truth = example_truth();
-  const CalibrationReadings readings = simulate_readings(read_json_file(plan_path, "plan"), plan_path, instrument, truth, simulation);
+  const CalibrationReadings readings = simulate_readings(load_calibration_plan(plan_path), instrument, truth, simulation);
   SolveOptions solve;
   solve.quantization = readings.quantized;
   const CalibrationResult r = calibrate(readings, solve);

@@ -280,8 +280,8 @@ py::object py_calibrate(const py::object& readings, const py::object& plan, cons
   if (!readings.is_none()) {
     r = py::isinstance<py::str>(readings) ? load_readings(readings.cast<std::string>()) : parse_readings(json_of(readings), "readings");
   } else {
-    const nlohmann::json plan_json = py::isinstance<py::str>(plan) ? read_json_file(plan.cast<std::string>(), "plan") : json_of(plan);
-    const std::string label = py::isinstance<py::str>(plan) ? plan.cast<std::string>() : "plan";
+    const CalibrationPlan parsed = py::isinstance<py::str>(plan) ? load_calibration_plan(plan.cast<std::string>(), "plan")
+                                                                 : parse_calibration_plan(json_of(plan), "plan");
     SimulationOptions o;
     o.seed = seed;
     o.quantization = quantization;
@@ -291,10 +291,10 @@ py::object py_calibrate(const py::object& readings, const py::object& plan, cons
     const std::string noise = noise_arg.is_none() ? (inst.has_instrument_noise() ? "spec" : "none") : noise_arg.cast<std::string>();
     if (noise == "none") o.noise = NoiseModel::kNone;
     else if (noise == "source") o.noise = NoiseModel::kSource;
-    else if (noise == "spec" && inst.has_instrument_noise()) o.noise = NoiseModel::kSpec, o.noise_spectra = "source";
+    else if (noise == "spec" && inst.has_instrument_noise()) o.noise = NoiseModel::kSpec;
     else throw InputError("noise", "\"" + excerpt(noise) + "\"; allowed: none, source, spec (a spec with noise terms)");
     const Eigen::VectorXd t = truth.is_none() ? example_truth() : parameters_from_json(json_of(truth), "truth");
-    r = simulate_readings(plan_json, label, inst, t, o);
+    r = simulate_readings(parsed, inst, t, o);
   }
   SolveOptions so;
   so.hold_unobservable = hold_unobservable;
@@ -544,7 +544,7 @@ py::object py_design_plan(const py::object& target, const py::object& budget_tar
   {
     py::gil_scoped_release release;
     r = design_plan(o);
-    in = plan_design_report_inputs(o, r, n, alignment_time_s, files, "laboratory", "compare");
+    in = plan_design_report_inputs(o, r, n, alignment_time_s, files, "compare");
   }
   nlohmann::json j = plan_design_report_json(o, r, in);
   require_finite(j);

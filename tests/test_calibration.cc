@@ -29,7 +29,7 @@ CalibrationReadings simulate(const char* plan, NoiseModel noise, bool quantizati
   o.noise = noise;
   o.quantization = quantization;
   o.seed = seed;
-  return simulate_readings(read_json_file(plan_path(plan), "plan"), plan, default_instrument_spec(), truth, o);
+  return simulate_readings(load_calibration_plan(plan_path(plan)), default_instrument_spec(), truth, o);
 }
 
 TEST(TestTable, KinematicsMatchTheirDefinition) {
@@ -72,7 +72,7 @@ TEST(Calibration, TheCovarianceIsTheInverseOfTheInformationAtTheFit) {
   const std::string path = plan_path("standard-24-with-rotations.json");
   SimulationOptions so;
   so.quantization = false;  // exact readings; the solve still whitens by the quantization
-  const CalibrationReadings r = simulate_readings(read_json_file(path, "plan"), "standard", at_truth, example_truth(), so);
+  const CalibrationReadings r = simulate_readings(load_calibration_plan(path), at_truth, example_truth(), so);
   const CalibrationResult res = calibrate(r, SolveOptions{});
   const Eigen::MatrixXd C = predicted_covariance(load_calibration_plan(path), at_truth, nullptr, true);
   for (int i = 0; i < kCoefficientCount; ++i)

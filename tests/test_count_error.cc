@@ -23,8 +23,7 @@ double frac(double x) { return x - std::floor(x); }
 #if !defined(__SANITIZE_ADDRESS__)
 TEST(CountError, OneFixedInstrumentsEstimatesScatterAsTheSandwichOfItsFractionalCounts) {
   const std::string path = std::string(ISU_SOURCE_DIR) + "/cases/plans/standard-24-with-rotations.json";
-  const nlohmann::json plan_json = read_json_file(path, "plan");
-  const CalibrationPlan plan = parse_calibration_plan(plan_json, "standard");
+  const CalibrationPlan plan = load_calibration_plan(path);
   InstrumentSpec inst = default_instrument_spec();
   inst.nominal = display_to_si(example_truth());
   const Eigen::VectorXd truth = display_to_si(example_truth());
@@ -60,7 +59,7 @@ TEST(CountError, OneFixedInstrumentsEstimatesScatterAsTheSandwichOfItsFractional
   for (int s = 1; s <= seeds; ++s) {
     SimulationOptions so;
     so.seed = std::uint64_t(s);
-    const CalibrationReadings rd = simulate_readings(plan_json, "standard", inst, example_truth(), so);
+    const CalibrationReadings rd = simulate_readings(plan, inst, example_truth(), so);
     const CalibrationResult cal = calibrate(rd, SolveOptions{});
     for (std::size_t c = 0; c < names.size(); ++c) {
       const int i = coefficient_index(names[c]);

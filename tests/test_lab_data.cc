@@ -240,7 +240,7 @@ TEST(Tableless, TheAllanDeviationOfTheXsensRestBecomesANoiseSpecForTheBudget) {
 // coefficients averages 60), as the counter path does.
 TEST(RateTableLog, ASimulatedLogCalibratesToTheTruthWithinTheCovariance) {
   const std::string plan_path = std::string(ISU_SOURCE_DIR) + "/cases/plans/standard-24-with-rotations.json";
-  const nlohmann::json plan = read_json_file(plan_path, "plan");
+  const CalibrationPlan plan = load_calibration_plan(plan_path);
   const int datasets = 16;
   double sum = 0.0;
   int estimated = 0;
@@ -249,8 +249,8 @@ TEST(RateTableLog, ASimulatedLogCalibratesToTheTruthWithinTheCovariance) {
     o.seed = 500 + std::uint64_t(d);
     o.sample_rate_hz = 50.0;
     const Eigen::VectorXd truth = example_truth();
-    const ImuLog log = simulate_log(plan, plan_path, default_instrument_spec(), truth, o);
-    const LogReadings lr = readings_from_log(log, plan, plan_path, default_instrument_spec(), StaticOptions{});
+    const ImuLog log = simulate_log(plan, default_instrument_spec(), truth, o);
+    const LogReadings lr = readings_from_log(log, plan, default_instrument_spec(), StaticOptions{});
     ASSERT_EQ(lr.readings.positions.size(), 24u);
     SolveOptions so;
     so.quantization = false;

@@ -154,7 +154,7 @@ TEST(PlanDesign, TheDesignedPlanMeetsItsTargetsAndIsReadByTheSolve) {
   ASSERT_EQ(r.targets.size(), 6u);
   for (const auto& t : r.targets) EXPECT_LE(t.predicted, t.target * (1 + 1e-9)) << t.name;
   // The plan JSON is an isu.plan/1 that parses back to the same positions.
-  const CalibrationPlan back = parse_calibration_plan(r.plan_json, "designed");
+  const CalibrationPlan back = parse_calibration_plan(calibration_plan_to_json(r.plan), "designed");
   ASSERT_EQ(back.positions.size(), r.plan.positions.size());
   EXPECT_NEAR(plan_table_time_s(back, TableLimits{}), r.total_time_s, 1e-6);
   // Relaxation bound <= relaxed design <= rounded plan.
@@ -173,7 +173,7 @@ TEST(PlanDesign, PredictedOneSigmasEqualTheCeresCovarianceAndTheScatterOfSolves)
     SimulationOptions so;
     so.seed = std::uint64_t(s);
     so.noise = NoiseModel::kSource;  // Gaussian noise beside the quantization
-    const CalibrationReadings rd = simulate_readings(r.plan_json, "designed", truth_spec(), example_truth(), so);
+    const CalibrationReadings rd = simulate_readings(r.plan, truth_spec(), example_truth(), so);
     // The noise model changes the whitening: the prediction for these readings.
     static const Eigen::MatrixXd C = predicted_covariance(r.plan, truth_spec(), &*rd.spectra, true);
     const CalibrationResult cal = calibrate(rd, SolveOptions{});

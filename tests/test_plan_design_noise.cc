@@ -188,7 +188,8 @@ TEST(PlanDesignNoise, OneFixedInstrumentsBiasErrorsScatterAsTheSolveSays) {
   const DesignResult r = design_plan(white_noise_design(0.1));
   SimulationOptions so;
   so.noise = NoiseModel::kSpec;
-  so.noise_spectra = "none";
+  so.spectra = still_pier();
+  so.laboratory = "none";
   so.quantization = false;
   InstrumentSpec truth_spec = white_noise_spec();
   truth_spec.nominal = display_to_si(example_truth());
@@ -196,7 +197,7 @@ TEST(PlanDesignNoise, OneFixedInstrumentsBiasErrorsScatterAsTheSolveSays) {
   std::vector<double> z2(6, 0.0);
   for (int s = 1; s <= seeds; ++s) {
     so.seed = std::uint64_t(s);
-    const CalibrationReadings rd = simulate_readings(r.plan_json, "designed", truth_spec, example_truth(), so);
+    const CalibrationReadings rd = simulate_readings(r.plan, truth_spec, example_truth(), so);
     SolveOptions o;
     o.quantization = false;
     const CalibrationResult cal = calibrate(rd, o);

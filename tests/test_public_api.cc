@@ -48,7 +48,7 @@ TEST(PublicApi, TheCaltimeExample) {
 // isu/calibration.h's example: the shipped 24-position plan solved; gyro 1's bias within 5 sigma.
 TEST(PublicApi, TheCalibrationExample) {
   const std::string plan = isu::cases_dir("plans") + "/standard-24-with-rotations.json";
-  const isu::CalibrationReadings readings = isu::simulate_readings(isu::read_json_file(plan, "plan"), plan,
+  const isu::CalibrationReadings readings = isu::simulate_readings(isu::load_calibration_plan(plan),
       isu::default_instrument_spec(), isu::example_truth(), isu::SimulationOptions{});
   isu::SolveOptions options;
   options.quantization = readings.quantized;

@@ -17,7 +17,7 @@
 ///
 /// \code
 /// const std::string plan = isu::cases_dir("plans") + "/standard-24-with-rotations.json";
-/// const isu::CalibrationReadings readings = isu::simulate_readings(isu::read_json_file(plan, "plan"), plan,
+/// const isu::CalibrationReadings readings = isu::simulate_readings(isu::load_calibration_plan(plan),
 ///     isu::default_instrument_spec(), isu::example_truth(), isu::SimulationOptions{});
 /// isu::SolveOptions options;
 /// options.quantization = readings.quantized;
