@@ -66,7 +66,7 @@ PlanDesignReportInputs plan_design_report_inputs(const DesignOptions& o, const D
     in.alignment.push_back(
         alignment_parts(o.targets[k], r.targets[k].predicted * o.targets[k].unit_si, o.spec, o.earth, laboratory, alignment_time_s));
   for (const auto& f : compare_files) in.comparisons.push_back(compare_plan(f, o, compare_field));
-  in.noise = noise_json(noise, o.spec);
+  in.noise = noise;
   return in;
 }
 
@@ -86,7 +86,7 @@ nlohmann::json plan_design_report_json(const DesignOptions& o, const DesignResul
   report["candidates"] = r.candidates;
   report["design_points"] = r.design_points;
   report["iterations"] = r.iterations;
-  report["noise"] = in.noise;
+  report["noise"] = noise_json(in.noise, o.spec);
   report["quantization"] = o.quantization && o.spec.gyro_pulse_output && o.spec.accel_pulse_output;
   report["max_time_s"] = o.max_total_time_s;
   report["max_positions"] = o.max_positions;

@@ -36,7 +36,7 @@ struct PlanDesignReportInputs {
   double alignment_time_s = 600.0;                         // a budget target's alignment data time
   std::vector<std::optional<AlignmentParts>> alignment;    // per target: its alignment parts (budget targets)
   std::vector<PlanComparison> comparisons;
-  nlohmann::json noise;                                    // {"model", "description", ...} of the readings' noise
+  NoiseOption noise;                                       // the readings' noise (the document says it: noise_json)
 };
 
 // What the report adds to a design: each budget target's alignment parts over `alignment_time_s` in

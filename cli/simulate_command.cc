@@ -115,7 +115,8 @@ int simulate_command(int argc, char** argv) {
   std::string preset = args.value_or("preset", args.has("config") ? "" : "table5-1");
   const std::string file = args.has("config") ? args.value("config") : preset_path(preset, "", "--preset");
   // A preset's errors name --preset: the user gave no --config.
-  SimConfig config = load_sim_config(file, args.has("config") ? "--config" : "--preset");
+  const nlohmann::json config_as_read = read_json_file(file, args.has("config") ? "--config" : "--preset");
+  SimConfig config = parse_sim_config(config_as_read, file);
   if (args.has("trials")) config.trials = parse_count(args.value("trials"), "--trials", 1, 100000000);
   if (args.has("seed")) {
     const double s = parse_number(args.value("seed"), "--seed");
@@ -145,7 +146,7 @@ int simulate_command(int argc, char** argv) {
   // The text (streamed, compact) is checked before anything is written or printed: never a NaN
   // written as if it were a result. The table reads the summaries.
   const std::string out = args.value_or("out", "");
-  const nlohmann::json j = simulation_summary_json(config, preset, output, shard, !args.flag("summary-only"));
+  const nlohmann::json j = simulation_summary_json(config, preset, output, shard, !args.flag("summary-only"), config_as_read);
   std::string text = simulation_json_text(j, output);
   text += '\n';
   if (!out.empty()) write_output(out, std::move(text), "--out");

@@ -555,9 +555,13 @@ py::object py_simulate(std::optional<std::string> preset, const py::object& conf
                     std::optional<unsigned long long> seed, std::optional<int> threads) {
   if (preset && !config.is_none()) throw InputError("config", "give a preset or a config, not both");
   std::string name = preset.value_or(config.is_none() ? "table5-1" : "");
-  SimConfig c = !config.is_none() ? (py::isinstance<py::str>(config) ? load_sim_config(config.cast<std::string>())
-                                                                      : parse_sim_config(json_of(config), "config"))
-                                  : load_sim_config(preset_path(name));
+  const nlohmann::json config_as_read = !config.is_none() ? (py::isinstance<py::str>(config) ? read_json_file(config.cast<std::string>(), "config")
+                                                                                             : json_of(config))
+                                                         : read_json_file(preset_path(name), "preset");
+  const std::string label = !config.is_none() && py::isinstance<py::str>(config) ? config.cast<std::string>()
+                            : config.is_none()                                   ? preset_path(name)
+                                                                                 : std::string("config");
+  SimConfig c = parse_sim_config(config_as_read, label);
   if (trials) {
     if (*trials < 1 || *trials > 100000000) throw InputError("trials", std::to_string(*trials) + "; allowed: a whole number from 1 to 100000000");
     c.trials = *trials;
@@ -569,7 +573,7 @@ py::object py_simulate(std::optional<std::string> preset, const py::object& conf
     py::gil_scoped_release release;  // the trials run on the engine's threads
     output = run_simulation(c, 0, c.trials, threads.value_or(0));
   }
-  nlohmann::json j = simulation_to_json(c, name, output, "");
+  nlohmann::json j = simulation_to_json(c, name, output, "", true, config_as_read);
   require_finite(j);
   return as_result(to_python(j));
 }

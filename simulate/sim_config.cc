@@ -399,7 +399,6 @@ SimConfig parse_sim_config(const nlohmann::json& j, const std::string& path) {
     throw InputError(root.path("schema"), "\"" + root.get_string("schema") + "\"; allowed: isu.simulate-config/1");
   const fs::path base = fs::path(path).parent_path();
   SimConfig c = default_sim_config();
-  c.source_json = j;
   c.name = root.has("name") ? root.get_string("name") : fs::path(path).stem().string();
   if (root.has("description")) c.description = root.get_string("description");
   if (root.has("trials")) c.trials = element_int(root.raw("trials"), root.path("trials"), 1, 100000000);

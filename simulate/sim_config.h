@@ -116,7 +116,6 @@ struct SimConfig {
   std::vector<Run> runs;
   int trials = 10;
   std::uint64_t seed = 1;
-  nlohmann::json source_json;  // the configuration as read, echoed in the output's inputs
   // The limits a run's estimate (estimate_simulation) is held to before it starts: the memory of
   // its results and its work, in trial-intervals (one trial through one interval of one scenario,
   // each estimator and word length counted; about 1e7 a second on one core of the CI machine).

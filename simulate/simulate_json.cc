@@ -38,7 +38,7 @@ namespace {
 // The document; `arrays`: with every trial's error (when per_trial), or without them, for the
 // summaries and the streamed text.
 nlohmann::json simulation_document(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                   const std::string& shard, bool per_trial, bool arrays) {
+                                   const std::string& shard, bool per_trial, bool arrays, const nlohmann::json& config_as_read) {
   nlohmann::json j;
   j["schema"] = "isu.simulate/1";
   j["isu_version"] = isu_version();
@@ -53,7 +53,7 @@ nlohmann::json simulation_document(const SimConfig& config, const std::string& p
   in["per_trial"] = per_trial;
   in["latitude_deg"] = config.earth.latitude_rad / unit::kDeg;
   in["quantization_mode"] = quantization_mode_name(config.sensors.quantization_mode);
-  in["config"] = config.source_json;
+  in["config"] = config_as_read;
   nlohmann::json results = nlohmann::json::array();
   for (const auto& r : output.results) {
     nlohmann::json x;
@@ -85,13 +85,13 @@ nlohmann::json simulation_document(const SimConfig& config, const std::string& p
 }  // namespace
 
 nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                  const std::string& shard, bool per_trial) {
-  return simulation_document(config, preset, output, shard, per_trial, true);
+                                  const std::string& shard, bool per_trial, const nlohmann::json& config_as_read) {
+  return simulation_document(config, preset, output, shard, per_trial, true, config_as_read);
 }
 
 nlohmann::json simulation_summary_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                       const std::string& shard, bool per_trial) {
-  return simulation_document(config, preset, output, shard, per_trial, false);
+                                       const std::string& shard, bool per_trial, const nlohmann::json& config_as_read) {
+  return simulation_document(config, preset, output, shard, per_trial, false, config_as_read);
 }
 
 namespace {

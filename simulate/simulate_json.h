@@ -17,14 +17,15 @@ namespace isu {
 // `shard` is "i/n" or empty. Without `per_trial` the results carry their summaries only (no
 // per_trial_arcsec, per_trial_east_gyro_count_error_quanta): `isu simulate --summary-only`, since
 // 10^5 trials' errors are most of the output's size and time. A shard always carries them:
-// merging needs them.
+// merging needs them. `config_as_read` is the configuration file's JSON as the front end read it
+// (none: null), echoed in the output's inputs.config so that shards of different files are not merged.
 nlohmann::json simulation_to_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                  const std::string& shard, bool per_trial = true);
+                                  const std::string& shard, bool per_trial = true, const nlohmann::json& config_as_read = nullptr);
 
 // The same document without the per-trial arrays (inputs.per_trial still says whether the
 // written document carries them): what the text table reads, and what the text is written from.
 nlohmann::json simulation_summary_json(const SimConfig& config, const std::string& preset, const SimOutput& output,
-                                       const std::string& shard, bool per_trial = true);
+                                       const std::string& shard, bool per_trial = true, const nlohmann::json& config_as_read = nullptr);
 
 // The document as compact text: the summary tree of `output` (simulation_summary_json) with every
 // trial's error streamed into it when its inputs.per_trial says so, rather than built as a tree

@@ -32,7 +32,7 @@ const nlohmann::json& SimulationVerifier::run(const std::string& preset, const s
   if (it != runs_.end()) return it->second;
   SimConfig config;
   try {
-    config = load_sim_config(preset_path(preset, presets_dir_));
+    config = load_sim_config(preset_path(preset, presets_dir_));  // its inputs.config is not read by the verifier
   } catch (const InputError& e) {
     throw InputError(where + ": quantity.preset", e.what());
   }
