@@ -1,6 +1,7 @@
 // The calibration solve: the 24-position plan with rotations, and the growth with the number of
 // positions (the first N positions of the 96-position plan, unobservable terms held).
 #include <benchmark/benchmark.h>
+#include <nlohmann/json.hpp>
 
 #include "calibration/calibration_simulation.h"
 #include "calibration/calibration_solve.h"

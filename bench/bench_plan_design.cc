@@ -2,6 +2,7 @@
 // hundred candidates (the 26 axes and diagonals at two headings, turns about each of them, and 20
 // random directions: 98), every static at seven dwell times and every turn at eight.
 #include <benchmark/benchmark.h>
+#include <nlohmann/json.hpp>
 
 #include "calibration/calibration_data.h"
 #include "calibration/plan_design.h"

@@ -1,4 +1,5 @@
 #include "calibration/calibration_data.h"
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"

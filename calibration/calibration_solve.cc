@@ -4,6 +4,7 @@
 #include "calibration/calibration_solve.h"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "calibration/solver_module.h"
 #include "models/input_error.h"

@@ -1,4 +1,5 @@
 #include "calibration/noise_option.h"
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"

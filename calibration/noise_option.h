@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the readers and writers here take and give JSON; their files include json.hpp
 
 #include "calibration/calibration_data.h"
 #include "models/instrument_spec.h"

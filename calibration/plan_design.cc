@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <nlohmann/json.hpp>
 
 #include "calibration/plan_design_parts.h"
 #include "calibration/plan_information.h"

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the readers and writers here take and give JSON; their files include json.hpp
 
 #include "calibration/calibration_plan.h"
 #include "budget/alignment_method.h"

@@ -2,6 +2,7 @@
 // with its six readings' whitened Jacobian rows, and the information sums over them.
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "calibration/calibration_simulation.h"
 #include "calibration/plan_design_parts.h"

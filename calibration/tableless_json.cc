@@ -1,4 +1,5 @@
 #include "calibration/tableless_json.h"
+#include <nlohmann/json.hpp>
 
 #include "models/version.h"
 

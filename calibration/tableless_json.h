@@ -3,7 +3,7 @@
 // one-sigmas and covariance, the intervals found and rejected, the residual per interval, the
 // gravity-magnitude error before and after, and the "triads" block that any other tool's
 // calibration can be compared with.
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the readers and writers here take and give JSON; their files include json.hpp
 
 #include "calibration/tableless_calibration.h"
 

@@ -20,7 +20,7 @@
 // prior's nominal and one-sigma and are listed as held; the prior's correlations among held terms stay.
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the readers and writers here take and give JSON; their files include json.hpp
 
 #include "calibration/tableless_calibration.h"
 #include "models/instrument_spec.h"

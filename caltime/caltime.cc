@@ -5,6 +5,7 @@
 
 #include <Eigen/QR>
 #include <boost/math/tools/roots.hpp>
+#include <nlohmann/json.hpp>
 
 #include "models/datasheet_noise.h"
 #include "models/enum_names.h"

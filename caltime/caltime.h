@@ -24,7 +24,7 @@
 #include "models/instrument_spec.h"
 #include "models/spectrum.h"
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the readers and writers here take and give JSON; their files include json.hpp
 
 namespace isu {
 

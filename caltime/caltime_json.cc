@@ -1,6 +1,7 @@
 #include "caltime/caltime_json.h"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "models/instrument_spec.h"
 #include "models/spectrum.h"

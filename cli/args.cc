@@ -4,6 +4,7 @@
 
 #include <deque>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"

@@ -1,4 +1,5 @@
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "budget/budget_json.h"
 #include "cli/budget_request_args.h"

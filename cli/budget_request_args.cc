@@ -1,4 +1,5 @@
 #include "cli/budget_request_args.h"
+#include <nlohmann/json.hpp>
 
 #include "cli/noise_option.h"
 

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "budget/budget_json.h"
 #include "calibration/calibration_simulation.h"

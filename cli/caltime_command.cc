@@ -4,6 +4,7 @@
 #include <optional>
 #include <tuple>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "budget/budget_json.h"
 #include "caltime/caltime.h"

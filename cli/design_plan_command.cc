@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "budget/budget.h"
 #include "budget/budget_json.h"

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <nlohmann/json.hpp>
 
 #include "budget/budget_json.h"
 #include "calibration/tableless_json.h"

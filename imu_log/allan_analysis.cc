@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <thread>
+#include <nlohmann/json.hpp>
 
 #include "imu_log/static_intervals.h"
 #include "models/datasheet_noise.h"

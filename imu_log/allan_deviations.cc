@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"

@@ -3,6 +3,7 @@
 #include "imu_log/imu_log.h"
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include "models/input_error.h"
 #include "models/json_fields.h"
 #include "models/units.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the readers and writers here take and give JSON; their files include json.hpp
 
 #include "models/instrument_terms.h"
 #include "models/mounting.h"

@@ -7,6 +7,7 @@
 //   g2_sensitivity (gyro)         -> every compliance term C_II, C_SS, C_IS, C_OS, C_IO
 //   noise terms                   -> spec.noise (the spectra caltime and the budget integrate)
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "models/datasheet_noise.h"
 #include "models/input_error.h"

@@ -2,6 +2,7 @@
 // with its unit, every error naming the file, the field path and the value.
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/instrument_spec.h"

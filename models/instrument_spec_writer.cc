@@ -2,6 +2,7 @@
 // "inputs" and the calibrated spec.
 #include <cstdio>
 #include <string>
+#include <nlohmann/json.hpp>
 
 #include "models/datasheet_noise.h"
 #include "models/instrument_spec.h"

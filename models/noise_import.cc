@@ -1,6 +1,7 @@
 #include "models/noise_import.h"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "models/datasheet_noise.h"
 #include "models/input_error.h"

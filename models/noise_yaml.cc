@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/input_file.h"

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"

@@ -1,6 +1,7 @@
 // The --set grammar: KIND.TERM=VALUE, KIND.TERM.bound=VALUE, KIND.TERM.nominal=VALUE and the
 // autocollimator terms, applied to a spec (models/instrument_spec.h).
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/instrument_spec.h"

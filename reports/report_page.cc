@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "models/instrument_spec.h"
 #include "models/units.h"

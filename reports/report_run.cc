@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "budget/budget_json.h"
 #include "caltime/caltime.h"

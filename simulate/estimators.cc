@@ -1,6 +1,7 @@
 #include "simulate/estimators.h"
 
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"

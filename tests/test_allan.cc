@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "imu_log/allan.h"
 #include "imu_log/allan_analysis.h"

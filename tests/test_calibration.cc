@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "budget/budget.h"
 #include "calibration/calibration_simulation.h"

@@ -1,5 +1,6 @@
 // The one parse point of every JSON input: its nesting bound, and the excerpts error messages quote.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "models/input_error.h"
 #include "models/json_fields.h"

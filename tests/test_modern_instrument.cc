@@ -6,6 +6,7 @@
 
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "budget/budget.h"
 #include "caltime/caltime.h"

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "models/json_writer.h"
 

@@ -3,6 +3,7 @@
 // the JSON that `isu verify --json` prints.
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "models/cases_dir.h"
 #include "verify/published.h"
