@@ -89,12 +89,11 @@ endif()
 isu_add_test(test_fuzz_regressions)
 target_link_libraries(test_fuzz_regressions PRIVATE isu_fuzz_readers)
 
-isu_add_test(test_bad_inputs)
-isu_add_test(test_bad_inputs_round2)
-isu_add_test(test_bad_inputs_round3)
-add_dependencies(test_bad_inputs_round3 isu)
-add_dependencies(test_bad_inputs_round2 isu)
-add_dependencies(test_bad_inputs isu)
+# Bad input by part, each through the command line as a user meets it (docs/hardening.md).
+foreach(t test_bad_inputs test_input_files test_instrument_inputs test_calibration_inputs test_log_inputs test_solver_module_file)
+  isu_add_test(${t})
+  add_dependencies(${t} isu)
+endforeach()
 
 # What each kind of output path gets: files, links, FIFOs, sockets, devices, lost outputs.
 isu_add_test(test_output_paths)

@@ -32,6 +32,17 @@ inline CommandRun run_with_env(const std::string& env, const std::string& args) 
 
 inline CommandRun run(const std::string& args) { return run_with_env("", args); }
 
+// A shell command line (sh -c), its output (standard error joined) and exit status.
+inline CommandRun run_shell(const std::string& command) {
+  CommandRun r;
+  FILE* p = ::popen(("(" + command + ") 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
 inline std::string temp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
 
 inline void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }

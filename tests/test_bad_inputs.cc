@@ -260,3 +260,20 @@ TEST(AtomicWrites, AnInterruptedRunLeavesTheOldFileIntact) {
 }
 
 }  // namespace
+
+namespace {
+using isu_test::expect_one_clear_message;
+using isu_test::file;
+
+TEST(BadInput, ASimulationBeyondItsMemoryOrWorkLimitIsRefusedBeforeItStarts) {
+  const std::string huge = file("sim_huge.json", R"({"trials": 100000000, "runs": [{"estimators": ["A", "B"], "steps": 100000,
+      "windows": [{"K": 5, "dt": "30 s"}]}]})");
+  const std::string tiny_step = file("sim_step.json", R"({"laboratory": {"nongaussian": {"step": "1e-12 s"}},
+      "runs": [{"estimators": ["A"], "noise": ["nongaussian"], "windows": [{"K": 5, "dt": "30 s"}]}]})");
+  expect_one_clear_message({
+      {"simulate --config " + huge, {"SimConfig.trials", "100000000 trials", "MiB", "allowed: at most", "shards"}},
+      {"simulate --config " + tiny_step, {"SimConfig.lab.nongaussian.step_s", "1e-12 s", "substeps", "at most 1e+06"}},
+  });
+}
+
+}  // namespace

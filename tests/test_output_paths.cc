@@ -3,6 +3,10 @@
 // never replaced, a link is followed and stays a link, a folder or a missing folder is refused
 // before any computation, and a lost output is an error, not exit 0. None of these tests touches
 // the machine's /dev: the devices are FIFOs, sockets, pipes and a private node in a temporary folder.
+#include <chrono>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/socket.h>
@@ -25,6 +29,7 @@
 #include "models/output_file.h"
 #include "models/input_error.h"
 #include "tests/cli_run.h"
+#include "tests/bad_input_cases.h"
 
 extern char** environ;
 
@@ -320,3 +325,68 @@ TEST(OutputPaths, TheLibraryRefusesWhatCannotBeAnOutput) {
 }
 
 }  // namespace
+
+// Outputs as bad input: an output that names another output or an input, a name at the file
+// system's limit, a file-size limit (an OutputError, not a signal).
+namespace {
+using namespace isu_test;  // run, file, temp, expect_one_clear_message, ... (tests/cli_run.h, bad_input_cases.h)
+
+TEST(OutputPaths, AnOutputMustDifferFromTheOtherOutputsAndTheInputs) {
+  const std::string spec = temp("same_spec.json"), readings = std::string(ISU_SOURCE_DIR) + "/fuzz/seeds/readings/small.json";
+  ASSERT_EQ(run("budget --quiet --out " + temp("same_budget.json")).status, 0);
+  write(spec, read(std::string(ISU_SOURCE_DIR) + "/cases/instruments/chart6-10.json"));
+  const std::string link = temp("same_link.json");
+  ::unlink(link.c_str());
+  ASSERT_EQ(::symlink(spec.c_str(), link.c_str()), 0);
+  const std::string out = temp("same_out.json");
+  expect_one_clear_message({
+      {"budget --spec " + spec + " --out " + link, {"--out", "same_link.json", "is the input of --spec", "apart from every input"}},
+      {"calibrate --readings " + readings + " --out " + out + " --spec-out " + out, {"--spec-out", "same_out.json", "also the output of --out", "a different path"}},
+      {"calibrate --readings " + readings + " --out - --spec-out -", {"--spec-out", "\"-\"", "also the output of --out"}},
+      {"simulate --merge " + temp("same_budget.json") + " --out " + temp("same_budget.json"), {"--out", "is the input of --merge"}},
+  });
+  EXPECT_EQ(read(spec), read(std::string(ISU_SOURCE_DIR) + "/cases/instruments/chart6-10.json"));
+}
+
+}  // namespace
+
+namespace isu {
+namespace {
+using namespace isu_test;  // run, run_shell, temp, read, write, ... (tests/cli_run.h)
+
+// An output name of 255 bytes (the file system's limit) is written: the temporary beside it has a
+// short name of its own, not NAME.tmp.N.
+TEST(OutputPaths, ANameOfTheFileSystemsLimitIsWritten) {
+  const std::string folder = temp(std::string("long-name") + "-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  const std::string name = std::string(250, 'b') + ".json";
+  ASSERT_EQ(name.size(), 255u);
+  const auto r = isu_test::run("budget --quiet --out " + folder + "/" + name);
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(folder + "/" + name));
+  for (const auto& e : std::filesystem::directory_iterator(folder)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+// Under a file size limit (ulimit -f) a write that reaches it is EFBIG: exit 5 with the reason, the
+// temporary file removed, the old output intact; not death by SIGXFSZ with NAME.tmp.N left behind.
+TEST(OutputPaths, AFileSizeLimitIsAnOutputErrorNotASignal) {
+  const std::string folder = temp(std::string("size-limit") + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  const std::string out = folder + "/budget.json";
+  isu_test::write(out, "old");
+  // 8 blocks of 512 bytes: the default budget's JSON (about 300 kB with --dt) does not fit.
+  const auto r = run_shell("ulimit -f 8; exec " + std::string(ISU_BINARY) + " budget --quiet --dt 10 --out " + out);
+  EXPECT_EQ(r.status, 5) << r.out;
+  EXPECT_NE(r.out.find("File too large"), std::string::npos) << r.out;
+  EXPECT_EQ(isu_test::read(out), "old");
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(folder)) {
+    ++files;
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  }
+  EXPECT_EQ(files, 1);
+}
+
+}  // namespace
+}  // namespace isu

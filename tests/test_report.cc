@@ -2,6 +2,14 @@
 // references only files that exist (and nothing on the network), the report without gnuplot
 // still writes the data and scripts and says so, and (ISU_BROWSER_TESTS) the page renders in
 // headless Chromium to a screenshot that is not blank.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <chrono>
+#include <thread>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
 #include <unistd.h>
 
 #include <filesystem>
@@ -14,6 +22,7 @@
 #include "reports/report_page.h"
 #include "tests/cli_run.h"
 #include "tests/png_image.h"
+#include "tests/bad_input_cases.h"
 
 namespace {
 
@@ -325,3 +334,95 @@ TEST(ReportInputs, NameWhatDiffersFromTheSourcesInputsAndWhereTheNoiseComesFrom)
 }
 
 }  // namespace
+
+// The report's folder as bad input: built beside its target and never replacing other files;
+// missing parents, trailing slashes, long names and link loops; a failing or relative gnuplot.
+namespace {
+using namespace isu_test;  // run, file, temp, expect_one_clear_message, ... (tests/cli_run.h, bad_input_cases.h)
+
+TEST(Report, AReportIsBuiltBesideItsFolderAndNeverReplacesOtherFiles) {
+  const fs::path mine = temp("not_a_report");
+  fs::remove_all(mine);
+  fs::create_directories(mine);
+  write((mine / "thesis.tex").string(), "precious");
+  expect_one_clear_message({{"report --no-simulation --gnuplot none --dir " + mine.string(), {"--dir", "not_a_report", "not an earlier isu report"}}});
+  EXPECT_EQ(read((mine / "thesis.tex").string()), "precious");
+
+  const fs::path dir = temp("report_staged");
+  fs::remove_all(dir);
+  ASSERT_EQ(run("report --quiet --no-simulation --gnuplot none --dir " + dir.string()).status, 0);
+  const std::string page = read((dir / "index.html").string());
+  ASSERT_FALSE(page.empty());
+  EXPECT_TRUE(fs::exists(dir / ".isu-report"));
+  // A rerun that fails midway (gnuplot fails) leaves the earlier report whole and no temporary folder.
+  const auto failed = run("report --quiet --no-simulation --gnuplot false --dir " + dir.string());
+  EXPECT_NE(failed.status, 0) << failed.out;
+  EXPECT_EQ(read((dir / "index.html").string()), page);
+  for (const auto& e : fs::directory_iterator(dir.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".report_staged.isu-"), std::string::npos) << e.path();
+  // A rerun that succeeds replaces it.
+  EXPECT_EQ(run("report --quiet --no-simulation --gnuplot none --dir " + dir.string()).status, 0);
+  EXPECT_TRUE(fs::exists(dir / "index.html"));
+}
+
+}  // namespace
+
+namespace isu {
+namespace {
+using namespace isu_test;  // run, run_shell, temp, read, write, ... (tests/cli_run.h)
+
+// report --dir: missing parents are made (the docs promise it), "rep/" is "rep", a name of 255 bytes
+// is staged under a short name; a name of 256 bytes and a loop of links are bad input (exit 2), not
+// an output error found after the work.
+TEST(Report, ParentsTrailingSlashesLongNamesAndLinkLoops) {
+  const std::string base = temp(std::string("report-dirs") + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(base);
+  std::filesystem::create_directories(base);
+  const std::string report = "report --quiet --no-simulation --gnuplot none --dir ";
+  auto r = isu_test::run(report + base + "/a/b/c/rep");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(base + "/a/b/c/rep/index.html"));
+  r = isu_test::run(report + base + "/slash/");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(base + "/slash/index.html"));
+  r = isu_test::run(report + base + "/" + std::string(255, 'r'));
+  EXPECT_EQ(r.status, 0) << r.out;
+  r = isu_test::run(report + base + "/" + std::string(256, 'r'));
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("has a name of 256 bytes"), std::string::npos) << r.out;
+  ::unlink((base + "/loop1").c_str());
+  ::unlink((base + "/loop2").c_str());
+  ASSERT_EQ(::symlink((base + "/loop1").c_str(), (base + "/loop2").c_str()), 0);
+  ASSERT_EQ(::symlink((base + "/loop2").c_str(), (base + "/loop1").c_str()), 0);
+  r = isu_test::run(report + base + "/loop1/rep");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("Too many levels of symbolic links"), std::string::npos) << r.out;
+  for (const auto& e : std::filesystem::directory_iterator(base))
+    EXPECT_EQ(e.path().filename().string().find(".isu-"), std::string::npos) << e.path();  // no staging left behind
+}
+
+// A --gnuplot that fails is bad input named as such (exit 2), not an internal error (exit 4); a
+// relative --gnuplot ./script is found from where isu was started, not from the staging folder.
+TEST(Report, AFailingOrRelativeGnuplot) {
+  const std::string base = temp(std::string("report-gnuplot") + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(base);
+  std::filesystem::create_directories(base);
+  isu_test::write(base + "/fail.sh", "#!/bin/sh\nexit 1\n");
+  isu_test::write(base + "/wrap.sh", "#!/bin/sh\nexec gnuplot \"$@\"\n");
+  ::chmod((base + "/fail.sh").c_str(), 0755);
+  ::chmod((base + "/wrap.sh").c_str(), 0755);
+  const std::string report = "report --quiet --no-simulation --dir ";
+  auto r = run_shell("cd " + base + " && " + ISU_BINARY + " " + report + "r1 --gnuplot ./fail.sh");
+  EXPECT_EQ(r.status, 2) << r.out;
+  const std::string script = std::filesystem::path(base + "/fail.sh").lexically_normal().string();
+  EXPECT_NE(r.out.find("--gnuplot: \"" + script + "\" failed on the report's scripts"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(base + "/r1"));
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    r = run_shell("cd " + base + " && " + ISU_BINARY + " " + report + "r2 --gnuplot ./wrap.sh");
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_TRUE(std::filesystem::exists(base + "/r2/index.html"));
+  }
+}
+
+}  // namespace
+}  // namespace isu
