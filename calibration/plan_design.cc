@@ -115,8 +115,9 @@ bool DesignOptions::IsValid(std::string* why) const {
     return fail("DesignOptions.min_conditioning: " + format_number(min_conditioning) + "; allowed: 0 up to 0.5");
   if (!(max_total_time_s > 0.0 && max_total_time_s <= 365.0 * 86400.0))
     return fail("DesignOptions.max_total_time_s: " + format_number(max_total_time_s) + " s; allowed: above 0, up to a year");
-  if (max_positions < 1 || max_positions > 100000)
-    return fail("DesignOptions.max_positions: " + std::to_string(max_positions) + "; allowed: 1 to 100000");
+  if (max_positions < kMinDesignPositions || max_positions > 100000)
+    return fail("DesignOptions.max_positions: " + std::to_string(max_positions) + "; allowed: " + std::to_string(kMinDesignPositions) +
+                " (one reading of each gyro per position for its " + std::to_string(kGyroTermCount) + " terms) to 100000");
   if (max_iterations < 10 || max_iterations > 1000000)
     return fail("DesignOptions.max_iterations: " + std::to_string(max_iterations) + "; allowed: 10 to 1000000");
   return true;

@@ -97,6 +97,11 @@ struct AlignmentParts {
 std::optional<AlignmentParts> alignment_parts(const DesignTarget& target, double designed_rad, const InstrumentSpec& spec,
                                               const Earth& earth, const CaltimeSpectra& laboratory, double data_time_s);
 
+// The fewest positions a designed plan can have: each position gives one reading of each gyro, and
+// each gyro has kGyroTermCount (14) terms to determine (a plan of fewer leaves every gyro's block
+// singular, whatever its time).
+inline constexpr int kMinDesignPositions = kGyroTermCount;
+
 struct DesignOptions {
   InstrumentSpec spec = default_instrument_spec();
   Earth earth = Earth::source_default();
@@ -113,7 +118,7 @@ struct DesignOptions {
   // Limits a laboratory can run: a target that needs more table time, or more positions, is
   // refused ("unreachable within ..."), with its floor and the time it would need.
   double max_total_time_s = 8.0 * 3600.0;  // one working day of table time (--max-time)
-  int max_positions = 48;                  // --max-positions
+  int max_positions = 48;                  // --max-positions: kMinDesignPositions to 100000
   int max_iterations = 400;  // of the relaxation, over its five stages
   // The least conditioning of a designed plan's information, per instrument, in its correlation
   // form (smallest over largest eigenvalue; the standard 24-position plan has 5e-3, the solve

@@ -219,7 +219,7 @@ std::vector<CommandSpec> make_specs() {
   design.options.push_back({"max-time", "DURATION", "the most table time a plan may take (moves and settling included); a target that needs "
                                                     "more is unreachable, with its floor; default: 8 h"});
   design.options.push_back({"max-total-time", "DURATION", "the same as --max-time (its earlier name)"});
-  design.options.push_back({"max-positions", "N", "the most positions a plan may have; default: 48"});
+  design.options.push_back({"max-positions", "N", "the most positions a plan may have (14 to 100000); default: 48"});
   design.options.push_back({"table", "FILE", "the table: {\"table\": {\"axes\": 1|2|4, \"max_rate\", \"move_time\", \"settle_time\", "
                                              "\"max_dwell\"}}; default: four-axis, 12 deg/s, 30 s move, 30 s settle, 20 min dwell"});
   design.options.push_back({"candidates", "LIST", "candidate positions: axes, diagonals, rotations (comma-separated) or none; default: all three"});

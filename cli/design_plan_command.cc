@@ -86,8 +86,10 @@ int design_plan_command(int argc, char** argv) {
     if (args.has(name)) o.max_total_time_s = parse_quantity(args.value(name), dim::kTime, std::string("--") + name, "8 h, 2 d");
   if (args.has("max-positions")) {
     const double n = parse_number(args.value("max-positions"), "--max-positions");
-    if (n != std::floor(n) || n < 1 || n > 100000)
-      throw InputError("--max-positions", "\"" + excerpt(args.value("max-positions")) + "\"; allowed: a whole number from 1 to 100000");
+    if (n != std::floor(n) || n < kMinDesignPositions || n > 100000)
+      throw InputError("--max-positions", "\"" + excerpt(args.value("max-positions")) + "\"; allowed: a whole number from " +
+                                              std::to_string(kMinDesignPositions) + " (one reading of each gyro per position for its " +
+                                              std::to_string(kGyroTermCount) + " terms) to 100000");
     o.max_positions = int(n);
   }
   if (args.has("total-time")) o.total_time_s = parse_quantity(args.value("total-time"), dim::kTime, "--total-time", "4 h, 90 min");

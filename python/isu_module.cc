@@ -523,8 +523,9 @@ py::object py_design_plan(const py::object& target, const py::object& budget_tar
   o.prior_targets = prior_targets;
   if (candidates) set_candidate_kinds(*candidates, "candidates", o.candidates);
   // Checked here to name the keywords (DesignOptions::IsValid names its own fields).
-  if (max_positions && (*max_positions < 1 || *max_positions > 100000))
-    throw InputError("max_positions", std::to_string(*max_positions) + "; allowed: a whole number from 1 to 100000");
+  if (max_positions && (*max_positions < kMinDesignPositions || *max_positions > 100000))
+    throw InputError("max_positions", std::to_string(*max_positions) + "; allowed: a whole number from " + std::to_string(kMinDesignPositions) +
+                                          " (one reading of each gyro per position for its " + std::to_string(kGyroTermCount) + " terms) to 100000");
   if (max_time_s && !(*max_time_s > 0 && *max_time_s <= 365.0 * 86400))
     throw InputError("max_time_s", format_number(*max_time_s) + " s; allowed: above 0, up to a year (31536000 s)");
   if (total_time_s && !(*total_time_s > 0 && *total_time_s <= 365.0 * 86400))

@@ -144,6 +144,13 @@ TEST(PlanDesignNoise, APlanKeepsTheLaboratorysLimits) {
   ASSERT_GT(unlimited.plan.positions.size(), 18u) << "the limit would not bind";
   const DesignResult r = design_plan(o);
   EXPECT_LE(r.plan.positions.size(), 18u);
+  // The least a plan can have is one position per gyro term: the engine says so naming its field.
+  o.max_positions = kMinDesignPositions - 1;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("DesignOptions.max_positions: 13; allowed: 14"), std::string::npos) << why;
+  o.max_positions = kMinDesignPositions;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
   EXPECT_LE(r.total_time_s, o.max_total_time_s * (1 + 1e-9));
   for (const auto& t : r.targets) EXPECT_LE(t.predicted, t.target * (1 + 1e-9)) << t.name;
 }
@@ -274,6 +281,8 @@ TEST(CliPlanDesignNoise, SimulatedReadingsAndTheSolveCarryTheSpecsNoise) {
            {"simulate-calibration --plan " + plan + " --noise source --laboratory none --out " + readings, "--laboratory"},
            {"simulate-calibration --plan " + plan + " --spec " + spec + " --laboratory loud --out " + readings, "--laboratory"},
            {"design-plan --spec " + spec + " --target gyro.bias=0.3deg/h --max-positions 4.5", "--max-positions"},
+           // Fewer positions than a gyro has terms: refused up front, naming the least (was a geometry error after the design).
+           {"design-plan --spec " + spec + " --target gyro.bias=0.3deg/h --max-positions 13", "from 14 (one reading of each gyro per position"},
            {"design-plan --spec " + spec + " --target gyro.bias=0.3deg/h --max-time 2h --max-total-time 3h", "--max-total-time"},
            {"design-plan --spec " + spec + " --target gyro.bias=0.01deg/h --compare none", "unreachable within 8 h"}}) {
     const auto r = run(args);

@@ -160,6 +160,10 @@ class DesignPlan(unittest.TestCase):
         self.assertIn("target", str(e.exception))
 
 
+    def test_fewer_positions_than_a_gyro_has_terms_are_refused_naming_the_keyword(self):
+        with self.assertRaisesRegex(isu.InputError, r"^max_positions: 13; allowed: a whole number from 14"):
+            isu.design_plan(target="gyro.bias=0.05deg/h", max_positions=13)
+
 class KeywordArrays(unittest.TestCase):
     def test_an_array_of_latitudes_is_an_array_of_budgets(self):
         lat = np.array([30.0, 45.0, 60.0])
