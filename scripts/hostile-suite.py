@@ -24,6 +24,7 @@ Every case runs in a temporary folder of its own; nothing points at a device of 
 Exit status: 0 when every case is handled well, 1 otherwise (the mishandled ones are listed).
 """
 import json
+import concurrent.futures
 import os
 import re
 import subprocess
@@ -479,23 +480,30 @@ def main():
         still_log(os.path.join(root, "still.txt"))
         subprocess.run([ISU, "simulate-calibration", "--plan", os.path.join(CASES, "plans", "small-bias-scale-misalignment.json"),
                         "--out", os.path.join(root, "readings.json"), "--quiet"], check=True)
-        for i, (cmd, opt, value) in enumerate(all_cases):
-            tmp = os.path.join(root, "case-%d" % i)
+        def folder(name):  # a case's own folder, the shared inputs linked into it
+            tmp = os.path.join(root, name)
             os.mkdir(tmp)
-            for name in list(FILES) + list(LOGS) + ["still.txt", "readings.json", "fifo"]:
-                os.symlink(os.path.join(root, name), os.path.join(tmp, name))
-            verdict, args, text = run_case(tmp, cmd, opt, value)
+            for f in list(FILES) + list(LOGS) + ["still.txt", "readings.json", "fifo"]:
+                os.symlink(os.path.join(root, f), os.path.join(tmp, f))
+            return tmp
+
+        # The cases are independent (each in its own folder, the shared inputs read-only): run side by
+        # side, one per core, their verdicts taken in the cases' order (the sanitizer build's run of
+        # them is most of its ctest time).
+        workers = max(1, os.cpu_count() or 1)
+        with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+            cli_results = list(pool.map(lambda ic: run_case(folder("case-%d" % ic[0]), *ic[1]), enumerate(all_cases)))
+        for i, (verdict, args, text) in enumerate(cli_results):
+            tmp = os.path.join(root, "case-%d" % i)
             counts[verdict] = counts.get(verdict, 0) + 1
             if verdict not in ("ok", "refused well"):
                 bad.append((verdict, " ".join(a if a else "''" for a in args[1:]).replace(tmp, "TMP"), text.strip().splitlines()[:2]))
         python_path = sys.argv[sys.argv.index("--python-path") + 1] if "--python-path" in sys.argv else None
         if python_path:
-            for i, expr in enumerate(PYTHON_CASES + PYTHON_VALID):
-                tmp = os.path.join(root, "python-%d" % i)
-                os.mkdir(tmp)
-                for name in list(FILES) + list(LOGS) + ["still.txt", "readings.json", "fifo"]:
-                    os.symlink(os.path.join(root, name), os.path.join(tmp, name))
-                verdict, args, text = run_python_case(tmp, expr, python_path)
+            exprs = PYTHON_CASES + PYTHON_VALID
+            with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+                py_results = list(pool.map(lambda ie: run_python_case(folder("python-%d" % ie[0]), ie[1], python_path), enumerate(exprs)))
+            for expr, (verdict, args, text) in zip(exprs, py_results):
                 if expr in PYTHON_VALID and verdict != "ok":
                     verdict = "valid refused" if verdict == "refused well" else verdict
                 counts[verdict] = counts.get(verdict, 0) + 1
