@@ -71,6 +71,12 @@ const char* noise_model_name(NoiseModel model) {
   return "none";
 }
 
+CaltimeSpectra spec_noise_laboratory(CaltimeSpectra s) {
+  s.gyro_noise = Spectrum();
+  s.accelerometer_noise = Spectrum();
+  return s;
+}
+
 std::optional<CaltimeSpectra> default_noise_spectra(NoiseModel model, const std::string& field) {
   if (model == NoiseModel::kSpectra)
     throw InputError(field, "noise model spectra without its spectra; allowed: the spectra file's isu.spectra/1, parsed (parse_spectra)");
@@ -80,13 +86,7 @@ std::optional<CaltimeSpectra> default_noise_spectra(NoiseModel model, const std:
 std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_json) {
   if (model == NoiseModel::kSource) return source_spectra();
   if (model == NoiseModel::kSpectra) return parse_spectra(spectra_json, "noise_spectra");
-  if (model == NoiseModel::kSpec) {
-    // The spec's own terms only: a kind the spec gives no noise has none (not the source's Table A-1).
-    CaltimeSpectra s = laboratory_spectra(spectra_json, "laboratory");
-    s.gyro_noise = Spectrum();
-    s.accelerometer_noise = Spectrum();
-    return s;
-  }
+  if (model == NoiseModel::kSpec) return spec_noise_laboratory(laboratory_spectra(spectra_json, "laboratory"));
   return std::nullopt;
 }
 

@@ -55,6 +55,9 @@ Eigen::VectorXd parameters_from_json(const nlohmann::json& j, const std::string&
 // laboratory alone (kSpec, from "source", "none" or an isu.spectra/1 object: the instrument noise is
 // the spec's), or none. The readers of the readings and of the options call it.
 std::optional<CaltimeSpectra> noise_spectra(NoiseModel model, const nlohmann::json& spectra_or_laboratory);
+// A laboratory's spectra as kSpec noise uses them: the instrument noise parts emptied (the spec's own
+// terms only: a kind the spec gives no noise has none, not the source's Table A-1).
+CaltimeSpectra spec_noise_laboratory(CaltimeSpectra laboratory);
 // The spectra a model stands for when none are given: the source's for kSource, the source's
 // laboratory for kSpec, none for kNone; kSpectra needs its file (InputError naming `field`).
 std::optional<CaltimeSpectra> default_noise_spectra(NoiseModel model, const std::string& field);

@@ -143,27 +143,6 @@ Vec3 implied_rotary_axis(const PlanPosition& p, const Earth& earth) {
   return p.T_mount.transpose() * Vec3::UnitX();  // the rotary axis is up
 }
 
-// A latitude in degrees that reads back (times the degree, as the reader takes it) as exactly
-// `latitude_rad`: the double next to latitude_rad / deg that does.
-double latitude_deg_of(double latitude_rad) {
-  const double x = latitude_rad / unit::kDeg;
-  if (x * unit::kDeg == latitude_rad) return x;
-  double up = x, down = x;
-  for (int i = 0; i < 8; ++i) {
-    up = std::nextafter(up, INFINITY);
-    down = std::nextafter(down, -INFINITY);
-    if (up * unit::kDeg == latitude_rad) return up;
-    if (down * unit::kDeg == latitude_rad) return down;
-  }
-  return x;
-}
-
-nlohmann::json number_array(const double* v, int n) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < n; ++i) a.push_back(v[i]);
-  return a;
-}
-
 }  // namespace
 
 nlohmann::json calibration_plan_to_json(const CalibrationPlan& plan) {
@@ -171,7 +150,7 @@ nlohmann::json calibration_plan_to_json(const CalibrationPlan& plan) {
   j["schema"] = "isu.plan/1";
   j["name"] = plan.name;
   if (!plan.comment.empty()) j["comment"] = plan.comment;
-  j["latitude_deg"] = latitude_deg_of(plan.earth.latitude_rad);
+  j["latitude_deg"] = exact_quotient(plan.earth.latitude_rad, unit::kDeg);  // the reader multiplies by the degree
   j["gravity"] = exact_quantity_text(plan.earth.gravity_m_s2, "m/s^2");
   j["earth_rate"] = exact_quantity_text(plan.earth.earth_rate_rad_s, "deg/h");
   j["clock"] = exact_quantity_text(plan.clock_hz, "Hz");
@@ -189,7 +168,7 @@ nlohmann::json calibration_plan_to_json(const CalibrationPlan& plan) {
       const auto& a = *p.table_deg;
       q["table_deg"] = {{"trunnion", a[0]}, {"rotary", a[1]}, {"outer", a[2]}, {"inner", a[3]}};
     } else if (p.yaw_pitch_roll_deg) {
-      q["yaw_pitch_roll_deg"] = number_array(p.yaw_pitch_roll_deg->data(), 3);
+      q["yaw_pitch_roll_deg"] = *p.yaw_pitch_roll_deg;
     } else {
       nlohmann::json T = nlohmann::json::array();
       for (int row = 0; row < 3; ++row) T.push_back({p.T_mount(row, 0), p.T_mount(row, 1), p.T_mount(row, 2)});
@@ -197,7 +176,7 @@ nlohmann::json calibration_plan_to_json(const CalibrationPlan& plan) {
     }
     // The rotary axis matters to a turning position only (a static one never turns about it).
     if (p.rate_rad_s != 0.0 && p.rotary_axis_body != implied_rotary_axis(p, plan.earth))
-      q["rotary_axis_body"] = number_array(p.rotary_axis_body.data(), 3);
+      q["rotary_axis_body"] = {p.rotary_axis_body[0], p.rotary_axis_body[1], p.rotary_axis_body[2]};
     if (p.rate_rad_s != 0.0) q["rotation"] = {{"rate", exact_quantity_text(p.rate_rad_s, "deg/s")}, {"turns", p.turns}};
     else q["data_time"] = exact_quantity_text(p.data_time_s, "s");
     positions.push_back(q);

@@ -57,13 +57,7 @@ std::optional<CaltimeSpectra> noise_option_spectra(const NoiseOption& n) {
     case NoiseModel::kNone: return std::nullopt;
     case NoiseModel::kSource: return source_spectra();
     case NoiseModel::kSpectra: return n.file;
-    case NoiseModel::kSpec: {
-      // The spec's own terms only: a kind the spec gives no noise has none (not the source's Table A-1).
-      CaltimeSpectra s = n.laboratory.spectra;
-      s.gyro_noise = Spectrum();
-      s.accelerometer_noise = Spectrum();
-      return s;
-    }
+    case NoiseModel::kSpec: return spec_noise_laboratory(n.laboratory.spectra);
   }
   return std::nullopt;
 }

@@ -222,16 +222,19 @@ std::string round_trip_number(double v) {
 double number_in_unit(double value_si, const std::string& unit_text) {
   const ParsedQuantity one = parse_quantity_text("1 " + unit_text, "number_in_unit");
   if (!(one.value_si > 0.0)) throw InputError("number_in_unit", "\"" + unit_text + "\" has no positive size; allowed: a unit");
-  const double factor = one.value_si;
-  // parse_quantity reads "<x> unit" as x * factor: the x next to value_si / factor that gives it back.
-  const double x = value_si / factor;
-  if (x * factor == value_si) return x;
+  // parse_quantity reads "<x> unit" as x * factor.
+  return exact_quotient(value_si, one.value_si);
+}
+
+double exact_quotient(double value, double factor) {
+  const double x = value / factor;
+  if (x * factor == value) return x;
   double down = x, up = x;
   for (int i = 0; i < 8; ++i) {
     up = std::nextafter(up, INFINITY);
     down = std::nextafter(down, -INFINITY);
-    if (up * factor == value_si) return up;
-    if (down * factor == value_si) return down;
+    if (up * factor == value) return up;
+    if (down * factor == value) return down;
   }
   return x;
 }

@@ -102,6 +102,9 @@ std::string format_number(double v, int significant_digits = 6);
 std::string exact_quantity_text(double value_si, const std::string& unit_text);
 // The number x with x * (1 unit_text) == value_si exactly, where one is near value_si / (1 unit_text).
 double number_in_unit(double value_si, const std::string& unit_text);
+// The same for a factor given as a number: the x next to value / factor with x * factor == value
+// (value / factor itself when none of its neighbours gives it back).
+double exact_quotient(double value, double factor);
 // A number whose text reads back as exactly `v` (the fewest of 15..17 significant digits that do).
 std::string round_trip_number(double v);
 
