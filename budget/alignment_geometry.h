@@ -1,11 +1,12 @@
 #pragma once
-// The nominal inputs of an alignment (true g and earth rate in body components, the
-// mirror angles) for a method, an orientation and a latitude, and the computation of T
-// from those inputs with additive errors x:
-//   level, gyrocompass: x = [d(g.B1)/g, d(g.B2)/g, d(g.B3)/g, d(w.B1)/W, d(w.B2)/W, d(w.B3)/W]
-//                       added to the raw body components before normalising;
-//                       level also takes d(alpha), the error of the mirror azimuth.
-//   mirror:             x = [d alpha1, d theta1, d alpha2, d theta2] (rad).
+/// \file
+/// The nominal inputs of an alignment (true g and earth rate in body components, the
+/// mirror angles) for a method, an orientation and a latitude, and the computation of T
+/// from those inputs with additive errors x:
+///   level, gyrocompass: x = [d(g.B1)/g, d(g.B2)/g, d(g.B3)/g, d(w.B1)/W, d(w.B2)/W, d(w.B3)/W]
+///                       added to the raw body components before normalising;
+///                       level also takes d(alpha), the error of the mirror azimuth.
+///   mirror:             x = [d alpha1, d theta1, d alpha2, d theta2] (rad).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,30 +23,33 @@
 
 namespace isu {
 
+/// The nominal inputs of one alignment: the method, the site, T and the vectors T is computed from.
 struct AlignmentGeometry {
-  Method method = Method::kLevel;
-  Earth earth;
-  AlignmentAids aids;
-  Mat3 T_true = Mat3::Identity();
-  Vec3 g_body = Vec3::Zero();  // m/s^2
-  Vec3 w_body = Vec3::Zero();  // rad/s
-  Vec3 mirror1_body = Vec3::UnitX();
-  Vec3 mirror2_body = Vec3::UnitY();
-  double alpha_rad = 0.0;                                    // level: azimuth of M1
-  Eigen::Vector4d mirror_angles = Eigen::Vector4d::Zero();  // mirror: alpha1, theta1, alpha2, theta2
+  Method method = Method::kLevel;  ///< The alignment method.
+  Earth earth;  ///< The site.
+  AlignmentAids aids;  ///< The external references (known g, earth rate, latitude, zenith).
+  Mat3 T_true = Mat3::Identity();  ///< The true alignment matrix (body to earth rows).
+  Vec3 g_body = Vec3::Zero();  ///< m/s^2
+  Vec3 w_body = Vec3::Zero();  ///< rad/s
+  Vec3 mirror1_body = Vec3::UnitX();  ///< Mirror M1's normal in body components.
+  Vec3 mirror2_body = Vec3::UnitY();  ///< Mirror M2's normal in body components.
+  double alpha_rad = 0.0;                                    ///< level: azimuth of M1
+  Eigen::Vector4d mirror_angles = Eigen::Vector4d::Zero();  ///< mirror: alpha1, theta1, alpha2, theta2
 
+  /// The number of component errors x: 6, or 4 for mirror alignment.
   int input_count() const { return method == Method::kMirror ? 4 : 6; }
 };
 
-// Throws GeometryError where the method degenerates (M1 vertical for level alignment,
-// earth rate parallel to the vertical for gyrocompass, parallel mirror normals).
+/// Throws GeometryError where the method degenerates (M1 vertical for level alignment,
+/// earth rate parallel to the vertical for gyrocompass, parallel mirror normals).
 AlignmentGeometry make_alignment_geometry(Method method, const Mat3& T_true, const Earth& earth,
                                           const AlignmentAids& aids, const Vec3& mirror1_body,
                                           const Vec3& mirror2_body);
 
-// Column labels of the sensitivity matrices for the method.
+/// Column labels of the sensitivity matrices for the method.
 std::vector<std::string> alignment_input_names(Method method);
 
+/// The computed T for component errors `x` (input_count() of them) and mirror-azimuth error `dalpha`; templated for automatic differentiation.
 template <typename T>
 Eigen::Matrix<T, 3, 3> perturbed_alignment(const AlignmentGeometry& geo, const T* x, const T& dalpha) {
   switch (geo.method) {
@@ -74,7 +78,7 @@ Eigen::Matrix<T, 3, 3> perturbed_alignment(const AlignmentGeometry& geo, const T
   return Eigen::Matrix<T, 3, 3>::Identity();
 }
 
-// The exact (nonlinear) computed T for component errors x (size input_count()).
+/// The exact (nonlinear) computed T for component errors x (size input_count()).
 Mat3 computed_alignment(const AlignmentGeometry& geo, const Eigen::VectorXd& x, double dalpha = 0.0);
 
 }  // namespace isu

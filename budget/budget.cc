@@ -413,6 +413,35 @@ std::vector<TargetAnswer> time_to_target(const BudgetRequest& req, const std::ve
   return out;
 }
 
+AlignmentErrorInputs alignment_error_inputs(const BudgetRequest& req, const BudgetResult& r) {
+  AlignmentErrorInputs out;
+  // Every coefficient in flat order, so that a caller indexes them as the spec does; mirror alignment
+  // reads no instrument, and its coefficients' columns are zero.
+  Eigen::Matrix<double, 18, kCoefficientCount> J = Eigen::Matrix<double, 18, kCoefficientCount>::Zero();
+  if (r.method != Method::kMirror) J = stack_through_components(r.sensitivity, r.components.J_x_dcoef);
+  out.calibration.reserve(kCoefficientCount + 4);
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    PropagationInput p;
+    p.name = coefficient_name_view(i);
+    p.J = J.col(i);
+    p.size = req.spec.one_sigma[i];
+    p.display = shown_coefficient(p.size, i);
+    out.calibration.push_back(p);
+  }
+  for (const PropagationInput& p : calibration_inputs(req, r).one_sigma)
+    if (p.name.rfind("autocollimator.", 0) == 0) out.calibration.push_back(p);
+  const int n = int(out.calibration.size());
+  out.calibration_covariance = Eigen::MatrixXd::Zero(n, n);
+  out.calibration_covariance.topLeftCorner(kCoefficientCount, kCoefficientCount) = req.spec.coefficient_covariance();
+  for (int i = kCoefficientCount; i < n; ++i) out.calibration_covariance(i, i) = std::pow(out.calibration[std::size_t(i)].size, 2);
+  if (req.dt_s && r.method != Method::kMirror) {
+    out.time_parts = quantization_inputs(req, r, *req.dt_s);
+    for (auto& p : out.time_parts) p.size /= std::sqrt(3.0);  // uniform within its bound, as add_time_parts takes it
+    for (auto& p : noise_inputs(req, r, noise_variances(req, *req.dt_s))) out.time_parts.push_back(std::move(p));
+  }
+  return out;
+}
+
 BudgetResult run_budget_case(const BudgetRequest& req, const Orientation& orientation, Method method) {
   if (std::string why; !req.IsValid(&why)) throw InputError("", why);
   if (const std::string bad = rotation_defect(orientation.T_earth_from_body); !bad.empty())

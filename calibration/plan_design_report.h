@@ -1,9 +1,10 @@
 #pragma once
-// The document of isu design-plan --report (isu.plan-design/1, docs/plan-design.md): the designed
-// plan with its bound, its targets' predicted one-sigmas (with the alignment's noise and
-// quantization beside a budget target), every coefficient's predicted one-sigma, and the same
-// predictions for the plans it is compared with. The command line and the Python module both
-// build it here.
+/// \file
+/// The document of isu design-plan --report (isu.plan-design/1, docs/plan-design.md): the designed
+/// plan with its bound, its targets' predicted one-sigmas (with the alignment's noise and
+/// quantization beside a budget target), every coefficient's predicted one-sigma, and the same
+/// predictions for the plans it is compared with. The command line and the Python module both
+/// build it here.
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,38 +17,43 @@
 
 namespace isu {
 
-// A plan's predicted one-sigma of each target (nullopt: the plan holds a coefficient the target needs).
+/// A plan's predicted one-sigma of each target (nullopt: the plan holds a coefficient the target needs).
 struct PlanComparison {
+  ///@{
+  /// The plan's name and file.
   std::string name, file;
-  double total_time_s = 0.0;
-  std::vector<std::optional<double>> predicted;  // printed units, per target
-  std::vector<std::string> unobserved;           // held: the plan does not observe them
-  Eigen::VectorXd sigma;                         // every coefficient's predicted one-sigma
-  std::vector<bool> estimated;                   // by the plan, less those it does not observe
+  ///@}
+  double total_time_s = 0.0;  ///< The plan's table time (s).
+  std::vector<std::optional<double>> predicted;  ///< printed units, per target
+  std::vector<std::string> unobserved;           ///< held: the plan does not observe them
+  Eigen::VectorXd sigma;                         ///< every coefficient's predicted one-sigma
+  std::vector<bool> estimated;                   ///< by the plan, less those it does not observe
 };
 
-// The plan in `file` under the design's spec, noise and quantization, against its targets.
+/// The plan in `file` under the design's spec, noise and quantization, against its targets.
 PlanComparison compare_plan(const std::string& file, const DesignOptions& options, const std::string& field = "--compare");
 
-// Every plan (*.json) of a folder, sorted by name: the shipped plans for `cases_dir("plans")`.
+/// Every plan (*.json) of a folder, sorted by name: the shipped plans for `cases_dir("plans")`.
 std::vector<std::string> plan_files(const std::string& dir);
 
+/// What a design's report shows beside the design.
 struct PlanDesignReportInputs {
-  double alignment_time_s = 600.0;                         // a budget target's alignment data time
-  std::vector<std::optional<AlignmentParts>> alignment;    // per target: its alignment parts (budget targets)
-  std::vector<PlanComparison> comparisons;
-  NoiseOption noise;                                       // the readings' noise (the document says it: noise_json)
+  double alignment_time_s = 600.0;                         ///< a budget target's alignment data time
+  std::vector<std::optional<AlignmentParts>> alignment;    ///< per target: its alignment parts (budget targets)
+  std::vector<PlanComparison> comparisons;  ///< The compared plans' predictions.
+  NoiseOption noise;                                       ///< the readings' noise (the document says it: noise_json)
 };
 
-// What the report adds to a design: each budget target's alignment parts over `alignment_time_s` in
-// the noise option's laboratory (spec noise: its own; else the source's), every plan of
-// `compare_files` predicted under the design's options, and the noise option's description.
-// `compare_field` names the compared plans in messages (the laboratory was checked when the noise
-// option was read).
+/// What the report adds to a design: each budget target's alignment parts over `alignment_time_s` in
+/// the noise option's laboratory (spec noise: its own; else the source's), every plan of
+/// `compare_files` predicted under the design's options, and the noise option's description.
+/// `compare_field` names the compared plans in messages (the laboratory was checked when the noise
+/// option was read).
 PlanDesignReportInputs plan_design_report_inputs(const DesignOptions& options, const DesignResult& result, const NoiseOption& noise,
                                                  double alignment_time_s, const std::vector<std::string>& compare_files,
                                                  const std::string& compare_field = "--compare");
 
+/// The isu.plan-design/1 document.
 nlohmann::json plan_design_report_json(const DesignOptions& options, const DesignResult& result, const PlanDesignReportInputs& in);
 
 }  // namespace isu

@@ -4,15 +4,13 @@
 
 #include <Eigen/Geometry>
 
+#include "models/earth.h"
+
 namespace isu {
 
 using Vec3 = Eigen::Vector3d;
 
-Eigen::Matrix3d skew3(const Vec3& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
-  return m;
-}
+Eigen::Matrix3d skew3(const Vec3& v) { return cross_matrix(v); }
 
 Eigen::Matrix3d so3_exp(const Vec3& phi) {
   const double t2 = phi.squaredNorm();

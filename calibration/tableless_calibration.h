@@ -1,22 +1,23 @@
 #pragma once
-// Calibration without a rate table (Tedaldi, Pretto and Menegatti, ICRA 2014): a unit turned by hand
-// between static positions whose orientations are unknown (docs/lab-data.md, "Without a rate table").
-//
-// Accelerometers: a = T_a K_a (raw - b_a), K_a = diag(s_x, s_y, s_z),
-//   T_a = [1 -a_yz a_zy; 0 1 -a_zx; 0 0 1] (the body frame: B1 along the accelerometer x axis, B2 in
-//   the plane of x and y), fitted so that every static interval measures the local gravity magnitude:
-//   minimise sum_k (|a_k| - g)^2 over the 9 parameters.
-// Gyros: w = T_g K_g (raw - b_g), T_g = [1 -g_yz g_zy; g_xz 1 -g_zx; -g_xy g_yx 1], b_g the mean of the
-//   initial rest (which holds the earth rate too, at most 7.3e-5 rad/s: the orientation is unknown). The
-//   9 parameters of T_g K_g make the rotation integrated over each motion between static intervals
-//   k and k+1 (quaternion Runge-Kutta of order 4 on the sample-to-sample linear interpolation of w)
-//   carry the gravity direction the calibrated accelerometers measure at k into the one at k+1:
-//   minimise sum_k |u_{k+1} - R_k^T u_k|^2.
-// Both by Ceres. The covariance of every estimate is formed in scaled coordinates with two scales of
-// the noise (calibration/least_squares_covariance.h, docs/lab-data.md "The one-sigmas"): a priori
-// from each interval's own scatter (and, for the gyros, their white noise over each motion, the rest's
-// bias, the earth rate the rest cannot tell from a bias, the hand's jitter at the motion's ends and the
-// accelerometers' own calibration), a posteriori SSR / (n - p); by default the larger.
+/// \file
+/// Calibration without a rate table (Tedaldi, Pretto and Menegatti, ICRA 2014): a unit turned by hand
+/// between static positions whose orientations are unknown (docs/lab-data.md, "Without a rate table").
+///
+/// Accelerometers: a = T_a K_a (raw - b_a), K_a = diag(s_x, s_y, s_z),
+///   T_a = [1 -a_yz a_zy; 0 1 -a_zx; 0 0 1] (the body frame: B1 along the accelerometer x axis, B2 in
+///   the plane of x and y), fitted so that every static interval measures the local gravity magnitude:
+///   minimise sum_k (|a_k| - g)^2 over the 9 parameters.
+/// Gyros: w = T_g K_g (raw - b_g), T_g = [1 -g_yz g_zy; g_xz 1 -g_zx; -g_xy g_yx 1], b_g the mean of the
+///   initial rest (which holds the earth rate too, at most 7.3e-5 rad/s: the orientation is unknown). The
+///   9 parameters of T_g K_g make the rotation integrated over each motion between static intervals
+///   k and k+1 (quaternion Runge-Kutta of order 4 on the sample-to-sample linear interpolation of w)
+///   carry the gravity direction the calibrated accelerometers measure at k into the one at k+1:
+///   minimise sum_k |u_{k+1} - R_k^T u_k|^2.
+/// Both by Ceres. The covariance of every estimate is formed in scaled coordinates with two scales of
+/// the noise (calibration/least_squares_covariance.h, docs/lab-data.md "The one-sigmas"): a priori
+/// from each interval's own scatter (and, for the gyros, their white noise over each motion, the rest's
+/// bias, the earth rate the rest cannot tell from a bias, the hand's jitter at the motion's ends and the
+/// accelerometers' own calibration), a posteriori SSR / (n - p); by default the larger.
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,92 +30,122 @@
 
 namespace isu {
 
-// T_a K_a of the 9 accelerometer parameters [a_yz, a_zy, a_zx, s_x, s_y, s_z, ...] (the gyros' T_g K_g
-// is gyro_triad_matrix, rotation_preintegration.h).
+/// T_a K_a of the 9 accelerometer parameters [a_yz, a_zy, a_zx, s_x, s_y, s_z, ...] (the gyros' T_g K_g
+/// is gyro_triad_matrix, rotation_preintegration.h).
 Eigen::Matrix3d accel_triad_matrix(const double* p);
 
+/// How calibrate_without_table detects the static intervals and fits.
 struct TablelessOptions {
-  StaticOptions detection;
-  double gravity_m_s2 = 9.80665;  // the local gravity magnitude
-  int max_iterations = 200;
-  // The automatic threshold (detection.threshold_multiple empty) tries these multiples of s_init.
+  StaticOptions detection;  ///< The static-interval detector's settings (imu_log/static_intervals.h).
+  double gravity_m_s2 = 9.80665;  ///< the local gravity magnitude
+  int max_iterations = 200;  ///< The most iterations of each Ceres fit.
+  /// The automatic threshold (detection.threshold_multiple empty) tries these multiples of s_init.
   std::vector<double> candidate_multiples = {2, 3, 4, 5, 6, 7, 8, 9, 10};
-  // What the detector finds from the data unless given (each false keeps detection's own value):
-  // the window, tried at each of candidate_windows_s with each multiple; the initial rest
-  // (find_initial_rest_s); the shortest interval (one window). The detections with at least 5
-  // degrees of freedom left to the accelerometer fit compete; the one whose fit scatters least wins.
+  /// What the detector finds from the data unless given (each false keeps detection's own value):
+  /// the window, tried at each of candidate_windows_s with each multiple; the initial rest
+  /// (find_initial_rest_s); the shortest interval (one window). The detections with at least 5
+  /// degrees of freedom left to the accelerometer fit compete; the one whose fit scatters least wins.
+  ///@{
+  /// Whether the window, the initial rest and the shortest interval are found from the data.
   bool automatic_window = true, automatic_initial_rest = true, automatic_min_interval = true;
-  std::vector<double> candidate_windows_s = {0.5, 1.0, 2.0};
-  // Which noise scale the covariance takes (least_squares_covariance.h).
+  ///@}
+  std::vector<double> candidate_windows_s = {0.5, 1.0, 2.0};  ///< The windows (s) the automatic detector tries.
+  /// Which noise scale the covariance takes (least_squares_covariance.h).
   SigmaFrom sigma_from = SigmaFrom::kLarger;
-  // A parameter is weakly determined when its one-sigma exceeds this fraction of its physical scale
-  // (1 rad for an angle, |s| for a scale factor, one g for an accelerometer bias), or when it dominates
-  // the weakest direction of the scaled information and that direction's singular value is below
-  // weak_ratio times the largest.
+  /// A parameter is weakly determined when its one-sigma exceeds this fraction of its physical scale
+  /// (1 rad for an angle, |s| for a scale factor, one g for an accelerometer bias), or when it dominates
+  /// the weakest direction of the scaled information and that direction's singular value is below
+  /// weak_ratio times the largest.
   double weak_fraction = 1e-2;
-  double weak_ratio = 1e-3;
-  // Gravity from 1 to 100 m/s^2, the detection options, at least 1 iteration.
+  double weak_ratio = 1e-3;  ///< The singular-value ratio below which the weakest direction is weak.
+  /// Gravity from 1 to 100 m/s^2, the detection options, at least 1 iteration.
   bool IsValid(std::string* why) const;
 };
 
-// One sensor triad's calibration: physical = matrix (raw - bias), in the named frame.
+/// One sensor triad's calibration: physical = matrix (raw - bias), in the named frame.
 struct TriadCalibration {
-  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();  ///< The bias, in the raw unit.
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< T K: physical per raw unit.
+  ///@{
+  /// The units of bias and matrix, and the frame of the calibrated output.
   std::string bias_unit, matrix_unit, frame;
-  std::vector<std::string> names;  // the parameters (a_yz, ..., s_x, ..., b_x, ...)
-  std::vector<std::string> units;
+  ///@}
+  std::vector<std::string> names;  ///< the parameters (a_yz, ..., s_x, ..., b_x, ...)
+  std::vector<std::string> units;  ///< Each parameter's unit.
+  ///@{
+  /// The parameters' estimates and one-sigmas, in `names`' order and `units`.
   Eigen::VectorXd estimate, one_sigma;
-  Eigen::MatrixXd covariance;
-  double residual_rms = 0.0;  // m/s^2 (accelerometers) or rad (direction, gyros)
-  double residual_scale = 1.0;  // s = sqrt(SSR / (n - p)), the fit's own residual one-sigma
-  int iterations = 0;
-  int passes = 0;  // gyros: passes over the log's samples (rotation_preintegration.h)
-  // The two scales of the noise: the one-sigmas a priori and a posteriori, and which `covariance` is.
+  ///@}
+  Eigen::MatrixXd covariance;  ///< The parameters' covariance, in `units`.
+  double residual_rms = 0.0;  ///< m/s^2 (accelerometers) or rad (direction, gyros)
+  double residual_scale = 1.0;  ///< s = sqrt(SSR / (n - p)), the fit's own residual one-sigma
+  int iterations = 0;  ///< Ceres iterations.
+  int passes = 0;  ///< gyros: passes over the log's samples (rotation_preintegration.h)
+  /// The two scales of the noise: the one-sigmas a priori and a posteriori, and which `covariance` is.
+  ///@{
+  /// One-sigmas from the prior noise and from the fit's own residuals.
   Eigen::VectorXd one_sigma_prior, one_sigma_fit;
-  double prior_residual_scale = 0.0;  // the rms of the residuals' prior one-sigmas (m/s^2, or rad)
-  double fit_to_prior = 0.0;          // the fit's reduced chi^2 against the prior noise
-  int degrees_of_freedom = 0;         // n - p
-  bool can_judge_itself = true;       // n - p >= 5
-  std::string sigma_rule;             // which covariance is reported, and why
-  // Parameters the log leaves weakly determined, each with why and what would determine it.
+  ///@}
+  double prior_residual_scale = 0.0;  ///< the rms of the residuals' prior one-sigmas (m/s^2, or rad)
+  double fit_to_prior = 0.0;          ///< the fit's reduced chi^2 against the prior noise
+  int degrees_of_freedom = 0;         ///< n - p
+  bool can_judge_itself = true;       ///< n - p >= 5
+  std::string sigma_rule;             ///< which covariance is reported, and why
+  /// Parameters the log leaves weakly determined, each with why and what would determine it.
   struct Weak {
+    ///@{
+    /// The parameter, why it is weak, and what would determine it.
     std::string name, reason, remedy;
-    double one_sigma = 0.0;
+    ///@}
+    double one_sigma = 0.0;  ///< Its one-sigma.
   };
-  std::vector<Weak> weakly_determined;
+  std::vector<Weak> weakly_determined;  ///< The weakly determined parameters.
 };
 
+/// One static interval's residuals.
 struct IntervalResidual {
-  std::size_t interval = 0;
-  double gravity_before_m_s2 = 0.0, gravity_after_m_s2 = 0.0;  // |a| - g with the initial guess and calibrated
-  double direction_rad = 0.0;                                  // gyros: |u_k - R^T u_{k-1}| (0 for the first)
-  double noise_m_s2 = 0.0;  // the one-sigma of |a| from this interval's sample scatter, over sqrt(samples)
+  std::size_t interval = 0;  ///< The interval's index in the detection.
+  ///@{
+  /// |a| - g with the initial guess and calibrated
+  double gravity_before_m_s2 = 0.0, gravity_after_m_s2 = 0.0;
+  ///@}
+  double direction_rad = 0.0;                                  ///< gyros: |u_k - R^T u_{k-1}| (0 for the first)
+  double noise_m_s2 = 0.0;  ///< the one-sigma of |a| from this interval's sample scatter, over sqrt(samples)
 };
 
+/// A table-less calibration: the intervals found, both triads, the residuals and notes.
 struct TablelessResult {
-  StaticDetection detection;
-  // The detector's settings that found it (as given, or chosen: TablelessOptions).
+  StaticDetection detection;  ///< The static intervals the fits used.
+  /// The detector's settings that found it (as given, or chosen: TablelessOptions).
+  ///@{
+  /// The window, initial rest and shortest interval (s).
   double detection_window_s = 0.0, detection_initial_rest_s = 0.0, detection_min_interval_s = 0.0;
+  ///@}
+  ///@{
+  /// The accelerometers' and the gyros' calibration.
   TriadCalibration accel, gyro;
-  std::vector<IntervalResidual> residuals;
-  double gravity_rms_before = 0.0, gravity_rms_after = 0.0;  // m/s^2
-  double sample_noise_m_s2 = 0.0;  // the rms per-sample scatter of |a| in the static intervals (m/s^2)
-  // The gyro parameters' covariance with the accelerometers' (12 x 9): the gyro fit carries the
-  // gravity directions the calibrated accelerometers measure.
+  ///@}
+  std::vector<IntervalResidual> residuals;  ///< Each interval's residuals.
+  ///@{
+  /// The rms of |a| - g over the intervals, before and after (m/s^2).
+  double gravity_rms_before = 0.0, gravity_rms_after = 0.0;
+  ///@}
+  double sample_noise_m_s2 = 0.0;  ///< the rms per-sample scatter of |a| in the static intervals (m/s^2)
+  /// The gyro parameters' covariance with the accelerometers' (12 x 9): the gyro fit carries the
+  /// gravity directions the calibrated accelerometers measure.
   Eigen::MatrixXd gyro_accel_covariance;
-  std::vector<std::string> warnings;
-  std::vector<std::string> notes;  // what was chosen and why (the detector, the noise scale)
+  std::vector<std::string> warnings;  ///< What the user should know of the result (weak parameters, a short rest, ...).
+  std::vector<std::string> notes;  ///< what was chosen and why (the detector, the noise scale)
 };
 
-// Throws InputError for invalid options or a log too short, UnobservableError-like GeometryError
-// when fewer than 9 static intervals (the accelerometer model's parameters) are found.
+/// Throws InputError for invalid options or a log too short, UnobservableError-like GeometryError
+/// when fewer than 9 static intervals (the accelerometer model's parameters) are found.
 TablelessResult calibrate_without_table(const ImuLog& log, const TablelessOptions& options);
 
-// The same from intervals already found (a subset, or in another order: motions run between
-// consecutive intervals in the order given, integrated backwards in time where the next interval
-// comes earlier). The gyro bias is the initial rest's (the interval that starts the log), which must
-// be among them.
+/// The same from intervals already found (a subset, or in another order: motions run between
+/// consecutive intervals in the order given, integrated backwards in time where the next interval
+/// comes earlier). The gyro bias is the initial rest's (the interval that starts the log), which must
+/// be among them.
 TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection detection, const TablelessOptions& options);
 
 }  // namespace isu

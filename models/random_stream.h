@@ -1,24 +1,28 @@
 #pragma once
-// The random stream of one Monte Carlo trial. It depends only on the seed and the trial
-// index (never on the thread that runs the trial or on the shard), so a run gives the same
-// numbers with any number of threads and its shards merge into the single run.
-// xoshiro256++ seeded through splitmix64; normals by the polar (Marsaglia) method, which
-// is defined here, not by the standard library, so results agree across platforms.
+/// \file
+/// The random stream of one Monte Carlo trial. It depends only on the seed and the trial
+/// index (never on the thread that runs the trial or on the shard), so a run gives the same
+/// numbers with any number of threads and its shards merge into the single run.
+/// xoshiro256++ seeded through splitmix64; normals by the polar (Marsaglia) method, which
+/// is defined here, not by the standard library, so results agree across platforms.
 #include <cmath>
 #include <cstdint>
 
 namespace isu {
 
+/// A reproducible random stream (xoshiro256**): one per seed and trial index, independent of threads.
 class RandomStream {
  public:
+  /// The stream of trial `trial` of seed `seed`.
   RandomStream(std::uint64_t seed, std::uint64_t trial) {
     std::uint64_t x = seed ^ (0x9E3779B97F4A7C15ULL * (trial + 1));
     for (auto& s : s_) s = splitmix64(x);
   }
 
-  // Uniform on [0, 1) with 53 random bits.
+  /// Uniform on [0, 1) with 53 random bits.
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }
 
+  /// A standard normal variate (the polar method, its spare kept).
   double normal() {
     if (has_spare_) {
       has_spare_ = false;

@@ -1,15 +1,16 @@
 #pragma once
-// First-order Gauss-Markov noise (6 dB/octave above its half-power frequency f_c):
-//   dx/dt = -x / tau + w,   tau = 1 / (2 pi f_c),   stationary variance sigma^2.
-// Over an interval of length D, with a = exp(-D / tau), the end value and the integral,
-// given the start value x0, are jointly Gaussian (exact; no stepping inside the interval):
-//   E[x1]   = a x0                    var(x1) = sigma^2 (1 - a^2)
-//   E[I]    = tau (1 - a) x0          var(I)  = sigma^2 tau^2 (2 D / tau - 3 + 4 a - a^2)
-//                                     cov(x1, I) = sigma^2 tau (1 - a)^2
-// For the estimators, the stationary covariance of the integrals over intervals j and k:
-//   var(I)          = 2 sigma^2 tau^2 (D / tau - 1 + a)
-//   cov(I_j, I_k)   = sigma^2 tau^2 (1 - a)^2 a^(|j - k| - 1),   j != k.
-// See docs/simulation.md.
+/// \file
+/// First-order Gauss-Markov noise (6 dB/octave above its half-power frequency f_c):
+///   dx/dt = -x / tau + w,   tau = 1 / (2 pi f_c),   stationary variance sigma^2.
+/// Over an interval of length D, with a = exp(-D / tau), the end value and the integral,
+/// given the start value x0, are jointly Gaussian (exact; no stepping inside the interval):
+///   E[x1]   = a x0                    var(x1) = sigma^2 (1 - a^2)
+///   E[I]    = tau (1 - a) x0          var(I)  = sigma^2 tau^2 (2 D / tau - 3 + 4 a - a^2)
+///                                     cov(x1, I) = sigma^2 tau (1 - a)^2
+/// For the estimators, the stationary covariance of the integrals over intervals j and k:
+///   var(I)          = 2 sigma^2 tau^2 (D / tau - 1 + a)
+///   cov(I_j, I_k)   = sigma^2 tau^2 (1 - a)^2 a^(|j - k| - 1),   j != k.
+/// See docs/simulation.md.
 #include <algorithm>
 #include <cmath>
 
@@ -17,17 +18,21 @@
 
 namespace isu {
 
+/// A first-order Gauss-Markov process: stationary rms sigma, correlation time tau_s.
 struct GaussMarkov {
-  double sigma = 0.0;  // stationary rms
-  double tau_s = 1.0;  // correlation time, 1 / (2 pi f_c)
+  double sigma = 0.0;  ///< stationary rms
+  double tau_s = 1.0;  ///< correlation time, 1 / (2 pi f_c)
 
+  /// Whether the process has any power.
   bool active() const { return sigma > 0.0; }
+  /// A draw from the stationary distribution.
   double stationary_draw(RandomStream& rng) const { return sigma * rng.normal(); }
 };
 
-// The exact one-interval transition of a GaussMarkov process, set up once per interval length.
+/// The exact one-interval transition of a GaussMarkov process, set up once per interval length.
 class GaussMarkovInterval {
  public:
+  /// The transition of `p` over an interval of `D` seconds.
   GaussMarkovInterval(const GaussMarkov& p, double D) {
     const double a = std::exp(-D / p.tau_s), s2 = p.sigma * p.sigma, tau = p.tau_s;
     const double one_minus_a = -std::expm1(-D / p.tau_s);
@@ -44,7 +49,7 @@ class GaussMarkovInterval {
     cov_next_ = s2 * tau * tau * one_minus_a * one_minus_a;
   }
 
-  // Advances x over the interval and returns the integral of x over it.
+  /// Advances x over the interval and returns the integral of x over it.
   double step(double& x, RandomStream& rng) const {
     const double z1 = rng.normal(), z2 = rng.normal();
     const double integral = int_gain_ * x + l21_ * z1 + l22_ * z2;
@@ -52,15 +57,15 @@ class GaussMarkovInterval {
     return integral;
   }
 
-  // Stationary covariance of the integrals over intervals j and k, |j - k| = lag.
+  /// Stationary covariance of the integrals over intervals j and k, |j - k| = lag.
   double integral_covariance(int lag) const {
     if (lag == 0) return var_integral_;
     return cov_next_ * std::pow(a_, lag - 1);
   }
 
  private:
-  // 2x - 3 + 4 e^-x - e^-2x and 2 (x - 1 + e^-x): for small x = D / tau (gyro noise has
-  // x ~ 1e-3) the closed forms cancel catastrophically, so their Taylor series are used.
+  /// 2x - 3 + 4 e^-x - e^-2x and 2 (x - 1 + e^-x): for small x = D / tau (gyro noise has
+  /// x ~ 1e-3) the closed forms cancel catastrophically, so their Taylor series are used.
   static double conditional_integral_shape(double x) {
     if (x > 0.1) return 2.0 * x - 3.0 + 4.0 * std::exp(-x) - std::exp(-2.0 * x);
     double sum = 0.0, term = 1.0;  // term = (-x)^n / n!

@@ -11,12 +11,6 @@
 namespace isu {
 namespace {
 
-Mat3 cross_matrix(const Vec3& v) {
-  Mat3 m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // Solves S X = B for symmetric positive-definite S after equilibrating its diagonal, so
 // that accelerometer (m/s) and gyro (rad) rows of very different sizes stay accurate.
 Eigen::MatrixXd spd_solve(const Eigen::MatrixXd& S, const Eigen::MatrixXd& B) {

@@ -121,9 +121,11 @@ endif()
 find_program(ISU_DOXYGEN doxygen)
 if(ISU_DOXYGEN)
   configure_file(${PROJECT_SOURCE_DIR}/docs/api/Doxyfile.in ${PROJECT_BINARY_DIR}/Doxyfile @ONLY)
-  add_custom_target(api_reference COMMAND ${ISU_DOXYGEN} ${PROJECT_BINARY_DIR}/Doxyfile
+  set(api_reference_command ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DDOXYFILE=${PROJECT_BINARY_DIR}/Doxyfile
+      -DDOXYGEN=${ISU_DOXYGEN} -P ${PROJECT_SOURCE_DIR}/cmake/api_reference.cmake)
+  add_custom_target(api_reference COMMAND ${api_reference_command}
                     COMMENT "The API reference: build/api/html/index.html")
-  add_test(NAME api_reference COMMAND ${ISU_DOXYGEN} ${PROJECT_BINARY_DIR}/Doxyfile)
+  add_test(NAME api_reference COMMAND ${api_reference_command})
 endif()
 
 # Every options struct validates itself, naming the field, and the engine calls it first.

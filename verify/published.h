@@ -1,8 +1,9 @@
 #pragma once
-// The source's published numbers (cases/published/*.json) and their recomputation.
-// Each record: id, chart, quantity (what to compute, docs/published-numbers.md), printed
-// (the value as printed, reconstructed where the OCR garbled it), printed_text, tolerance
-// (absolute), status "reproduces" or "known-discrepancy" (with reason).
+/// \file
+/// The source's published numbers (cases/published/*.json) and their recomputation.
+/// Each record: id, chart, quantity (what to compute, docs/published-numbers.md), printed
+/// (the value as printed, reconstructed where the OCR garbled it), printed_text, tolerance
+/// (absolute), status "reproduces" or "known-discrepancy" (with reason).
 #include <functional>
 #include <optional>
 #include <string>
@@ -12,58 +13,68 @@
 
 namespace isu {
 
+/// One published number of the source and how isu holds it (docs/published-numbers.md).
 struct PublishedRecord {
-  std::string file;
-  std::string id;
-  std::string chart;
-  nlohmann::json quantity;
-  double printed = 0.0;
-  std::string printed_text;
-  double tolerance = 0.0;
-  // "" (an absolute tolerance) or "ten_trial_rms_99": the printed value is a 10-trial rms and
-  // must lie in the central 99 % range of 10-trial rms values of our simulation.
+  std::string file;  ///< The records file it came from.
+  std::string id;  ///< Its unique id.
+  std::string chart;  ///< The chart or table it is printed in.
+  nlohmann::json quantity;  ///< What to compute: the quantity query (docs/published-numbers.md), as the record gives it.
+  double printed = 0.0;  ///< The value as printed (reconstructed where the OCR garbled it), in the quantity's unit.
+  std::string printed_text;  ///< The text as the OCR gives it.
+  double tolerance = 0.0;  ///< The absolute tolerance of the comparison.
+  /// "" (an absolute tolerance) or "ten_trial_rms_99": the printed value is a 10-trial rms and
+  /// must lie in the central 99 % range of 10-trial rms values of our simulation.
   std::string tolerance_rule;
-  std::string status;  // "reproduces" or "known-discrepancy"
-  std::string reason;
-  // isu's own value when the record was last reviewed, and how far it may move (absolute): required
-  // of a known discrepancy, which would otherwise pass at any size of disagreement.
+  std::string status;  ///< "reproduces" or "known-discrepancy"
+  std::string reason;  ///< For a known discrepancy: why the printed number disagrees with the math.
+  /// isu's own value when the record was last reviewed, and how far it may move (absolute): required
+  /// of a known discrepancy, which would otherwise pass at any size of disagreement.
   std::optional<double> ours;
-  double ours_tolerance = 0.0;
+  double ours_tolerance = 0.0;  ///< How far isu's value may move from `ours` (absolute).
 };
 
-// Quantities that need more than the budget engine (the simulation) are evaluated by a
-// caller-supplied evaluator: ours and the range the printed value must fall in.
+/// Quantities that need more than the budget engine (the simulation) are evaluated by a
+/// caller-supplied evaluator: ours and the range the printed value must fall in.
 struct RangeEvaluation {
+  ///@{
+  /// isu's value and the range the printed value must fall in.
   double ours = 0.0, low = 0.0, high = 0.0;
+  ///@}
 };
+/// Evaluates the records the budget engine cannot (the simulation's); nullopt: not one of them.
 using ExtraEvaluator = std::function<std::optional<RangeEvaluation>(const PublishedRecord&)>;
 
+/// One record recomputed and judged.
 struct VerifyOutcome {
-  PublishedRecord record;
-  double ours = 0.0;
-  double difference = 0.0;  // ours - printed
-  bool within = false;      // |difference| <= tolerance, or printed in [low, high]
-  bool ranged = false;      // judged by a range (tolerance_rule)
+  PublishedRecord record;  ///< The record.
+  double ours = 0.0;  ///< isu's value.
+  double difference = 0.0;  ///< ours - printed
+  bool within = false;      ///< |difference| <= tolerance, or printed in [low, high]
+  bool ranged = false;      ///< judged by a range (tolerance_rule)
+  ///@{
+  /// The range of a ranged record.
   double low = 0.0, high = 0.0;
-  bool ours_moved = false;  // isu's value left [record.ours -+ record.ours_tolerance]
-  bool ok = false;          // reproduces and within, or known-discrepancy and outside; and not moved
+  ///@}
+  bool ours_moved = false;  ///< isu's value left [record.ours -+ record.ours_tolerance]
+  bool ok = false;          ///< reproduces and within, or known-discrepancy and outside; and not moved
 };
 
-// Reads every *.json in `dir` (each {"records": [...]}), strictly.
+/// Reads every *.json in `dir` (each {"records": [...]}), strictly.
 std::vector<PublishedRecord> load_published(const std::string& dir, const std::string& field = "published");
 
-// Recomputes one quantity with the source's conditions (Chart 6-10 spec, latitude 45 deg,
-// Omega 15 deg/h). Throws InputError naming the record's field for a malformed quantity.
+/// Recomputes one quantity with the source's conditions (Chart 6-10 spec, latitude 45 deg,
+/// Omega 15 deg/h). Throws InputError naming the record's field for a malformed quantity.
 double evaluate_published_quantity(const nlohmann::json& quantity, const std::string& where);
 
+/// Recomputes and judges each record; `extra` for the quantities beyond the budget engine.
 std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records, const ExtraEvaluator& extra = {});
 
-// Every record in `dir` (the installed cases/published when empty) recomputed, with the simulation
-// presets beside it (DIR/../simulate) for the Monte Carlo records: what isu verify does.
+/// Every record in `dir` (the installed cases/published when empty) recomputed, with the simulation
+/// presets beside it (DIR/../simulate) for the Monte Carlo records: what isu verify does.
 std::vector<VerifyOutcome> verify_published(const std::string& dir, const std::string& field = "published");
 
-// The outcomes as isu verify --json writes them: one object per record at full precision (id,
-// chart, status, printed, ours, difference, within, ours_moved, ok, and range or tolerance).
+/// The outcomes as isu verify --json writes them: one object per record at full precision (id,
+/// chart, status, printed, ours, difference, within, ours_moved, ok, and range or tolerance).
 nlohmann::json verify_outcomes_to_json(const std::vector<VerifyOutcome>& outcomes);
 
 }  // namespace isu

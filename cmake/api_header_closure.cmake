@@ -1,0 +1,33 @@
+# The API line, computed in one place: the public headers (include/isu/*.h) and the closure of the
+# parts' headers they include (PART/NAME.h). cmake/install_headers.cmake installs exactly these, and
+# the API reference (docs/api/Doxyfile.in) documents exactly these.
+cmake_policy(PUSH)
+cmake_policy(SET CMP0057 NEW)  # if(IN_LIST)
+set(ISU_API_PARTS models imu_log budget caltime calibration navigate simulate verify)
+
+# `out_var`: the closure as paths relative to `source_dir`, the public headers first.
+function(isu_api_header_closure source_dir out_var)
+  string(REPLACE ";" "|" parts_regex "${ISU_API_PARTS}")
+  file(GLOB public RELATIVE "${source_dir}/include/isu" "${source_dir}/include/isu/*.h")
+  list(SORT public)
+  set(queue)
+  set(seen)
+  foreach(h ${public})
+    list(APPEND queue "include/isu/${h}")
+  endforeach()
+  while(queue)
+    list(POP_FRONT queue file)
+    if(file IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen "${file}")
+    file(READ "${source_dir}/${file}" text)
+    string(REGEX MATCHALL "#include \"(${parts_regex})/[a-z_0-9]+\\.h\"" includes "${text}")
+    foreach(inc ${includes})
+      string(REGEX REPLACE "#include \"(.*)\"" "\\1" path "${inc}")
+      list(APPEND queue "${path}")
+    endforeach()
+  endwhile()
+  set(${out_var} "${seen}" PARENT_SCOPE)
+endfunction()
+cmake_policy(POP)
