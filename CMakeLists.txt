@@ -77,13 +77,14 @@ add_subdirectory(caltime)
 add_subdirectory(budget)
 add_subdirectory(calibration)
 add_subdirectory(solver)
+add_subdirectory(navigate)
 add_subdirectory(simulate)
 add_subdirectory(verify)
 
 # isu::isu: every engine part (models, imu_log, budget, caltime, calibration, simulate, verify).
 add_library(isu_all INTERFACE)
 add_library(isu::isu ALIAS isu_all)
-target_link_libraries(isu_all INTERFACE isu::models isu::imu_log isu::budget isu::caltime isu::calibration isu::simulate isu::verify)
+target_link_libraries(isu_all INTERFACE isu::models isu::imu_log isu::budget isu::caltime isu::calibration isu::navigate isu::simulate isu::verify)
 # Whatever links isu::isu gets the solver module built before it (it is loaded at run time).
 add_dependencies(isu_all isu_solver)
 
@@ -92,7 +93,7 @@ add_dependencies(isu_all isu_solver)
 # solver module (PREFIX/lib/isu) beside itself at run time, wherever the prefix is moved; nothing
 # of this build's paths is compiled in. The program, the tests and the Python module link the
 # parts statically (start-up, and a build tree that can be copied as one program).
-set(isu_shared_parts isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_simulate isu_verify)
+set(isu_shared_parts isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_navigate isu_simulate isu_verify)
 add_library(isu_shared SHARED)
 foreach(part ${isu_shared_parts})  # the parts' own objects, compiled once (position-independent)
   target_sources(isu_shared PRIVATE $<TARGET_OBJECTS:${part}>)

@@ -9,6 +9,7 @@ add_library(isu_cli STATIC
   budget_command.cc
   verify_command.cc
   caltime_command.cc
+  navigate_command.cc
   calibration_commands.cc
   log_options.cc
   log_calibration_command.cc

@@ -60,6 +60,36 @@ std::vector<CommandSpec> make_specs() {
   budget.options.push_back(kQuiet);
   v.push_back(budget);
 
+  {
+    // isu navigate: the budget's spec and site, one orientation and one method.
+    std::vector<OptionSpec> nav = budget_options();
+    for (auto& o : nav) {
+      if (o.name == "orientation") {
+        o.help = "the body's orientation at rest: case1, case2, case3, case4, ypr=YAW,PITCH,ROLL (degrees) or an orientation file; default: case1";
+        o.repeatable = false;
+      }
+      if (o.name == "method") o.help = "the alignment: level, gyrocompass or mirror; default: gyrocompass";
+      if (o.name == "dt") o.help = "the alignment's data time, 0.001 to 1e6 min (10min, 600s): adds its noise and quantization to the initial attitude; default: none";
+    }
+    nav.push_back({"initial", "FROM", "the initial attitude error: aligned (the alignment's, correlated with the sensor errors), perfect (none) "
+                                      "or independent (the alignment's one-sigmas, uncorrelated); default: aligned"});
+    nav.push_back({"vertical", "CHANNEL", "the vertical channel: free (unstable), none (left out) or damped (barometric, --vertical-time-constant); default: none"});
+    nav.push_back({"vertical-time-constant", "SECONDS", "the barometric loop's time constant, with or without its unit (100, 100s, 2min); default: 100 s"});
+    nav.push_back({"duration", "MINUTES", "the navigation time, a number of minutes or with its unit (60, 1h, 3600s), up to 30 days; default: 60 min"});
+    nav.push_back({"output-interval", "SECONDS", "the time between output points (with or without its unit: 60, 1min); default: 60 s"});
+    nav.push_back({"step", "SECONDS", "the longest discretisation step (exact at rest); default: 1 s"});
+    nav.push_back({"times", "MINUTES,...", "the times of the terminal table, minutes or each with its unit; default: every tenth of the duration"});
+    nav.push_back({"units", "UNIT", "lengths in the table: m or nmi (the JSON keeps metres and gives nmi beside); default: m"});
+    nav.push_back({"out", "FILE|-", "write the result (isu.navigate/1) to FILE, or - for standard output; default: none"});
+    nav.push_back(kQuiet);
+    v.push_back({"navigate", "",
+                 "What the calibration costs in navigation: the free-inertial position, velocity and attitude error of the aligned "
+                 "system at rest by covariance propagation (phi-angle equations, Schuler loop, vertical channel), its initial "
+                 "attitude the alignment budget's own function of the coefficient errors, and each source's share of the final "
+                 "horizontal error. With no options: the source's Chart 6-10 instrument, case 1, gyrocompassing at 45 deg, 1 h.",
+                 nav});
+  }
+
   v.push_back({"caltime", "",
                "Calibration-coefficient errors beta1..beta4 against data time (Charts 2-1..2-4): readout quantization "
                "(worst case) and instrument and laboratory noise (one-sigma).",

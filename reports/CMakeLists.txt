@@ -11,4 +11,4 @@ add_library(isu_reports
   report_run.cc
 )
 add_library(isu::reports ALIAS isu_reports)
-target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log isu::calibration PRIVATE isu_warnings)
+target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log isu::calibration isu::navigate PRIVATE isu_warnings)

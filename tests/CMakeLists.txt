@@ -12,6 +12,7 @@ function(isu_add_test name)
 endfunction()
 
 isu_add_test(test_units)
+isu_add_test(test_navigation)
 isu_add_test(test_json_fields)
 isu_add_test(test_json_writer)
 isu_add_test(test_least_squares_covariance)

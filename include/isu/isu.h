@@ -11,5 +11,6 @@
 #include "isu/errors.h"
 #include "isu/imu_log.h"
 #include "isu/instrument.h"
+#include "isu/navigate.h"
 #include "isu/simulate.h"
 #include "isu/verify.h"

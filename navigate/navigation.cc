@@ -1,0 +1,349 @@
+#include "navigate/navigation.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <Eigen/LU>
+
+#include "budget/attitude_errors.h"
+#include "budget/sensitivity.h"
+#include "models/enum_names.h"
+#include "models/input_error.h"
+#include "models/units.h"
+#include "navigate/rest_error_model.h"
+#include "navigate/van_loan.h"
+
+namespace isu {
+namespace {
+
+using namespace nav_state;
+
+constexpr double kMaxDurationS = 30.0 * 86400.0;
+constexpr double kMinTimeS = 1e-3;
+
+// (dT·Tᵀ)_12, _13, _23 of an input to the budget's attitude error in UEN ([φ×] = dT·Tᵀ), then to the
+// phi-angle error of the navigation in NED: the computed frame is (I + [φ×]) T = (I - [ψ×]) T, ψ = -φ.
+Eigen::Matrix3d psi_ned_from_skew_elements() {
+  Eigen::Matrix3d S;  // φ_UEN from (e12, e13, e23): φ_U = -e23, φ_E = e13, φ_N = -e12
+  S << 0, 0, -1, 0, 1, 0, -1, 0, 0;
+  return -ned_from_uen() * S;
+}
+
+Eigen::Vector3d skew_elements(const PropagationInput& in) { return {in.J[9 + 1], in.J[9 + 2], in.J[9 + 5]}; }
+
+// The datasheet terms of instrument k as the error model takes them. A flicker bias instability
+// (no correlation time) is taken as a first-order Markov process of the same Allan floor whose
+// correlation time is the navigation's duration: over the run it is a slowly wandering bias, as a
+// flicker process is on that time scale (a note says so).
+std::array<InstrumentNavNoise, 6> instrument_noise(const InstrumentSpec& spec, double duration_s, bool* flicker) {
+  std::array<InstrumentNavNoise, 6> out{};
+  *flicker = false;
+  for (int k = 0; k < 6; ++k) {
+    const DatasheetNoise& d = spec.noise[std::size_t(k)];
+    InstrumentNavNoise& q = out[std::size_t(k)];
+    q.white = d.random_walk;
+    q.random_walk = d.rate_random_walk;
+    if (d.bias_instability > 0.0) {
+      q.markov_sigma = kMarkovSigmaPerBiasInstability * d.bias_instability;
+      q.markov_tau_s = d.bias_instability_correlation_time_s > 0.0 ? d.bias_instability_correlation_time_s : duration_s;
+      if (d.bias_instability_correlation_time_s <= 0.0) *flicker = true;
+    }
+  }
+  return out;
+}
+
+std::string instrument_name(int k) {
+  return std::string(k < 3 ? "gyro" : "accelerometer").append(std::to_string(k % 3 + 1));
+}
+
+NavigationPoint point_at(double t, const Eigen::MatrixXd& P, const std::optional<Eigen::Matrix3d>& attitude_map) {
+  NavigationPoint p;
+  p.t_s = t;
+  const Eigen::VectorXd d = P.diagonal().cwiseMax(0.0);
+  for (int i = 0; i < 3; ++i) {
+    p.attitude_ned_rad[i] = std::sqrt(d[kAttitude + i]);
+    p.velocity_m_s[i] = std::sqrt(d[kVelocity + i]);
+    p.position_m[i] = std::sqrt(d[kPosition + i]);
+  }
+  p.horizontal_m = std::hypot(p.position_m[0], p.position_m[1]);
+  p.cep50_m = circular_error_probable(P.block<2, 2>(kPosition, kPosition));
+  if (attitude_map) {
+    const Eigen::Matrix3d A = *attitude_map * P.block<3, 3>(kAttitude, kAttitude) * attitude_map->transpose();
+    p.attitude = AttitudeAngles{std::sqrt(std::max(A(0, 0), 0.0)), std::sqrt(std::max(A(1, 1), 0.0)),
+                                std::sqrt(std::max(A(2, 2), 0.0))};
+  }
+  return p;
+}
+
+// One output interval's transition and noise, composed of equal steps of at most `step_s`.
+DiscreteStep interval_step(const RestErrorModel& m, double interval_s, double step_s) {
+  const int steps = std::max(1, int(std::ceil(interval_s / step_s - 1e-9)));
+  const DiscreteStep one = van_loan_step(m.F, m.Qc, interval_s / steps);
+  DiscreteStep out = one;
+  for (int i = 1; i < steps; ++i) {
+    out.Qd = one.Phi * out.Qd * one.Phi.transpose() + one.Qd;
+    out.Phi = one.Phi * out.Phi;
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* vertical_channel_name(VerticalChannel v) {
+  switch (v) {
+    case VerticalChannel::kFree: return "free";
+    case VerticalChannel::kNone: return "none";
+    case VerticalChannel::kDamped: return "damped";
+  }
+  return "?";
+}
+
+VerticalChannel parse_vertical_channel(const std::string& text, const std::string& field) {
+  return parse_enum<VerticalChannel>(text, field, {VerticalChannel::kFree, VerticalChannel::kNone, VerticalChannel::kDamped},
+                                          vertical_channel_name);
+}
+
+const char* initial_attitude_name(InitialAttitude i) {
+  switch (i) {
+    case InitialAttitude::kAligned: return "aligned";
+    case InitialAttitude::kPerfect: return "perfect";
+    case InitialAttitude::kIndependent: return "independent";
+  }
+  return "?";
+}
+
+InitialAttitude parse_initial_attitude(const std::string& text, const std::string& field) {
+  return parse_enum<InitialAttitude>(text, field, {InitialAttitude::kAligned, InitialAttitude::kPerfect, InitialAttitude::kIndependent},
+                                          initial_attitude_name);
+}
+
+bool NavigateOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& field, const std::string& what) {
+    if (why) *why = "NavigateOptions." + field + ": " + what;
+    return false;
+  };
+  std::string inner;
+  if (!budget.IsValid(&inner)) return fail("budget", inner);
+  if (const std::string d = rotation_defect(orientation.T_earth_from_body); !d.empty()) return fail("orientation", d);
+  auto time_in = [&](const char* field, double v, double hi) -> bool {
+    if (!std::isfinite(v) || v < kMinTimeS || v > hi)
+      return fail(field, format_number(v) + " s; allowed: " + format_number(kMinTimeS) + " s to " + format_number(hi) + " s");
+    return true;
+  };
+  if (!time_in("duration_s", duration_s, kMaxDurationS)) return false;
+  if (!time_in("output_interval_s", output_interval_s, duration_s)) return false;
+  if (duration_s / output_interval_s > 1e6)
+    return fail("output_interval_s", format_number(output_interval_s) + " s gives more than 1e6 output points over " +
+                                         format_number(duration_s) + " s; allowed: at least duration / 1e6");
+  if (!time_in("step_s", step_s, output_interval_s)) return false;
+  if (output_interval_s / step_s > 1e5)
+    return fail("step_s", format_number(step_s) + " s is more than 1e5 steps an output interval; allowed: at least output_interval_s / 1e5");
+  if (vertical == VerticalChannel::kDamped && !time_in("vertical_time_constant_s", vertical_time_constant_s, 1e6)) return false;
+  return true;
+}
+
+double circular_error_probable(const Eigen::Matrix2d& P) {
+  Eigen::Matrix2d S = 0.5 * (P + P.transpose());
+  const double tr = S.trace(), det = S.determinant();
+  const double disc = std::sqrt(std::max(tr * tr / 4.0 - det, 0.0));
+  const double l1 = std::max(tr / 2.0 + disc, 0.0), l2 = std::max(tr / 2.0 - disc, 0.0);
+  if (l1 <= 0.0) return 0.0;
+  // Beyond an axis ratio of 1e4 the ellipse is a line to 1e-8 of its CEP: the median of |x|.
+  if (l2 <= 1e-8 * l1) return 0.6744897501960817 * std::sqrt(l1);
+  // P(|x| <= r) = 1/(pi s1 s2) integral_0^pi (1 - exp(-r^2 q / 2)) / q dtheta, q = cos^2/l1 + sin^2/l2:
+  // periodic and smooth, so the midpoint rule converges geometrically once its points resolve the
+  // peak of width s2/s1 about theta = pi/2 (16 points per unit of the axis ratio, at least 64).
+  const int n = int(std::clamp(16.0 * std::sqrt(l1 / l2), 64.0, 1.0e5));
+  std::vector<double> q(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double th = unit::kPi * (i + 0.5) / n, c = std::cos(th), s = std::sin(th);
+    q[std::size_t(i)] = c * c / l1 + s * s / l2;
+  }
+  const double norm = 1.0 / (n * std::sqrt(l1 * l2));
+  auto probability = [&](double r, double* slope) {
+    double p = 0.0, dp = 0.0;
+    for (double qi : q) {
+      p += -std::expm1(-r * r * qi / 2.0) / qi;
+      dp += r * std::exp(-r * r * qi / 2.0);
+    }
+    *slope = dp * norm;
+    return p * norm;
+  };
+  // Newton's method kept inside a bracket [lo, hi] that holds the root (bisection where it would leave).
+  double lo = 0.0, hi = 1.1774100225154747 * std::sqrt(l1) * 1.5, r = 1.1774100225154747 * std::sqrt(std::sqrt(l1 * l2));
+  for (int it = 0; it < 200; ++it) {
+    double slope = 0.0;
+    const double f = probability(r, &slope) - 0.5;
+    (f < 0.0 ? lo : hi) = r;
+    double next = slope > 0.0 ? r - f / slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - r) <= 1e-13 * r || hi - lo <= 1e-13 * hi) return next;
+    r = next;
+  }
+  return r;
+}
+
+double schuler_period_s(const Earth& earth) {
+  return 2.0 * unit::kPi * std::sqrt(wgs84_radii(earth.latitude_rad).mean_m() / earth.gravity_m_s2);
+}
+
+NavigationResult run_navigation(const NavigateOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("", why);
+  NavigationResult out;
+  out.options = options;
+  const BudgetRequest& req = options.budget;
+  const Mat3& T = options.orientation.T_earth_from_body;
+  const Mat3 C = ned_from_uen() * T;  // body to north-east-down
+  out.alignment = run_budget_case(req, options.orientation, options.method);
+  const AlignmentErrorInputs inputs = alignment_error_inputs(req, out.alignment);
+  const ComponentSensitivity comp = component_sensitivity(req.spec, T, req.earth);
+
+  bool flicker = false;
+  const auto noise = instrument_noise(req.spec, options.duration_s, &flicker);
+  const RestErrorModel model = rest_error_model(req.earth, C, req.spec.mounting, noise, options.vertical, options.vertical_time_constant_s);
+
+  // The states as linear functions of the calibration inputs: the initial attitude (the alignment's
+  // sensitivities) and the constant sensor errors (the component sensitivities, as in the budget).
+  const int n_in = int(inputs.calibration.size());
+  const Eigen::Matrix3d psi_from_e = psi_ned_from_skew_elements();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(kCount, n_in);
+  for (int i = 0; i < n_in; ++i) A.block<3, 1>(kAttitude, i) = psi_from_e * skew_elements(inputs.calibration[std::size_t(i)]);
+  A.block(kSpecificForce, 0, 3, kCoefficientCount) = req.earth.gravity_m_s2 * comp.J_x_dcoef.topRows<3>();
+  A.block(kRate, 0, 3, kCoefficientCount) = req.earth.earth_rate_rad_s * comp.J_x_dcoef.bottomRows<3>();
+  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();  // the alignment's noise and quantization part
+  for (const auto& p : inputs.time_parts) {
+    const Eigen::Vector3d col = psi_from_e * skew_elements(p);
+    N += p.size * p.size * col * col.transpose();
+  }
+  const Eigen::MatrixXd& Cc = inputs.calibration_covariance;
+  Eigen::MatrixXd A_sensor = A;  // the inputs through the sensor errors only
+  A_sensor.middleRows(kAttitude, 3).setZero();
+  const Eigen::MatrixXd& A_joint = options.initial == InitialAttitude::kAligned ? A : A_sensor;
+  Eigen::MatrixXd P = A_joint * Cc * A_joint.transpose();
+  Eigen::Matrix3d attitude0 = Eigen::Matrix3d::Zero();  // the initial attitude's covariance, when independent
+  if (options.initial == InitialAttitude::kAligned) P.block<3, 3>(kAttitude, kAttitude) += N;
+  if (options.initial == InitialAttitude::kIndependent) {
+    const Eigen::MatrixXd full = A.middleRows(kAttitude, 3) * Cc * A.middleRows(kAttitude, 3).transpose() + N;
+    attitude0 = full.diagonal().asDiagonal();
+    P.block<3, 3>(kAttitude, kAttitude) = attitude0;
+  }
+  for (int k = 0; k < 6; ++k) P(kMarkov + k, kMarkov + k) = std::pow(noise[std::size_t(k)].markov_sigma, 2);
+  if (options.vertical == VerticalChannel::kNone)
+    for (int s : {kVelocity + 2, kPosition + 2, kBaro}) {
+      P.row(s).setZero();
+      P.col(s).setZero();
+    }
+
+  const std::optional<Eigen::Matrix3d> budget_map = attitude_error_map(T);
+  std::optional<Eigen::Matrix3d> attitude_map;
+  if (budget_map) attitude_map = Eigen::Matrix3d(*budget_map * psi_from_e.inverse());
+
+  // Output times 0, dt, 2 dt, ..., and the end; each interval's transition and noise once (the
+  // dynamics are constant at rest).
+  const double dt = options.output_interval_s;
+  const long full = long(std::floor(options.duration_s / dt * (1.0 + 1e-12)));
+  const double rest = options.duration_s - double(full) * dt;
+  const DiscreteStep step = interval_step(model, dt, options.step_s);
+  std::optional<DiscreteStep> last;
+  if (rest > 1e-9 * dt) last = interval_step(model, rest, options.step_s);
+  Eigen::MatrixXd Phi_total = Eigen::MatrixXd::Identity(kCount, kCount);
+  out.points.push_back(point_at(0.0, P, attitude_map));
+  // Per noise source, its accumulated covariance (for the contributors): white, Markov, random walk of
+  // each instrument.
+  struct Source {
+    std::string name;
+    Eigen::MatrixXd Qc, X;
+    DiscreteStep step, last;
+  };
+  std::vector<Source> sources;
+  for (int k = 0; k < 6; ++k) {
+    const InstrumentNavNoise& q = noise[std::size_t(k)];
+    const std::array<std::pair<const char*, double>, 3> kinds{{{"random_walk", q.white}, {"bias_instability", q.markov_sigma},
+                                                                {"rate_random_walk", q.random_walk}}};
+    for (const auto& [kind, level] : kinds) {
+      if (level <= 0.0) continue;
+      InstrumentNavNoise only{};
+      const std::string which = kind;
+      if (which == "random_walk") only.white = q.white;
+      if (which == "bias_instability") {
+        only.markov_sigma = q.markov_sigma;
+        only.markov_tau_s = q.markov_tau_s;
+      }
+      if (which == "rate_random_walk") only.random_walk = q.random_walk;
+      std::array<InstrumentNavNoise, 6> one{};
+      one[std::size_t(k)] = only;
+      Source s;
+      s.name = instrument_name(k) + ".noise." + kind;
+      s.Qc = rest_error_model(req.earth, C, req.spec.mounting, one, options.vertical, options.vertical_time_constant_s).Qc;
+      s.X = Eigen::MatrixXd::Zero(kCount, kCount);
+      if (which == "bias_instability") s.X(kMarkov + k, kMarkov + k) = q.markov_sigma * q.markov_sigma;
+      RestErrorModel m = model;
+      m.Qc = s.Qc;
+      s.step = interval_step(m, dt, options.step_s);
+      if (last) s.last = interval_step(m, rest, options.step_s);
+      sources.push_back(std::move(s));
+    }
+  }
+  auto advance = [&](const DiscreteStep& st, bool is_last) {
+    P = st.Phi * P * st.Phi.transpose() + st.Qd;
+    Phi_total = st.Phi * Phi_total;
+    for (auto& s : sources) {
+      const DiscreteStep& ss = is_last ? s.last : s.step;
+      s.X = ss.Phi * s.X * ss.Phi.transpose() + ss.Qd;
+    }
+  };
+  for (long j = 1; j <= full; ++j) {
+    advance(step, false);
+    out.points.push_back(point_at(double(j) * dt, P, attitude_map));
+  }
+  if (last) {
+    advance(*last, true);
+    out.points.push_back(point_at(options.duration_s, P, attitude_map));
+  }
+  out.drift_rate_m_s = out.points.back().horizontal_m / options.duration_s;
+
+  // Contributors to var(N) + var(E) at the end.
+  const Eigen::MatrixXd G = Phi_total.middleRows(kPosition, 2);
+  const double total = P(kPosition, kPosition) + P(kPosition + 1, kPosition + 1);
+  auto add = [&](std::string name, double v) {
+    if (v != 0.0) out.contributors.push_back({std::move(name), v, 0.0});
+  };
+  {
+    const Eigen::MatrixXd g = G * A_joint;  // 2 x n_in
+    const Eigen::MatrixXd gC = g * Cc;
+    for (int i = 0; i < n_in; ++i) add(std::string(inputs.calibration[std::size_t(i)].name), gC.col(i).dot(g.col(i)));
+  }
+  const Eigen::MatrixXd G_att = G.middleCols(kAttitude, 3);
+  if (options.initial == InitialAttitude::kAligned)
+    for (const auto& p : inputs.time_parts) {
+      const Eigen::Vector2d col = G_att * (psi_from_e * skew_elements(p));
+      add("alignment." + std::string(p.name), p.size * p.size * col.squaredNorm());
+    }
+  if (options.initial == InitialAttitude::kIndependent) {
+    const char* axes[3] = {"north", "east", "down"};
+    for (int i = 0; i < 3; ++i) add(std::string("initial_attitude.") + axes[i], attitude0(i, i) * G_att.col(i).squaredNorm());
+  }
+  for (const auto& s : sources) add(s.name, s.X(kPosition, kPosition) + s.X(kPosition + 1, kPosition + 1));
+  for (auto& c : out.contributors) c.share = total > 0.0 ? c.variance_m2 / total : 0.0;
+  std::stable_sort(out.contributors.begin(), out.contributors.end(),
+                   [](const NavigationContributor& a, const NavigationContributor& b) { return std::abs(a.variance_m2) > std::abs(b.variance_m2); });
+
+  out.notes.push_back(std::string("initial attitude: ") +
+                      (options.initial == InitialAttitude::kAligned ? "the alignment's, correlated with the sensor errors that caused it"
+                       : options.initial == InitialAttitude::kPerfect ? "none (a perfect alignment)"
+                                                                      : "the alignment's one-sigmas, uncorrelated with the sensor errors"));
+  if (!req.dt_s && options.method != Method::kMirror && options.initial != InitialAttitude::kPerfect)
+    out.notes.push_back("no alignment data time (--dt): the alignment's noise and quantization are left out; its calibration part only");
+  if (!req.spec.has_instrument_noise())
+    out.notes.push_back("the spec has no datasheet noise terms: the navigation's sensor noise is left out (calibration errors only)");
+  if (flicker)
+    out.notes.push_back("a flicker bias instability is taken as first-order Markov with the same Allan floor (sigma = 1.076 B) and "
+                        "the duration as its correlation time");
+  if (options.vertical == VerticalChannel::kDamped) out.notes.push_back("damped vertical channel: the barometric altitude is taken as error-free");
+  out.notes.push_back("the navigation's sensor quantization is left out; the body stays at rest at its alignment site");
+  return out;
+}
+
+}  // namespace isu
