@@ -7,6 +7,7 @@ add_library(isu_navigate
   van_loan.cc
   navigation.cc
   navigation_json.cc
+  strapdown_monte_carlo.cc
 )
 add_library(isu::navigate ALIAS isu_navigate)
-target_link_libraries(isu_navigate PUBLIC isu::budget PRIVATE isu_warnings)
+target_link_libraries(isu_navigate PUBLIC isu::budget PRIVATE Threads::Threads isu_warnings)

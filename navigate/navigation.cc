@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/LU>
 
@@ -88,6 +89,25 @@ DiscreteStep interval_step(const RestErrorModel& m, double interval_s, double st
   return out;
 }
 
+// The noise accumulated over `k` equal steps, sum_{j<k} Phi^j Qd Phi^jT, and Phi^k, by binary doubling
+// (2 log2 k products instead of k).
+DiscreteStep repeated(const DiscreteStep& step, long k) {
+  const Eigen::Index n = step.Phi.rows();
+  DiscreteStep total{Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Zero(n, n)};
+  DiscreteStep block = step;
+  for (; k > 0; k >>= 1) {
+    if (k & 1) {
+      total.Qd = block.Qd + block.Phi * total.Qd * block.Phi.transpose();
+      total.Phi = block.Phi * total.Phi;
+    }
+    if (k > 1) {
+      block.Qd = block.Qd + block.Phi * block.Qd * block.Phi.transpose();
+      block.Phi = block.Phi * block.Phi;
+    }
+  }
+  return total;
+}
+
 }  // namespace
 
 const char* vertical_channel_name(VerticalChannel v) {
@@ -149,36 +169,41 @@ double circular_error_probable(const Eigen::Matrix2d& P) {
   const double disc = std::sqrt(std::max(tr * tr / 4.0 - det, 0.0));
   const double l1 = std::max(tr / 2.0 + disc, 0.0), l2 = std::max(tr / 2.0 - disc, 0.0);
   if (l1 <= 0.0) return 0.0;
-  // Beyond an axis ratio of 1e4 the ellipse is a line to 1e-8 of its CEP: the median of |x|.
-  if (l2 <= 1e-8 * l1) return 0.6744897501960817 * std::sqrt(l1);
-  // P(|x| <= r) = 1/(pi s1 s2) integral_0^pi (1 - exp(-r^2 q / 2)) / q dtheta, q = cos^2/l1 + sin^2/l2:
-  // periodic and smooth, so the midpoint rule converges geometrically once its points resolve the
-  // peak of width s2/s1 about theta = pi/2 (16 points per unit of the axis ratio, at least 64).
-  const int n = int(std::clamp(16.0 * std::sqrt(l1 / l2), 64.0, 1.0e5));
-  std::vector<double> q(static_cast<std::size_t>(n));
+  // In the ellipse's whitened coordinates (x = s1 rho cos a, y = s2 rho sin a) the density of rho is
+  // rho exp(-rho^2 / 2) at every angle, and |x| <= r is rho <= r / s(a), s(a)^2 = l1 cos^2 a + l2 sin^2 a:
+  //   P(r) = 1/pi integral_0^pi (1 - exp(-r^2 / (2 s(a)^2))) da.
+  // The integrand is smooth and periodic at any axis ratio (a line too: s = 0 gives 1), so the midpoint
+  // rule converges geometrically: 128 points are exact to rounding for these probabilities at any axis
+  // ratio (64 leave 2e-8 of the line's value: tests/test_navigation.cc).
+  constexpr int n = 128;
+  std::array<double, n> inv_s2{};
   for (int i = 0; i < n; ++i) {
-    const double th = unit::kPi * (i + 0.5) / n, c = std::cos(th), s = std::sin(th);
-    q[std::size_t(i)] = c * c / l1 + s * s / l2;
+    const double a = unit::kPi * (i + 0.5) / n, c = std::cos(a), s = std::sin(a);
+    const double s2 = l1 * c * c + l2 * s * s;
+    inv_s2[std::size_t(i)] = s2 > 0.0 ? 1.0 / s2 : std::numeric_limits<double>::infinity();
   }
-  const double norm = 1.0 / (n * std::sqrt(l1 * l2));
   auto probability = [&](double r, double* slope) {
     double p = 0.0, dp = 0.0;
-    for (double qi : q) {
-      p += -std::expm1(-r * r * qi / 2.0) / qi;
-      dp += r * std::exp(-r * r * qi / 2.0);
+    for (double w : inv_s2) {
+      if (std::isinf(w)) {
+        p += 1.0;
+        continue;
+      }
+      p += -std::expm1(-0.5 * r * r * w);
+      dp += r * w * std::exp(-0.5 * r * r * w);
     }
-    *slope = dp * norm;
-    return p * norm;
+    *slope = dp / n;
+    return p / n;
   };
   // Newton's method kept inside a bracket [lo, hi] that holds the root (bisection where it would leave).
-  double lo = 0.0, hi = 1.1774100225154747 * std::sqrt(l1) * 1.5, r = 1.1774100225154747 * std::sqrt(std::sqrt(l1 * l2));
+  double lo = 0.0, hi = 3.0 * std::sqrt(l1), r = 1.1774100225154747 * std::sqrt(0.5 * (l1 + l2));
   for (int it = 0; it < 200; ++it) {
     double slope = 0.0;
     const double f = probability(r, &slope) - 0.5;
     (f < 0.0 ? lo : hi) = r;
     double next = slope > 0.0 ? r - f / slope : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - r) <= 1e-13 * r || hi - lo <= 1e-13 * hi) return next;
+    if (std::abs(next - r) <= 1e-14 * r || hi - lo <= 1e-14 * hi) return next;
     r = next;
   }
   return r;
@@ -286,21 +311,23 @@ NavigationResult run_navigation(const NavigateOptions& options) {
       sources.push_back(std::move(s));
     }
   }
-  auto advance = [&](const DiscreteStep& st, bool is_last) {
+  auto advance = [&](const DiscreteStep& st) {
     P = st.Phi * P * st.Phi.transpose() + st.Qd;
     Phi_total = st.Phi * Phi_total;
-    for (auto& s : sources) {
-      const DiscreteStep& ss = is_last ? s.last : s.step;
-      s.X = ss.Phi * s.X * ss.Phi.transpose() + ss.Qd;
-    }
   };
   for (long j = 1; j <= full; ++j) {
-    advance(step, false);
+    advance(step);
     out.points.push_back(point_at(double(j) * dt, P, attitude_map));
   }
   if (last) {
-    advance(*last, true);
+    advance(*last);
     out.points.push_back(point_at(options.duration_s, P, attitude_map));
+  }
+  // Each noise source's covariance at the end (its Markov state's initial variance included).
+  for (auto& s : sources) {
+    const DiscreteStep all = repeated(s.step, full);
+    s.X = all.Phi * s.X * all.Phi.transpose() + all.Qd;
+    if (last) s.X = s.last.Phi * s.X * s.last.Phi.transpose() + s.last.Qd;
   }
   out.drift_rate_m_s = out.points.back().horizontal_m / options.duration_s;
 

@@ -17,6 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "budget/alignment_method.h"
+#include "navigate/navigation.h"
+#include "navigate/navigation_json.h"
 #include "budget/budget.h"
 #include "budget/budget_json.h"
 #include "calibration/calibration_simulation.h"
@@ -245,6 +247,40 @@ py::object py_budget(const py::object& spec, const py::object& orientation, doub
   nlohmann::json j = budget_to_json(req, results);
   NoiseVarianceCache cache(req);
   for (const auto& t : targets) j["targets"].push_back(target_answers_to_json(t, results, time_to_target(req, results, t, cache)));
+  require_finite(j);
+  return as_result(to_python(j));
+}
+
+py::object py_navigate(const py::object& spec, const py::object& orientation, double latitude, const std::string& method,
+                       std::optional<double> dt_min, const std::vector<std::string>& set, std::optional<std::string> earth_rate,
+                       std::optional<std::string> gravity, std::optional<std::string> aids, std::optional<std::string> spectra,
+                       const std::string& initial, const std::string& vertical, double vertical_time_constant_s, double duration_min,
+                       double output_interval_s, double step_s) {
+  NavigateOptions o;
+  o.budget = budget_request_of(spec, orientation, latitude, py::str(method), dt_min, set, earth_rate, gravity, aids, spectra, std::nullopt);
+  if (o.budget.orientations.size() != 1)
+    throw InputError("orientation", std::to_string(o.budget.orientations.size()) + " orientations; allowed: one (navigation is at rest in one)");
+  if (o.budget.methods.size() != 1)
+    throw InputError("method", "\"" + excerpt(method) + "\" names " + std::to_string(o.budget.methods.size()) +
+                                   " methods; allowed: one of level, gyrocompass, mirror");
+  o.orientation = o.budget.orientations.front();
+  o.method = o.budget.methods.front();
+  o.initial = parse_initial_attitude(initial, "initial");
+  o.vertical = parse_vertical_channel(vertical, "vertical");
+  o.vertical_time_constant_s = vertical_time_constant_s;
+  o.duration_s = duration_min * unit::kMinute;
+  o.output_interval_s = output_interval_s;
+  o.step_s = step_s;
+  std::string why;
+  if (!o.IsValid(&why)) {
+    for (const auto& [field, name] : std::vector<std::pair<std::string, std::string>>{{"NavigateOptions.duration_s", "duration_min"},
+                                                                                       {"NavigateOptions.output_interval_s", "output_interval_s"},
+                                                                                       {"NavigateOptions.step_s", "step_s"},
+                                                                                       {"NavigateOptions.vertical_time_constant_s", "vertical_time_constant_s"}})
+      if (why.rfind(field, 0) == 0) throw InputError(name, why.substr(field.size() + 2));
+    throw InputError("", why);
+  }
+  nlohmann::json j = navigation_to_json(run_navigation(o));
   require_finite(j);
   return as_result(to_python(j));
 }
@@ -620,6 +656,13 @@ PYBIND11_MODULE(_isu, m) {
         "spec"_a = py::none(), "orientation"_a = "all", "latitude"_a = 45.0, "method"_a = "level,gyrocompass",
         "dt_min"_a = py::none(), "set"_a = std::vector<std::string>{}, "earth_rate"_a = py::none(), "gravity"_a = py::none(),
         "aids"_a = py::none(), "spectra"_a = py::none(), "bubble"_a = py::none(), "target"_a = std::vector<std::string>{});
+  m.def("navigate", &isu::py_navigate,
+        "What the calibration costs in navigation (isu.navigate/1 as a dict, the one-sigmas over time as arrays), as isu navigate: "
+        "the free-inertial error of the aligned system at rest.",
+        "spec"_a = py::none(), "orientation"_a = "case1", "latitude"_a = 45.0, "method"_a = "gyrocompass", "dt_min"_a = py::none(),
+        "set"_a = std::vector<std::string>{}, "earth_rate"_a = py::none(), "gravity"_a = py::none(), "aids"_a = py::none(),
+        "spectra"_a = py::none(), "initial"_a = "aligned", "vertical"_a = "none", "vertical_time_constant_s"_a = 100.0,
+        "duration_min"_a = 60.0, "output_interval_s"_a = 60.0, "step_s"_a = 1.0);
   m.def("caltime", &isu::py_caltime, "Calibration-coefficient errors against data time (isu.caltime/1 as a dict).",
         "spec"_a = py::none(), "spectra"_a = py::none(), "sensor"_a = "both", "axis"_a = "both", "bubble"_a = "none",
         "kernel"_a = "exact", "dt_min"_a = std::vector<double>{2, 5, 10, 15, 20, 30, 40, 50}, "latitude"_a = 45.0,

@@ -57,4 +57,5 @@ def _over_arrays(function, names):
 
 budget = _over_arrays(budget, ("latitude", "dt_min"))  # noqa: F405
 caltime = _over_arrays(caltime, ("latitude",))  # noqa: F405
+navigate = _over_arrays(navigate, ("latitude", "dt_min", "duration_min"))  # noqa: F405
 design_plan = _over_arrays(design_plan, ("latitude",))  # noqa: F405

@@ -280,6 +280,41 @@ class Results(unittest.TestCase):
         self.assertIn("rms_arcsec", s.columns)
 
 
+class Navigate(unittest.TestCase):
+    def test_the_one_sigmas_over_time_are_arrays(self):
+        n = isu.navigate(duration_min=30, output_interval_s=60)
+        self.assertEqual(n["schema"], "isu.navigate/1")
+        self.assertEqual(n["times_s"].shape, (31,))
+        self.assertEqual(n["position_one_sigma_m"]["horizontal"].shape, (31,))
+        self.assertEqual(n["position_one_sigma_m"]["horizontal"][0], 0.0)
+        self.assertGreater(n["final"]["horizontal_m"], 0.0)
+        shares = sum(c["share"] for c in n["contributors"])
+        self.assertAlmostEqual(shares, 1.0, places=9)
+
+    @unittest.skipUnless(BINARY, "ISU_BINARY not set")
+    def test_agrees_with_the_command_line(self):
+        p = isu.navigate(method="level", dt_min=10, initial="independent", vertical="damped", duration_min=20)
+        c = cli_json("navigate", "--method", "level", "--dt", "10", "--initial", "independent", "--vertical", "damped", "--duration", "20")
+        self.assertEqual(p.keys(), c.keys())
+        np.testing.assert_array_equal(p["position_one_sigma_m"]["north"], np.array(c["position_one_sigma_m"]["north"]))
+        self.assertEqual([k["name"] for k in p["contributors"]], [k["name"] for k in c["contributors"]])
+
+    def test_an_array_of_durations_is_an_array_of_results(self):
+        out = isu.navigate(duration_min=np.array([10, 20]), output_interval_s=60)
+        self.assertEqual(out.shape, (2,))
+        self.assertLess(out[0]["final"]["horizontal_m"], out[1]["final"]["horizontal_m"])
+
+    def test_bad_input(self):
+        with self.assertRaisesRegex(isu.InputError, "duration_min"):
+            isu.navigate(duration_min=-1)
+        with self.assertRaisesRegex(isu.InputError, "initial"):
+            isu.navigate(initial="aligned-ish")
+        with self.assertRaisesRegex(isu.InputError, "method"):
+            isu.navigate(method="level,gyrocompass")
+        with self.assertRaisesRegex(isu.InputError, "orientation"):
+            isu.navigate(orientation="all")
+
+
 class Caltime(unittest.TestCase):
     def test_curves_with_arrays(self):
         c = isu.caltime(sensor="gyro", axis="vertical", dt_min=[5, 10, 20])
