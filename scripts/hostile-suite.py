@@ -38,6 +38,7 @@ CASES = os.path.join(SRC, "cases")
 BAD_NUMBERS = ["", "nan", "inf", "-inf", "1e400", "-1e400", "0x10", "abc", "1,2", " 5", "5 ", "+-3", "1e-400", "--", "٣"]
 NUMERIC_OPTIONS = {
     "budget": ["latitude", "dt"],
+    "navigate": ["latitude", "dt", "duration", "output-interval", "step", "vertical-time-constant"],
     "caltime": ["latitude", "dt"],
     "design-plan": ["latitude", "random", "seed", "max-positions", "max-time", "total-time", "alignment-time"],
     "simulate": ["trials", "seed"],
@@ -48,6 +49,7 @@ NUMERIC_OPTIONS = {
 # Each command's minimal valid arguments, before the bad one is added.
 BASE = {
     "budget": "--orientation case1 --method level",
+    "navigate": "--duration 10",
     "caltime": "--sensor gyro --axis vertical",
     "design-plan": "--target gyro.bias=0.05deg/h --compare none",
     "simulate": "--trials 10",
@@ -74,6 +76,10 @@ STRING_OPTIONS = {
                "bubble": ["model3", ""],
                "target": ["azimuth", "azimuth=", "azimuth=1", "azimuth=1m", "heading=1deg", "azimuth=-1deg"],
                "units": ["furlong", ""]},
+    "navigate": {"orientation": ["case5", "all", "case1,case2", "{tmp}/notrot.json", "{tmp}/bad.json"],
+                 "method": ["levels", "", "level,gyrocompass", "all"],
+                 "initial": ["aligne", ""], "vertical": ["up", ""], "times": ["90", "-1", "abc", ""],
+                 "units": ["km", ""], "spec": ["{tmp}/bad.json", "{tmp}/neg-sigma.json"], "set": ["gyro.bias=-1deg/h"]},
     "caltime": {"sensor": ["laser", ""], "axis": ["diagonal"], "bubble": ["model3"], "kernel": ["fast"],
                 "target": ["beta9=1", "beta1", "beta1=abc"], "plan": ["{tmp}/missing.json", "{tmp}/bad.json"],
                 "spec": ["{tmp}/bad.json"], "set": ["gyro.bias=1m"]},
