@@ -7,6 +7,7 @@ add_library(isu_reports
   report_page.cc
   report_inputs.cc
   plan_design_charts.cc
+  navigation_charts.cc
   external_programs.cc
   report_run.cc
 )

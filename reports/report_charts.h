@@ -36,6 +36,11 @@ std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std
 
 std::vector<Chart> contributor_charts(const std::vector<BudgetResult>& budget, std::size_t top);
 
+// What the calibration costs in navigation (reports/navigation_charts.cc): the horizontal position
+// one-sigma against time after gyrocompassing in the request's first orientation, from the aligned,
+// uncorrelated and perfect starts, the Schuler period marked; and the final variance's contributors.
+std::vector<Chart> navigation_charts(const BudgetRequest& request);
+
 // The Allan deviation of a log's channels with their fitted curves (isu report --log).
 struct AllanAnalysis;
 std::vector<Chart> allan_charts(const AllanAnalysis& analysis);

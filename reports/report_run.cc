@@ -151,6 +151,7 @@ ReportOutcome write_report(const ReportOptions& o) {
                                                           content.inputs.source_inputs(request) ? published : std::vector<PublishedRecord>{},
                                                           noise_label));
   content.chart_groups.emplace_back("One-sigma variance by contributing coefficient", contributor_charts(content.budget, 12));
+  content.chart_groups.emplace_back("What the calibration costs in navigation (isu navigate)", navigation_charts(request));
   content.chart_groups.emplace_back("Calibration plans: designed against standard (isu design-plan)",
                                     plan_design_charts(request.spec, request.earth, cases_dir("plans")));
   if (o.log)

@@ -55,9 +55,11 @@ std::vector<std::string> chart_names(const fs::path& dir) {
 TEST(Report, EveryChartIsAValidSvgAndPngOfSensibleSize) {
   const fs::path& dir = default_report();
   const auto names = chart_names(dir);
-  // Figures 2-1..2-6, 8 alignment-time charts, 8 breakdowns, the plan design, Figures 5-3 (2), 5-4,
-  // 5-5..5-12, 5-13, Table 5.
-  EXPECT_EQ(names.size(), 6u + 8u + 8u + 1u + 2u + 1u + 8u + 1u + 1u);
+  // Figures 2-1..2-6, 8 alignment-time charts, 8 breakdowns, the navigation's two, the plan design,
+  // Figures 5-3 (2), 5-4, 5-5..5-12, 5-13, Table 5.
+  EXPECT_EQ(names.size(), 6u + 8u + 8u + 2u + 1u + 2u + 1u + 8u + 1u + 1u);
+  EXPECT_TRUE(std::binary_search(names.begin(), names.end(), "navigation-horizontal-case1"));
+  EXPECT_TRUE(std::binary_search(names.begin(), names.end(), "navigation-contributors-case1"));
   for (const auto& n : names) {
     const std::string svg = read((dir / "charts" / (n + ".svg")).string());
     EXPECT_GT(svg.size(), 5000u) << n;
