@@ -83,6 +83,17 @@ Vec3 solve_differentiated(const std::array<Eigen::Matrix<Jet, 3, 1>, 3>& rows, c
 // 66-wide Jet is the same derivative through the whole computation at once; the tests compare
 // the two (to 1e-12), and this one is several times cheaper.
 ComponentSensitivity component_sensitivity(const InstrumentSpec& spec, const Mat3& T_true, const Earth& earth) {
+  const SensorErrorSensitivity s =
+      sensor_error_sensitivity(spec, T_true.transpose() * earth.gravity_earth(), T_true.transpose() * earth.earth_rate_earth());
+  ComponentSensitivity out;
+  out.J_x_dcoef.topRows<3>() = s.force_per_coefficient / earth.gravity_m_s2;
+  out.J_x_dcoef.bottomRows<3>() = s.rate_per_coefficient / earth.earth_rate_rad_s;
+  out.J_x_dpulse_rate.topRows<3>() = s.force_per_pulse_rate / earth.gravity_m_s2;
+  out.J_x_dpulse_rate.bottomRows<3>() = s.rate_per_pulse_rate / earth.earth_rate_rad_s;
+  return out;
+}
+
+SensorErrorSensitivity sensor_error_sensitivity(const InstrumentSpec& spec, const Vec3& a_true, const Vec3& w_true) {
   constexpr int kNa = kAccelTermCount + 1;  // an accelerometer's terms and its readout
   constexpr int kNg = kGyroTermCount + 1;   // a gyro's terms and its readout
   using JA = ceres::Jet<double, kNa>;
@@ -92,8 +103,6 @@ ComponentSensitivity component_sensitivity(const InstrumentSpec& spec, const Mat
   auto accel_col = [](int k, int t) { return t < kAccelTermCount ? accel_index(k, t) : kCoefficientCount + 3 + k; };
   const Derivative3 none = Derivative3::Zero();
 
-  const Vec3 a_true = T_true.transpose() * earth.gravity_earth();
-  const Vec3 w_true = T_true.transpose() * earth.earth_rate_earth();
   const TrueReadouts truth = true_readouts(spec, a_true, w_true);
 
   // Accelerometers: rows of A and the specific forces along them, each over its own block.
@@ -139,11 +148,11 @@ ComponentSensitivity component_sensitivity(const InstrumentSpec& spec, const Mat
   Derivative3 Dw;
   solve_differentiated(G_row, wG, kNg, gyro_col, chained, Dw);
 
-  ComponentSensitivity out;
-  out.J_x_dcoef.topRows<3>() = Da.leftCols<kCoefficientCount>() / earth.gravity_m_s2;
-  out.J_x_dcoef.bottomRows<3>() = Dw.leftCols<kCoefficientCount>() / earth.earth_rate_rad_s;
-  out.J_x_dpulse_rate.topRows<3>() = Da.rightCols<6>() / earth.gravity_m_s2;
-  out.J_x_dpulse_rate.bottomRows<3>() = Dw.rightCols<6>() / earth.earth_rate_rad_s;
+  SensorErrorSensitivity out;
+  out.force_per_coefficient = Da.leftCols<kCoefficientCount>();
+  out.rate_per_coefficient = Dw.leftCols<kCoefficientCount>();
+  out.force_per_pulse_rate = Da.rightCols<6>();
+  out.rate_per_pulse_rate = Dw.rightCols<6>();
   return out;
 }
 

@@ -39,6 +39,20 @@ struct ComponentSensitivity {
   Eigen::Matrix<double, 6, 6> J_x_dpulse_rate;  ///< x per pulse/s of readout error of gyro 1..3 and accelerometer 1..3 (6 x 6).
 };
 
+/// The errors of the estimated specific force and rate (body components, SI) per unit (SI) error of
+/// each calibrated coefficient and per pulse/s of each instrument's readout error, for the instrument
+/// in any environment: true specific force `a_body` (m/s^2) and rate `w_body` (rad/s). At rest these are
+/// the component sensitivities times g and Omega; along a trajectory, the sensor errors a calibration
+/// error makes there (isu navigate --trajectory).
+struct SensorErrorSensitivity {
+  Eigen::Matrix<double, 3, kCoefficientCount> force_per_coefficient;  ///< d(estimated f) / d(coefficient)
+  Eigen::Matrix<double, 3, kCoefficientCount> rate_per_coefficient;   ///< d(estimated w) / d(coefficient)
+  Eigen::Matrix<double, 3, 6> force_per_pulse_rate;                   ///< d(estimated f) / d(readout, pulse/s)
+  Eigen::Matrix<double, 3, 6> rate_per_pulse_rate;                    ///< d(estimated w) / d(readout, pulse/s)
+};
+/// The sensitivities of `spec` in the environment (a_body, w_body).
+SensorErrorSensitivity sensor_error_sensitivity(const InstrumentSpec& spec, const Vec3& a_body, const Vec3& w_body);
+
 /// The component sensitivities of `spec` at orientation `T_true` and `earth`.
 ComponentSensitivity component_sensitivity(const InstrumentSpec& spec, const Mat3& T_true, const Earth& earth);
 

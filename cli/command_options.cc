@@ -75,6 +75,8 @@ std::vector<CommandSpec> make_specs() {
                                       "or independent (the alignment's one-sigmas, uncorrelated); default: aligned"});
     nav.push_back({"vertical", "CHANNEL", "the vertical channel: free (unstable), none (left out) or damped (barometric, --vertical-time-constant); default: none"});
     nav.push_back({"vertical-time-constant", "SECONDS", "the barometric loop's time constant, with or without its unit (100, 100s, 2min); default: 100 s"});
+    nav.push_back({"trajectory", "FILE", "the trajectory to linearise about: legs (isu.trajectory/1: duration, speed, turn_rate or heading, "
+                                         "climb_rate) or a recorded table (t_s lat_deg lon_deg alt_m roll_deg pitch_deg yaw_deg); default: at rest"});
     nav.push_back({"duration", "MINUTES", "the navigation time, a number of minutes or with its unit (60, 1h, 3600s), up to 30 days; default: 60 min"});
     nav.push_back({"output-interval", "SECONDS", "the time between output points (with or without its unit: 60, 1min); default: 60 s"});
     nav.push_back({"step", "SECONDS", "the longest discretisation step (exact at rest); default: 1 s"});

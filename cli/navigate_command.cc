@@ -13,6 +13,7 @@
 #include "models/input_error.h"
 #include "models/units.h"
 #include "navigate/navigation_json.h"
+#include "navigate/rest_error_model.h"
 
 namespace isu {
 namespace {
@@ -42,6 +43,16 @@ NavigateOptions navigate_options_from_args(const Args& args) {
   o.duration_s = seconds_option(args, "duration", o.duration_s, unit::kMinute, "60, 60min, 1h, 3600s");
   o.output_interval_s = seconds_option(args, "output-interval", std::min(o.output_interval_s, o.duration_s), 1.0, "60, 60s, 1min");
   o.step_s = seconds_option(args, "step", std::min(o.step_s, o.output_interval_s), 1.0, "1, 1s, 0.5s");
+  if (args.has("trajectory")) {
+    if (args.has("duration")) throw InputError("--duration", "given with --trajectory; allowed: one of them (the trajectory sets the duration)");
+    o.trajectory = load_trajectory(args.value("trajectory"), "--trajectory", o.budget.earth.latitude_rad,
+                                   ned_from_uen() * o.orientation.T_earth_from_body, o.step_s);
+    if (o.trajectory->recorded && args.has("orientation"))
+      throw InputError("--orientation", "given with a recorded --trajectory; allowed: one of them (its first attitude is the orientation)");
+    o.duration_s = o.trajectory->samples.back().t_s;
+    o.output_interval_s = std::min(o.output_interval_s, o.duration_s);
+    o.step_s = std::min(o.step_s, o.output_interval_s);
+  }
   std::string why;
   if (!o.IsValid(&why)) {
     // The options' own names in the message, not the struct's.
@@ -88,7 +99,8 @@ void print_navigation(std::ostream& os, const NavigationResult& r, const std::ve
      << format_number(o.budget.earth.latitude_rad / unit::kDeg) << " deg";
   if (o.budget.dt_s) os << " over " << format_number(*o.budget.dt_s / unit::kMinute) << " min";
   os << "\ninitial attitude " << initial_attitude_name(o.initial) << ", vertical channel " << vertical_channel_name(o.vertical)
-     << ", at rest for " << format_number(o.duration_s / unit::kMinute) << " min (Schuler period "
+     << (o.trajectory ? ", along " + o.trajectory->source + " for " : std::string(", at rest for ")) << format_number(o.duration_s / unit::kMinute)
+     << " min (Schuler period "
      << format_number(schuler_period_s(o.budget.earth) / unit::kMinute, 4) << " min)\n\n";
   std::vector<std::vector<std::string>> t;
   t.push_back({"t min", std::string("north ") + lu, std::string("east ") + lu, std::string("down ") + lu, std::string("horizontal ") + lu,

@@ -7,6 +7,7 @@ add_library(isu_navigate
   van_loan.cc
   navigation.cc
   navigation_json.cc
+  trajectory.cc
   strapdown_monte_carlo.cc
 )
 add_library(isu::navigate ALIAS isu_navigate)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include "budget/attitude_errors.h"
@@ -106,6 +107,141 @@ DiscreteStep repeated(const DiscreteStep& step, long k) {
     }
   }
   return total;
+}
+
+// What every result says of its model.
+void add_common_notes(const NavigateOptions& options, bool flicker, NavigationResult& out) {
+  const BudgetRequest& req = options.budget;
+  out.notes.push_back(std::string("initial attitude: ") +
+                      (options.initial == InitialAttitude::kAligned ? "the alignment's, correlated with the sensor errors that caused it"
+                       : options.initial == InitialAttitude::kPerfect ? "none (a perfect alignment)"
+                                                                      : "the alignment's one-sigmas, uncorrelated with the sensor errors"));
+  if (!req.dt_s && options.method != Method::kMirror && options.initial != InitialAttitude::kPerfect)
+    out.notes.push_back("no alignment data time (--dt): the alignment's noise and quantization are left out; its calibration part only");
+  if (!req.spec.has_instrument_noise())
+    out.notes.push_back("the spec has no datasheet noise terms: the navigation's sensor noise is left out (calibration errors only)");
+  if (flicker)
+    out.notes.push_back("a flicker bias instability is taken as first-order Markov with the same Allan floor (sigma = 1.076 B) and "
+                        "the duration as its correlation time");
+  if (options.vertical == VerticalChannel::kDamped) out.notes.push_back("damped vertical channel: the barometric altitude is taken as error-free");
+  out.notes.push_back(options.trajectory ? "the navigation's sensor quantization is left out"
+                                          : "the navigation's sensor quantization is left out; the body stays at rest at its alignment site");
+}
+
+// Along a trajectory: per interval between samples, the kinematics at its middle (velocity from the
+// positions, acceleration from the neighbouring intervals, attitude and body rate from the attitudes),
+// the sensor errors a calibration error makes there (sensor_error_sensitivity), the error model and
+// its Van Loan step over the active states. The calibration inputs are carried by M = d(states)/d(inputs),
+// whose constant-error rows are set to each interval's sensor sensitivities before its step, so that the
+// covariance is M Cc M^T plus the noise parts, and each input's contribution is exact.
+void propagate_along_trajectory(const NavigateOptions& o, const std::array<InstrumentNavNoise, 6>& noise, Eigen::MatrixXd& M,
+                                const Eigen::MatrixXd& Cc, const Eigen::MatrixXd& P_start, const std::optional<Eigen::Matrix3d>& attitude_map,
+                                NavigationResult& out) {
+  const std::vector<TrajectorySample>& S = o.trajectory->samples;
+  const BudgetRequest& req = o.budget;
+  const Earth& earth = req.earth;
+  // The states that can be non-zero.
+  std::vector<int> active;
+  for (int i = 0; i < kCount; ++i) {
+    const bool vertical = i == kVelocity + 2 || i == kPosition + 2;
+    if (vertical && o.vertical == VerticalChannel::kNone) continue;
+    if (i == kBaro && o.vertical != VerticalChannel::kDamped) continue;
+    if (i >= kMarkov && i < kMarkov + 6 && noise[std::size_t(i - kMarkov)].markov_sigma <= 0.0) continue;
+    if (i >= kRandomWalk && i < kRandomWalk + 6 && noise[std::size_t(i - kRandomWalk)].random_walk <= 0.0) continue;
+    active.push_back(i);
+  }
+  const int na = int(active.size());
+  auto reduce = [&](const Eigen::MatrixXd& X) {
+    Eigen::MatrixXd r(na, na);
+    for (int a = 0; a < na; ++a)
+      for (int b = 0; b < na; ++b) r(a, b) = X(active[std::size_t(a)], active[std::size_t(b)]);
+    return r;
+  };
+  Eigen::MatrixXd Ma(na, M.cols()), P_init = reduce(P_start), P_proc = Eigen::MatrixXd::Zero(na, na);
+  for (int a = 0; a < na; ++a) Ma.row(a) = M.row(active[std::size_t(a)]);
+  auto full_covariance = [&]() {
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(kCount, kCount);
+    const Eigen::MatrixXd Pa = Ma * Cc * Ma.transpose() + P_init + P_proc;
+    for (int a = 0; a < na; ++a)
+      for (int b = 0; b < na; ++b) P(active[std::size_t(a)], active[std::size_t(b)]) = Pa(a, b);
+    return P;
+  };
+  int row_f = -1;
+  for (int a = 0; a < na; ++a)
+    if (active[std::size_t(a)] == kSpecificForce) row_f = a;  // kSpecificForce .. kRate + 2 are always active, in order
+
+  auto velocity = [&](std::size_t k) {  // over interval [k, k + 1]
+    const TrajectorySample &a = S[k], &b = S[k + 1];
+    const double dt = b.t_s - a.t_s, L = 0.5 * (a.latitude_rad + b.latitude_rad), h = 0.5 * (a.height_m + b.height_m);
+    const EarthRadii R = wgs84_radii(L);
+    return Vec3((b.latitude_rad - a.latitude_rad) * (R.north_m + h) / dt,
+                std::remainder(b.longitude_rad - a.longitude_rad, 2.0 * unit::kPi) * (R.east_m + h) * std::cos(L) / dt,
+                -(b.height_m - a.height_m) / dt);
+  };
+  const double dt_out = o.output_interval_s;
+  double next_out = dt_out;
+  out.points.push_back(point_at(0.0, full_covariance(), attitude_map));
+  for (std::size_t k = 0; k + 1 < S.size(); ++k) {
+    const TrajectorySample &a = S[k], &b = S[k + 1];
+    const double dt = b.t_s - a.t_s;
+    KinematicState st;
+    st.latitude_rad = 0.5 * (a.latitude_rad + b.latitude_rad);
+    st.height_m = 0.5 * (a.height_m + b.height_m);
+    st.velocity_ned = velocity(k);
+    // The acceleration at the interval's middle by central differences of the intervals' velocities
+    // (the vehicle at rest at t = 0 before the first; one-sided at the end).
+    auto mid = [&](std::size_t j) { return 0.5 * (S[j].t_s + S[j + 1].t_s); };
+    const bool has_next = k + 2 < S.size();
+    const Vec3 v_prev = k > 0 ? velocity(k - 1) : Vec3::Zero(), v_next = has_next ? velocity(k + 1) : st.velocity_ned;
+    const double t_prev = k > 0 ? mid(k - 1) : S[0].t_s, t_next = has_next ? mid(k + 1) : mid(k);
+    const Vec3 accel = (v_next - v_prev) / (t_next - t_prev);
+    const EarthRadii R = wgs84_radii(st.latitude_rad);
+    const double W = earth.earth_rate_rad_s, L = st.latitude_rad;
+    const Vec3 w_ie(W * std::cos(L), 0.0, -W * std::sin(L));
+    const Vec3& v = st.velocity_ned;
+    const Vec3 w_en(v.y() / (R.east_m + st.height_m), -v.x() / (R.north_m + st.height_m), -v.y() * std::tan(L) / (R.east_m + st.height_m));
+    const double g = earth.gravity_m_s2 * (1.0 - 2.0 * st.height_m / R.mean_m());
+    st.specific_force_ned = accel + (2.0 * w_ie + w_en).cross(v) - Vec3(0.0, 0.0, g);
+    // The body's rate: its turn relative to the navigation frame over the interval, and that frame's.
+    const Eigen::AngleAxisd turn(a.C_ned_from_body.transpose() * b.C_ned_from_body);
+    const Vec3 w_nb = turn.angle() * turn.axis() / dt;
+    const Mat3 C = a.C_ned_from_body * Eigen::AngleAxisd(0.5 * turn.angle(), turn.axis()).toRotationMatrix();
+    const Vec3 w_ib = w_nb + C.transpose() * (w_ie + w_en);
+    const SensorErrorSensitivity sens = sensor_error_sensitivity(req.spec, C.transpose() * st.specific_force_ned, w_ib);
+    const RestErrorModel model = error_model(earth, st, C, req.spec.mounting, noise, o.vertical, o.vertical_time_constant_s);
+    const DiscreteStep step = van_loan_step(reduce(model.F), reduce(model.Qc), dt);
+    Ma.middleRows(row_f, 3).setZero();
+    Ma.middleRows(row_f + 3, 3).setZero();
+    Ma.block(row_f, 0, 3, kCoefficientCount) = sens.force_per_coefficient;
+    Ma.block(row_f + 3, 0, 3, kCoefficientCount) = sens.rate_per_coefficient;
+    Ma = step.Phi * Ma;
+    P_init = step.Phi * P_init * step.Phi.transpose();
+    P_proc = step.Phi * P_proc * step.Phi.transpose() + step.Qd;
+    const bool end = k + 2 == S.size();
+    if (b.t_s >= next_out * (1.0 - 1e-12) || end) {
+      out.points.push_back(point_at(b.t_s, full_covariance(), attitude_map));
+      while (next_out <= b.t_s * (1.0 + 1e-12)) next_out += dt_out;
+    }
+  }
+  out.drift_rate_m_s = out.points.back().horizontal_m / o.duration_s;
+  // Contributors to var N + var E at the end.
+  int rn = -1;
+  for (int a = 0; a < na; ++a)
+    if (active[std::size_t(a)] == kPosition) rn = a;
+  const Eigen::MatrixXd g = Ma.middleRows(rn, 2);
+  const Eigen::MatrixXd gC = g * Cc;
+  const AlignmentErrorInputs inputs = alignment_error_inputs(req, out.alignment);
+  for (int i = 0; i < int(g.cols()); ++i) {
+    const double v = gC.col(i).dot(g.col(i));
+    if (v != 0.0) out.contributors.push_back({std::string(inputs.calibration[std::size_t(i)].name), v, 0.0});
+  }
+  const double init = P_init(rn, rn) + P_init(rn + 1, rn + 1), proc = P_proc(rn, rn) + P_proc(rn + 1, rn + 1);
+  if (init != 0.0) out.contributors.push_back({"initial (the alignment's noise, the Markov biases' start)", init, 0.0});
+  if (proc != 0.0) out.contributors.push_back({"navigation noise (every source)", proc, 0.0});
+  const double total = out.points.back().position_m.head<2>().squaredNorm();
+  for (auto& c : out.contributors) c.share = total > 0.0 ? c.variance_m2 / total : 0.0;
+  std::stable_sort(out.contributors.begin(), out.contributors.end(),
+                   [](const NavigationContributor& x, const NavigationContributor& y) { return std::abs(x.variance_m2) > std::abs(y.variance_m2); });
 }
 
 }  // namespace
@@ -213,7 +349,25 @@ double schuler_period_s(const Earth& earth) {
   return 2.0 * unit::kPi * std::sqrt(wgs84_radii(earth.latitude_rad).mean_m() / earth.gravity_m_s2);
 }
 
-NavigationResult run_navigation(const NavigateOptions& options) {
+NavigationResult run_navigation(const NavigateOptions& given) {
+  NavigateOptions options = given;
+  if (options.trajectory) {
+    const Trajectory& tr = *options.trajectory;
+    if (tr.samples.size() < 2) throw InputError("NavigateOptions.trajectory", "fewer than two samples; allowed: two or more");
+    const TrajectorySample& s0 = tr.samples.front();
+    if (tr.recorded) {
+      options.orientation = orientation_from_matrix(ned_from_uen().transpose() * s0.C_ned_from_body, "trajectory start",
+                                                    "NavigateOptions.trajectory");
+      options.budget.earth.latitude_rad = s0.latitude_rad;
+    } else if ((s0.C_ned_from_body - ned_from_uen() * options.orientation.T_earth_from_body).cwiseAbs().maxCoeff() > 1e-9 ||
+               std::abs(s0.latitude_rad - options.budget.earth.latitude_rad) > 1e-12) {
+      throw InputError("NavigateOptions.trajectory", "starts elsewhere than the alignment (another attitude or latitude); allowed: a "
+                                                     "trajectory that starts at the orientation and latitude of the alignment");
+    }
+    options.duration_s = tr.samples.back().t_s;
+    options.output_interval_s = std::min(options.output_interval_s, options.duration_s);
+    options.step_s = std::min(options.step_s, options.output_interval_s);
+  }
   std::string why;
   if (!options.IsValid(&why)) throw InputError("", why);
   NavigationResult out;
@@ -264,6 +418,18 @@ NavigationResult run_navigation(const NavigateOptions& options) {
   const std::optional<Eigen::Matrix3d> budget_map = attitude_error_map(T);
   std::optional<Eigen::Matrix3d> attitude_map;
   if (budget_map) attitude_map = Eigen::Matrix3d(*budget_map * psi_from_e.inverse());
+  if (options.trajectory) {
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(kCount, n_in);  // the states per calibration input
+    if (options.initial == InitialAttitude::kAligned) M.middleRows(kAttitude, 3) = A.middleRows(kAttitude, 3);
+    Eigen::MatrixXd P_start = P - A_joint * Cc * A_joint.transpose();  // the initial noise, Markov and independent parts
+    propagate_along_trajectory(options, noise, M, Cc, P_start, attitude_map, out);
+    out.notes.push_back("along the trajectory " + excerpt(options.trajectory->source) + " (" +
+                        std::to_string(options.trajectory->samples.size()) + " samples): the dynamics constant over each interval "
+                        "between samples; the navigation noise is one contributor, the initial part (the alignment's noise, the "
+                        "Markov biases' start) another");
+    add_common_notes(options, flicker, out);
+    return out;
+  }
 
   // Output times 0, dt, 2 dt, ..., and the end; each interval's transition and noise once (the
   // dynamics are constant at rest).
@@ -357,19 +523,7 @@ NavigationResult run_navigation(const NavigateOptions& options) {
   std::stable_sort(out.contributors.begin(), out.contributors.end(),
                    [](const NavigationContributor& a, const NavigationContributor& b) { return std::abs(a.variance_m2) > std::abs(b.variance_m2); });
 
-  out.notes.push_back(std::string("initial attitude: ") +
-                      (options.initial == InitialAttitude::kAligned ? "the alignment's, correlated with the sensor errors that caused it"
-                       : options.initial == InitialAttitude::kPerfect ? "none (a perfect alignment)"
-                                                                      : "the alignment's one-sigmas, uncorrelated with the sensor errors"));
-  if (!req.dt_s && options.method != Method::kMirror && options.initial != InitialAttitude::kPerfect)
-    out.notes.push_back("no alignment data time (--dt): the alignment's noise and quantization are left out; its calibration part only");
-  if (!req.spec.has_instrument_noise())
-    out.notes.push_back("the spec has no datasheet noise terms: the navigation's sensor noise is left out (calibration errors only)");
-  if (flicker)
-    out.notes.push_back("a flicker bias instability is taken as first-order Markov with the same Allan floor (sigma = 1.076 B) and "
-                        "the duration as its correlation time");
-  if (options.vertical == VerticalChannel::kDamped) out.notes.push_back("damped vertical channel: the barometric altitude is taken as error-free");
-  out.notes.push_back("the navigation's sensor quantization is left out; the body stays at rest at its alignment site");
+  add_common_notes(options, flicker, out);
   return out;
 }
 

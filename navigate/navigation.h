@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include "budget/budget.h"
+#include "navigate/trajectory.h"
 
 namespace isu {
 
@@ -66,6 +67,11 @@ struct NavigateOptions {
   /// The longest step of the discretisation (s). At rest the dynamics are constant and every step is
   /// exact (Van Loan); the step only bounds the interval one matrix exponential spans.
   double step_s = 1.0;
+  /// The trajectory to linearise about (navigate/trajectory.h); none: at rest at the alignment site.
+  /// Along it the dynamics are taken as constant over each interval between its samples, and the
+  /// duration is the trajectory's. A recorded trajectory's first sample sets the orientation and the
+  /// latitude; a kinematic one must start at them (load_trajectory builds it so).
+  std::optional<Trajectory> trajectory;
 
   /// A valid budget request (BudgetRequest::IsValid), a rotation, times finite and above 0 in range,
   /// the output interval and the step no longer than the duration; `why` names the field

@@ -28,6 +28,9 @@ nlohmann::json navigation_to_json(const NavigationResult& r) {
   in["duration_s"] = o.duration_s;
   in["output_interval_s"] = o.output_interval_s;
   in["step_s"] = o.step_s;
+  in["trajectory"] = o.trajectory ? nlohmann::json{{"source", o.trajectory->source}, {"recorded", o.trajectory->recorded},
+                                                   {"samples", o.trajectory->samples.size()}}
+                                  : nlohmann::json(nullptr);
   j["inputs"] = in;
 
   nlohmann::json align;

@@ -55,6 +55,22 @@ struct RestErrorModel {
   Eigen::MatrixXd Qc;  ///< E[w w^T] per unit time, the same size
 };
 
+/// Where the vehicle is and how it moves, during one step (the dynamics are taken as constant over it).
+struct KinematicState {
+  double latitude_rad = 0.0;  ///< geodetic latitude L
+  double height_m = 0.0;      ///< height above the ellipsoid h
+  Vec3 velocity_ned = Vec3::Zero();  ///< v (m/s)
+  Vec3 specific_force_ned = Vec3::Zero();  ///< f (m/s^2); at rest (0, 0, -g)
+};
+
+/// The model of a moving vehicle (T&W sec. 12.2 with the position error in metres): besides the terms
+/// at rest, the transport rate and its error, -(2 dw_ie + dw_en) x v, and the position rates'
+/// dependence on v. At rest (v = 0, f = (0, 0, -g)) it is rest_error_model's. The constant-error states
+/// (kSpecificForce, kRate) act through C as at rest: a caller that sets them per step carries errors
+/// that change along the trajectory.
+RestErrorModel error_model(const Earth& earth, const KinematicState& state, const Mat3& C_ned_from_body, const Mounting& mounting,
+                           const std::array<InstrumentNavNoise, 6>& noise, VerticalChannel vertical, double vertical_time_constant_s);
+
 /// The model at `earth` for a body at `C_ned_from_body` with the instruments of `mounting` and their
 /// noise (gyros 1..3, then accelerometers 1..3).
 RestErrorModel rest_error_model(const Earth& earth, const Mat3& C_ned_from_body, const Mounting& mounting,

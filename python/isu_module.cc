@@ -19,6 +19,7 @@
 #include "budget/alignment_method.h"
 #include "navigate/navigation.h"
 #include "navigate/navigation_json.h"
+#include "navigate/rest_error_model.h"
 #include "budget/budget.h"
 #include "budget/budget_json.h"
 #include "calibration/calibration_simulation.h"
@@ -255,7 +256,7 @@ py::object py_navigate(const py::object& spec, const py::object& orientation, do
                        std::optional<double> dt_min, const std::vector<std::string>& set, std::optional<std::string> earth_rate,
                        std::optional<std::string> gravity, std::optional<std::string> aids, std::optional<std::string> spectra,
                        const std::string& initial, const std::string& vertical, double vertical_time_constant_s, double duration_min,
-                       double output_interval_s, double step_s) {
+                       double output_interval_s, double step_s, std::optional<std::string> trajectory) {
   NavigateOptions o;
   o.budget = budget_request_of(spec, orientation, latitude, py::str(method), dt_min, set, earth_rate, gravity, aids, spectra, std::nullopt);
   if (o.budget.orientations.size() != 1)
@@ -271,6 +272,13 @@ py::object py_navigate(const py::object& spec, const py::object& orientation, do
   o.duration_s = duration_min * unit::kMinute;
   o.output_interval_s = output_interval_s;
   o.step_s = step_s;
+  if (trajectory) {
+    o.trajectory = load_trajectory(*trajectory, "trajectory", o.budget.earth.latitude_rad, ned_from_uen() * o.orientation.T_earth_from_body,
+                                   std::min(o.step_s, o.output_interval_s));
+    o.duration_s = o.trajectory->samples.back().t_s;
+    o.output_interval_s = std::min(o.output_interval_s, o.duration_s);
+    o.step_s = std::min(o.step_s, o.output_interval_s);
+  }
   std::string why;
   if (!o.IsValid(&why)) {
     for (const auto& [field, name] : std::vector<std::pair<std::string, std::string>>{{"NavigateOptions.duration_s", "duration_min"},
@@ -662,7 +670,7 @@ PYBIND11_MODULE(_isu, m) {
         "spec"_a = py::none(), "orientation"_a = "case1", "latitude"_a = 45.0, "method"_a = "gyrocompass", "dt_min"_a = py::none(),
         "set"_a = std::vector<std::string>{}, "earth_rate"_a = py::none(), "gravity"_a = py::none(), "aids"_a = py::none(),
         "spectra"_a = py::none(), "initial"_a = "aligned", "vertical"_a = "none", "vertical_time_constant_s"_a = 100.0,
-        "duration_min"_a = 60.0, "output_interval_s"_a = 60.0, "step_s"_a = 1.0);
+        "duration_min"_a = 60.0, "output_interval_s"_a = 60.0, "step_s"_a = 1.0, "trajectory"_a = py::none());
   m.def("caltime", &isu::py_caltime, "Calibration-coefficient errors against data time (isu.caltime/1 as a dict).",
         "spec"_a = py::none(), "spectra"_a = py::none(), "sensor"_a = "both", "axis"_a = "both", "bubble"_a = "none",
         "kernel"_a = "exact", "dt_min"_a = std::vector<double>{2, 5, 10, 15, 20, 30, 40, 50}, "latitude"_a = 45.0,

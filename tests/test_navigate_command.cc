@@ -40,6 +40,21 @@ TEST(NavigateCommand, TheFileHoldsTheColumnsOverTimeAndTheStandardOutputOnlyTheJ
   EXPECT_EQ(nlohmann::json::parse(piped.out)["times_s"].size(), 11u);
 }
 
+TEST(NavigateCommand, AlongATrajectoryFile) {
+  const std::string out = temp("nav_trajectory.json");
+  const CommandRun r = run("navigate --trajectory " + std::string(ISU_SOURCE_DIR) + "/cases/trajectories/drive-east-and-turn.json --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("along " + std::string(ISU_SOURCE_DIR) + "/cases/trajectories/drive-east-and-turn.json for 60 min"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(read(out));
+  EXPECT_EQ(j["inputs"]["trajectory"]["samples"], 3601);
+  EXPECT_EQ(j["inputs"]["duration_s"], 3600.0);
+  const std::string bad = temp("bad_trajectory.json");
+  write(bad, R"({"schema": "isu.trajectory/1", "legs": [{"duration": "1 min", "speed": "-3 m/s"}]})");
+  const CommandRun refused = run("navigate --trajectory " + bad);
+  EXPECT_EQ(refused.status, 2) << refused.out;
+  EXPECT_NE(refused.out.find("legs[0].speed"), std::string::npos) << refused.out;
+}
+
 TEST(NavigateCommand, NauticalMilesAndChosenTimes) {
   const CommandRun r = run("navigate --units nmi --times 0,42.2min,60");
   ASSERT_EQ(r.status, 0) << r.out;
@@ -62,6 +77,8 @@ TEST(NavigateCommand, BadInputNamesTheOptionAndWritesNothing) {
       {"--units km", "--units"},
       {"--times 90", "--times"},
       {"--set gyro.bias=-1deg/h", "--set"},
+      {"--trajectory /nonexistent/legs.json", "--trajectory"},
+      {"--trajectory " + std::string(ISU_SOURCE_DIR) + "/cases/trajectories/drive-east-and-turn.json --duration 5", "--duration"},
   };
   for (const auto& [args, option] : cases) {
     const CommandRun r = run("navigate " + args + " --out " + out);

@@ -5,6 +5,8 @@
 // makes.
 #include <cmath>
 #include <complex>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +14,8 @@
 #include "models/units.h"
 #include "navigate/navigation.h"
 #include "navigate/rest_error_model.h"
+#include "budget/attitude_errors.h"
+#include "models/orientation.h"
 
 namespace isu {
 namespace {
@@ -224,6 +228,116 @@ TEST(Navigation, OptionsNameTheFieldTheyRefuse) {
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("NavigateOptions.orientation"), std::string::npos) << why;
   EXPECT_THROW(run_navigation(o), InputError);
+}
+
+}  // namespace
+}  // namespace isu
+
+namespace isu {
+namespace {
+
+NavigateOptions noisy_chart_6_10() {
+  NavigateOptions o;
+  for (int k = 0; k < 6; ++k) {
+    o.budget.spec.noise[std::size_t(k)].random_walk = k < 3 ? 0.05 * unit::kDeg / 60.0 : 0.02 / 60.0;
+    o.budget.spec.noise[std::size_t(k)].bias_instability = k < 3 ? 0.5 * unit::kDegPerHour : 30.0 * kMicroG;
+    o.budget.spec.noise[std::size_t(k)].bias_instability_correlation_time_s = 600.0;
+  }
+  o.budget.dt_s = 600.0;
+  o.vertical = VerticalChannel::kDamped;
+  o.duration_s = 3600.0;
+  return o;
+}
+
+TEST(NavigationTrajectory, StandingStillAlongATrajectoryIsTheRestModel) {
+  // The trajectory path (per-interval linearisation, the inputs carried by M) against the rest path
+  // (constant dynamics, the constant errors as states): the same covariance.
+  const NavigateOptions rest = noisy_chart_6_10();
+  NavigateOptions still = rest;
+  still.trajectory = trajectory_from_legs({{3600.0, 0.0, 0.0, 0.0}}, rest.budget.earth.latitude_rad, 0.0,
+                                          ned_from_uen() * rest.orientation.T_earth_from_body, 1.0);
+  const NavigationResult a = run_navigation(rest), b = run_navigation(still);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_NEAR(b.points[i].horizontal_m, a.points[i].horizontal_m, 1e-6 * a.points[i].horizontal_m + 1e-9) << a.points[i].t_s;
+    EXPECT_NEAR(b.points[i].position_m[2], a.points[i].position_m[2], 1e-6 * a.points[i].position_m[2] + 1e-9) << a.points[i].t_s;
+  }
+  // The coefficients' contributions agree one by one.
+  for (const auto& c : a.contributors) {
+    if (c.name.find(".noise.") != std::string::npos || c.name.rfind("alignment.", 0) == 0) continue;
+    const auto it = std::find_if(b.contributors.begin(), b.contributors.end(), [&](const auto& x) { return x.name == c.name; });
+    ASSERT_NE(it, b.contributors.end()) << c.name;
+    EXPECT_NEAR(it->variance_m2, c.variance_m2, 1e-6 * std::abs(a.contributors.front().variance_m2)) << c.name;
+  }
+}
+
+TEST(NavigationTrajectory, AHalfTurnReversesAHorizontalGyroBiasInTheNavigationFrame) {
+  // A body-fixed bias turned by 180 deg drives the tilt the other way: the error stops growing as
+  // R eps (t - sin w_s t / w_s) and falls back, where the same bias at rest keeps growing.
+  InstrumentSpec spec = quiet_spec();
+  spec.one_sigma[gyro_index(0, kGyroBias)] = 0.01 * unit::kDegPerHour;
+  NavigateOptions rest = at_rest(spec, Method::kGyrocompass, InitialAttitude::kPerfect, 1800.0);
+  rest.output_interval_s = 60.0;
+  NavigateOptions turning = rest;
+  turning.trajectory = trajectory_from_legs({{600.0, 0.0, 0.0, 0.0}, {60.0, 0.0, unit::kPi / 60.0, 0.0}, {1140.0, 0.0, 0.0, 0.0}},
+                                            rest.budget.earth.latitude_rad, 0.0, ned_from_uen() * rest.orientation.T_earth_from_body, 1.0);
+  const NavigationResult a = run_navigation(rest), b = run_navigation(turning);
+  EXPECT_NEAR(b.points[10].horizontal_m, a.points[10].horizontal_m, 1e-6 * a.points[10].horizontal_m);  // before the turn
+  EXPECT_LT(b.points.back().horizontal_m, 0.5 * a.points.back().horizontal_m);
+}
+
+TEST(NavigationTrajectory, ARecordedTrajectoryIsTheLegsItRecords) {
+  // The legs' samples written as a recorded table (t, lat, lon, alt, roll, pitch, yaw) and read back
+  // give the same navigation: a drive east at 20 m/s with a turn north.
+  NavigateOptions o = noisy_chart_6_10();
+  o.orientation = orientation_from_matrix(matrix_from_yaw_pitch_roll(unit::kPi / 2.0, 0.0, 0.0), "east", "test");
+  const Trajectory legs = trajectory_from_legs({{120.0, 20.0, 0.0, 0.0}, {90.0, 20.0, -unit::kPi / 180.0, 0.0}, {390.0, 20.0, 0.0, 1.0}},
+                                               o.budget.earth.latitude_rad, unit::kPi / 2.0, ned_from_uen() * o.orientation.T_earth_from_body, 1.0);
+  std::ostringstream text;
+  text.precision(17);
+  text << "# t lat lon alt roll pitch yaw\n";
+  for (const auto& s : legs.samples) {
+    const AttitudeAngles a = attitude_angles(ned_from_uen().transpose() * s.C_ned_from_body);
+    text << s.t_s << " " << s.latitude_rad / unit::kDeg << " " << s.longitude_rad / unit::kDeg << " " << s.height_m << " " << a.roll / unit::kDeg
+         << " " << a.pitch / unit::kDeg << " " << a.heading / unit::kDeg << "\n";
+  }
+  const std::string path = ::testing::TempDir() + "/recorded_trajectory.txt";
+  std::ofstream(path) << text.str();
+  NavigateOptions with_legs = o, recorded = o;
+  with_legs.trajectory = legs;
+  recorded.trajectory = load_trajectory(path, "--trajectory", o.budget.earth.latitude_rad, Mat3::Identity(), 1.0);
+  EXPECT_TRUE(recorded.trajectory->recorded);
+  const NavigationResult a = run_navigation(with_legs), b = run_navigation(recorded);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    EXPECT_NEAR(b.points[i].horizontal_m, a.points[i].horizontal_m, 1e-6 * a.points[i].horizontal_m + 1e-9) << a.points[i].t_s;
+  EXPECT_GT(a.points.back().horizontal_m, 0.0);
+}
+
+TEST(NavigationTrajectory, LegsFilesAreReadStrictly) {
+  const std::string dir = ::testing::TempDir();
+  auto load = [&](const std::string& text) {
+    std::ofstream(dir + "/legs.json") << text;
+    return load_trajectory(dir + "/legs.json", "--trajectory", 0.7, Mat3::Identity(), 1.0);
+  };
+  const Trajectory t = load(R"({"schema": "isu.trajectory/1", "heading": "90 deg",
+      "legs": [{"duration": "2 min", "speed": "50 m/s"}, {"duration": "30 s", "heading": "0 deg"}]})");
+  EXPECT_EQ(t.samples.back().t_s, 150.0);
+  EXPECT_NEAR(t.samples[120].longitude_rad * wgs84_radii(0.7).east_m * std::cos(0.7), 50.0 * 120.0 / 2.0, 1.0);  // accelerating east
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"schema": "isu.trajectory/1", "legs": []})", "legs"},
+           {R"({"schema": "isu.trajectory/1", "legs": [{"speed": "5 m/s"}]})", "duration"},
+           {R"({"schema": "isu.trajectory/1", "legs": [{"duration": "1 min", "sped": "5 m/s"}]})", "sped"},
+           {R"({"schema": "isu.trajectory/1", "legs": [{"duration": "1 min", "turn_rate": "1 deg/s", "heading": "0 deg"}]})", "heading"},
+           {R"({"schema": "isu.trajectory/1", "legs": [{"duration": "-1 min"}]})", "duration"},
+           {R"({"schema": "isu.trajectory/2", "legs": [{"duration": "1 min"}]})", "schema"}}) {
+    try {
+      load(text);
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

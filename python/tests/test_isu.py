@@ -299,6 +299,14 @@ class Navigate(unittest.TestCase):
         np.testing.assert_array_equal(p["position_one_sigma_m"]["north"], np.array(c["position_one_sigma_m"]["north"]))
         self.assertEqual([k["name"] for k in p["contributors"]], [k["name"] for k in c["contributors"]])
 
+    @unittest.skipUnless(BINARY, "ISU_BINARY not set")
+    def test_a_trajectory_agrees_with_the_command_line(self):
+        legs = os.path.join(os.path.dirname(BINARY), "..", "share", "isu", "cases", "trajectories", "drive-east-and-turn.json")
+        p = isu.navigate(trajectory=legs, dt_min=10)
+        c = cli_json("navigate", "--trajectory", legs, "--dt", "10")
+        np.testing.assert_array_equal(p["position_one_sigma_m"]["horizontal"], np.array(c["position_one_sigma_m"]["horizontal"]))
+        self.assertEqual(p["inputs"]["trajectory"]["samples"], 3601)
+
     def test_an_array_of_durations_is_an_array_of_results(self):
         out = isu.navigate(duration_min=np.array([10, 20]), output_interval_s=60)
         self.assertEqual(out.shape, (2,))
