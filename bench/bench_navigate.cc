@@ -5,6 +5,7 @@
 
 #include "models/units.h"
 #include "navigate/navigation.h"
+#include "navigate/strapdown_monte_carlo.h"
 
 namespace {
 
@@ -30,5 +31,22 @@ void BM_NavigateOneHourEveryState(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(isu::run_navigation(o));
 }
 BENCHMARK(BM_NavigateOneHourEveryState)->Arg(1)->Arg(60)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+namespace {
+
+// The Monte Carlo goal: 500 runs of an hour at 100 Hz of the full mechanisation (aligned from
+// its own still data) in at most 15 s on 2 cores.
+void BM_StrapdownMonteCarlo500RunsOneHour(benchmark::State& state) {
+  isu::NavigateOptions o;
+  for (int k = 0; k < 6; ++k) o.budget.spec.noise[std::size_t(k)].random_walk = k < 3 ? 0.05 * isu::unit::kDeg / 60.0 : 0.02 / 60.0;
+  o.budget.dt_s = 600.0;
+  o.output_interval_s = 120.0;
+  isu::StrapdownMonteCarloOptions mc;
+  mc.runs = 500;
+  for (auto _ : state) benchmark::DoNotOptimize(isu::run_strapdown_monte_carlo(o, mc));
+}
+BENCHMARK(BM_StrapdownMonteCarlo500RunsOneHour)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
 
 }  // namespace
