@@ -39,6 +39,7 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): quadrature
 find_package(yaml-cpp 0.7 REQUIRED)  # Kalibr / allan_variance_ros imu.yaml (models/noise_yaml.cc)
+find_package(NLopt CONFIG REQUIRED)  # isu allocate's optimiser (allocate/allocation.cc; Debian's libnlopt-cxx-dev)
 
 include(GNUInstallDirs)
 
@@ -78,13 +79,14 @@ add_subdirectory(budget)
 add_subdirectory(calibration)
 add_subdirectory(solver)
 add_subdirectory(navigate)
+add_subdirectory(allocate)
 add_subdirectory(simulate)
 add_subdirectory(verify)
 
 # isu::isu: every engine part (models, imu_log, budget, caltime, calibration, simulate, verify).
 add_library(isu_all INTERFACE)
 add_library(isu::isu ALIAS isu_all)
-target_link_libraries(isu_all INTERFACE isu::models isu::imu_log isu::budget isu::caltime isu::calibration isu::navigate isu::simulate isu::verify)
+target_link_libraries(isu_all INTERFACE isu::models isu::imu_log isu::budget isu::caltime isu::calibration isu::navigate isu::allocate isu::simulate isu::verify)
 # Whatever links isu::isu gets the solver module built before it (it is loaded at run time).
 add_dependencies(isu_all isu_solver)
 
@@ -93,7 +95,7 @@ add_dependencies(isu_all isu_solver)
 # solver module (PREFIX/lib/isu) beside itself at run time, wherever the prefix is moved; nothing
 # of this build's paths is compiled in. The program, the tests and the Python module link the
 # parts statically (start-up, and a build tree that can be copied as one program).
-set(isu_shared_parts isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_navigate isu_simulate isu_verify)
+set(isu_shared_parts isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_navigate isu_allocate isu_simulate isu_verify)
 add_library(isu_shared SHARED)
 foreach(part ${isu_shared_parts})  # the parts' own objects, compiled once (position-independent)
   target_sources(isu_shared PRIVATE $<TARGET_OBJECTS:${part}>)
@@ -102,7 +104,7 @@ set_target_properties(isu_shared PROPERTIES OUTPUT_NAME isu VERSION ${PROJECT_VE
                       SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib LINKER_LANGUAGE CXX)
 target_link_libraries(isu_shared PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
+                      PRIVATE yaml-cpp $<IF:$<TARGET_EXISTS:NLopt::nlopt>,NLopt::nlopt,NLopt::nlopt_cxx> ${CMAKE_DL_LIBS})
 target_include_directories(isu_shared PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 add_dependencies(isu_shared isu_solver)

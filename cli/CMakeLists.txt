@@ -10,6 +10,7 @@ add_library(isu_cli STATIC
   verify_command.cc
   caltime_command.cc
   navigate_command.cc
+  allocate_command.cc
   calibration_commands.cc
   log_options.cc
   log_calibration_command.cc

@@ -1,5 +1,6 @@
 #include "cli/command_options.h"
 
+#include <map>
 #include <stdexcept>
 
 namespace isu {
@@ -27,6 +28,22 @@ std::vector<OptionSpec> budget_options() {
 }
 
 const OptionSpec kQuiet{"quiet", "", "print nothing but errors"};
+
+// The budget's options for a command that takes the same spec and site but means some of them its own
+// way: `help` replaces an option's text (and makes it single), an empty text leaves the option out.
+std::vector<OptionSpec> budget_options_as(const std::map<std::string, std::string>& help) {
+  std::vector<OptionSpec> out;
+  for (OptionSpec o : budget_options()) {
+    const auto it = help.find(o.name);
+    if (it != help.end() && it->second.empty()) continue;
+    if (it != help.end()) {
+      o.help = it->second;
+      o.repeatable = false;
+    }
+    out.push_back(o);
+  }
+  return out;
+}
 
 // The options that read a raw IMU log, shared by isu calibrate and isu allan (cli/log_options.h).
 std::vector<OptionSpec> log_options() {
@@ -62,15 +79,10 @@ std::vector<CommandSpec> make_specs() {
 
   {
     // isu navigate: the budget's spec and site, one orientation and one method.
-    std::vector<OptionSpec> nav = budget_options();
-    for (auto& o : nav) {
-      if (o.name == "orientation") {
-        o.help = "the body's orientation at rest: case1, case2, case3, case4, ypr=YAW,PITCH,ROLL (degrees) or an orientation file; default: case1";
-        o.repeatable = false;
-      }
-      if (o.name == "method") o.help = "the alignment: level, gyrocompass or mirror; default: gyrocompass";
-      if (o.name == "dt") o.help = "the alignment's data time, 0.001 to 1e6 min (10min, 600s): adds its noise and quantization to the initial attitude; default: none";
-    }
+    std::vector<OptionSpec> nav = budget_options_as(
+        {{"orientation", "the body's orientation at rest: case1, case2, case3, case4, ypr=YAW,PITCH,ROLL (degrees) or an orientation file; default: case1"},
+         {"method", "the alignment: level, gyrocompass or mirror; default: gyrocompass"},
+         {"dt", "the alignment's data time, 0.001 to 1e6 min (10min, 600s): adds its noise and quantization to the initial attitude; default: none"}});
     nav.push_back({"initial", "FROM", "the initial attitude error: aligned (the alignment's, correlated with the sensor errors), perfect (none) "
                                       "or independent (the alignment's one-sigmas, uncorrelated); default: aligned"});
     nav.push_back({"vertical", "CHANNEL", "the vertical channel: free (unstable), none (left out) or damped (barometric, --vertical-time-constant); default: none"});
@@ -90,6 +102,31 @@ std::vector<CommandSpec> make_specs() {
                  "attitude the alignment budget's own function of the coefficient errors, and each source's share of the final "
                  "horizontal error. With no options: the source's Chart 6-10 instrument, case 1, gyrocompassing at 45 deg, 1 h.",
                  nav});
+  }
+
+  {
+    // isu allocate: the budget's spec and site; the cases and methods come from the targets.
+    std::vector<OptionSpec> al = budget_options_as(
+        {{"orientation", ""},
+         {"method", ""},
+         {"spec", "the baseline spec: its mounting, pulse weights and noise shape, and with --at-most-baseline its one-sigmas as upper bounds; default: the source's Chart 6-10"},
+         {"dt", "the alignment's data time, 0.001 to 1e6 min (10min, 600s): allocates each kind's quantization and noise too; default: none"}});
+    al.insert(al.begin(), {"target", "CASE.METHOD.MEASURE=VALUE",
+                           "a requirement on a one-sigma: CASE case1..case4 or all, METHOD level, gyrocompass, mirror or all, MEASURE azimuth, "
+                           "level, up, east, north or total, e.g. all.gyrocompass.azimuth=1mrad (repeatable; at least one)",
+                           true});
+    al.push_back({"weight", "GROUP=W", "the cost of halving a one-sigma, by group (gyro.bias, accelerometer.misalignment, autocollimator, "
+                                       "quantization, noise) or term (gyro2.bias); default: 1 each (repeatable)",
+                  true});
+    al.push_back({"at-most-baseline", "", "no one-sigma above the baseline spec's"});
+    al.push_back({"out", "FILE|-", "write the allocation (isu.allocation/1) to FILE, or - for standard output"});
+    al.push_back({"spec-out", "FILE|-", "write the allowable instrument spec (isu.instrument/1) for isu budget --spec"});
+    al.push_back(kQuiet);
+    v.push_back({"allocate", "--target CASE.METHOD.MEASURE=VALUE [OPTIONS]",
+                 "The source's own trade (Section 1), its allocation half: the largest allowable one-sigma of every coefficient, the "
+                 "autocollimator and, with --dt, each kind's quantization and noise, that together meet every requirement "
+                 "(maximising the weighted sum of their logarithms, NLopt), with the binding targets and the KKT residuals.",
+                 al});
   }
 
   v.push_back({"caltime", "",

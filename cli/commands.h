@@ -5,6 +5,7 @@ namespace isu {
 
 int budget_command(int argc, char** argv);
 int navigate_command(int argc, char** argv);
+int allocate_command(int argc, char** argv);
 int verify_command(int argc, char** argv);
 int caltime_command(int argc, char** argv);
 int simulate_calibration_command(int argc, char** argv);

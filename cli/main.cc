@@ -70,6 +70,7 @@ std::string command_names() {
 int run_command(const std::string& command, int argc, char** argv) {
   if (command == "budget") return isu::budget_command(argc, argv);
   if (command == "navigate") return isu::navigate_command(argc, argv);
+  if (command == "allocate") return isu::allocate_command(argc, argv);
   if (command == "verify") return isu::verify_command(argc, argv);
   if (command == "caltime") return isu::caltime_command(argc, argv);
   if (command == "simulate-calibration") return isu::simulate_calibration_command(argc, argv);

@@ -3,7 +3,7 @@
 # the API reference (docs/api/Doxyfile.in) documents exactly these.
 cmake_policy(PUSH)
 cmake_policy(SET CMP0057 NEW)  # if(IN_LIST)
-set(ISU_API_PARTS models imu_log budget caltime calibration navigate simulate verify)
+set(ISU_API_PARTS models imu_log budget caltime calibration navigate allocate simulate verify)
 
 # `out_var`: the closure as paths relative to `source_dir`, the public headers first.
 function(isu_api_header_closure source_dir out_var)

@@ -4,7 +4,7 @@
 # project writes find_package(isu 0.2 REQUIRED) and links isu::isu or a part (isu::budget, ...).
 include(CMakePackageConfigHelpers)
 
-set(isu_parts models imu_log budget caltime calibration navigate simulate verify)
+set(isu_parts models imu_log budget caltime calibration navigate allocate simulate verify)
 foreach(part ${isu_parts})
   set_target_properties(isu_${part} PROPERTIES EXPORT_NAME ${part})
 endforeach()
@@ -14,7 +14,7 @@ set_target_properties(isu_shared PROPERTIES EXPORT_NAME isu)
 set_target_properties(isu_all PROPERTIES EXPORT_NAME parts)
 set_target_properties(isu_warnings PROPERTIES EXPORT_NAME warnings)
 
-install(TARGETS isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_navigate isu_simulate isu_verify isu_all isu_shared isu_warnings
+install(TARGETS isu_models isu_imu_log isu_budget isu_caltime isu_calibration isu_navigate isu_allocate isu_simulate isu_verify isu_all isu_shared isu_warnings
         EXPORT isuTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

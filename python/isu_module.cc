@@ -16,6 +16,7 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 
+#include "allocate/allocation.h"
 #include "budget/alignment_method.h"
 #include "navigate/navigation.h"
 #include "navigate/navigation_json.h"
@@ -289,6 +290,31 @@ py::object py_navigate(const py::object& spec, const py::object& orientation, do
     throw InputError("", why);
   }
   nlohmann::json j = navigation_to_json(run_navigation(o));
+  require_finite(j);
+  return as_result(to_python(j));
+}
+
+py::object py_allocate(const py::object& target, const py::object& spec, double latitude, std::optional<double> dt_min,
+                       const std::vector<std::string>& set, std::optional<std::string> earth_rate, std::optional<std::string> gravity,
+                       std::optional<std::string> aids, std::optional<std::string> spectra, const std::map<std::string, double>& weight,
+                       bool at_most_baseline) {
+  AllocateOptions o;
+  o.budget = budget_request_of(spec, py::str("case1"), latitude, py::str("level"), dt_min, set, earth_rate, gravity, aids, spectra, std::nullopt);
+  const std::vector<std::string> texts = words(target, "target");
+  if (texts.empty()) throw InputError("target", "missing; allowed: one or more CASE.METHOD.MEASURE=VALUE, e.g. all.gyrocompass.azimuth=1mrad");
+  check_list_length("target", texts.size(), kMaxListEntries);
+  for (const auto& t : texts)
+    for (auto& x : parse_allocation_targets(t, o.budget.earth.latitude_rad, "target")) o.targets.push_back(std::move(x));
+  o.weights = weight;
+  o.at_most_baseline = at_most_baseline;
+  std::string why;
+  if (!o.IsValid(&why)) {
+    if (why.rfind("AllocateOptions.weights.", 0) == 0) throw InputError("weight", why.substr(std::string("AllocateOptions.weights.").size()));
+    throw InputError("", why);
+  }
+  const AllocationResult r = allocate(o);
+  nlohmann::json j = allocation_to_json(o, r);
+  j["spec"] = spec_to_json(r.spec);
   require_finite(j);
   return as_result(to_python(j));
 }
@@ -671,6 +697,12 @@ PYBIND11_MODULE(_isu, m) {
         "set"_a = std::vector<std::string>{}, "earth_rate"_a = py::none(), "gravity"_a = py::none(), "aids"_a = py::none(),
         "spectra"_a = py::none(), "initial"_a = "aligned", "vertical"_a = "none", "vertical_time_constant_s"_a = 100.0,
         "duration_min"_a = 60.0, "output_interval_s"_a = 60.0, "step_s"_a = 1.0, "trajectory"_a = py::none());
+  m.def("allocate", &isu::py_allocate,
+        "The allocation (isu.allocation/1 as a dict, the allowable spec under \"spec\"), as isu allocate: the largest allowable "
+        "one-sigmas that meet every requirement.",
+        "target"_a = py::none(), "spec"_a = py::none(), "latitude"_a = 45.0, "dt_min"_a = py::none(), "set"_a = std::vector<std::string>{},
+        "earth_rate"_a = py::none(), "gravity"_a = py::none(), "aids"_a = py::none(), "spectra"_a = py::none(),
+        "weight"_a = std::map<std::string, double>{}, "at_most_baseline"_a = false);
   m.def("caltime", &isu::py_caltime, "Calibration-coefficient errors against data time (isu.caltime/1 as a dict).",
         "spec"_a = py::none(), "spectra"_a = py::none(), "sensor"_a = "both", "axis"_a = "both", "bubble"_a = "none",
         "kernel"_a = "exact", "dt_min"_a = std::vector<double>{2, 5, 10, 15, 20, 30, 40, 50}, "latitude"_a = 45.0,

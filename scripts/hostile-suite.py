@@ -39,6 +39,7 @@ BAD_NUMBERS = ["", "nan", "inf", "-inf", "1e400", "-1e400", "0x10", "abc", "1,2"
 NUMERIC_OPTIONS = {
     "budget": ["latitude", "dt"],
     "navigate": ["latitude", "dt", "duration", "output-interval", "step", "vertical-time-constant"],
+    "allocate": ["latitude", "dt"],
     "caltime": ["latitude", "dt"],
     "design-plan": ["latitude", "random", "seed", "max-positions", "max-time", "total-time", "alignment-time"],
     "simulate": ["trials", "seed"],
@@ -50,6 +51,7 @@ NUMERIC_OPTIONS = {
 BASE = {
     "budget": "--orientation case1 --method level",
     "navigate": "--duration 10",
+    "allocate": "--target case1.gyrocompass.azimuth=1mrad",
     "caltime": "--sensor gyro --axis vertical",
     "design-plan": "--target gyro.bias=0.05deg/h --compare none",
     "simulate": "--trials 10",
@@ -80,6 +82,10 @@ STRING_OPTIONS = {
                  "method": ["levels", "", "level,gyrocompass", "all"],
                  "initial": ["aligne", ""], "vertical": ["up", ""], "times": ["90", "-1", "abc", ""],
                  "units": ["km", ""], "spec": ["{tmp}/bad.json", "{tmp}/neg-sigma.json"], "set": ["gyro.bias=-1deg/h"]},
+    "allocate": {"target": ["case1.azimuth=1mrad", "case9.level.up=1arcsec", "case1.level.up", "case1.level.up=-1arcsec", "",
+                            "case1.gyrocompass.azimuth=1e-9arcsec"],
+                 "weight": ["gyro.bias", "gyro.bias=-1", "gyro.bias=nan", "=1", "gyro.bias=1e9"],
+                 "spec": ["{tmp}/bad.json", "{tmp}/neg-sigma.json"], "set": ["gyro.bias=-1deg/h"]},
     "caltime": {"sensor": ["laser", ""], "axis": ["diagonal"], "bubble": ["model3"], "kernel": ["fast"],
                 "target": ["beta9=1", "beta1", "beta1=abc"], "plan": ["{tmp}/missing.json", "{tmp}/bad.json"],
                 "spec": ["{tmp}/bad.json"], "set": ["gyro.bias=1m"]},

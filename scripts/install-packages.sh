@@ -2,7 +2,7 @@
 # Installs the Debian packages isu needs, and those in ISU_EXTRA_PACKAGES, with apt-get: only
 # the missing ones, so running it again does nothing.
 set -euo pipefail
-packages=(g++ cmake make libeigen3-dev libceres-dev libboost-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev zlib1g-dev libyaml-cpp-dev gnuplot-nox)
+packages=(g++ cmake make libeigen3-dev libceres-dev libboost-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev zlib1g-dev libyaml-cpp-dev libnlopt-cxx-dev gnuplot-nox)
 read -r -a extra <<< "${ISU_EXTRA_PACKAGES:-}"
 packages+=("${extra[@]}")
 missing=()

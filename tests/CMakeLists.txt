@@ -13,6 +13,8 @@ endfunction()
 
 isu_add_test(test_units)
 isu_add_test(test_navigation)
+isu_add_test(test_allocation)
+isu_add_test(test_allocate_command)
 isu_add_test(test_navigate_command)
 isu_add_test(test_navigation_monte_carlo)
 isu_add_test(test_json_fields)

@@ -75,7 +75,7 @@ TEST(Architecture, NoIncludeRunsTheWrongWay) {
 TEST(Architecture, CeresOnlyWhereItDifferentiatesOrSolves) {
   const std::set<std::string> allowed = {"budget/sensitivity.cc", "caltime/noise_integral.cc", "calibration/plan_information.cc",
                                          "solver/ceres_calibrate.cc", "calibration/tableless_solve.cc"};
-  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "solver", "navigate", "simulate", "verify", "reports", "cli"})
+  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "solver", "navigate", "allocate", "simulate", "verify", "reports", "cli"})
     for (const auto& entry : fs::directory_iterator(fs::path(ISU_SOURCE_DIR) / part)) {
       std::ifstream in(entry.path());
       std::stringstream s;
@@ -121,7 +121,7 @@ TEST(Architecture, ProgramDoesNotLoadTheSolver) {
 }
 
 TEST(Architecture, EveryPartSaysWhatItIsFor) {
-  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "solver", "navigate", "simulate", "verify", "reports", "cli"})
+  for (const char* part : {"models", "imu_log", "budget", "caltime", "calibration", "solver", "navigate", "allocate", "simulate", "verify", "reports", "cli"})
     EXPECT_TRUE(fs::exists(fs::path(ISU_SOURCE_DIR) / part / "README.md")) << part << "/README.md";
 }
 

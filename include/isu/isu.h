@@ -5,6 +5,7 @@
 ///
 /// One header per part; link isu::isu (find_package(isu)). Everything else installed under
 /// isu/internal/ is the parts' own and may change in any release.
+#include "isu/allocate.h"
 #include "isu/budget.h"
 #include "isu/calibration.h"
 #include "isu/caltime.h"

@@ -323,6 +323,30 @@ class Navigate(unittest.TestCase):
             isu.navigate(orientation="all")
 
 
+class Allocate(unittest.TestCase):
+    def test_the_allowable_spec_meets_the_target_through_the_budget(self):
+        a = isu.allocate(target="all.gyrocompass.azimuth=1mrad")
+        self.assertEqual(a["schema"], "isu.allocation/1")
+        self.assertEqual(len(a["targets"]), 4)
+        self.assertTrue(any(t["binding"] for t in a["targets"]))
+        b = isu.budget(spec=a["spec"], method="gyrocompass")
+        for r in b["results"]:
+            self.assertLessEqual(r["one_sigma"]["azimuth_rad"], 1e-3 * (1 + 1e-3))
+
+    @unittest.skipUnless(BINARY, "ISU_BINARY not set")
+    def test_agrees_with_the_command_line(self):
+        p = isu.allocate(target=["case2.gyrocompass.azimuth=20arcsec", "case2.level.up=30arcsec"], weight={"gyro.bias": 3.0})
+        c = cli_json("allocate", "--target", "case2.gyrocompass.azimuth=20arcsec", "--target", "case2.level.up=30arcsec",
+                     "--weight", "gyro.bias=3")
+        self.assertEqual([t["allowed_one_sigma"] for t in p["terms"]], [t["allowed_one_sigma"] for t in c["terms"]])
+
+    def test_bad_input(self):
+        with self.assertRaisesRegex(isu.InputError, "target"):
+            isu.allocate()
+        with self.assertRaisesRegex(isu.InputError, "weight"):
+            isu.allocate(target="case1.level.up=10arcsec", weight={"gyro.bias": -1.0})
+
+
 class Caltime(unittest.TestCase):
     def test_curves_with_arrays(self):
         c = isu.caltime(sensor="gyro", axis="vertical", dt_min=[5, 10, 20])

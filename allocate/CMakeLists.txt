@@ -1,0 +1,15 @@
+# isu::allocate: the source's own trade, its allocation half (issue 36, docs/allocation.md): the
+# largest allowable one-sigma of every term that meets the accuracy requirements, by NLopt on the
+# budget's exact sensitivities.
+find_package(NLopt CONFIG REQUIRED)
+if(TARGET NLopt::nlopt)
+  set(isu_nlopt NLopt::nlopt)
+else()
+  set(isu_nlopt NLopt::nlopt_cxx)
+endif()
+add_library(isu_allocate
+  allocation.cc
+  allocation_json.cc
+)
+add_library(isu::allocate ALIAS isu_allocate)
+target_link_libraries(isu_allocate PUBLIC isu::budget PRIVATE ${isu_nlopt} isu_warnings)

@@ -1,0 +1,320 @@
+#include "allocate/allocation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <nlopt.h>
+
+#include <Eigen/QR>
+
+#include "budget/error_measures.h"
+#include "models/input_error.h"
+#include "models/instrument_terms.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+// The square of a one-sigma measure made by one input of unit size: the measure of the block whose
+// dT·Tᵀ elements are that input's column. Every measure is a root sum of element variances, so its
+// square is the sum over inputs of these times each input's variance.
+double measure_square_per_unit(const PropagationInput& in, ErrorMeasure m) {
+  ErrorBlock b;
+  for (int e = 0; e < 9; ++e) b.dTTt(e / 3, e % 3) = std::abs(in.J[9 + e]);
+  b.cone = cone_angles(b.dTTt);
+  b.total = total_rotation(b.dTTt);
+  const double v = measure_value(b, m);
+  return v * v;
+}
+
+struct Problem {
+  Eigen::MatrixXd a;        // targets x terms: each target's variance per unit variance of each term
+  Eigen::VectorXd fixed;    // each target's variance from what is not allocated
+  Eigen::VectorXd tau2;     // each target squared
+  std::vector<int> vars;    // the terms the optimiser moves
+  Eigen::VectorXd scale;    // per variable: v = scale * exp(y)
+  Eigen::VectorXd weight;   // per variable
+  int evaluations = 0;
+};
+
+double objective(unsigned n, const double* y, double* grad, void* data) {
+  auto* p = static_cast<Problem*>(data);
+  ++p->evaluations;
+  double f = 0.0;
+  for (unsigned i = 0; i < n; ++i) {
+    f += 0.5 * p->weight[i] * y[i];
+    if (grad) grad[i] = 0.5 * p->weight[i];
+  }
+  return f;
+}
+
+void constraints(unsigned m, double* c, unsigned n, const double* y, double* grad, void* data) {
+  auto* p = static_cast<Problem*>(data);
+  for (unsigned k = 0; k < m; ++k) {
+    double s = p->fixed[k];
+    for (unsigned i = 0; i < n; ++i) {
+      const double term = p->a(k, p->vars[i]) * p->scale[i] * std::exp(y[i]);
+      s += term;
+      if (grad) grad[k * n + i] = term / p->tau2[k];
+    }
+    c[k] = s / p->tau2[k] - 1.0;
+  }
+}
+
+double weight_of(const std::map<std::string, double>& weights, const std::string& name, const std::string& group) {
+  if (auto it = weights.find(name); it != weights.end()) return it->second;
+  if (auto it = weights.find(group); it != weights.end()) return it->second;
+  return 1.0;
+}
+
+}  // namespace
+
+std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, double latitude_rad, const std::string& field) {
+  const auto dot1 = text.find('.'), dot2 = dot1 == std::string::npos ? dot1 : text.find('.', dot1 + 1);
+  if (dot2 == std::string::npos)
+    throw InputError(field, "\"" + excerpt(text) + "\"; allowed: CASE.METHOD.MEASURE=VALUE, e.g. case1.gyrocompass.azimuth=1mrad or "
+                                                   "all.level.up=5arcsec");
+  const std::string which = text.substr(0, dot1), method = text.substr(dot1 + 1, dot2 - dot1 - 1);
+  const BudgetTarget t = parse_budget_target(text.substr(dot2 + 1), field);
+  std::vector<AllocationTarget> out;
+  for (const Orientation& o : parse_orientation_arguments({which}, latitude_rad, field))
+    for (Method m : parse_methods({method}, field)) out.push_back({text, o, m, t.measure, t.target_rad});
+  return out;
+}
+
+bool AllocateOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& f, const std::string& what) {
+    if (why) *why = "AllocateOptions." + f + ": " + what;
+    return false;
+  };
+  std::string inner;
+  if (!budget.IsValid(&inner)) return fail("budget", inner);
+  if (targets.empty()) return fail("targets", "none; allowed: one or more requirements (CASE.METHOD.MEASURE=VALUE)");
+  if (targets.size() > 1000) return fail("targets", std::to_string(targets.size()) + "; allowed: up to 1000");
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    if (!(std::isfinite(targets[k].target_rad) && targets[k].target_rad > 0.0))
+      return fail("targets[" + std::to_string(k) + "].target_rad", format_number(targets[k].target_rad) + "; allowed: above 0");
+  for (const auto& [name, w] : weights)
+    if (!(std::isfinite(w) && w > 0.0 && w <= 1e6)) return fail("weights." + name, format_number(w) + "; allowed: above 0, up to 1e6");
+  return true;
+}
+
+AllocationResult allocate(const AllocateOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("", why);
+  BudgetRequest req = options.budget;
+  req.spec.correlations.clear();
+  const InstrumentSpec& spec = req.spec;
+  const bool timed = req.dt_s.has_value();
+
+  // The terms: 60 coefficients, the autocollimator's two angles, and with a data time each kind's
+  // quantization and noise scale.
+  AllocationResult out;
+  std::vector<double> baseline_variance;
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    const TermInfo& info = coefficient_info(i);
+    const std::string name = coefficient_name(i);
+    const std::string group = std::string(i < kInstrumentsPerKind * kGyroTermCount ? "gyro." : "accelerometer.") + info.group;
+    out.terms.push_back({name, info.display_unit, info.display_unit_si, 0.0, spec.one_sigma[i] / info.display_unit_si,
+                         weight_of(options.weights, name, group)});
+    baseline_variance.push_back(spec.one_sigma[i] * spec.one_sigma[i]);
+  }
+  const int kAzimuth = kCoefficientCount, kZenith = kCoefficientCount + 1;
+  for (const auto& [name, sigma] : {std::pair<const char*, double>{"autocollimator.azimuth", spec.autocollimator_azimuth_sigma_rad},
+                                    {"autocollimator.zenith", spec.autocollimator_zenith_sigma_rad}}) {
+    out.terms.push_back({name, "arcsec", unit::kArcsec, 0.0, sigma / unit::kArcsec, weight_of(options.weights, name, "autocollimator")});
+    baseline_variance.push_back(sigma * sigma);
+  }
+  const int kGyroQ = int(out.terms.size()), kAccelQ = kGyroQ + 1, kGyroN = kGyroQ + 2, kAccelN = kGyroQ + 3;
+  if (timed) {
+    out.terms.push_back({"gyro.quantization", "pulse", 1.0, 0.0, spec.gyro_quantization_pulses,
+                         weight_of(options.weights, "gyro.quantization", "quantization")});
+    out.terms.push_back({"accelerometer.quantization", "pulse", 1.0, 0.0, spec.accel_quantization_pulses,
+                         weight_of(options.weights, "accelerometer.quantization", "quantization")});
+    out.terms.push_back({"gyro.noise", "x the spec's noise", 1.0, 0.0, 1.0, weight_of(options.weights, "gyro.noise", "noise")});
+    out.terms.push_back({"accelerometer.noise", "x the spec's noise", 1.0, 0.0, 1.0, weight_of(options.weights, "accelerometer.noise", "noise")});
+    baseline_variance.push_back(spec.gyro_quantization_pulses * spec.gyro_quantization_pulses);
+    baseline_variance.push_back(spec.accel_quantization_pulses * spec.accel_quantization_pulses);
+    baseline_variance.push_back(1.0);
+    baseline_variance.push_back(1.0);
+  }
+  const int n_terms = int(out.terms.size()), n_targets = int(options.targets.size());
+
+  // Each target's variance per unit variance of each term, from the budget's exact sensitivities.
+  Problem p;
+  p.a = Eigen::MatrixXd::Zero(n_targets, n_terms);
+  p.fixed = Eigen::VectorXd::Zero(n_targets);
+  p.tau2.resize(n_targets);
+  for (int k = 0; k < n_targets; ++k) {
+    const AllocationTarget& t = options.targets[std::size_t(k)];
+    p.tau2[k] = t.target_rad * t.target_rad;
+    const BudgetResult r = run_budget_case(req, t.orientation, t.method);
+    const AlignmentErrorInputs in = alignment_error_inputs(req, r);
+    for (std::size_t j = 0; j < in.calibration.size(); ++j) {
+      const PropagationInput& x = in.calibration[j];
+      const double a = measure_square_per_unit(x, t.measure);
+      if (j < std::size_t(kCoefficientCount)) p.a(k, int(j)) += a;
+      else p.a(k, x.name.find("zenith") != std::string_view::npos || x.name.find("theta") != std::string_view::npos ? kZenith : kAzimuth) += a;
+    }
+    for (const PropagationInput& x : in.time_parts) {
+      const double a = measure_square_per_unit(x, t.measure);
+      const bool gyro = x.name.rfind("gyro", 0) == 0;
+      const bool kind_has_terms = spec.has_instrument_noise(gyro ? InstrumentKind::kGyro : InstrumentKind::kAccelerometer);
+      const bool pulse_output = gyro ? spec.gyro_pulse_output : spec.accel_pulse_output;
+      if (x.name.find(".quantization") != std::string_view::npos) {
+        if (!pulse_output) continue;  // no readout to quantize
+        const double per_pulse = 1.0 / (*req.dt_s * std::sqrt(3.0));  // one-sigma pulse rate per pulse of bound
+        p.a(k, gyro ? kGyroQ : kAccelQ) += a * per_pulse * per_pulse;
+      } else if (x.name.find(".noise") != std::string_view::npos && x.name.rfind("laboratory", 0) != 0 && kind_has_terms) {
+        p.a(k, gyro ? kGyroN : kAccelN) += a * x.size * x.size;
+      } else {
+        p.fixed[k] += a * x.size * x.size;  // the laboratory's tilt and vibration (and a noise the spec has no terms for)
+      }
+    }
+  }
+
+  // The variables: terms some target depends on, not held at a zero bound.
+  std::vector<double> v = baseline_variance;
+  for (int i = 0; i < n_terms; ++i) {
+    AllocatedTerm& term = out.terms[std::size_t(i)];
+    if (p.a.col(i).maxCoeff() <= 0.0) {
+      term.free = true;
+      continue;
+    }
+    if (options.at_most_baseline && baseline_variance[std::size_t(i)] <= 0.0) {
+      term.at_bound = true;
+      v[std::size_t(i)] = 0.0;
+      continue;
+    }
+    p.vars.push_back(i);
+  }
+  for (int k = 0; k < n_targets; ++k) {
+    for (int i = 0; i < n_terms; ++i)
+      if (out.terms[std::size_t(i)].free || out.terms[std::size_t(i)].at_bound) p.fixed[k] += p.a(k, i) * v[std::size_t(i)];
+    if (p.fixed[k] >= p.tau2[k]) {
+      const AllocationTarget& t = options.targets[std::size_t(k)];
+      throw InputError("--target", "\"" + excerpt(t.text) + "\" (" + t.orientation.name + ", " + method_name(t.method) + ") cannot be met: what no " +
+                                       "allocated term lowers (the laboratory's tilt and vibration" +
+                                       std::string(options.at_most_baseline ? ", the terms held at zero" : "") + ") already gives " +
+                                       format_number(std::sqrt(p.fixed[k]) / unit::kArcsec) + " arcsec; allowed: a target above that floor");
+    }
+  }
+  const int n = int(p.vars.size());
+  if (n == 0) throw InputError("--target", "no allocatable term moves these targets; allowed: targets that depend on the instrument");
+  p.scale.resize(n);
+  p.weight.resize(n);
+  const std::size_t nv = static_cast<std::size_t>(n);
+  std::vector<double> y(nv), upper(nv), lower(nv);
+  for (int j = 0; j < n; ++j) {
+    const int i = p.vars[std::size_t(j)];
+    // A feasible start: each variable its share of each target's room, the smallest over the targets.
+    double start = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n_targets; ++k)
+      if (p.a(k, i) > 0.0) start = std::min(start, (p.tau2[k] - p.fixed[k]) / (double(n) * p.a(k, i)));
+    if (options.at_most_baseline) start = std::min(start, baseline_variance[std::size_t(i)]);
+    p.scale[j] = start;
+    p.weight[j] = out.terms[std::size_t(i)].weight;
+    y[std::size_t(j)] = 0.0;
+    lower[std::size_t(j)] = -200.0;
+    upper[std::size_t(j)] = options.at_most_baseline ? std::log(baseline_variance[std::size_t(i)] / start) : 200.0;
+  }
+  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, unsigned(n));
+  nlopt_set_max_objective(opt, objective, &p);
+  nlopt_set_lower_bounds(opt, lower.data());
+  nlopt_set_upper_bounds(opt, upper.data());
+  std::vector<double> tol(static_cast<std::size_t>(n_targets), 1e-12);
+  nlopt_add_inequality_mconstraint(opt, unsigned(n_targets), constraints, &p, tol.data());
+  nlopt_set_xtol_rel(opt, 1e-13);
+  nlopt_set_ftol_rel(opt, 1e-15);
+  nlopt_set_maxeval(opt, 20000);
+  double f = 0.0;
+  const nlopt_result status = nlopt_optimize(opt, y.data(), &f);
+  nlopt_destroy(opt);
+  if (status < 0) throw GeometryError("allocate: the optimiser failed (NLopt status " + std::to_string(int(status)) + ")");
+  out.iterations = p.evaluations;
+  for (int j = 0; j < n; ++j) v[std::size_t(p.vars[std::size_t(j)])] = p.scale[j] * std::exp(y[std::size_t(j)]);
+
+  // The targets at the optimum, the multipliers (least squares on the stationarity condition over the
+  // binding targets, non-negative by dropping the most negative), and the KKT residuals.
+  std::vector<double> c(static_cast<std::size_t>(n_targets));
+  for (int k = 0; k < n_targets; ++k) {
+    double s = p.fixed[k];
+    for (int i = 0; i < n_terms; ++i) s += p.a(k, i) * v[std::size_t(i)];
+    c[std::size_t(k)] = s / p.tau2[k] - 1.0;
+    AllocatedTarget t;
+    t.target = options.targets[std::size_t(k)];
+    t.value_rad = std::sqrt(s);
+    t.fixed_rad = std::sqrt(p.fixed[k]);
+    t.binding = std::abs(c[std::size_t(k)]) < 1e-6;
+    out.targets.push_back(t);
+    out.feasibility = std::max(out.feasibility, c[std::size_t(k)]);
+  }
+  std::vector<int> interior;
+  for (int j = 0; j < n; ++j)
+    if (!options.at_most_baseline || y[std::size_t(j)] < upper[std::size_t(j)] - 1e-9) interior.push_back(j);
+    else out.terms[std::size_t(p.vars[std::size_t(j)])].at_bound = true;
+  std::vector<int> active;
+  for (int k = 0; k < n_targets; ++k)
+    if (out.targets[std::size_t(k)].binding) active.push_back(k);
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(n_targets);
+  while (!active.empty() && !interior.empty()) {
+    Eigen::MatrixXd G(interior.size(), active.size());
+    for (std::size_t r = 0; r < interior.size(); ++r) {
+      const int j = interior[r], i = p.vars[std::size_t(j)];
+      for (std::size_t q = 0; q < active.size(); ++q) G(Eigen::Index(r), Eigen::Index(q)) = p.a(active[q], i) * v[std::size_t(i)] / p.tau2[active[q]] / (0.5 * p.weight[j]);
+    }
+    const Eigen::VectorXd l = G.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(Eigen::Index(interior.size())));
+    Eigen::Index worst;
+    if (l.minCoeff(&worst) >= 0.0) {
+      for (std::size_t q = 0; q < active.size(); ++q) lambda[active[q]] = l[Eigen::Index(q)];
+      break;
+    }
+    active.erase(active.begin() + worst);
+  }
+  for (int j : interior) {
+    const int i = p.vars[std::size_t(j)];
+    double s = 0.0;
+    for (int k = 0; k < n_targets; ++k) s += lambda[k] * p.a(k, i) * v[std::size_t(i)] / p.tau2[k];
+    out.stationarity = std::max(out.stationarity, std::abs(1.0 - s / (0.5 * p.weight[j])));
+  }
+  for (int k = 0; k < n_targets; ++k) {
+    out.targets[std::size_t(k)].multiplier = lambda[k];
+    out.complementarity = std::max(out.complementarity, std::abs(lambda[k] * c[std::size_t(k)]));
+  }
+
+  // The terms and the spec.
+  out.spec = spec;
+  for (int i = 0; i < n_terms; ++i) {
+    AllocatedTerm& t = out.terms[std::size_t(i)];
+    const double sigma = std::sqrt(v[std::size_t(i)]);
+    t.allowed = sigma / t.unit_si;
+    if (!t.free && t.baseline > 0.0) out.objective += t.weight * std::log(t.allowed / t.baseline);
+    if (i < kCoefficientCount) {
+      out.spec.one_sigma[i] = sigma;
+      out.spec.bound_given[std::size_t(i)] = false;
+    } else if (i == kAzimuth) {
+      out.spec.autocollimator_azimuth_sigma_rad = sigma;
+      out.spec.autocollimator_azimuth_bound_given = false;
+    } else if (i == kZenith) {
+      out.spec.autocollimator_zenith_sigma_rad = sigma;
+      out.spec.autocollimator_zenith_bound_given = false;
+    } else if (i == kGyroQ) {
+      out.spec.gyro_quantization_pulses = sigma;
+    } else if (i == kAccelQ) {
+      out.spec.accel_quantization_pulses = sigma;
+    } else if (i == kGyroN || i == kAccelN) {
+      for (int k = i == kGyroN ? 0 : 3, e = k + 3; k < e; ++k) {
+        DatasheetNoise& d = out.spec.noise[std::size_t(k)];
+        d.random_walk *= sigma;
+        d.bias_instability *= sigma;
+        d.rate_random_walk *= sigma;
+        d.quantization *= sigma;
+      }
+    }
+  }
+  out.spec.name = spec.name + " (allocated)";
+  return out;
+}
+
+}  // namespace isu

@@ -1,0 +1,99 @@
+#pragma once
+/// \file
+/// The source's own trade, its allocation half (issue 36, docs/allocation.md): from accuracy
+/// requirements on the alignment to the largest allowable one-sigma of every term that together meet
+/// them, maximising sum_i w_i log sigma_i (each halving of a one-sigma costs w_i).
+///
+/// The terms: every Chart 6-1 coefficient's calibration one-sigma, the autocollimator's azimuth and
+/// zenith one-sigmas, and with a data time each instrument kind's readout quantization (pulses) and
+/// its noise (a scale on the spec's own noise terms, their shape kept). Each target is a one-sigma
+/// measure of one case and method, whose square is linear in the terms' variances through the budget's
+/// exact sensitivities: the problem is convex in the variances. It is solved by NLopt (SLSQP on the
+/// logarithms of the variances), and the result carries its KKT residuals.
+///
+/// Limits: the spec's correlations are taken as zero (a correlation is not linear in the variances);
+/// the laboratory's tilt and vibration are kept as they are and take their part of each target first.
+///
+/// Errors: InputError (AllocateOptions::IsValid names the field; a target that the fixed parts alone
+/// exceed names the target and that floor), GeometryError (a method singular at a case).
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "budget/budget.h"
+
+namespace isu {
+
+/// One requirement: a one-sigma measure of one case and method at most `target_rad`.
+struct AllocationTarget {
+  std::string text;                  ///< as given: "case1.gyrocompass.azimuth=1mrad"
+  Orientation orientation;           ///< the case
+  Method method = Method::kGyrocompass;  ///< the alignment
+  ErrorMeasure measure = ErrorMeasure::kAzimuth;  ///< azimuth, level, up, east, north or total
+  double target_rad = 0.0;           ///< above 0
+};
+
+/// "CASE.METHOD.MEASURE=VALUE" (CASE: case1..case4 or all; METHOD: level, gyrocompass, mirror or all) as
+/// one target per case and method; InputError naming `field`.
+std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, double latitude_rad, const std::string& field);
+
+/// What to allocate for.
+struct AllocateOptions {
+  /// The baseline: the spec (its mounting, pulse weights, noise shape; its one-sigmas the upper bounds
+  /// with `at_most_baseline`), the earth, the aids, the data time (with it, quantization and noise
+  /// are allocated too) and the laboratory.
+  BudgetRequest budget;
+  /// The requirements (at least one).
+  std::vector<AllocationTarget> targets;
+  /// The weight of each term by group ("gyro.bias", "accelerometer.misalignment", "autocollimator",
+  /// "quantization", "noise") or by term ("gyro2.bias"); the term's own name wins; 1 by default.
+  std::map<std::string, double> weights;
+  /// No term above its baseline one-sigma (what exists is the most one can ask for).
+  bool at_most_baseline = false;
+  /// Targets, weights (finite, above 0) and the budget request valid; `why` names the field.
+  bool IsValid(std::string* why) const;
+};
+
+/// One allocated term.
+struct AllocatedTerm {
+  std::string name;       ///< "gyro1.bias", "autocollimator.azimuth", "gyro.quantization", "accelerometer.noise"
+  std::string unit;       ///< the display unit of the values
+  double unit_si = 1.0;   ///< SI value of one display unit
+  double allowed = 0.0;   ///< the allowable one-sigma (display units; for noise: the scale on the spec's terms)
+  double baseline = 0.0;  ///< the baseline spec's
+  double weight = 1.0;    ///< its weight in the objective
+  bool at_bound = false;  ///< held at its upper bound (at_most_baseline)
+  bool free = false;      ///< no target depends on it: kept at the baseline
+};
+
+/// One target at the optimum.
+struct AllocatedTarget {
+  AllocationTarget target;  ///< the requirement
+  double value_rad = 0.0;   ///< the measure with the allowable one-sigmas
+  double fixed_rad = 0.0;   ///< the part no allocated term can lower (the laboratory)
+  double multiplier = 0.0;  ///< its KKT multiplier (> 0: it binds)
+  bool binding = false;     ///< met with equality (within 1e-6)
+};
+
+/// The allocation and its optimality.
+struct AllocationResult {
+  std::vector<AllocatedTerm> terms;      ///< in the spec's order, then the autocollimator, quantization, noise
+  std::vector<AllocatedTarget> targets;  ///< in the order given
+  double objective = 0.0;                ///< sum_i w_i log(allowed_i / baseline_i) over the allocated terms
+  double stationarity = 0.0;   ///< the largest relative residual of the gradient condition over the terms off their bounds
+  double feasibility = 0.0;    ///< the largest relative excess of a target (0 when every one is met)
+  double complementarity = 0.0;  ///< the largest |multiplier x slack| (relative)
+  int iterations = 0;          ///< the optimiser's evaluations
+  InstrumentSpec spec;         ///< the baseline with the allowable one-sigmas (correlations dropped)
+};
+
+/// The allocation. Throws InputError for invalid options or an unreachable target.
+AllocationResult allocate(const AllocateOptions& options);
+
+/// The result as isu.allocation/1.
+nlohmann::json allocation_to_json(const AllocateOptions& options, const AllocationResult& result);
+
+}  // namespace isu

@@ -1,0 +1,119 @@
+// isu allocate (issue 36, docs/allocation.md) against its closed forms and the budget itself: with one
+// target and equal weights every term takes an equal share of the target's variance; a term at its
+// bound leaves the rest to share what is left; weights scale the shares; the allowable spec put back
+// through the budget meets every target, each binding one within 0.1 %; the KKT residuals vanish.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "allocate/allocation.h"
+#include "models/input_error.h"
+#include "models/instrument_terms.h"
+#include "models/units.h"
+
+namespace isu {
+namespace {
+
+AllocateOptions for_targets(const std::vector<std::string>& texts) {
+  AllocateOptions o;
+  for (const auto& t : texts)
+    for (auto& x : parse_allocation_targets(t, o.budget.earth.latitude_rad, "target")) o.targets.push_back(x);
+  return o;
+}
+
+// The budget's own variance shares of (dT·Tᵀ)23, the azimuth, of the allocated spec's case.
+std::vector<double> azimuth_shares(const AllocationResult& r, const AllocationTarget& t) {
+  BudgetRequest req;
+  req.spec = r.spec;
+  const BudgetResult b = run_budget_case(req, t.orientation, t.method);
+  std::vector<double> shares;
+  for (const auto& c : b.one_sigma.contributors)
+    if (c.dTTt_23 > 1e-12) shares.push_back(c.dTTt_23);
+  return shares;
+}
+
+TEST(Allocation, OneTargetAndEqualWeightsGiveEveryTermAnEqualShare) {
+  const AllocateOptions o = for_targets({"case1.gyrocompass.azimuth=1mrad"});
+  const AllocationResult r = allocate(o);
+  const std::vector<double> shares = azimuth_shares(r, o.targets[0]);
+  ASSERT_GT(shares.size(), 3u);
+  for (double s : shares) EXPECT_NEAR(s, 1.0 / double(shares.size()), 1e-6) << "of " << shares.size();
+  EXPECT_TRUE(r.targets[0].binding);
+  EXPECT_NEAR(r.targets[0].value_rad, 1e-3, 1e-9);
+  EXPECT_LT(r.stationarity, 1e-6);
+  EXPECT_LT(r.complementarity, 1e-9);
+  EXPECT_LE(r.feasibility, 1e-9);
+}
+
+TEST(Allocation, WeightsScaleTheShares) {
+  // v_i a_i = w_i tau^2 / sum w: the gyro biases, weighted 3, take three times a share.
+  AllocateOptions o = for_targets({"case1.gyrocompass.azimuth=1mrad"});
+  o.weights["gyro.bias"] = 3.0;
+  const AllocationResult r = allocate(o);
+  BudgetRequest req;
+  req.spec = r.spec;
+  const BudgetResult b = run_budget_case(req, o.targets[0].orientation, o.targets[0].method);
+  double bias = 0.0, other = 0.0;
+  for (const auto& c : b.one_sigma.contributors) {
+    if (c.dTTt_23 <= 1e-12) continue;
+    if (std::string(c.name).find(".bias") != std::string::npos && std::string(c.name).rfind("gyro", 0) == 0) bias = c.dTTt_23;
+    else other = c.dTTt_23;
+  }
+  ASSERT_GT(bias, 0.0);
+  EXPECT_NEAR(bias / other, 3.0, 1e-5);
+}
+
+TEST(Allocation, ATermAtItsBoundLeavesTheRestToShareWhatIsLeft) {
+  // The baseline's east gyro bias far below its equal share: held there, the others share the rest.
+  AllocateOptions o = for_targets({"case1.gyrocompass.azimuth=1mrad"});
+  o.at_most_baseline = true;
+  o.budget.spec.one_sigma = o.budget.spec.one_sigma * 1e3;  // room everywhere ...
+  o.budget.spec.one_sigma[gyro_index(0, kGyroBias)] = 1e-4 * unit::kDegPerHour;  // ... but here
+  const AllocationResult r = allocate(o);
+  EXPECT_TRUE(r.terms[std::size_t(gyro_index(0, kGyroBias))].at_bound);
+  EXPECT_NEAR(r.terms[std::size_t(gyro_index(0, kGyroBias))].allowed, 1e-4, 1e-12);
+  std::vector<double> shares = azimuth_shares(r, o.targets[0]);
+  std::sort(shares.begin(), shares.end());
+  const double held = shares.front();  // the bounded term's small share
+  for (std::size_t i = 1; i < shares.size(); ++i) EXPECT_NEAR(shares[i], (1.0 - held) / double(shares.size() - 1), 1e-6);
+}
+
+TEST(Allocation, TheAllowableSpecMeetsEveryTargetThroughTheBudget) {
+  AllocateOptions o = for_targets({"all.gyrocompass.azimuth=1mrad", "all.level.up=60arcsec", "case2.gyrocompass.total=2mrad"});
+  o.budget.dt_s = 600.0;
+  const AllocationResult r = allocate(o);
+  EXPECT_LT(r.stationarity, 1e-5);
+  int binding = 0;
+  for (const AllocatedTarget& t : r.targets) {
+    BudgetRequest req;
+    req.spec = r.spec;
+    req.dt_s = o.budget.dt_s;
+    const BudgetResult b = run_budget_case(req, t.target.orientation, t.target.method);
+    const double value = measure_value(*b.combined, t.target.measure);
+    EXPECT_LE(value, t.target.target_rad * (1.0 + 1e-3)) << t.target.text << " " << t.target.orientation.name;
+    EXPECT_NEAR(value, t.value_rad, 1e-9 * t.target.target_rad) << t.target.text << " " << t.target.orientation.name;
+    if (t.binding) {
+      ++binding;
+      EXPECT_NEAR(value, t.target.target_rad, 1e-3 * t.target.target_rad) << t.target.text;
+      EXPECT_GT(t.multiplier, 0.0);
+    }
+  }
+  EXPECT_GE(binding, 1);
+}
+
+TEST(Allocation, ATargetBelowTheLaboratorysFloorIsRefusedNamingIt) {
+  AllocateOptions o = for_targets({"case1.gyrocompass.azimuth=0.1arcsec"});
+  o.budget.dt_s = 60.0;
+  try {
+    allocate(o);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("case1.gyrocompass.azimuth=0.1arcsec"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("floor"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_allocation_targets("case1.azimuth=1mrad", 0.7, "--target"), InputError);
+  EXPECT_THROW(parse_allocation_targets("case9.level.up=1arcsec", 0.7, "--target"), InputError);
+}
+
+}  // namespace
+}  // namespace isu
