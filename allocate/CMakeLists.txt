@@ -12,4 +12,4 @@ add_library(isu_allocate
   allocation_json.cc
 )
 add_library(isu::allocate ALIAS isu_allocate)
-target_link_libraries(isu_allocate PUBLIC isu::budget PRIVATE ${isu_nlopt} isu_warnings)
+target_link_libraries(isu_allocate PUBLIC isu::budget PRIVATE isu::navigate ${isu_nlopt} isu_warnings)

@@ -12,6 +12,7 @@
 #include "models/input_error.h"
 #include "models/instrument_terms.h"
 #include "models/units.h"
+#include "navigate/navigation.h"
 
 namespace isu {
 namespace {
@@ -71,6 +72,41 @@ double weight_of(const std::map<std::string, double>& weights, const std::string
 }  // namespace
 
 std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, double latitude_rad, const std::string& field) {
+  if (text.rfind("nav.", 0) == 0) {
+    // nav[.CASE.METHOD].AXIS@TIME=LENGTH
+    const auto at = text.find('@'), eq = text.find('=');
+    if (at == std::string::npos || eq == std::string::npos || eq < at)
+      throw InputError(field, "\"" + excerpt(text) + "\"; allowed: nav[.CASE.METHOD].AXIS@TIME=LENGTH, e.g. nav.horizontal@1h=1nmi");
+    std::vector<std::string> parts;
+    for (std::size_t b = 4, e; b <= at; b = e + 1) {
+      e = std::min(text.find('.', b), at);
+      parts.push_back(text.substr(b, e - b));
+      if (e == at) break;
+    }
+    if (parts.size() != 1 && parts.size() != 3)
+      throw InputError(field, "\"" + excerpt(text) + "\"; allowed: nav.AXIS@TIME=LENGTH or nav.CASE.METHOD.AXIS@TIME=LENGTH");
+    const std::string axis = parts.back();
+    const int axes = axis == "north" ? 1 : axis == "east" ? 2 : axis == "horizontal" ? 3 : 0;
+    if (!axes) throw InputError(field, "\"" + excerpt(axis) + "\" in \"" + excerpt(text) + "\"; allowed: horizontal, north, east");
+    const double time = parse_quantity(text.substr(at + 1, eq - at - 1), dim::kTime, field, "1h, 30min, 3600s");
+    if (!(time >= 1.0 && time <= 30.0 * 86400.0))
+      throw InputError(field, "\"" + excerpt(text.substr(at + 1, eq - at - 1)) + "\"; allowed: 1 s to 30 days");
+    const double length = parse_quantity(text.substr(eq + 1), dim::kLength, field, "1nmi, 500m, 2km");
+    if (!(length > 0.0)) throw InputError(field, "\"" + excerpt(text.substr(eq + 1)) + "\"; allowed: a length above 0");
+    std::vector<AllocationTarget> out;
+    const std::vector<Orientation> cases =
+        parts.size() == 3 ? parse_orientation_arguments({parts[0]}, latitude_rad, field) : std::vector<Orientation>{nominal_case(1, latitude_rad)};
+    const std::vector<Method> methods = parts.size() == 3 ? parse_methods({parts[1]}, field) : std::vector<Method>{Method::kGyrocompass};
+    for (const Orientation& o : cases)
+      for (Method m : methods) {
+        AllocationTarget t{text, o, m, ErrorMeasure::kTotal, length};
+        t.navigation = true;
+        t.navigation_time_s = time;
+        t.navigation_axes = axes;
+        out.push_back(t);
+      }
+    return out;
+  }
   const auto dot1 = text.find('.'), dot2 = dot1 == std::string::npos ? dot1 : text.find('.', dot1 + 1);
   if (dot2 == std::string::npos)
     throw InputError(field, "\"" + excerpt(text) + "\"; allowed: CASE.METHOD.MEASURE=VALUE, e.g. case1.gyrocompass.azimuth=1mrad or "
@@ -149,6 +185,35 @@ AllocationResult allocate(const AllocateOptions& options) {
   for (int k = 0; k < n_targets; ++k) {
     const AllocationTarget& t = options.targets[std::size_t(k)];
     p.tau2[k] = t.target_rad * t.target_rad;
+    if (t.navigation) {
+      // The navigation's final position is linear in the calibration inputs (final_position_per_input);
+      // its noise parts (the alignment's and the navigation's) are kept fixed.
+      NavigateOptions nav;
+      nav.budget = req;
+      nav.orientation = t.orientation;
+      nav.method = t.method;
+      nav.duration_s = t.navigation_time_s;
+      nav.output_interval_s = t.navigation_time_s;
+      const NavigationResult r = run_navigation(nav);
+      const Eigen::MatrixXd& G = r.final_position_per_input;
+      const NavigationPoint& end = r.points.back();
+      const AlignmentErrorInputs nav_in = alignment_error_inputs(req, r.alignment);
+      double total = 0.0, explained = 0.0;
+      for (int row = 0; row < 2; ++row) {
+        if (!(t.navigation_axes & (1 << row))) continue;
+        total += end.position_m[row] * end.position_m[row];
+        for (int j = 0; j < int(G.cols()); ++j) {
+          const std::string_view name = nav_in.calibration[std::size_t(j)].name;
+          const int term = j < kCoefficientCount ? j
+                           : (name.find("zenith") != std::string_view::npos || name.find("theta") != std::string_view::npos) ? kZenith
+                                                                                                                           : kAzimuth;
+          p.a(k, term) += G(row, j) * G(row, j);
+          explained += G(row, j) * G(row, j) * baseline_variance[std::size_t(term)];
+        }
+      }
+      p.fixed[k] += std::max(total - explained, 0.0);
+      continue;
+    }
     const BudgetResult r = run_budget_case(req, t.orientation, t.method);
     const AlignmentErrorInputs in = alignment_error_inputs(req, r);
     for (std::size_t j = 0; j < in.calibration.size(); ++j) {
@@ -196,8 +261,11 @@ AllocationResult allocate(const AllocateOptions& options) {
       const AllocationTarget& t = options.targets[std::size_t(k)];
       throw InputError("--target", "\"" + excerpt(t.text) + "\" (" + t.orientation.name + ", " + method_name(t.method) + ") cannot be met: what no " +
                                        "allocated term lowers (the laboratory's tilt and vibration" +
+                                       std::string(t.navigation ? ", the alignment's and the navigation's noise" : "") +
                                        std::string(options.at_most_baseline ? ", the terms held at zero" : "") + ") already gives " +
-                                       format_number(std::sqrt(p.fixed[k]) / unit::kArcsec) + " arcsec; allowed: a target above that floor");
+                                       (t.navigation ? format_number(std::sqrt(p.fixed[k])) + " m"
+                                                     : format_number(std::sqrt(p.fixed[k]) / unit::kArcsec) + " arcsec") +
+                                       "; allowed: a target above that floor");
     }
   }
   const int n = int(p.vars.size());

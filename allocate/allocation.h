@@ -33,11 +33,18 @@ struct AllocationTarget {
   Orientation orientation;           ///< the case
   Method method = Method::kGyrocompass;  ///< the alignment
   ErrorMeasure measure = ErrorMeasure::kAzimuth;  ///< azimuth, level, up, east, north or total
-  double target_rad = 0.0;           ///< above 0
+  double target_rad = 0.0;           ///< above 0 (for a navigation target: metres)
+  /// A navigation target ("nav.horizontal@1h=1nmi"): the free-inertial position one-sigma after
+  /// `navigation_time_s` at rest after this case's alignment (isu navigate's model), `target_rad` in m.
+  bool navigation = false;
+  double navigation_time_s = 0.0;  ///< after the alignment (s)
+  int navigation_axes = 3;         ///< 1 north, 2 east, 3 horizontal (both)
 };
 
 /// "CASE.METHOD.MEASURE=VALUE" (CASE: case1..case4 or all; METHOD: level, gyrocompass, mirror or all) as
-/// one target per case and method; InputError naming `field`.
+/// one target per case and method; or a navigation target "nav[.CASE.METHOD].AXIS@TIME=LENGTH" (AXIS:
+/// horizontal, north or east; case1 and gyrocompass when not given), e.g. nav.horizontal@1h=1nmi.
+/// InputError naming `field`.
 std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, double latitude_rad, const std::string& field);
 
 /// What to allocate for.
@@ -72,8 +79,8 @@ struct AllocatedTerm {
 /// One target at the optimum.
 struct AllocatedTarget {
   AllocationTarget target;  ///< the requirement
-  double value_rad = 0.0;   ///< the measure with the allowable one-sigmas
-  double fixed_rad = 0.0;   ///< the part no allocated term can lower (the laboratory)
+  double value_rad = 0.0;   ///< the measure with the allowable one-sigmas (m for a navigation target)
+  double fixed_rad = 0.0;   ///< the part no allocated term can lower (the laboratory; a navigation's noise)
   double multiplier = 0.0;  ///< its KKT multiplier (> 0: it binds)
   bool binding = false;     ///< met with equality (within 1e-6)
 };

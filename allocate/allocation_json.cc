@@ -20,12 +20,16 @@ nlohmann::json allocation_to_json(const AllocateOptions& o, const AllocationResu
     targets.push_back({{"text", t.target.text},
                        {"orientation", t.target.orientation.name},
                        {"method", method_name(t.target.method)},
-                       {"measure", measure_name(t.target.measure)},
-                       {"target_rad", t.target.target_rad},
-                       {"target_arcsec", t.target.target_rad / unit::kArcsec},
-                       {"value_rad", t.value_rad},
-                       {"value_arcsec", t.value_rad / unit::kArcsec},
-                       {"fixed_rad", t.fixed_rad},
+                       {"measure", t.target.navigation ? (t.target.navigation_axes == 3 ? "horizontal" : t.target.navigation_axes == 1 ? "north" : "east")
+                                                       : measure_name(t.target.measure)},
+                       {"navigation", t.target.navigation},
+                       {"navigation_time_s", t.target.navigation ? nlohmann::json(t.target.navigation_time_s) : nlohmann::json(nullptr)},
+                       {"unit", t.target.navigation ? "m" : "rad"},
+                       {"target", t.target.target_rad},
+                       {"value", t.value_rad},
+                       {"fixed", t.fixed_rad},
+                       {"target_arcsec", t.target.navigation ? nlohmann::json(nullptr) : nlohmann::json(t.target.target_rad / unit::kArcsec)},
+                       {"value_arcsec", t.target.navigation ? nlohmann::json(nullptr) : nlohmann::json(t.value_rad / unit::kArcsec)},
                        {"multiplier", t.multiplier},
                        {"binding", t.binding}});
   j["targets"] = targets;

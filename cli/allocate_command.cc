@@ -44,10 +44,13 @@ void print_allocation(std::ostream& os, const AllocateOptions& o, const Allocati
   os << "isu allocate: " << o.budget.spec.name << ", latitude " << format_number(o.budget.earth.latitude_rad / unit::kDeg) << " deg";
   if (o.budget.dt_s) os << ", alignment over " << format_number(*o.budget.dt_s / unit::kMinute) << " min";
   os << "\n\n";
-  std::vector<std::vector<std::string>> t{{"target", "case", "method", "value arcsec", "target arcsec", "binding", "multiplier"}};
-  for (const auto& x : r.targets)
-    t.push_back({x.target.text, x.target.orientation.name, method_name(x.target.method), format_cell("%.6g", x.value_rad / unit::kArcsec),
-                 format_cell("%.6g", x.target.target_rad / unit::kArcsec), x.binding ? "yes" : "no", format_cell("%.4g", x.multiplier)});
+  std::vector<std::vector<std::string>> t{{"target", "case", "method", "value", "target", "binding", "multiplier"}};
+  for (const auto& x : r.targets) {
+    const double u = x.target.navigation ? 1.0 : unit::kArcsec;
+    const std::string unit_text = x.target.navigation ? " m" : " arcsec";
+    t.push_back({x.target.text, x.target.orientation.name, method_name(x.target.method), format_cell("%.6g", x.value_rad / u) + unit_text,
+                 format_cell("%.6g", x.target.target_rad / u) + unit_text, x.binding ? "yes" : "no", format_cell("%.4g", x.multiplier)});
+  }
   print_columns(os, t, 3);
   // The terms the requirements squeeze most (the smallest ratio of allowed to baseline), then the rest in count.
   std::vector<const AllocatedTerm*> moved;

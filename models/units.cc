@@ -42,6 +42,8 @@ const std::vector<UnitDef>& unit_table() {
       {"m", 1.0, Dimension{0, 0, 2, 0}},
       {"mm", 1e-3, Dimension{0, 0, 2, 0}},
       {"ft", 0.3048, Dimension{0, 0, 2, 0}},
+      {"km", 1e3, Dimension{0, 0, 2, 0}},
+      {"nmi", 1852.0, Dimension{0, 0, 2, 0}},  // the international nautical mile
       {"g", unit::kStandardGravity, dim::kAcceleration},
       {"mg", 1e-3 * unit::kStandardGravity, dim::kAcceleration},
       {"ug", 1e-6 * unit::kStandardGravity, dim::kAcceleration},

@@ -27,6 +27,7 @@ inline constexpr Dimension kAngle{2, 0, 0, 0};  ///< rad
 inline constexpr Dimension kTime{0, 2, 0, 0};  ///< s
 inline constexpr Dimension kAngularRate{2, -2, 0, 0};  ///< rad/s
 inline constexpr Dimension kAcceleration{0, -4, 2, 0};  ///< m/s^2
+inline constexpr Dimension kLength{0, 0, 2, 0};  ///< m: a navigation error
 inline constexpr Dimension kVelocity{0, -2, 2, 0};  ///< m/s: an accelerometer's velocity quantum
 /// gyro unbalance: angular rate per acceleration, e.g. deg/h/g
 inline constexpr Dimension kRatePerAccel{2, 2, -2, 0};

@@ -229,6 +229,7 @@ void propagate_along_trajectory(const NavigateOptions& o, const std::array<Instr
   for (int a = 0; a < na; ++a)
     if (active[std::size_t(a)] == kPosition) rn = a;
   const Eigen::MatrixXd g = Ma.middleRows(rn, 2);
+  out.final_position_per_input = g;
   const Eigen::MatrixXd gC = g * Cc;
   const AlignmentErrorInputs inputs = alignment_error_inputs(req, out.alignment);
   for (int i = 0; i < int(g.cols()); ++i) {
@@ -505,6 +506,7 @@ NavigationResult run_navigation(const NavigateOptions& given) {
   };
   {
     const Eigen::MatrixXd g = G * A_joint;  // 2 x n_in
+    out.final_position_per_input = g;
     const Eigen::MatrixXd gC = g * Cc;
     for (int i = 0; i < n_in; ++i) add(std::string(inputs.calibration[std::size_t(i)].name), gC.col(i).dot(g.col(i)));
   }

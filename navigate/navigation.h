@@ -119,6 +119,11 @@ struct NavigationResult {
   double drift_rate_m_s = 0.0;
   /// The contributors to the final horizontal variance, largest magnitude first.
   std::vector<NavigationContributor> contributors;
+  /// The final north and east position errors per unit of each calibration input (2 x inputs, m per SI;
+  /// the inputs of alignment_error_inputs: the coefficients in flat order, then the autocollimator's
+  /// angles): the coefficients' part of the final position is this times their errors (with the
+  /// correlated start, through the alignment too). isu allocate's navigation targets are linear in it.
+  Eigen::MatrixXd final_position_per_input;
   /// What the model assumed and left out, in words.
   std::vector<std::string> notes;
 };

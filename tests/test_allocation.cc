@@ -10,6 +10,7 @@
 #include "models/input_error.h"
 #include "models/instrument_terms.h"
 #include "models/units.h"
+#include "navigate/navigation.h"
 
 namespace isu {
 namespace {
@@ -99,6 +100,26 @@ TEST(Allocation, TheAllowableSpecMeetsEveryTargetThroughTheBudget) {
     }
   }
   EXPECT_GE(binding, 1);
+}
+
+TEST(Allocation, ANavigationTargetIsMetByIsuNavigateWithTheAllowableSpec) {
+  // nav.horizontal@1h=1nmi after gyrocompassing in case 1, with an azimuth target beside it: the spec
+  // isu allocate gives navigates to within 1 nmi (the binding target at equality, 0.1 %).
+  AllocateOptions o = for_targets({"nav.horizontal@1h=1nmi", "case1.gyrocompass.azimuth=1mrad"});
+  ASSERT_EQ(o.targets.size(), 2u);
+  EXPECT_TRUE(o.targets[0].navigation);
+  const AllocationResult r = allocate(o);
+  EXPECT_LT(r.stationarity, 1e-5);
+  NavigateOptions nav;
+  nav.budget.spec = r.spec;
+  nav.duration_s = nav.output_interval_s = 3600.0;
+  const double horizontal = run_navigation(nav).points.back().horizontal_m;
+  EXPECT_LE(horizontal, 1852.0 * (1.0 + 1e-3));
+  EXPECT_NEAR(horizontal, r.targets[0].value_rad, 1e-6 * 1852.0);
+  if (r.targets[0].binding) EXPECT_NEAR(horizontal, 1852.0, 1e-3 * 1852.0);
+  EXPECT_THROW(parse_allocation_targets("nav.sideways@1h=1nmi", 0.7, "--target"), InputError);
+  EXPECT_THROW(parse_allocation_targets("nav.horizontal@1h=1deg", 0.7, "--target"), InputError);
+  EXPECT_EQ(parse_allocation_targets("nav.all.all.north@30min=500m", 0.7, "--target").size(), 4u * 3u);
 }
 
 TEST(Allocation, ATargetBelowTheLaboratorysFloorIsRefusedNamingIt) {
