@@ -297,6 +297,22 @@ bool NavigateOptions::IsValid(std::string* why) const {
   if (output_interval_s / step_s > 1e5)
     return fail("step_s", format_number(step_s) + " s is more than 1e5 steps an output interval; allowed: at least output_interval_s / 1e5");
   if (vertical == VerticalChannel::kDamped && !time_in("vertical_time_constant_s", vertical_time_constant_s, 1e6)) return false;
+  if (trajectory) {
+    const auto& S = trajectory->samples;
+    if (S.size() < 2) return fail("trajectory", std::to_string(S.size()) + " samples; allowed: two or more");
+    if (S.size() > 1000000) return fail("trajectory", std::to_string(S.size()) + " samples; allowed: up to 1e6");
+    for (std::size_t i = 0; i < S.size(); ++i) {
+      const TrajectorySample& x = S[i];
+      const std::string at = "trajectory.samples[" + std::to_string(i) + "]";
+      if (!(std::isfinite(x.t_s) && std::isfinite(x.latitude_rad) && std::isfinite(x.longitude_rad) && std::isfinite(x.height_m)))
+        return fail(at, "a time, latitude, longitude or height that is not finite; allowed: finite numbers");
+      if (i == 0 ? x.t_s != 0.0 : !(x.t_s > S[i - 1].t_s)) return fail(at + ".t_s", format_number(x.t_s) + " s; allowed: 0 first, then increasing");
+      if (std::abs(x.latitude_rad) > 89.0 * unit::kDeg || std::abs(x.height_m) > 1e5)
+        return fail(at, "latitude " + format_number(x.latitude_rad / unit::kDeg) + " deg, height " + format_number(x.height_m) +
+                            " m; allowed: |latitude| <= 89 deg, |height| <= 100 km");
+      if (const std::string d = rotation_defect(x.C_ned_from_body); !d.empty()) return fail(at + ".C_ned_from_body", d);
+    }
+  }
   return true;
 }
 

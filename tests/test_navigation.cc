@@ -228,6 +228,15 @@ TEST(Navigation, OptionsNameTheFieldTheyRefuse) {
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("NavigateOptions.orientation"), std::string::npos) << why;
   EXPECT_THROW(run_navigation(o), InputError);
+  o = NavigateOptions{};
+  o.trajectory = trajectory_from_legs({{60.0, 10.0, 0.0, 0.0}}, o.budget.earth.latitude_rad, 0.0, ned_from_uen() * o.orientation.T_earth_from_body, 1.0);
+  o.trajectory->samples[5].t_s = o.trajectory->samples[4].t_s;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("NavigateOptions.trajectory.samples[5].t_s"), std::string::npos) << why;
+  o.trajectory->samples[5].t_s = 5.0;
+  o.trajectory->samples[7].height_m = std::nan("");
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("trajectory.samples[7]"), std::string::npos) << why;
 }
 
 }  // namespace
