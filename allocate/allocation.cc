@@ -29,6 +29,27 @@ double measure_square_per_unit(const PropagationInput& in, ErrorMeasure m) {
   return v * v;
 }
 
+// The dT·Tᵀ elements (row-major index) a measure is the root sum of squares of.
+std::vector<int> measure_elements(ErrorMeasure m) {
+  switch (m) {
+    case ErrorMeasure::kAzimuth: return {5};
+    case ErrorMeasure::kLevel:
+    case ErrorMeasure::kUp: return {1, 2};
+    case ErrorMeasure::kEast: return {3, 5};
+    case ErrorMeasure::kNorth: return {6, 7};
+    case ErrorMeasure::kTotal: return {1, 2, 5};
+  }
+  return {};
+}
+
+// A worst-case target: each of its elements' bound is fixed + sum_j C(e, j) sigma_j (the budget's
+// worst-case sum with every bound three one-sigmas, as the allowable spec leaves them), and the
+// measure is the root sum of squares of those bounds: convex in the one-sigmas.
+struct WorstCase {
+  Eigen::MatrixXd C;      // elements x terms: 3 |J_e,i|
+  Eigen::VectorXd fixed;  // per element: the free terms' bounds
+};
+
 struct Problem {
   Eigen::MatrixXd a;        // targets x terms: each target's variance per unit variance of each term
   Eigen::VectorXd fixed;    // each target's variance from what is not allocated
@@ -36,6 +57,8 @@ struct Problem {
   std::vector<int> vars;    // the terms the optimiser moves
   Eigen::VectorXd scale;    // per variable: v = scale * exp(y)
   Eigen::VectorXd weight;   // per variable
+  std::vector<std::optional<WorstCase>> worst;  // per target: set for a worst-case target
+  Eigen::VectorXd tau;      // each target
   int evaluations = 0;
 };
 
@@ -53,6 +76,19 @@ double objective(unsigned n, const double* y, double* grad, void* data) {
 void constraints(unsigned m, double* c, unsigned n, const double* y, double* grad, void* data) {
   auto* p = static_cast<Problem*>(data);
   for (unsigned k = 0; k < m; ++k) {
+    if (p->worst[k]) {
+      const WorstCase& w = *p->worst[k];
+      Eigen::VectorXd sigma(n);
+      for (unsigned i = 0; i < n; ++i) sigma[i] = std::sqrt(p->scale[i] * std::exp(y[i]));
+      Eigen::VectorXd B = w.fixed;
+      for (unsigned i = 0; i < n; ++i) B += w.C.col(p->vars[i]) * sigma[i];
+      const double value = B.norm();
+      c[k] = value / p->tau[k] - 1.0;
+      if (grad)
+        for (unsigned i = 0; i < n; ++i)
+          grad[k * n + i] = value > 0.0 ? B.dot(w.C.col(p->vars[i])) * 0.5 * sigma[i] / (value * p->tau[k]) : 0.0;
+      continue;
+    }
     double s = p->fixed[k];
     for (unsigned i = 0; i < n; ++i) {
       const double term = p->a(k, p->vars[i]) * p->scale[i] * std::exp(y[i]);
@@ -112,10 +148,19 @@ std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, 
     throw InputError(field, "\"" + excerpt(text) + "\"; allowed: CASE.METHOD.MEASURE=VALUE, e.g. case1.gyrocompass.azimuth=1mrad or "
                                                    "all.level.up=5arcsec");
   const std::string which = text.substr(0, dot1), method = text.substr(dot1 + 1, dot2 - dot1 - 1);
-  const BudgetTarget t = parse_budget_target(text.substr(dot2 + 1), field);
+  // MEASURE.worst: the worst case (every bound three one-sigmas) rather than the one-sigma.
+  std::string rest = text.substr(dot2 + 1);
+  const auto worst_at = rest.find(".worst=");
+  const bool worst = worst_at != std::string::npos;
+  if (worst) rest.erase(worst_at, std::string(".worst").size());
+  const BudgetTarget t = parse_budget_target(rest, field);
   std::vector<AllocationTarget> out;
   for (const Orientation& o : parse_orientation_arguments({which}, latitude_rad, field))
-    for (Method m : parse_methods({method}, field)) out.push_back({text, o, m, t.measure, t.target_rad});
+    for (Method m : parse_methods({method}, field)) {
+      AllocationTarget x{text, o, m, t.measure, t.target_rad};
+      x.worst_case = worst;
+      out.push_back(x);
+    }
   return out;
 }
 
@@ -182,9 +227,30 @@ AllocationResult allocate(const AllocateOptions& options) {
   p.a = Eigen::MatrixXd::Zero(n_targets, n_terms);
   p.fixed = Eigen::VectorXd::Zero(n_targets);
   p.tau2.resize(n_targets);
+  p.tau.resize(n_targets);
+  p.worst.assign(std::size_t(n_targets), std::nullopt);
   for (int k = 0; k < n_targets; ++k) {
     const AllocationTarget& t = options.targets[std::size_t(k)];
     p.tau2[k] = t.target_rad * t.target_rad;
+    p.tau[k] = t.target_rad;
+    if (t.worst_case) {
+      // The calibration part's worst case: each element's bound sum_i 3 |J_e,i| sigma_i.
+      const BudgetResult r = run_budget_case(req, t.orientation, t.method);
+      const AlignmentErrorInputs in = alignment_error_inputs(req, r);
+      const std::vector<int> elements = measure_elements(t.measure);
+      WorstCase w;
+      w.C = Eigen::MatrixXd::Zero(Eigen::Index(elements.size()), n_terms);
+      w.fixed = Eigen::VectorXd::Zero(Eigen::Index(elements.size()));
+      for (std::size_t j = 0; j < in.calibration.size(); ++j) {
+        const PropagationInput& x = in.calibration[j];
+        const int term = j < std::size_t(kCoefficientCount) ? int(j)
+                         : (x.name.find("zenith") != std::string_view::npos || x.name.find("theta") != std::string_view::npos) ? kZenith
+                                                                                                                               : kAzimuth;
+        for (std::size_t e = 0; e < elements.size(); ++e) w.C(Eigen::Index(e), term) += 3.0 * std::abs(x.J[9 + elements[e]]);
+      }
+      p.worst[std::size_t(k)] = std::move(w);
+      continue;
+    }
     if (t.navigation) {
       // The navigation's final position is linear in the calibration inputs (final_position_per_input);
       // its noise parts (the alignment's and the navigation's) are kept fixed.
@@ -243,7 +309,9 @@ AllocationResult allocate(const AllocateOptions& options) {
   std::vector<double> v = baseline_variance;
   for (int i = 0; i < n_terms; ++i) {
     AllocatedTerm& term = out.terms[std::size_t(i)];
-    if (p.a.col(i).maxCoeff() <= 0.0) {
+    bool in_worst = false;
+    for (const auto& w : p.worst) in_worst = in_worst || (w && w->C.col(i).maxCoeff() > 0.0);
+    if (p.a.col(i).maxCoeff() <= 0.0 && !in_worst) {
       term.free = true;
       continue;
     }
@@ -256,7 +324,11 @@ AllocationResult allocate(const AllocateOptions& options) {
   }
   for (int k = 0; k < n_targets; ++k) {
     for (int i = 0; i < n_terms; ++i)
-      if (out.terms[std::size_t(i)].free || out.terms[std::size_t(i)].at_bound) p.fixed[k] += p.a(k, i) * v[std::size_t(i)];
+      if (out.terms[std::size_t(i)].free || out.terms[std::size_t(i)].at_bound) {
+        p.fixed[k] += p.a(k, i) * v[std::size_t(i)];
+        if (p.worst[std::size_t(k)]) p.worst[std::size_t(k)]->fixed += p.worst[std::size_t(k)]->C.col(i) * std::sqrt(v[std::size_t(i)]);
+      }
+    if (p.worst[std::size_t(k)]) p.fixed[k] = p.worst[std::size_t(k)]->fixed.squaredNorm();  // its floor, for the check below
     if (p.fixed[k] >= p.tau2[k]) {
       const AllocationTarget& t = options.targets[std::size_t(k)];
       throw InputError("--target", "\"" + excerpt(t.text) + "\" (" + t.orientation.name + ", " + method_name(t.method) + ") cannot be met: what no " +
@@ -278,8 +350,15 @@ AllocationResult allocate(const AllocateOptions& options) {
     const int i = p.vars[std::size_t(j)];
     // A feasible start: each variable its share of each target's room, the smallest over the targets.
     double start = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < n_targets; ++k)
-      if (p.a(k, i) > 0.0) start = std::min(start, (p.tau2[k] - p.fixed[k]) / (double(n) * p.a(k, i)));
+    for (int k = 0; k < n_targets; ++k) {
+      if (p.worst[std::size_t(k)]) {
+        const double c = p.worst[std::size_t(k)]->C.col(i).sum();
+        const double room = p.tau[k] - std::sqrt(p.fixed[k]);
+        if (c > 0.0) start = std::min(start, std::pow(room / (double(n) * c), 2));
+      } else if (p.a(k, i) > 0.0) {
+        start = std::min(start, (p.tau2[k] - p.fixed[k]) / (double(n) * p.a(k, i)));
+      }
+    }
     if (options.at_most_baseline) start = std::min(start, baseline_variance[std::size_t(i)]);
     p.scale[j] = start;
     p.weight[j] = out.terms[std::size_t(i)].weight;
@@ -305,14 +384,14 @@ AllocationResult allocate(const AllocateOptions& options) {
 
   // The targets at the optimum, the multipliers (least squares on the stationarity condition over the
   // binding targets, non-negative by dropping the most negative), and the KKT residuals.
-  std::vector<double> c(static_cast<std::size_t>(n_targets));
+  // The constraints and their gradients (targets x variables) at the optimum, by the optimiser's own function.
+  std::vector<double> c(static_cast<std::size_t>(n_targets)), dc(static_cast<std::size_t>(n_targets) * nv);
+  constraints(unsigned(n_targets), c.data(), unsigned(n), y.data(), dc.data(), &p);
+  auto grad_of = [&](int k, int j) { return dc[std::size_t(k) * nv + std::size_t(j)]; };
   for (int k = 0; k < n_targets; ++k) {
-    double s = p.fixed[k];
-    for (int i = 0; i < n_terms; ++i) s += p.a(k, i) * v[std::size_t(i)];
-    c[std::size_t(k)] = s / p.tau2[k] - 1.0;
     AllocatedTarget t;
     t.target = options.targets[std::size_t(k)];
-    t.value_rad = std::sqrt(s);
+    t.value_rad = p.worst[std::size_t(k)] ? (c[std::size_t(k)] + 1.0) * p.tau[k] : std::sqrt((c[std::size_t(k)] + 1.0) * p.tau2[k]);
     t.fixed_rad = std::sqrt(p.fixed[k]);
     t.binding = std::abs(c[std::size_t(k)]) < 1e-6;
     out.targets.push_back(t);
@@ -329,8 +408,8 @@ AllocationResult allocate(const AllocateOptions& options) {
   while (!active.empty() && !interior.empty()) {
     Eigen::MatrixXd G(interior.size(), active.size());
     for (std::size_t r = 0; r < interior.size(); ++r) {
-      const int j = interior[r], i = p.vars[std::size_t(j)];
-      for (std::size_t q = 0; q < active.size(); ++q) G(Eigen::Index(r), Eigen::Index(q)) = p.a(active[q], i) * v[std::size_t(i)] / p.tau2[active[q]] / (0.5 * p.weight[j]);
+      const int j = interior[r];
+      for (std::size_t q = 0; q < active.size(); ++q) G(Eigen::Index(r), Eigen::Index(q)) = grad_of(active[q], j) / (0.5 * p.weight[j]);
     }
     const Eigen::VectorXd l = G.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(Eigen::Index(interior.size())));
     Eigen::Index worst;
@@ -341,9 +420,8 @@ AllocationResult allocate(const AllocateOptions& options) {
     active.erase(active.begin() + worst);
   }
   for (int j : interior) {
-    const int i = p.vars[std::size_t(j)];
     double s = 0.0;
-    for (int k = 0; k < n_targets; ++k) s += lambda[k] * p.a(k, i) * v[std::size_t(i)] / p.tau2[k];
+    for (int k = 0; k < n_targets; ++k) s += lambda[k] * grad_of(k, j);
     out.stationarity = std::max(out.stationarity, std::abs(1.0 - s / (0.5 * p.weight[j])));
   }
   for (int k = 0; k < n_targets; ++k) {

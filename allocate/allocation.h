@@ -34,6 +34,9 @@ struct AllocationTarget {
   Method method = Method::kGyrocompass;  ///< the alignment
   ErrorMeasure measure = ErrorMeasure::kAzimuth;  ///< azimuth, level, up, east, north or total
   double target_rad = 0.0;           ///< above 0 (for a navigation target: metres)
+  /// A worst-case target ("case1.gyrocompass.azimuth.worst=3mrad"): the calibration part's worst case
+  /// (each bound three one-sigmas, as the allowable spec leaves them) rather than the one-sigma.
+  bool worst_case = false;
   /// A navigation target ("nav.horizontal@1h=1nmi"): the free-inertial position one-sigma after
   /// `navigation_time_s` at rest after this case's alignment (isu navigate's model), `target_rad` in m.
   bool navigation = false;
@@ -42,7 +45,7 @@ struct AllocationTarget {
 };
 
 /// "CASE.METHOD.MEASURE=VALUE" (CASE: case1..case4 or all; METHOD: level, gyrocompass, mirror or all) as
-/// one target per case and method; or a navigation target "nav[.CASE.METHOD].AXIS@TIME=LENGTH" (AXIS:
+/// one target per case and method, "CASE.METHOD.MEASURE.worst=VALUE" on the worst case; or a navigation target "nav[.CASE.METHOD].AXIS@TIME=LENGTH" (AXIS:
 /// horizontal, north or east; case1 and gyrocompass when not given), e.g. nav.horizontal@1h=1nmi.
 /// InputError naming `field`.
 std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, double latitude_rad, const std::string& field);

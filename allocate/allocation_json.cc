@@ -22,6 +22,7 @@ nlohmann::json allocation_to_json(const AllocateOptions& o, const AllocationResu
                        {"method", method_name(t.target.method)},
                        {"measure", t.target.navigation ? (t.target.navigation_axes == 3 ? "horizontal" : t.target.navigation_axes == 1 ? "north" : "east")
                                                        : measure_name(t.target.measure)},
+                       {"worst_case", t.target.worst_case},
                        {"navigation", t.target.navigation},
                        {"navigation_time_s", t.target.navigation ? nlohmann::json(t.target.navigation_time_s) : nlohmann::json(nullptr)},
                        {"unit", t.target.navigation ? "m" : "rad"},

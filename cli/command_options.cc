@@ -113,7 +113,9 @@ std::vector<CommandSpec> make_specs() {
          {"dt", "the alignment's data time, 0.001 to 1e6 min (10min, 600s): allocates each kind's quantization and noise too; default: none"}});
     al.insert(al.begin(), {"target", "CASE.METHOD.MEASURE=VALUE",
                            "a requirement on a one-sigma: CASE case1..case4 or all, METHOD level, gyrocompass, mirror or all, MEASURE azimuth, "
-                           "level, up, east, north or total, e.g. all.gyrocompass.azimuth=1mrad (repeatable; at least one)",
+                           "level, up, east, north or total (MEASURE.worst: its worst case), e.g. all.gyrocompass.azimuth=1mrad; or "
+                           "nav[.CASE.METHOD].AXIS@TIME=LENGTH, AXIS horizontal, north or east, e.g. nav.horizontal@1h=1nmi "
+                           "(repeatable; at least one)",
                            true});
     al.push_back({"weight", "GROUP=W", "the cost of halving a one-sigma, by group (gyro.bias, accelerometer.misalignment, autocollimator, "
                                        "quantization, noise) or term (gyro2.bias); default: 1 each (repeatable)",

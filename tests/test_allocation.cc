@@ -116,10 +116,42 @@ TEST(Allocation, ANavigationTargetIsMetByIsuNavigateWithTheAllowableSpec) {
   const double horizontal = run_navigation(nav).points.back().horizontal_m;
   EXPECT_LE(horizontal, 1852.0 * (1.0 + 1e-3));
   EXPECT_NEAR(horizontal, r.targets[0].value_rad, 1e-6 * 1852.0);
-  if (r.targets[0].binding) EXPECT_NEAR(horizontal, 1852.0, 1e-3 * 1852.0);
+  if (r.targets[0].binding) {
+    EXPECT_NEAR(horizontal, 1852.0, 1e-3 * 1852.0);
+  }
   EXPECT_THROW(parse_allocation_targets("nav.sideways@1h=1nmi", 0.7, "--target"), InputError);
   EXPECT_THROW(parse_allocation_targets("nav.horizontal@1h=1deg", 0.7, "--target"), InputError);
   EXPECT_EQ(parse_allocation_targets("nav.all.all.north@30min=500m", 0.7, "--target").size(), 4u * 3u);
+}
+
+TEST(Allocation, AWorstCaseTargetSharesItsBoundSumEquallyAndTheBudgetMeetsIt) {
+  // The azimuth's worst case is linear in the one-sigmas (sum_i 3 |J_i| sigma_i): with equal weights
+  // each term takes an equal share of the bound sum, and the budget's worst case of the allowable spec
+  // is the target. Beside a one-sigma target on another case, both kinds at once.
+  const AllocateOptions o = for_targets({"case2.gyrocompass.azimuth.worst=3mrad", "case1.gyrocompass.up=100arcsec"});
+  ASSERT_TRUE(o.targets[0].worst_case);
+  ASSERT_FALSE(o.targets[1].worst_case);
+  const AllocationResult r = allocate(o);
+  EXPECT_LT(r.stationarity, 1e-5);
+  EXPECT_LE(r.feasibility, 1e-9);
+  BudgetRequest req;
+  req.spec = r.spec;
+  const BudgetResult b = run_budget_case(req, o.targets[0].orientation, o.targets[0].method);
+  EXPECT_NEAR(measure_value(b.worst_case, ErrorMeasure::kAzimuth), r.targets[0].value_rad, 1e-9 * 3e-3);
+  EXPECT_LE(measure_value(b.worst_case, ErrorMeasure::kAzimuth), 3e-3 * (1.0 + 1e-3));
+  const BudgetResult b1 = run_budget_case(req, o.targets[1].orientation, o.targets[1].method);
+  EXPECT_NEAR(measure_value(b1.one_sigma, ErrorMeasure::kUp), r.targets[1].value_rad, 1e-9 * r.targets[1].value_rad);
+  // Alone, the worst-case target's bound-sum shares are equal.
+  const AllocationResult alone = allocate(for_targets({"case2.gyrocompass.azimuth.worst=3mrad"}));
+  BudgetRequest req2;
+  req2.spec = alone.spec;
+  const BudgetResult b2 = run_budget_case(req2, o.targets[0].orientation, o.targets[0].method);
+  std::vector<double> shares;
+  for (const auto& c : b2.worst_case.contributors)
+    if (c.dTTt_23 > 1e-12) shares.push_back(c.dTTt_23);
+  ASSERT_GT(shares.size(), 3u);
+  for (double s : shares) EXPECT_NEAR(s, 1.0 / double(shares.size()), 1e-5) << shares.size();
+  EXPECT_NEAR(measure_value(b2.worst_case, ErrorMeasure::kAzimuth), 3e-3, 3e-6);
 }
 
 TEST(Allocation, ATargetBelowTheLaboratorysFloorIsRefusedNamingIt) {
