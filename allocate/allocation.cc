@@ -11,6 +11,7 @@
 #include "budget/error_measures.h"
 #include "models/input_error.h"
 #include "models/instrument_terms.h"
+#include "models/instrument_spec.h"
 #include "models/units.h"
 #include "navigate/navigation.h"
 
@@ -359,12 +360,25 @@ AllocationResult allocate(const AllocateOptions& options) {
         start = std::min(start, (p.tau2[k] - p.fixed[k]) / (double(n) * p.a(k, i)));
       }
     }
-    if (options.at_most_baseline) start = std::min(start, baseline_variance[std::size_t(i)]);
+    // Every term within what a spec may hold (InstrumentSpec::IsValid): its dimension's physical range,
+    // an angle (misalignment, autocollimator) up to kMaxMisalignmentRad; with at_most_baseline, its baseline.
+    double cap = 1e12;  // a noise scale
+    if (i < kCoefficientCount) {
+      const Dimension d = coefficient_info(i).dimension;
+      cap = d == dim::kAngle ? kMaxMisalignmentRad : max_quantity_magnitude_si(d);
+    } else if (i == kAzimuth || i == kZenith) {
+      cap = kMaxMisalignmentRad;
+    } else if (i == kGyroQ || i == kAccelQ) {
+      cap = max_quantity_magnitude_si(dim::kPulse);
+    }
+    double top = cap * cap;
+    if (options.at_most_baseline) top = std::min(top, baseline_variance[std::size_t(i)]);
+    start = std::min(start, top);
     p.scale[j] = start;
     p.weight[j] = out.terms[std::size_t(i)].weight;
     y[std::size_t(j)] = 0.0;
     lower[std::size_t(j)] = -200.0;
-    upper[std::size_t(j)] = options.at_most_baseline ? std::log(baseline_variance[std::size_t(i)] / start) : 200.0;
+    upper[std::size_t(j)] = std::log(top / start);
   }
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, unsigned(n));
   nlopt_set_max_objective(opt, objective, &p);
@@ -399,7 +413,7 @@ AllocationResult allocate(const AllocateOptions& options) {
   }
   std::vector<int> interior;
   for (int j = 0; j < n; ++j)
-    if (!options.at_most_baseline || y[std::size_t(j)] < upper[std::size_t(j)] - 1e-9) interior.push_back(j);
+    if (y[std::size_t(j)] < upper[std::size_t(j)] - 1e-9) interior.push_back(j);
     else out.terms[std::size_t(p.vars[std::size_t(j)])].at_bound = true;
   std::vector<int> active;
   for (int k = 0; k < n_targets; ++k)

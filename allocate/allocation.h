@@ -75,7 +75,7 @@ struct AllocatedTerm {
   double allowed = 0.0;   ///< the allowable one-sigma (display units; for noise: the scale on the spec's terms)
   double baseline = 0.0;  ///< the baseline spec's
   double weight = 1.0;    ///< its weight in the objective
-  bool at_bound = false;  ///< held at its upper bound (at_most_baseline)
+  bool at_bound = false;  ///< held at its upper bound: the baseline (at_most_baseline) or the largest a spec may hold
   bool free = false;      ///< no target depends on it: kept at the baseline
 };
 

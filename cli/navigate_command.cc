@@ -49,9 +49,6 @@ NavigateOptions navigate_options_from_args(const Args& args) {
                                    ned_from_uen() * o.orientation.T_earth_from_body, o.step_s);
     if (o.trajectory->recorded && args.has("orientation"))
       throw InputError("--orientation", "given with a recorded --trajectory; allowed: one of them (its first attitude is the orientation)");
-    o.duration_s = o.trajectory->samples.back().t_s;
-    o.output_interval_s = std::min(o.output_interval_s, o.duration_s);
-    o.step_s = std::min(o.step_s, o.output_interval_s);
   }
   std::string why;
   if (!o.IsValid(&why)) {
@@ -108,7 +105,7 @@ void print_navigation(std::ostream& os, const NavigationResult& r, const std::ve
   for (std::size_t i : rows) {
     const NavigationPoint& p = r.points[i];
     const double heading = p.attitude ? p.attitude->heading : p.attitude_ned_rad[2];
-    const char* f = nmi ? "%.4g" : "%.4g";
+    const char* f = "%.4g";
     t.push_back({format_cell("%.4g", p.t_s / unit::kMinute), format_cell(f, p.position_m[0] / L), format_cell(f, p.position_m[1] / L),
                  format_cell(f, p.position_m[2] / L), format_cell(f, p.horizontal_m / L), format_cell(f, p.cep50_m / L),
                  format_cell("%.3g", p.velocity_m_s[0]), format_cell("%.3g", p.velocity_m_s[1]), format_cell("%.4g", heading / unit::kArcsec)});

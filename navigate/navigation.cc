@@ -134,7 +134,8 @@ void add_common_notes(const NavigateOptions& options, bool flicker, NavigationRe
 // its Van Loan step over the active states. The calibration inputs are carried by M = d(states)/d(inputs),
 // whose constant-error rows are set to each interval's sensor sensitivities before its step, so that the
 // covariance is M Cc M^T plus the noise parts, and each input's contribution is exact.
-void propagate_along_trajectory(const NavigateOptions& o, const std::array<InstrumentNavNoise, 6>& noise, Eigen::MatrixXd& M,
+void propagate_along_trajectory(const NavigateOptions& o, const AlignmentErrorInputs& inputs, const std::array<InstrumentNavNoise, 6>& noise,
+                                Eigen::MatrixXd& M,
                                 const Eigen::MatrixXd& Cc, const Eigen::MatrixXd& P_start, const std::optional<Eigen::Matrix3d>& attitude_map,
                                 NavigationResult& out) {
   const std::vector<TrajectorySample>& S = o.trajectory->samples;
@@ -231,7 +232,6 @@ void propagate_along_trajectory(const NavigateOptions& o, const std::array<Instr
   const Eigen::MatrixXd g = Ma.middleRows(rn, 2);
   out.final_position_per_input = g;
   const Eigen::MatrixXd gC = g * Cc;
-  const AlignmentErrorInputs inputs = alignment_error_inputs(req, out.alignment);
   for (int i = 0; i < int(g.cols()); ++i) {
     const double v = gC.col(i).dot(g.col(i));
     if (v != 0.0) out.contributors.push_back({std::string(inputs.calibration[std::size_t(i)].name), v, 0.0});
@@ -439,7 +439,7 @@ NavigationResult run_navigation(const NavigateOptions& given) {
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(kCount, n_in);  // the states per calibration input
     if (options.initial == InitialAttitude::kAligned) M.middleRows(kAttitude, 3) = A.middleRows(kAttitude, 3);
     Eigen::MatrixXd P_start = P - A_joint * Cc * A_joint.transpose();  // the initial noise, Markov and independent parts
-    propagate_along_trajectory(options, noise, M, Cc, P_start, attitude_map, out);
+    propagate_along_trajectory(options, inputs, noise, M, Cc, P_start, attitude_map, out);
     out.notes.push_back("along the trajectory " + excerpt(options.trajectory->source) + " (" +
                         std::to_string(options.trajectory->samples.size()) + " samples): the dynamics constant over each interval "
                         "between samples; the navigation noise is one contributor, the initial part (the alignment's noise, the "

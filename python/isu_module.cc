@@ -276,9 +276,6 @@ py::object py_navigate(const py::object& spec, const py::object& orientation, do
   if (trajectory) {
     o.trajectory = load_trajectory(*trajectory, "trajectory", o.budget.earth.latitude_rad, ned_from_uen() * o.orientation.T_earth_from_body,
                                    std::min(o.step_s, o.output_interval_s));
-    o.duration_s = o.trajectory->samples.back().t_s;
-    o.output_interval_s = std::min(o.output_interval_s, o.duration_s);
-    o.step_s = std::min(o.step_s, o.output_interval_s);
   }
   std::string why;
   if (!o.IsValid(&why)) {

@@ -116,9 +116,12 @@ TEST(Allocation, ANavigationTargetIsMetByIsuNavigateWithTheAllowableSpec) {
   const double horizontal = run_navigation(nav).points.back().horizontal_m;
   EXPECT_LE(horizontal, 1852.0 * (1.0 + 1e-3));
   EXPECT_NEAR(horizontal, r.targets[0].value_rad, 1e-6 * 1852.0);
-  if (r.targets[0].binding) {
-    EXPECT_NEAR(horizontal, 1852.0, 1e-3 * 1852.0);
-  }
+  // The navigation target binds (the azimuth one leaves it room): the spec navigates to exactly 1 nmi.
+  ASSERT_TRUE(r.targets[0].binding);
+  EXPECT_NEAR(horizontal, 1852.0, 1e-3 * 1852.0);
+  // Every allowable one-sigma is one a spec may hold (its dimension's range, angles up to 0.1 rad).
+  std::string why;
+  EXPECT_TRUE(r.spec.IsValid(&why)) << why;
   EXPECT_THROW(parse_allocation_targets("nav.sideways@1h=1nmi", 0.7, "--target"), InputError);
   EXPECT_THROW(parse_allocation_targets("nav.horizontal@1h=1deg", 0.7, "--target"), InputError);
   EXPECT_EQ(parse_allocation_targets("nav.all.all.north@30min=500m", 0.7, "--target").size(), 4u * 3u);

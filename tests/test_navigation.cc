@@ -200,17 +200,17 @@ TEST(Navigation, CircularErrorProbableHasItsClosedForms) {
     EXPECT_GE(cep, 0.6744897501960817 * (1.0 - 1e-9)) << ratio;
     EXPECT_LE(cep, 0.6744897501960817 * (1.0 + 1.0 / ratio)) << ratio;
   }
-  // A direct check of the probability at the CEP of a 3:1 ellipse by a 2-D midpoint sum.
+  // The probability at the CEP of a 3:1 ellipse by another route: over x, the y-integral in closed form,
+  //   P = integral_{-r}^{r} phi(x; sx) (erf(sqrt(r^2 - x^2) / (sy sqrt 2))) dx,
+  // with x = r sin t (smooth in t), by the midpoint rule.
   const double sx = 3.0, sy = 1.0, cep = circular_error_probable(Eigen::Vector2d(sx * sx, sy * sy).asDiagonal());
   double p = 0.0;
-  const int m = 600;
-  const double h = 2.0 * cep / m;
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < m; ++j) {
-      const double x = -cep + (i + 0.5) * h, y = -cep + (j + 0.5) * h;
-      if (x * x + y * y <= cep * cep) p += std::exp(-0.5 * (x * x / (sx * sx) + y * y / (sy * sy))) * h * h / (2.0 * unit::kPi * sx * sy);
-    }
-  EXPECT_NEAR(p, 0.5, 4e-3);
+  const int m = 4000;
+  for (int i = 0; i < m; ++i) {
+    const double t = -0.5 * unit::kPi + unit::kPi * (i + 0.5) / m, x = cep * std::sin(t), dx = cep * std::cos(t) * unit::kPi / m;
+    p += std::exp(-0.5 * x * x / (sx * sx)) / (sx * std::sqrt(2.0 * unit::kPi)) * std::erf(cep * std::cos(t) / (sy * std::sqrt(2.0))) * dx;
+  }
+  EXPECT_NEAR(p, 0.5, 1e-9);
 }
 
 TEST(Navigation, OptionsNameTheFieldTheyRefuse) {
