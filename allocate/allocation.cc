@@ -18,6 +18,9 @@
 namespace isu {
 namespace {
 
+// A navigation entry below this fraction of what its parts add up to is their cancellation's rounding.
+constexpr double kCancelled = 1e-9;
+
 // The square of a one-sigma measure made by one input of unit size: the measure of the block whose
 // dT·Tᵀ elements are that input's column. Every measure is a root sum of element variances, so its
 // square is the sum over inputs of these times each input's variance.
@@ -274,6 +277,9 @@ AllocationResult allocate(const AllocateOptions& options) {
           const int term = j < kCoefficientCount ? j
                            : (name.find("zenith") != std::string_view::npos || name.find("theta") != std::string_view::npos) ? kZenith
                                                                                                                            : kAzimuth;
+          // An entry the alignment cancels (the start's part and the sensor's part equal and opposite,
+          // as for the east gyro's bias at rest) is rounding, not a dependence: no target on it.
+          if (!(std::abs(G(row, j)) > kCancelled * r.final_position_uncancelled(row, j))) continue;
           p.a(k, term) += G(row, j) * G(row, j);
           explained += G(row, j) * G(row, j) * baseline_variance[std::size_t(term)];
         }
@@ -360,14 +366,15 @@ AllocationResult allocate(const AllocateOptions& options) {
         start = std::min(start, (p.tau2[k] - p.fixed[k]) / (double(n) * p.a(k, i)));
       }
     }
-    // Every term within what a spec may hold (InstrumentSpec::IsValid): its dimension's physical range,
-    // an angle (misalignment, autocollimator) up to kMaxMisalignmentRad; with at_most_baseline, its baseline.
+    // Every term within what a spec may hold (InstrumentSpec::IsValid), its bound (three one-sigmas, as
+    // the allowable spec leaves it) included: its dimension's physical range, an angle (misalignment,
+    // autocollimator) up to kMaxMisalignmentRad; with at_most_baseline, its baseline.
     double cap = 1e12;  // a noise scale
     if (i < kCoefficientCount) {
       const Dimension d = coefficient_info(i).dimension;
-      cap = d == dim::kAngle ? kMaxMisalignmentRad : max_quantity_magnitude_si(d);
+      cap = (d == dim::kAngle ? kMaxMisalignmentRad : max_quantity_magnitude_si(d)) / 3.0;
     } else if (i == kAzimuth || i == kZenith) {
-      cap = kMaxMisalignmentRad;
+      cap = kMaxMisalignmentRad / 3.0;
     } else if (i == kGyroQ || i == kAccelQ) {
       cap = max_quantity_magnitude_si(dim::kPulse);
     }

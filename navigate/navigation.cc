@@ -160,6 +160,9 @@ void propagate_along_trajectory(const NavigateOptions& o, const AlignmentErrorIn
   };
   Eigen::MatrixXd Ma(na, M.cols()), P_init = reduce(P_start), P_proc = Eigen::MatrixXd::Zero(na, na);
   for (int a = 0; a < na; ++a) Ma.row(a) = M.row(active[std::size_t(a)]);
+  // The initial attitude's part of Ma alone (the sensor errors' part is the rest): the two parts that
+  // cancel at an equilibrium (final_position_uncancelled).
+  Eigen::MatrixXd Ma_start = Ma;
   auto full_covariance = [&]() {
     Eigen::MatrixXd P = Eigen::MatrixXd::Zero(kCount, kCount);
     const Eigen::MatrixXd Pa = Ma * Cc * Ma.transpose() + P_init + P_proc;
@@ -216,6 +219,8 @@ void propagate_along_trajectory(const NavigateOptions& o, const AlignmentErrorIn
     Ma.block(row_f, 0, 3, kCoefficientCount) = sens.force_per_coefficient;
     Ma.block(row_f + 3, 0, 3, kCoefficientCount) = sens.rate_per_coefficient;
     Ma = step.Phi * Ma;
+    Ma_start.middleRows(row_f, 6).setZero();
+    Ma_start = step.Phi * Ma_start;
     P_init = step.Phi * P_init * step.Phi.transpose();
     P_proc = step.Phi * P_proc * step.Phi.transpose() + step.Qd;
     const bool end = k + 2 == S.size();
@@ -231,6 +236,7 @@ void propagate_along_trajectory(const NavigateOptions& o, const AlignmentErrorIn
     if (active[std::size_t(a)] == kPosition) rn = a;
   const Eigen::MatrixXd g = Ma.middleRows(rn, 2);
   out.final_position_per_input = g;
+  out.final_position_uncancelled = Ma_start.middleRows(rn, 2).cwiseAbs() + (g - Ma_start.middleRows(rn, 2)).cwiseAbs();
   const Eigen::MatrixXd gC = g * Cc;
   for (int i = 0; i < int(g.cols()); ++i) {
     const double v = gC.col(i).dot(g.col(i));
@@ -523,6 +529,8 @@ NavigationResult run_navigation(const NavigateOptions& given) {
   {
     const Eigen::MatrixXd g = G * A_joint;  // 2 x n_in
     out.final_position_per_input = g;
+    const Eigen::MatrixXd g_start = G.middleCols(kAttitude, 3) * A_joint.middleRows(kAttitude, 3);
+    out.final_position_uncancelled = g_start.cwiseAbs() + (g - g_start).cwiseAbs();
     const Eigen::MatrixXd gC = g * Cc;
     for (int i = 0; i < n_in; ++i) add(std::string(inputs.calibration[std::size_t(i)].name), gC.col(i).dot(g.col(i)));
   }

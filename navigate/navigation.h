@@ -124,6 +124,11 @@ struct NavigationResult {
   /// angles): the coefficients' part of the final position is this times their errors (with the
   /// correlated start, through the alignment too). isu allocate's navigation targets are linear in it.
   Eigen::MatrixXd final_position_per_input;
+  /// What the two parts of each entry of final_position_per_input (the initial attitude's, through the
+  /// alignment, and the sensor errors') add up to in magnitude (m per SI), before they cancel. An entry
+  /// far below its magnitude here is a cancellation (at rest the alignment absorbs the east gyro's and
+  /// the level accelerometers' biases), its value rounding: isu allocate treats it as zero.
+  Eigen::MatrixXd final_position_uncancelled;
   /// What the model assumed and left out, in words.
   std::vector<std::string> notes;
 };

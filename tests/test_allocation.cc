@@ -5,9 +5,11 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "allocate/allocation.h"
 #include "models/input_error.h"
+#include "models/instrument_spec.h"
 #include "models/instrument_terms.h"
 #include "models/units.h"
 #include "navigate/navigation.h"
@@ -125,6 +127,35 @@ TEST(Allocation, ANavigationTargetIsMetByIsuNavigateWithTheAllowableSpec) {
   EXPECT_THROW(parse_allocation_targets("nav.sideways@1h=1nmi", 0.7, "--target"), InputError);
   EXPECT_THROW(parse_allocation_targets("nav.horizontal@1h=1deg", 0.7, "--target"), InputError);
   EXPECT_EQ(parse_allocation_targets("nav.all.all.north@30min=500m", 0.7, "--target").size(), 4u * 3u);
+}
+
+TEST(Allocation, ANavigationTargetAloneLeavesWhatTheAlignmentCancelsAtTheBaseline) {
+  // At rest the alignment absorbs some sensor errors (the level accelerometers' and the east gyro's
+  // biases): the navigation's sensitivity to them is rounding. Alone, the navigation target once pushed
+  // those terms to the largest a spec may hold (navigating 5.5e7 m, a spec isu could not read back).
+  // They are free now: the allowable spec reads back, navigates to the target, and a free term a
+  // hundred times larger does not move the navigation.
+  const AllocateOptions o = for_targets({"nav.horizontal@1h=1nmi"});
+  const AllocationResult r = allocate(o);
+  ASSERT_TRUE(r.targets[0].binding);
+  const InstrumentSpec back = parse_instrument_spec(nlohmann::json::parse(spec_to_json(r.spec).dump()), "allocated");
+  NavigateOptions nav;
+  nav.budget.spec = back;
+  nav.duration_s = nav.output_interval_s = 3600.0;
+  const double horizontal = run_navigation(nav).points.back().horizontal_m;
+  EXPECT_NEAR(horizontal, 1852.0, 1e-3 * 1852.0);
+  int free_biases = 0;
+  for (const AllocatedTerm& t : r.terms) {
+    if (t.free) EXPECT_EQ(t.allowed, t.baseline) << t.name;
+    else if (t.baseline > 0.0) EXPECT_LT(t.allowed / t.baseline, 1e4) << t.name << " allowed " << t.allowed << " " << t.unit;
+    if (!t.free || t.name.find(".bias") == std::string::npos || t.baseline <= 0.0) continue;
+    ++free_biases;
+    const int i = int(&t - r.terms.data());
+    NavigateOptions moved = nav;
+    moved.budget.spec.one_sigma[i] *= 100.0;
+    EXPECT_NEAR(run_navigation(moved).points.back().horizontal_m, horizontal, 1e-6 * horizontal) << t.name;
+  }
+  EXPECT_GE(free_biases, 3);
 }
 
 TEST(Allocation, AWorstCaseTargetSharesItsBoundSumEquallyAndTheBudgetMeetsIt) {
