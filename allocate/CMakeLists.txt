@@ -2,6 +2,7 @@
 # largest allowable one-sigma of every term that meets the accuracy requirements, by NLopt on the
 # budget's exact sensitivities.
 find_package(NLopt CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 if(TARGET NLopt::nlopt)
   set(isu_nlopt NLopt::nlopt)
 else()
@@ -10,6 +11,9 @@ endif()
 add_library(isu_allocate
   allocation.cc
   allocation_json.cc
+  catalogue.cc
+  trade.cc
+  trade_json.cc
 )
 add_library(isu::allocate ALIAS isu_allocate)
-target_link_libraries(isu_allocate PUBLIC isu::budget PRIVATE isu::navigate ${isu_nlopt} isu_warnings)
+target_link_libraries(isu_allocate PUBLIC isu::budget isu::calibration PRIVATE isu::navigate Threads::Threads ${isu_nlopt} isu_warnings)

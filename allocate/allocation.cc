@@ -197,6 +197,7 @@ AllocationResult allocate(const AllocateOptions& options) {
   // quantization and noise scale.
   AllocationResult out;
   std::vector<double> baseline_variance;
+  std::vector<std::string> groups;  // per term, as weights and held name them
   for (int i = 0; i < kCoefficientCount; ++i) {
     const TermInfo& info = coefficient_info(i);
     const std::string name = coefficient_name(i);
@@ -204,12 +205,14 @@ AllocationResult allocate(const AllocateOptions& options) {
     out.terms.push_back({name, info.display_unit, info.display_unit_si, 0.0, spec.one_sigma[i] / info.display_unit_si,
                          weight_of(options.weights, name, group)});
     baseline_variance.push_back(spec.one_sigma[i] * spec.one_sigma[i]);
+    groups.push_back(group);
   }
   const int kAzimuth = kCoefficientCount, kZenith = kCoefficientCount + 1;
   for (const auto& [name, sigma] : {std::pair<const char*, double>{"autocollimator.azimuth", spec.autocollimator_azimuth_sigma_rad},
                                     {"autocollimator.zenith", spec.autocollimator_zenith_sigma_rad}}) {
     out.terms.push_back({name, "arcsec", unit::kArcsec, 0.0, sigma / unit::kArcsec, weight_of(options.weights, name, "autocollimator")});
     baseline_variance.push_back(sigma * sigma);
+    groups.push_back("autocollimator");
   }
   const int kGyroQ = int(out.terms.size()), kAccelQ = kGyroQ + 1, kGyroN = kGyroQ + 2, kAccelN = kGyroQ + 3;
   if (timed) {
@@ -223,6 +226,7 @@ AllocationResult allocate(const AllocateOptions& options) {
     baseline_variance.push_back(spec.accel_quantization_pulses * spec.accel_quantization_pulses);
     baseline_variance.push_back(1.0);
     baseline_variance.push_back(1.0);
+    for (const char* g : {"quantization", "quantization", "noise", "noise"}) groups.push_back(g);
   }
   const int n_terms = int(out.terms.size()), n_targets = int(options.targets.size());
 
@@ -322,6 +326,11 @@ AllocationResult allocate(const AllocateOptions& options) {
       term.free = true;
       continue;
     }
+    if (std::find_if(options.held.begin(), options.held.end(),
+                     [&](const std::string& h) { return h == term.name || h == groups[std::size_t(i)]; }) != options.held.end()) {
+      term.held = true;
+      continue;
+    }
     if (options.at_most_baseline && baseline_variance[std::size_t(i)] <= 0.0) {
       term.at_bound = true;
       v[std::size_t(i)] = 0.0;
@@ -331,17 +340,18 @@ AllocationResult allocate(const AllocateOptions& options) {
   }
   for (int k = 0; k < n_targets; ++k) {
     for (int i = 0; i < n_terms; ++i)
-      if (out.terms[std::size_t(i)].free || out.terms[std::size_t(i)].at_bound) {
+      if (out.terms[std::size_t(i)].free || out.terms[std::size_t(i)].held || out.terms[std::size_t(i)].at_bound) {
         p.fixed[k] += p.a(k, i) * v[std::size_t(i)];
         if (p.worst[std::size_t(k)]) p.worst[std::size_t(k)]->fixed += p.worst[std::size_t(k)]->C.col(i) * std::sqrt(v[std::size_t(i)]);
       }
     if (p.worst[std::size_t(k)]) p.fixed[k] = p.worst[std::size_t(k)]->fixed.squaredNorm();  // its floor, for the check below
     if (p.fixed[k] >= p.tau2[k]) {
       const AllocationTarget& t = options.targets[std::size_t(k)];
-      throw InputError("--target", "\"" + excerpt(t.text) + "\" (" + t.orientation.name + ", " + method_name(t.method) + ") cannot be met: what no " +
+      throw AllocationFloorError(std::size_t(k), std::sqrt(p.fixed[k]), "--target", "\"" + excerpt(t.text) + "\" (" + t.orientation.name + ", " + method_name(t.method) + ") cannot be met: what no " +
                                        "allocated term lowers (the laboratory's tilt and vibration" +
                                        std::string(t.navigation ? ", the alignment's and the navigation's noise" : "") +
-                                       std::string(options.at_most_baseline ? ", the terms held at zero" : "") + ") already gives " +
+                                       std::string(options.at_most_baseline ? ", the terms held at zero" : "") +
+                                       std::string(options.held.empty() ? "" : ", the terms held at their baseline") + ") already gives " +
                                        (t.navigation ? format_number(std::sqrt(p.fixed[k])) + " m"
                                                      : format_number(std::sqrt(p.fixed[k]) / unit::kArcsec) + " arcsec") +
                                        "; allowed: a target above that floor");
@@ -399,7 +409,10 @@ AllocationResult allocate(const AllocateOptions& options) {
   double f = 0.0;
   const nlopt_result status = nlopt_optimize(opt, y.data(), &f);
   nlopt_destroy(opt);
-  if (status < 0) throw GeometryError("allocate: the optimiser failed (NLopt status " + std::to_string(int(status)) + ")");
+  // NLOPT_ROUNDOFF_LIMITED: the last steps were lost in rounding, the point is kept if it meets the
+  // targets (checked below, as every optimum is).
+  if (status < 0 && status != NLOPT_ROUNDOFF_LIMITED)
+    throw GeometryError("allocate: the optimiser failed (NLopt status " + std::to_string(int(status)) + ")");
   out.iterations = p.evaluations;
   for (int j = 0; j < n; ++j) v[std::size_t(p.vars[std::size_t(j)])] = p.scale[j] * std::exp(y[std::size_t(j)]);
 
@@ -418,6 +431,8 @@ AllocationResult allocate(const AllocateOptions& options) {
     out.targets.push_back(t);
     out.feasibility = std::max(out.feasibility, c[std::size_t(k)]);
   }
+  if (status == NLOPT_ROUNDOFF_LIMITED && out.feasibility > 1e-6)
+    throw GeometryError("allocate: the optimiser stopped on rounding " + format_number(out.feasibility, 3) + " above a target (NLopt status -4)");
   std::vector<int> interior;
   for (int j = 0; j < n; ++j)
     if (y[std::size_t(j)] < upper[std::size_t(j)] - 1e-9) interior.push_back(j);
@@ -456,7 +471,7 @@ AllocationResult allocate(const AllocateOptions& options) {
     AllocatedTerm& t = out.terms[std::size_t(i)];
     const double sigma = std::sqrt(v[std::size_t(i)]);
     t.allowed = sigma / t.unit_si;
-    if (!t.free && t.baseline > 0.0) out.objective += t.weight * std::log(t.allowed / t.baseline);
+    if (!t.free && !t.held && t.baseline > 0.0) out.objective += t.weight * std::log(t.allowed / t.baseline);
     if (i < kCoefficientCount) {
       out.spec.one_sigma[i] = sigma;
       out.spec.bound_given[std::size_t(i)] = false;

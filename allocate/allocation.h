@@ -63,6 +63,10 @@ struct AllocateOptions {
   std::map<std::string, double> weights;
   /// No term above its baseline one-sigma (what exists is the most one can ask for).
   bool at_most_baseline = false;
+  /// Terms kept at their baseline, by group or by name as `weights` names them (isu allocate's trade
+  /// holds what the hardware fixes: "quantization", "noise", "autocollimator"); each takes its part of
+  /// every target first, as the laboratory does.
+  std::vector<std::string> held;
   /// Targets, weights (finite, above 0) and the budget request valid; `why` names the field.
   bool IsValid(std::string* why) const;
 };
@@ -77,6 +81,7 @@ struct AllocatedTerm {
   double weight = 1.0;    ///< its weight in the objective
   bool at_bound = false;  ///< held at its upper bound: the baseline (at_most_baseline) or the largest a spec may hold
   bool free = false;      ///< no target depends on it: kept at the baseline
+  bool held = false;      ///< AllocateOptions::held names it: kept at the baseline
 };
 
 /// One target at the optimum.
@@ -100,7 +105,24 @@ struct AllocationResult {
   InstrumentSpec spec;         ///< the baseline with the allowable one-sigmas (correlations dropped)
 };
 
-/// The allocation. Throws InputError for invalid options or an unreachable target.
+/// A target the parts no allocated term lowers already exceed: which target (its index in
+/// AllocateOptions::targets) and that floor (rad; m for a navigation target).
+class AllocationFloorError : public InputError {
+ public:
+  /// The error of target `index` with its `floor`, and the message.
+  AllocationFloorError(std::size_t index, double floor, const std::string& field, const std::string& message)
+      : InputError(field, message), index_(index), floor_(floor) {}
+  /// The target's index in AllocateOptions::targets.
+  std::size_t target_index() const { return index_; }
+  /// The floor (rad; m for a navigation target).
+  double floor() const { return floor_; }
+
+ private:
+  std::size_t index_;
+  double floor_;
+};
+
+/// The allocation. Throws InputError for invalid options, AllocationFloorError for an unreachable target.
 AllocationResult allocate(const AllocateOptions& options);
 
 /// The result as isu.allocation/1.

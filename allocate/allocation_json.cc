@@ -14,7 +14,8 @@ nlohmann::json allocation_to_json(const AllocateOptions& o, const AllocationResu
                  {"latitude_deg", o.budget.earth.latitude_rad / unit::kDeg},
                  {"dt_s", o.budget.dt_s ? nlohmann::json(*o.budget.dt_s) : nlohmann::json(nullptr)},
                  {"at_most_baseline", o.at_most_baseline},
-                 {"weights", o.weights}};
+                 {"weights", o.weights},
+                 {"held", o.held}};
   nlohmann::json targets = nlohmann::json::array();
   for (const auto& t : r.targets)
     targets.push_back({{"text", t.target.text},
@@ -43,7 +44,8 @@ nlohmann::json allocation_to_json(const AllocateOptions& o, const AllocationResu
                      {"ratio_to_baseline", t.baseline > 0.0 ? nlohmann::json(t.allowed / t.baseline) : nlohmann::json(nullptr)},
                      {"weight", t.weight},
                      {"at_bound", t.at_bound},
-                     {"free", t.free}});
+                     {"free", t.free},
+                     {"held", t.held}});
   j["terms"] = terms;
   j["objective"] = r.objective;
   j["kkt"] = {{"stationarity", r.stationarity}, {"feasibility", r.feasibility}, {"complementarity", r.complementarity}};

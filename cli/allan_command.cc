@@ -20,6 +20,7 @@
 #include "cli/text_table.h"
 #include "imu_log/allan_analysis.h"
 #include "reports/chart.h"
+#include "reports/external_programs.h"
 #include "reports/report_charts.h"
 #include "models/datasheet_noise.h"
 #include "models/input_error.h"
@@ -27,30 +28,6 @@
 
 namespace isu {
 namespace {
-
-// The SVG gnuplot draws from a script (the data inline): the chart of --plot.
-std::string render_svg(const std::string& script, const std::string& field) {
-  if (!program_exists("gnuplot"))
-    throw InputError(field, "gnuplot was not found; allowed: install gnuplot (Debian's gnuplot-nox), or leave out --plot");
-  char dir_template[] = "/tmp/isu-plot-XXXXXX";
-  const char* dir = mkdtemp(dir_template);
-  if (!dir) throw InputError(field, "no temporary folder for gnuplot (" + std::string(std::strerror(errno)) + ")");
-  const std::string base = dir;
-  {
-    std::ofstream(base + "/chart.gp") << script;
-  }
-  const int rc = std::system(("gnuplot " + shell_quoted(base + "/chart.gp") + " > " + shell_quoted(base + "/chart.svg") + " 2> " +
-                              shell_quoted(base + "/gnuplot.log")).c_str());
-  std::ifstream in(base + "/chart.svg", std::ios::binary);
-  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::ifstream log_in(base + "/gnuplot.log");
-  const std::string log((std::istreambuf_iterator<char>(log_in)), std::istreambuf_iterator<char>());
-  std::error_code ec;
-  std::filesystem::remove_all(base, ec);
-  if (rc != 0 || svg.find("<svg") == std::string::npos)
-    throw InputError(field, "gnuplot did not draw the chart: " + excerpt(log) + "; allowed: a working gnuplot (Debian's gnuplot-nox)");
-  return svg;
-}
 
 // "value +- sigma" with the one-sigma to two significant digits and the value to the same place.
 std::string value_and_sigma(double value, double sigma, const std::string& unit) {
@@ -124,7 +101,7 @@ int allan_command(int argc, char** argv) {
   if (args.has("spec-out")) outputs.push_back({args.value("spec-out"), spec_to_json(allan_noise_spec(a)).dump(2) + "\n", "--spec-out"});
   if (args.has("spectra-out")) outputs.push_back({args.value("spectra-out"), allan_spectra_json(a).dump(2) + "\n", "--spectra-out"});
   if (args.has("yaml-out")) outputs.push_back({args.value("yaml-out"), allan_kalibr_yaml(a), "--yaml-out"});
-  if (args.has("plot")) outputs.push_back({args.value("plot"), render_svg(gnuplot_svg_script(allan_charts(a)), "--plot"), "--plot"});
+  if (args.has("plot")) outputs.push_back({args.value("plot"), render_gnuplot_svg(gnuplot_svg_script(allan_charts(a)), "--plot"), "--plot"});
   const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
   if (table) {
     std::cout << "isu allan: " << a.source << ", " << format_cell("%.1f s", a.duration_s) << " at " << format_cell("%.4g s", a.tau0_s) << "\n";

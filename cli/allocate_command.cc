@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "allocate/allocation.h"
+#include "allocate/trade.h"
 #include "cli/budget_request_args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
@@ -14,6 +16,9 @@
 #include "models/input_error.h"
 #include "models/output_file.h"
 #include "models/units.h"
+#include "reports/chart.h"
+#include "reports/external_programs.h"
+#include "reports/report_charts.h"
 
 namespace isu {
 namespace {
@@ -76,11 +81,101 @@ void print_allocation(std::ostream& os, const AllocateOptions& o, const Allocati
      << ", complementarity " << format_number(r.complementarity, 3) << " (" << r.iterations << " evaluations)\n";
 }
 
+std::string money(double x, const std::string& currency) {
+  return format_cell("%.0f", x) + (currency.empty() ? "" : " " + currency);
+}
+
+void print_trade(std::ostream& os, const TradeOptions& o, const TradeResult& r) {
+  const Catalogue& c = o.catalogue;
+  os << "isu allocate --catalogue: " << c.name << ": " << c.gyros.size() << " gyros x " << c.accelerometers.size() << " accelerometers x "
+     << c.laboratories.size() << " laboratories";
+  if (c.alignment_times_s.size() > 1) os << " x " << c.alignment_times_s.size() << " alignment data times";
+  os << " at " << format_number(o.budget.earth.latitude_rad / unit::kDeg) << " deg; calibration " << money(c.calibration_cost_per_hour, c.currency)
+     << "/h, alignment " << money(c.alignment_cost_per_hour, c.currency) << "/h\n\n";
+  std::vector<std::vector<std::string>> t{
+      {"gyros", "accelerometers", "laboratory", "data min", "meets", "calibration h", "alignment min", "hardware", "total", "binding floor", ""}};
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    const TradeRow& x = r.rows[i];
+    const bool front = std::find(r.pareto.begin(), r.pareto.end(), i) != r.pareto.end();
+    t.push_back({c.gyros[x.gyro].name, c.accelerometers[x.accelerometer].name, c.laboratories[x.laboratory].name,
+                 format_cell("%.4g", x.data_time_s / unit::kMinute), x.feasible ? "yes" : "no",
+                 x.feasible ? format_cell("%.3g", x.calibration_time_s / 3600.0) : "-",
+                 x.feasible ? format_cell("%.3g", x.alignment_time_s / unit::kMinute) : "-", money(x.hardware_cost, c.currency),
+                 x.feasible ? money(x.total_cost, c.currency) : "-", x.feasible ? format_cell("%.2f", x.binding_floor_ratio) : "-",
+                 r.best && *r.best == i ? "cheapest" : front ? "front" : ""});
+  }
+  print_columns(os, t, 5);
+  if (r.best) {
+    const TradeRow& b = r.rows[*r.best];
+    os << "\ncheapest: " << c.gyros[b.gyro].name << " + " << c.accelerometers[b.accelerometer].name << " in " << c.laboratories[b.laboratory].name
+       << ": " << money(b.total_cost, c.currency) << " (hardware " << money(b.hardware_cost, c.currency) << ", calibration "
+       << format_number(b.calibration_time_s / 3600.0, 3) << " h on " << b.positions << " positions for " << b.calibrated_terms
+       << " coefficients, " << money(b.calibration_cost, c.currency) << "; alignment " << format_number(b.alignment_time_s / unit::kMinute, 3)
+       << " min, " << money(b.alignment_cost, c.currency) << "); binding: " << b.binding_target << "\n";
+  } else {
+    os << "\nno combination meets every target:\n";
+  }
+  for (const TradeRow& x : r.rows)
+    if (!x.feasible && (!r.best || x.failed_target.empty()))
+      os << "  " << c.gyros[x.gyro].name << " + " << c.accelerometers[x.accelerometer].name << ", " << c.laboratories[x.laboratory].name << ": "
+         << (x.failed_target.empty() ? "" : x.failed_target + ": ") << x.reason << "\n";
+  if (r.best) {
+    std::size_t infeasible = 0;
+    for (const TradeRow& x : r.rows) infeasible += (!x.feasible && !x.failed_target.empty()) ? 1 : 0;
+    if (infeasible) os << infeasible << " rows miss a target on their hardware alone (their reasons: --out)\n";
+  }
+}
+
+int trade_command(const Args& args) {
+  if (args.flag("at-most-baseline"))
+    throw InputError("--at-most-baseline", "given with --catalogue; allowed: without it (the trade holds every one-sigma at most the instrument's own)");
+  TradeOptions o;
+  {
+    const AllocateOptions a = allocate_options_from_args(args);
+    o.budget = a.budget;
+    o.targets = a.targets;
+    o.weights = a.weights;
+  }
+  o.catalogue = load_catalogue(args.value("catalogue"), "--catalogue");
+  if (o.budget.dt_s) o.catalogue.alignment_times_s = {*o.budget.dt_s};
+  o.budget.dt_s.reset();
+  const TradeResult r = run_trade(o);
+  // What the trade gives is written whatever else is missing; a spec or plan the result does not
+  // have is said afterwards (exit 2), the rest written.
+  std::vector<OutputItem> outputs;
+  std::optional<InputError> missing;
+  if (args.has("out")) outputs.push_back({args.value("out"), trade_to_json(o, r).dump(1) + "\n", "--out"});
+  for (const char* key : {"spec-out", "plan-out"}) {
+    if (!args.has(key)) continue;
+    const std::string option = std::string("--") + key;
+    if (!r.best) {
+      if (!missing) missing.emplace(option, "no combination meets every target, so there is no spec or plan to write (the other outputs were written); allowed: without it");
+      continue;
+    }
+    const TradeRow& b = r.rows[*r.best];
+    if (option == "--spec-out") outputs.push_back({args.value(key), spec_to_json(*b.spec).dump(2) + "\n", option});
+    else if (b.plan) outputs.push_back({args.value(key), calibration_plan_to_json(*b.plan).dump(2) + "\n", option});
+    else if (!missing)
+      missing.emplace(option, "the cheapest combination needs no calibration (its instruments' own one-sigmas meet every target), so there is no plan "
+                              "to write (the other outputs were written); allowed: without it");
+  }
+  if (args.has("plot")) outputs.push_back({args.value("plot"), render_gnuplot_svg(gnuplot_svg_script({trade_chart(o, r)}), "--plot"), "--plot"});
+  bool to_stdout = false;
+  for (const auto& item : outputs) to_stdout = to_stdout || item.path == "-";
+  if (!args.flag("quiet") && !to_stdout) print_trade(std::cout, o, r);
+  write_outputs(outputs);
+  if (missing) throw *missing;
+  return r.best ? 0 : 1;
+}
+
 }  // namespace
 
 int allocate_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("allocate"));
   check_command_outputs(args, command_spec("allocate"));
+  if (args.has("catalogue")) return trade_command(args);
+  for (const char* key : {"plan-out", "plot"})
+    if (args.has(key)) throw InputError(std::string("--") + key, "given without --catalogue; allowed: with --catalogue (the trade) only");
   const AllocateOptions o = allocate_options_from_args(args);
   const AllocationResult r = allocate(o);
   const bool to_stdout = (args.has("out") && args.value("out") == "-") || (args.has("spec-out") && args.value("spec-out") == "-");

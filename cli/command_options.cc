@@ -121,8 +121,15 @@ std::vector<CommandSpec> make_specs() {
                                        "quantization, noise) or term (gyro2.bias); default: 1 each (repeatable)",
                   true});
     al.push_back({"at-most-baseline", "", "no one-sigma above the baseline spec's"});
-    al.push_back({"out", "FILE|-", "write the allocation (isu.allocation/1) to FILE, or - for standard output"});
-    al.push_back({"spec-out", "FILE|-", "write the allowable instrument spec (isu.instrument/1) for isu budget --spec"});
+    al.push_back({"catalogue", "FILE",
+                  "the trade: candidate gyros, accelerometers and laboratories with their costs, and the costs per hour of calibration "
+                  "and alignment (isu.catalogue/1, docs/allocation.md); finds the cheapest combination that meets every target, with "
+                  "its calibration plan and alignment time, and the trade table of every combination"});
+    al.push_back({"out", "FILE|-", "write the allocation (isu.allocation/1), or with --catalogue the trade (isu.trade/1), to FILE, or - for standard output"});
+    al.push_back({"spec-out", "FILE|-", "write the allowable instrument spec (isu.instrument/1) for isu budget --spec; with --catalogue: the cheapest "
+                                        "combination with its plan's one-sigmas"});
+    al.push_back({"plan-out", "FILE|-", "with --catalogue: write the cheapest combination's calibration plan (isu.plan/1)"});
+    al.push_back({"plot", "FILE|-", "with --catalogue: write the chart of cost against the binding target's floor, with the front (SVG, by gnuplot)"});
     al.push_back(kQuiet);
     v.push_back({"allocate", "--target CASE.METHOD.MEASURE=VALUE [OPTIONS]",
                  "The source's own trade (Section 1), its allocation half: the largest allowable one-sigma of every coefficient, the "

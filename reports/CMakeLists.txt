@@ -8,8 +8,9 @@ add_library(isu_reports
   report_inputs.cc
   plan_design_charts.cc
   navigation_charts.cc
+  trade_chart.cc
   external_programs.cc
   report_run.cc
 )
 add_library(isu::reports ALIAS isu_reports)
-target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log isu::calibration isu::navigate PRIVATE isu_warnings)
+target_link_libraries(isu_reports PUBLIC isu::budget isu::caltime isu::simulate isu::verify isu::imu_log isu::calibration isu::navigate isu::allocate PRIVATE isu_warnings)

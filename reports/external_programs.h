@@ -9,5 +9,8 @@ namespace isu {
 std::string shell_quoted(const std::string& s);
 // Whether /bin/sh finds `program` ("none" never is): gnuplot, chromium.
 bool program_exists(const std::string& program);
+// The SVG gnuplot draws from a self-contained script (gnuplot_svg_script, the data inline): the chart
+// of allan --plot and allocate --plot. InputError naming `field` when gnuplot is missing or fails.
+std::string render_gnuplot_svg(const std::string& script, const std::string& field);
 
 }  // namespace isu

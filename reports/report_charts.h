@@ -49,6 +49,12 @@ std::vector<Chart> allan_charts(const AllanAnalysis& analysis);
 // (isu design-plan) against the plans of `plans_dir` (cases/plans).
 std::vector<Chart> plan_design_charts(const InstrumentSpec& spec, const Earth& earth, const std::string& plans_dir);
 
+// The trade's total cost against the binding target's floor ratio, with its front (isu allocate
+// --catalogue --plot; reports/trade_chart.cc).
+struct TradeOptions;
+struct TradeResult;
+Chart trade_chart(const TradeOptions& options, const TradeResult& result);
+
 // Runs the Section 5 presets with `trials` trials each (0: skip).
 std::vector<Chart> simulation_charts(int trials, const std::string& presets_dir, const std::vector<VerifyOutcome>& outcomes);
 
