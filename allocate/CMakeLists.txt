@@ -1,6 +1,6 @@
-# isu::allocate: the source's own trade, its allocation half (issue 36, docs/allocation.md): the
+# isu::allocate: the source's own trade (issue 36, docs/allocation.md): the allocation (the
 # largest allowable one-sigma of every term that meets the accuracy requirements, by NLopt on the
-# budget's exact sensitivities.
+# budget's exact sensitivities) and the trade over a catalogue of candidates (trade.h).
 find_package(NLopt CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 if(TARGET NLopt::nlopt)

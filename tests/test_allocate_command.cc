@@ -1,6 +1,9 @@
 // isu allocate as a user runs it: the table, isu.allocation/1, the allowable spec that isu budget
 // reads back and meets the targets with, and one clear message naming the option for bad input.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -42,6 +45,11 @@ TEST(AllocateCommand, BadInputNamesTheOption) {
       {"--target case1.level.up=1arcsec --weight gyro.bias", "--weight"},
       {"--target case1.level.up=1arcsec --weight gyro.bias=-1", "--weight"},
       {"--target case1.level.up=1arcsec --weight gyro.bias=1 --weight gyro.bias=2", "--weight"},
+      {"--target case1.level.up=1arcsec --plan-out x.json", "--plan-out"},
+      {"--target case1.level.up=1arcsec --plot x.svg", "--plot"},
+      {"--target case1.level.up=1arcsec --catalogue " + temp("no-such-catalogue.json"), "--catalogue"},
+      {"--target case1.level.up=1arcsec --at-most-baseline --catalogue " + std::string(ISU_SOURCE_DIR) + "/cases/trade/three-by-three-by-two.json",
+       "--at-most-baseline"},
   };
   for (const auto& [args, option] : cases) {
     const CommandRun r = run("allocate " + args);
@@ -49,6 +57,54 @@ TEST(AllocateCommand, BadInputNamesTheOption) {
     EXPECT_NE(r.out.find(option), std::string::npos) << args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << ": one line\n" << r.out;
   }
+}
+
+// A catalogue of the source's instruments and the navigation-grade RLG's, in the source's laboratory and
+// an ideal one: fast enough for a test, and with a row refused on its laboratory.
+std::string small_catalogue() {
+  const std::string dir = std::string(ISU_SOURCE_DIR) + "/cases/instruments/";
+  const std::string path = temp("small-catalogue.json");
+  std::ofstream(path) << R"({"schema": "isu.catalogue/1", "name": "small", "currency": "EUR",
+    "gyros": [{"name": "ERC", "spec": ")" << dir << R"(chart6-10.json", "cost": 100},
+              {"name": "RLG", "spec": ")" << dir << R"(navigation-grade-rlg.json", "cost": 300}],
+    "accelerometers": [{"name": "ERC", "spec": ")" << dir << R"(chart6-10.json", "cost": 50}],
+    "laboratories": [{"name": "source pier", "laboratory": "source", "cost": 0,
+                      "autocollimator": {"one_sigma": {"azimuth": "1 arcsec", "zenith": "1 arcsec"}}},
+                     {"name": "ideal pier", "laboratory": "none", "cost": 1000,
+                      "autocollimator": {"one_sigma": {"azimuth": "1 arcsec", "zenith": "1 arcsec"}}}],
+    "cost_per_hour": {"calibration": 1000, "alignment": 600}})";
+  return path;
+}
+
+TEST(AllocateCommand, TheTradeFindsTheCheapestAndItsSpecMeetsTheTargetsThroughIsuBudget) {
+  const std::string out = temp("trade.json"), spec = temp("trade-spec.json"), budget = temp("trade-budget.json"), svg = temp("trade.svg");
+  const CommandRun r = run("allocate --catalogue " + small_catalogue() +
+                           " --target case1.gyrocompass.azimuth=3mrad --target case1.level.up=25arcsec --out " + out + " --spec-out " + spec +
+                           " --plot " + svg);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("cheapest: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 rows miss a target on their hardware alone"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(read(out));
+  EXPECT_EQ(j["schema"], "isu.trade/1");
+  ASSERT_EQ(j["rows"].size(), 4u);
+  const std::size_t best = j["best"]["row"].get<std::size_t>();
+  double least = INFINITY;
+  for (const auto& row : j["rows"])
+    if (row["feasible"].get<bool>()) least = std::min(least, row["total_cost"].get<double>());
+  EXPECT_EQ(j["rows"][best]["total_cost"].get<double>(), least);
+  EXPECT_TRUE(j["rows"][best]["cheapest"].get<bool>());
+  EXPECT_EQ(j["rows"][0]["failed_target"], "case1.level.up=25arcsec");
+  // The cheapest spec in its laboratory over its alignment time: every target met.
+  const double minutes = j["rows"][best]["alignment_time_s"].get<double>() / 60.0;
+  const std::string lab = j["rows"][best]["laboratory"] == "ideal pier" ? "none" : "source";
+  ASSERT_EQ(run("budget --spec " + spec + " --orientation case1 --method level,gyrocompass --laboratory " + lab + " --dt " +
+                std::to_string(minutes * 1.0001) + " --quiet --out " + budget).status, 0);
+  const nlohmann::json b = nlohmann::json::parse(read(budget));
+  for (const auto& res : b["results"]) {
+    if (res["method"] == "gyrocompass") EXPECT_LE(std::abs(res["combined"]["azimuth_rad"].get<double>()), 3e-3 * (1.0 + 1e-3));
+    if (res["method"] == "level") EXPECT_LE(std::abs(res["combined"]["cone_angles_rad"]["up"].get<double>()), 25.0 * 4.84813681109536e-6 * (1.0 + 1e-3));
+  }
+  EXPECT_NE(read(svg).find("<svg"), std::string::npos);
 }
 
 }  // namespace

@@ -146,8 +146,11 @@ TEST(Allocation, ANavigationTargetAloneLeavesWhatTheAlignmentCancelsAtTheBaselin
   EXPECT_NEAR(horizontal, 1852.0, 1e-3 * 1852.0);
   int free_biases = 0;
   for (const AllocatedTerm& t : r.terms) {
-    if (t.free) EXPECT_EQ(t.allowed, t.baseline) << t.name;
-    else if (t.baseline > 0.0) EXPECT_LT(t.allowed / t.baseline, 1e4) << t.name << " allowed " << t.allowed << " " << t.unit;
+    if (t.free) {
+      EXPECT_EQ(t.allowed, t.baseline) << t.name;
+    } else if (t.baseline > 0.0) {
+      EXPECT_LT(t.allowed / t.baseline, 1e4) << t.name << " allowed " << t.allowed << " " << t.unit;
+    }
     if (!t.free || t.name.find(".bias") == std::string::npos || t.baseline <= 0.0) continue;
     ++free_biases;
     const int i = int(&t - r.terms.data());

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief Requirements in, allowable one-sigmas out: the source's own trade, its allocation half (issue 36).
+/// \brief Requirements in, allowable one-sigmas out, and the cheapest hardware: the source's own trade (issue 36).
 ///
 /// isu::allocate finds the largest allowable one-sigma of every Chart 6-1 coefficient, the
 /// autocollimator's angles and, with a data time, each instrument kind's quantization and noise, that
@@ -21,5 +21,19 @@
 /// const isu::AllocationResult r = isu::allocate(o);
 /// const double gyro1_bias_deg_h = r.terms[0].allowed;          // the allowable one-sigma, deg/h
 /// \endcode
+///
+/// The trade (isu::run_trade, allocate/trade.h): every combination of a catalogue's candidate gyros,
+/// accelerometers and laboratories (isu::load_catalogue, isu.catalogue/1), each judged by the
+/// allocation with its hardware held, a designed calibration plan, the budget's time to target and
+/// the costs; the cheapest (TradeResult::best) and the front of cost against the binding floor.
+///
+/// \code
+/// isu::TradeOptions t;
+/// t.targets = isu::parse_allocation_targets("all.gyrocompass.azimuth=3mrad", t.budget.earth.latitude_rad, "target");
+/// t.catalogue = isu::load_catalogue("cases/trade/three-by-three-by-two.json");
+/// const isu::TradeResult trade = isu::run_trade(t);
+/// if (trade.best) { const double cost = trade.rows[*trade.best].total_cost; }
+/// \endcode
 #include "allocate/allocation.h"
+#include "allocate/trade.h"
 #include "isu/budget.h"
