@@ -168,6 +168,25 @@ std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, 
   return out;
 }
 
+std::pair<std::string, double> parse_at_least(const std::string& text, const std::string& field) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(field, "\"" + excerpt(text) + "\"; allowed: TERM=VALUE with its unit, e.g. gyro.bias=0.001deg/h or autocollimator=0.2arcsec");
+  const std::string key = text.substr(0, eq);
+  std::optional<Dimension> d;
+  if (key == "autocollimator" || key == "autocollimator.azimuth" || key == "autocollimator.zenith") d = dim::kAngle;
+  for (int i = 0; i < kCoefficientCount && !d; ++i) {
+    const std::string group = std::string(i < kInstrumentsPerKind * kGyroTermCount ? "gyro." : "accelerometer.") + coefficient_info(i).group;
+    if (coefficient_name(i) == key || group == key) d = coefficient_info(i).dimension;
+  }
+  if (!d)
+    throw InputError(field, "\"" + excerpt(key) + "\"; allowed: a coefficient group (gyro.bias, accelerometer.misalignment, ...), a term "
+                            "(gyro2.bias) or autocollimator");
+  const double v = parse_quantity(text.substr(eq + 1), *d, field, "0.001deg/h, 5ug, 0.2arcsec");
+  if (!(v >= 0.0)) throw InputError(field, "\"" + excerpt(text.substr(eq + 1)) + "\"; allowed: 0 or more");
+  return {key, v};
+}
+
 bool AllocateOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& f, const std::string& what) {
     if (why) *why = "AllocateOptions." + f + ": " + what;
@@ -182,6 +201,8 @@ bool AllocateOptions::IsValid(std::string* why) const {
       return fail("targets[" + std::to_string(k) + "].target_rad", format_number(targets[k].target_rad) + "; allowed: above 0");
   for (const auto& [name, w] : weights)
     if (!(std::isfinite(w) && w > 0.0 && w <= 1e6)) return fail("weights." + name, format_number(w) + "; allowed: above 0, up to 1e6");
+  for (const auto& [name, v] : at_least)
+    if (!(std::isfinite(v) && v >= 0.0)) return fail("at_least." + name, format_number(v) + "; allowed: 0 or more (SI)");
   return true;
 }
 
@@ -362,7 +383,7 @@ AllocationResult allocate(const AllocateOptions& options) {
   p.scale.resize(n);
   p.weight.resize(n);
   const std::size_t nv = static_cast<std::size_t>(n);
-  std::vector<double> y(nv), upper(nv), lower(nv);
+  std::vector<double> y(nv), upper(nv), lower(nv), least_variance(nv, 0.0);
   for (int j = 0; j < n; ++j) {
     const int i = p.vars[std::size_t(j)];
     // A feasible start: each variable its share of each target's room, the smallest over the targets.
@@ -391,11 +412,42 @@ AllocationResult allocate(const AllocateOptions& options) {
     double top = cap * cap;
     if (options.at_most_baseline) top = std::min(top, baseline_variance[std::size_t(i)]);
     start = std::min(start, top);
+    // What technology can reach: the least one-sigma, by term or group.
+    double least = 0.0;
+    if (auto it = options.at_least.find(out.terms[std::size_t(i)].name); it != options.at_least.end()) least = it->second;
+    else if (auto g = options.at_least.find(groups[std::size_t(i)]); g != options.at_least.end()) least = g->second;
+    const double least2 = least * least;
+    if (least2 > top)
+      throw InputError("--at-least", out.terms[std::size_t(i)].name + ": " + format_number(least / out.terms[std::size_t(i)].unit_si) + " " +
+                                         out.terms[std::size_t(i)].unit + " is above its upper bound " +
+                                         format_number(std::sqrt(top) / out.terms[std::size_t(i)].unit_si) + " " + out.terms[std::size_t(i)].unit +
+                                         (options.at_most_baseline ? " (the baseline)" : "") + "; allowed: at most that");
+    least_variance[std::size_t(j)] = least2;
+    start = std::max(start, least2);
     p.scale[j] = start;
     p.weight[j] = out.terms[std::size_t(i)].weight;
     y[std::size_t(j)] = 0.0;
-    lower[std::size_t(j)] = -200.0;
+    lower[std::size_t(j)] = least2 > 0.0 ? std::log(least2 / start) : -200.0;
     upper[std::size_t(j)] = std::log(top / start);
+  }
+  // With every term at its least, a target still missed is unreachable: named, with that floor.
+  for (int k = 0; k < n_targets; ++k) {
+    double floor2 = p.fixed[k];
+    if (p.worst[std::size_t(k)]) {
+      Eigen::VectorXd B = p.worst[std::size_t(k)]->fixed;
+      for (int j = 0; j < n; ++j) B += p.worst[std::size_t(k)]->C.col(p.vars[std::size_t(j)]) * std::sqrt(least_variance[std::size_t(j)]);
+      floor2 = B.squaredNorm();
+    } else {
+      for (int j = 0; j < n; ++j) floor2 += p.a(k, p.vars[std::size_t(j)]) * least_variance[std::size_t(j)];
+    }
+    if (floor2 >= p.tau2[k] && floor2 > p.fixed[k]) {
+      const AllocationTarget& t = options.targets[std::size_t(k)];
+      throw AllocationFloorError(std::size_t(k), std::sqrt(floor2), "--target",
+                                 "\"" + excerpt(t.text) + "\" (" + t.orientation.name + ", " + method_name(t.method) +
+                                     ") cannot be met with every term at least what technology reaches (--at-least): that already gives " +
+                                     (t.navigation ? format_number(std::sqrt(floor2)) + " m" : format_number(std::sqrt(floor2) / unit::kArcsec) + " arcsec") +
+                                     "; allowed: a target above that floor, or smaller --at-least values");
+    }
   }
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, unsigned(n));
   nlopt_set_max_objective(opt, objective, &p);
@@ -435,8 +487,9 @@ AllocationResult allocate(const AllocateOptions& options) {
     throw GeometryError("allocate: the optimiser stopped on rounding " + format_number(out.feasibility, 3) + " above a target (NLopt status -4)");
   std::vector<int> interior;
   for (int j = 0; j < n; ++j)
-    if (y[std::size_t(j)] < upper[std::size_t(j)] - 1e-9) interior.push_back(j);
-    else out.terms[std::size_t(p.vars[std::size_t(j)])].at_bound = true;
+    if (y[std::size_t(j)] >= upper[std::size_t(j)] - 1e-9) out.terms[std::size_t(p.vars[std::size_t(j)])].at_bound = true;
+    else if (least_variance[std::size_t(j)] > 0.0 && y[std::size_t(j)] <= lower[std::size_t(j)] + 1e-9) out.terms[std::size_t(p.vars[std::size_t(j)])].at_least = true;
+    else interior.push_back(j);
   std::vector<int> active;
   for (int k = 0; k < n_targets; ++k)
     if (out.targets[std::size_t(k)].binding) active.push_back(k);

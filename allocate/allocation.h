@@ -50,6 +50,10 @@ struct AllocationTarget {
 /// InputError naming `field`.
 std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, double latitude_rad, const std::string& field);
 
+/// "TERM=VALUE" of --at-least (a group as gyro.bias, or a term as gyro2.bias, or autocollimator): the
+/// name and the value in SI, read in the term's dimension. InputError naming `field`.
+std::pair<std::string, double> parse_at_least(const std::string& text, const std::string& field);
+
 /// What to allocate for.
 struct AllocateOptions {
   /// The baseline: the spec (its mounting, pulse weights, noise shape; its one-sigmas the upper bounds
@@ -67,6 +71,9 @@ struct AllocateOptions {
   /// holds what the hardware fixes: "quantization", "noise", "autocollimator"); each takes its part of
   /// every target first, as the laboratory does.
   std::vector<std::string> held;
+  /// The least one-sigma technology can reach, by group or term as `weights` names them (SI: rad/s for
+  /// a gyro bias, rad for an angle): no term is allocated below it. Coefficients and the autocollimator.
+  std::map<std::string, double> at_least;
   /// Targets, weights (finite, above 0) and the budget request valid; `why` names the field.
   bool IsValid(std::string* why) const;
 };
@@ -82,6 +89,7 @@ struct AllocatedTerm {
   bool at_bound = false;  ///< held at its upper bound: the baseline (at_most_baseline) or the largest a spec may hold
   bool free = false;      ///< no target depends on it: kept at the baseline
   bool held = false;      ///< AllocateOptions::held names it: kept at the baseline
+  bool at_least = false;  ///< held at its least (AllocateOptions::at_least): technology gives no better
 };
 
 /// One target at the optimum.

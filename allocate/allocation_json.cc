@@ -15,7 +15,8 @@ nlohmann::json allocation_to_json(const AllocateOptions& o, const AllocationResu
                  {"dt_s", o.budget.dt_s ? nlohmann::json(*o.budget.dt_s) : nlohmann::json(nullptr)},
                  {"at_most_baseline", o.at_most_baseline},
                  {"weights", o.weights},
-                 {"held", o.held}};
+                 {"held", o.held},
+                 {"at_least", o.at_least}};
   nlohmann::json targets = nlohmann::json::array();
   for (const auto& t : r.targets)
     targets.push_back({{"text", t.target.text},
@@ -45,7 +46,8 @@ nlohmann::json allocation_to_json(const AllocateOptions& o, const AllocationResu
                      {"weight", t.weight},
                      {"at_bound", t.at_bound},
                      {"free", t.free},
-                     {"held", t.held}});
+                     {"held", t.held},
+                     {"at_least", t.at_least}});
   j["terms"] = terms;
   j["objective"] = r.objective;
   j["kkt"] = {{"stationarity", r.stationarity}, {"feasibility", r.feasibility}, {"complementarity", r.complementarity}};

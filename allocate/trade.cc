@@ -99,6 +99,7 @@ bool TradeOptions::IsValid(std::string* why) const {
   a.budget = budget;
   a.targets = targets;
   a.weights = weights;
+  a.at_least = at_least;
   std::string inner;
   if (!a.IsValid(&inner)) return fail("allocation", inner);
   return true;
@@ -124,6 +125,7 @@ TradeRow trade_combination(const TradeOptions& options, std::size_t gyro, std::s
   a.budget.dt_s = data_time_s;
   a.targets = options.targets;
   a.weights = options.weights;
+  a.at_least = options.at_least;
   a.at_most_baseline = true;
   a.held = {"quantization", "noise", "autocollimator"};
   AllocationResult alloc;

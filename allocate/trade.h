@@ -70,6 +70,7 @@ struct TradeOptions {
   BudgetRequest budget;
   std::vector<AllocationTarget> targets;        ///< the requirements (at least one)
   std::map<std::string, double> weights;        ///< the allocation's weights (AllocateOptions::weights)
+  std::map<std::string, double> at_least;       ///< what technology can reach (AllocateOptions::at_least)
   Catalogue catalogue;                          ///< the candidates and the rates
   /// Parallel threads for the combinations (0: the machine's cores).
   int threads = 0;

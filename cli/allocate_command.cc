@@ -37,6 +37,11 @@ AllocateOptions allocate_options_from_args(const Args& args) {
     o.weights[key] = parse_number(w.substr(eq + 1), "--weight");
   }
   o.at_most_baseline = args.flag("at-most-baseline");
+  for (const auto& text : args.values("at-least")) {
+    const auto [key, value] = parse_at_least(text, "--at-least");
+    if (o.at_least.count(key)) throw InputError("--at-least", "\"" + excerpt(key) + "\" given twice; allowed: each group or term once");
+    o.at_least[key] = value;
+  }
   std::string why;
   if (!o.IsValid(&why)) {
     if (why.rfind("AllocateOptions.weights.", 0) == 0) throw InputError("--weight", why.substr(std::string("AllocateOptions.weights.").size()));
@@ -73,7 +78,7 @@ void print_allocation(std::ostream& os, const AllocateOptions& o, const Allocati
   std::vector<std::vector<std::string>> u{{"  term", "allowed", "baseline", "unit", "allowed/baseline"}};
   for (std::size_t i = 0; i < moved.size() && i < 12; ++i) {
     const AllocatedTerm& x = *moved[i];
-    u.push_back({"  " + x.name + (x.at_bound ? " (at its bound)" : ""), format_cell("%.4g", x.allowed), format_cell("%.4g", x.baseline), x.unit,
+    u.push_back({"  " + x.name + (x.at_bound ? " (at its bound)" : x.at_least ? " (at its least)" : ""), format_cell("%.4g", x.allowed), format_cell("%.4g", x.baseline), x.unit,
                  x.baseline > 0.0 ? format_cell("%.3g", x.allowed / x.baseline) : "-"});
   }
   print_columns(os, u, 1);
@@ -135,6 +140,7 @@ int trade_command(const Args& args) {
     o.budget = a.budget;
     o.targets = a.targets;
     o.weights = a.weights;
+    o.at_least = a.at_least;
   }
   o.catalogue = load_catalogue(args.value("catalogue"), "--catalogue");
   if (o.budget.dt_s) o.catalogue.alignment_times_s = {*o.budget.dt_s};

@@ -121,6 +121,9 @@ std::vector<CommandSpec> make_specs() {
                                        "quantization, noise) or term (gyro2.bias); default: 1 each (repeatable)",
                   true});
     al.push_back({"at-most-baseline", "", "no one-sigma above the baseline spec's"});
+    al.push_back({"at-least", "TERM=VALUE", "what technology can reach: no one-sigma of the group (gyro.bias) or term (gyro2.bias) or of the "
+                                            "autocollimator below VALUE, with its unit, e.g. gyro.bias=0.001deg/h (repeatable)",
+                  true});
     al.push_back({"catalogue", "FILE",
                   "the trade: candidate gyros, accelerometers and laboratories with their costs, and the costs per hour of calibration "
                   "and alignment (isu.catalogue/1, docs/allocation.md); finds the cheapest combination that meets every target, with "

@@ -161,6 +161,50 @@ TEST(Allocation, ANavigationTargetAloneLeavesWhatTheAlignmentCancelsAtTheBaselin
   EXPECT_GE(free_biases, 3);
 }
 
+TEST(Allocation, ATermAtWhatTechnologyReachesLeavesTheRestToShareWhatIsLeft) {
+  // One target, equal weights: the gyros' biases may not go below 0.01 deg/h, more than their equal
+  // share; they sit there and the others share the rest, a_i v_i = (tau^2 - sum_b a_b lo_b^2) / (n - 3).
+  const AllocateOptions free = for_targets({"case1.gyrocompass.azimuth=1mrad"});
+  const std::vector<double> equal = azimuth_shares(allocate(free), free.targets[0]);
+  AllocateOptions o = free;
+  o.at_least = {parse_at_least("gyro.bias=0.01deg/h", "--at-least")};
+  EXPECT_NEAR(o.at_least["gyro.bias"], 0.01 * unit::kDeg / 3600.0, 1e-18);
+  const AllocationResult r = allocate(o);
+  EXPECT_TRUE(r.targets[0].binding);
+  EXPECT_LT(r.stationarity, 1e-6);
+  BudgetRequest req;
+  req.spec = r.spec;
+  const BudgetResult b = run_budget_case(req, o.targets[0].orientation, o.targets[0].method);
+  double held = 0.0;
+  int n_held = 0, n_rest = 0;
+  std::vector<double> rest;
+  for (const auto& c : b.one_sigma.contributors) {
+    if (c.dTTt_23 <= 1e-12) continue;
+    const std::string name(c.name);
+    if (name.rfind("gyro", 0) == 0 && name.find(".bias") != std::string::npos) {
+      held += c.dTTt_23;
+      ++n_held;
+    } else {
+      rest.push_back(c.dTTt_23);
+      ++n_rest;
+    }
+  }
+  ASSERT_GT(n_held, 0);
+  ASSERT_EQ(std::size_t(n_held + n_rest), equal.size());
+  EXPECT_GT(held / n_held, 1.0 / double(equal.size()));  // more than an equal share
+  for (double x : rest) EXPECT_NEAR(x, (1.0 - held) / double(n_rest), 1e-6);
+  for (const AllocatedTerm& t : r.terms)
+    if (t.name.rfind("gyro", 0) == 0 && t.name.find(".bias") != std::string::npos && !t.free) {
+      EXPECT_TRUE(t.at_least) << t.name;
+      EXPECT_NEAR(t.allowed, 0.01, 1e-9) << t.name;
+    }
+  // Technology that cannot meet the target is refused, naming the target and the floor.
+  o.at_least = {parse_at_least("gyro.bias=1deg/h", "--at-least")};
+  EXPECT_THROW(allocate(o), AllocationFloorError);
+  EXPECT_THROW(parse_at_least("gyro.bias=1arcsec", "--at-least"), InputError);
+  EXPECT_THROW(parse_at_least("gyro.sideways=1deg/h", "--at-least"), InputError);
+}
+
 TEST(Allocation, AWorstCaseTargetSharesItsBoundSumEquallyAndTheBudgetMeetsIt) {
   // The azimuth's worst case is linear in the one-sigmas (sum_i 3 |J_i| sigma_i): with equal weights
   // each term takes an equal share of the bound sum, and the budget's worst case of the allowable spec
