@@ -11,6 +11,7 @@ endif()
 add_library(isu_allocate
   allocation.cc
   allocation_json.cc
+  allocation_weights.cc
   catalogue.cc
   trade.cc
   trade_json.cc

@@ -10,6 +10,7 @@
 
 #include "budget/error_measures.h"
 #include "models/input_error.h"
+#include "models/json_fields.h"
 #include "models/instrument_terms.h"
 #include "models/instrument_spec.h"
 #include "models/units.h"
@@ -168,6 +169,21 @@ std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, 
   return out;
 }
 
+std::vector<std::string> allocation_term_names() {
+  std::vector<std::string> names;
+  auto add = [&](const std::string& n) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+  };
+  for (int i = 0; i < kCoefficientCount; ++i) {
+    add(std::string(i < kInstrumentsPerKind * kGyroTermCount ? "gyro." : "accelerometer.") + coefficient_info(i).group);
+    add(coefficient_name(i));
+  }
+  for (const char* n : {"autocollimator", "autocollimator.azimuth", "autocollimator.zenith", "quantization", "gyro.quantization",
+                        "accelerometer.quantization", "noise", "gyro.noise", "accelerometer.noise"})
+    add(n);
+  return names;
+}
+
 std::pair<std::string, double> parse_at_least(const std::string& text, const std::string& field) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -199,10 +215,23 @@ bool AllocateOptions::IsValid(std::string* why) const {
   for (std::size_t k = 0; k < targets.size(); ++k)
     if (!(std::isfinite(targets[k].target_rad) && targets[k].target_rad > 0.0))
       return fail("targets[" + std::to_string(k) + "].target_rad", format_number(targets[k].target_rad) + "; allowed: above 0");
-  for (const auto& [name, w] : weights)
+  const std::vector<std::string> names = allocation_term_names();
+  auto unknown = [&](const std::string& f, const std::string& name) {
+    const std::string near = did_you_mean(name, names);
+    return fail(f, "\"" + excerpt(name) + "\" is not a term or group" + (near.empty() ? "" : " (did you mean " + near + "?)") +
+                       "; allowed: a coefficient group (gyro.bias, accelerometer.misalignment, ...), a term (gyro2.bias), autocollimator, "
+                       "quantization or noise");
+  };
+  for (const auto& [name, w] : weights) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) return unknown("weights." + name, name);
     if (!(std::isfinite(w) && w > 0.0 && w <= 1e6)) return fail("weights." + name, format_number(w) + "; allowed: above 0, up to 1e6");
-  for (const auto& [name, v] : at_least)
+  }
+  for (const std::string& name : held)
+    if (std::find(names.begin(), names.end(), name) == names.end()) return unknown("held", name);
+  for (const auto& [name, v] : at_least) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) return unknown("at_least." + name, name);
     if (!(std::isfinite(v) && v >= 0.0)) return fail("at_least." + name, format_number(v) + "; allowed: 0 or more (SI)");
+  }
   return true;
 }
 

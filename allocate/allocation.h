@@ -50,6 +50,19 @@ struct AllocationTarget {
 /// InputError naming `field`.
 std::vector<AllocationTarget> parse_allocation_targets(const std::string& text, double latitude_rad, const std::string& field);
 
+/// Every name a weight, a held term or a least one-sigma may use: the coefficient groups and terms,
+/// autocollimator (and its azimuth and zenith), quantization and noise (and per kind).
+std::vector<std::string> allocation_term_names();
+
+/// Weights and least one-sigmas from a file (isu.weights/1: {"weights": {"gyro.bias": 3},
+/// "at_least": {"gyro.bias": "0.001 deg/h"}}). InputError naming the file and field.
+struct AllocationWeights {
+  std::map<std::string, double> weights;   ///< AllocateOptions::weights
+  std::map<std::string, double> at_least;  ///< AllocateOptions::at_least (SI)
+};
+/// Reads isu.weights/1; `field` names the option in an error.
+AllocationWeights load_allocation_weights(const std::string& path, const std::string& field = "--weights");
+
 /// "TERM=VALUE" of --at-least (a group as gyro.bias, or a term as gyro2.bias, or autocollimator): the
 /// name and the value in SI, read in the term's dimension. InputError naming `field`.
 std::pair<std::string, double> parse_at_least(const std::string& text, const std::string& field);

@@ -29,17 +29,22 @@ AllocateOptions allocate_options_from_args(const Args& args) {
   if (args.values("target").empty()) throw InputError("--target", "missing; allowed: one or more CASE.METHOD.MEASURE=VALUE, e.g. all.gyrocompass.azimuth=1mrad");
   for (const auto& t : args.values("target"))
     for (auto& x : parse_allocation_targets(t, o.budget.earth.latitude_rad, "--target")) o.targets.push_back(std::move(x));
+  if (args.has("weights")) {
+    const AllocationWeights file = load_allocation_weights(args.value("weights"), "--weights");
+    o.weights = file.weights;
+    o.at_least = file.at_least;
+  }
   for (const auto& w : args.values("weight")) {
     const auto eq = w.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("--weight", "\"" + excerpt(w) + "\"; allowed: GROUP=W, e.g. gyro.bias=2");
     const std::string key = w.substr(0, eq);
-    if (o.weights.count(key)) throw InputError("--weight", "\"" + excerpt(key) + "\" given twice; allowed: each group once");
+    if (o.weights.count(key)) throw InputError("--weight", "\"" + excerpt(key) + "\" given twice (or in --weights too); allowed: each group once");
     o.weights[key] = parse_number(w.substr(eq + 1), "--weight");
   }
   o.at_most_baseline = args.flag("at-most-baseline");
   for (const auto& text : args.values("at-least")) {
     const auto [key, value] = parse_at_least(text, "--at-least");
-    if (o.at_least.count(key)) throw InputError("--at-least", "\"" + excerpt(key) + "\" given twice; allowed: each group or term once");
+    if (o.at_least.count(key)) throw InputError("--at-least", "\"" + excerpt(key) + "\" given twice (or in --weights too); allowed: each group or term once");
     o.at_least[key] = value;
   }
   std::string why;

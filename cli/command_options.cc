@@ -121,6 +121,8 @@ std::vector<CommandSpec> make_specs() {
                                        "quantization, noise) or term (gyro2.bias); default: 1 each (repeatable)",
                   true});
     al.push_back({"at-most-baseline", "", "no one-sigma above the baseline spec's"});
+    al.push_back({"weights", "FILE", "weights and least one-sigmas from a file (isu.weights/1: {\"weights\": {\"gyro.bias\": 3}, \"at_least\": "
+                                     "{\"gyro.bias\": \"0.001 deg/h\"}}); --weight and --at-least add to it"});
     al.push_back({"at-least", "TERM=VALUE", "what technology can reach: no one-sigma of the group (gyro.bias) or term (gyro2.bias) or of the "
                                             "autocollimator below VALUE, with its unit, e.g. gyro.bias=0.001deg/h (repeatable)",
                   true});

@@ -46,6 +46,9 @@ TEST(AllocateCommand, BadInputNamesTheOption) {
       {"--target case1.level.up=1arcsec --weight gyro.bias=-1", "--weight"},
       {"--target case1.level.up=1arcsec --weight gyro.bias=1 --weight gyro.bias=2", "--weight"},
       {"--target case1.level.up=1arcsec --plan-out x.json", "--plan-out"},
+      {"--target case1.level.up=1arcsec --weight gyro.sideways=2", "--weight"},
+      {"--target case1.level.up=1arcsec --at-least gyro.bias=1arcsec", "--at-least"},
+      {"--target case1.level.up=1arcsec --weights " + temp("no-such-weights.json"), "--weights"},
       {"--target case1.level.up=1arcsec --plot x.svg", "--plot"},
       {"--target case1.level.up=1arcsec --catalogue " + temp("no-such-catalogue.json"), "--catalogue"},
       {"--target case1.level.up=1arcsec --at-most-baseline --catalogue " + std::string(ISU_SOURCE_DIR) + "/cases/trade/three-by-three-by-two.json",
@@ -57,6 +60,26 @@ TEST(AllocateCommand, BadInputNamesTheOption) {
     EXPECT_NE(r.out.find(option), std::string::npos) << args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << ": one line\n" << r.out;
   }
+}
+
+TEST(AllocateCommand, AWeightsFileGivesWhatTheFlagsGive) {
+  const std::string file = temp("weights.json"), a = temp("alloc-flags.json"), b = temp("alloc-file.json");
+  std::ofstream(file) << R"({"schema": "isu.weights/1", "weights": {"gyro.bias": 3, "autocollimator": 0.5},
+                            "at_least": {"accelerometer.bias": "40 ug"}})";
+  const std::string target = "allocate --target all.gyrocompass.azimuth=1mrad --target all.level.up=20arcsec --quiet --out ";
+  ASSERT_EQ(run(target + a + " --weight gyro.bias=3 --weight autocollimator=0.5 --at-least accelerometer.bias=40ug").status, 0);
+  ASSERT_EQ(run(target + b + " --weights " + file).status, 0);
+  nlohmann::json x = nlohmann::json::parse(read(a)), y = nlohmann::json::parse(read(b));
+  EXPECT_EQ(x["terms"], y["terms"]);
+  bool at_least = false;
+  for (const auto& t : y["terms"]) at_least = at_least || t["at_least"].get<bool>();
+  EXPECT_TRUE(at_least);
+  // A name the allocation does not know, in the file: refused naming the file's field.
+  std::ofstream(file) << R"({"schema": "isu.weights/1", "weights": {"gyro.biass": 3}})";
+  const CommandRun bad = run(target + b + " --weights " + file);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("weights.gyro.biass"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("did you mean gyro.bias"), std::string::npos) << bad.out;
 }
 
 // A catalogue of the source's instruments and the navigation-grade RLG's, in the source's laboratory and
@@ -101,8 +124,11 @@ TEST(AllocateCommand, TheTradeFindsTheCheapestAndItsSpecMeetsTheTargetsThroughIs
                 std::to_string(minutes * 1.0001) + " --quiet --out " + budget).status, 0);
   const nlohmann::json b = nlohmann::json::parse(read(budget));
   for (const auto& res : b["results"]) {
-    if (res["method"] == "gyrocompass") EXPECT_LE(std::abs(res["combined"]["azimuth_rad"].get<double>()), 3e-3 * (1.0 + 1e-3));
-    if (res["method"] == "level") EXPECT_LE(std::abs(res["combined"]["cone_angles_rad"]["up"].get<double>()), 25.0 * 4.84813681109536e-6 * (1.0 + 1e-3));
+    if (res["method"] == "gyrocompass") {
+      EXPECT_LE(std::abs(res["combined"]["azimuth_rad"].get<double>()), 3e-3 * (1.0 + 1e-3));
+    } else {
+      EXPECT_LE(std::abs(res["combined"]["cone_angles_rad"]["up"].get<double>()), 25.0 * 4.84813681109536e-6 * (1.0 + 1e-3));
+    }
   }
   EXPECT_NE(read(svg).find("<svg"), std::string::npos);
 }
