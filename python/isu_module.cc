@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "allocate/allocation.h"
+#include "allocate/trade.h"
 #include "budget/alignment_method.h"
 #include "navigate/navigation.h"
 #include "navigate/navigation_json.h"
@@ -294,7 +295,7 @@ py::object py_navigate(const py::object& spec, const py::object& orientation, do
 py::object py_allocate(const py::object& target, const py::object& spec, double latitude, std::optional<double> dt_min,
                        const std::vector<std::string>& set, std::optional<std::string> earth_rate, std::optional<std::string> gravity,
                        std::optional<std::string> aids, std::optional<std::string> spectra, const std::map<std::string, double>& weight,
-                       bool at_most_baseline) {
+                       bool at_most_baseline, const std::map<std::string, std::string>& at_least) {
   AllocateOptions o;
   o.budget = budget_request_of(spec, py::str("case1"), latitude, py::str("level"), dt_min, set, earth_rate, gravity, aids, spectra, std::nullopt);
   const std::vector<std::string> texts = words(target, "target");
@@ -304,6 +305,7 @@ py::object py_allocate(const py::object& target, const py::object& spec, double 
     for (auto& x : parse_allocation_targets(t, o.budget.earth.latitude_rad, "target")) o.targets.push_back(std::move(x));
   o.weights = weight;
   o.at_most_baseline = at_most_baseline;
+  for (const auto& [name, value] : at_least) o.at_least[name] = parse_at_least(name + "=" + value, "at_least").second;
   std::string why;
   if (!o.IsValid(&why)) {
     if (why.rfind("AllocateOptions.weights.", 0) == 0) throw InputError("weight", why.substr(std::string("AllocateOptions.weights.").size()));
@@ -312,6 +314,34 @@ py::object py_allocate(const py::object& target, const py::object& spec, double 
   const AllocationResult r = allocate(o);
   nlohmann::json j = allocation_to_json(o, r);
   j["spec"] = spec_to_json(r.spec);
+  require_finite(j);
+  return as_result(to_python(j));
+}
+
+py::object py_trade(const std::string& catalogue, const py::object& target, double latitude, std::optional<double> dt_min,
+                    std::optional<std::string> earth_rate, std::optional<std::string> gravity, std::optional<std::string> aids,
+                    const std::map<std::string, double>& weight, const std::map<std::string, std::string>& at_least, int threads) {
+  TradeOptions o;
+  o.budget = budget_request_of(py::none(), py::str("case1"), latitude, py::str("level"), dt_min, {}, earth_rate, gravity, aids, std::nullopt,
+                               std::nullopt);
+  const std::vector<std::string> texts = words(target, "target");
+  if (texts.empty()) throw InputError("target", "missing; allowed: one or more CASE.METHOD.MEASURE=VALUE, e.g. all.gyrocompass.azimuth=1mrad");
+  check_list_length("target", texts.size(), kMaxListEntries);
+  for (const auto& t : texts)
+    for (auto& x : parse_allocation_targets(t, o.budget.earth.latitude_rad, "target")) o.targets.push_back(std::move(x));
+  o.weights = weight;
+  for (const auto& [name, value] : at_least) o.at_least[name] = parse_at_least(name + "=" + value, "at_least").second;
+  o.catalogue = load_catalogue(catalogue, "catalogue");
+  if (o.budget.dt_s) o.catalogue.alignment_times_s = {*o.budget.dt_s};
+  o.budget.dt_s.reset();
+  o.threads = threads;
+  std::string why;
+  if (!o.IsValid(&why)) {
+    if (why.rfind("TradeOptions.threads", 0) == 0) throw InputError("threads", why.substr(std::string("TradeOptions.threads: ").size()));
+    if (why.find("AllocateOptions.weights.") != std::string::npos) throw InputError("weight", why);
+    throw InputError("", why);
+  }
+  nlohmann::json j = trade_to_json(o, run_trade(o));
   require_finite(j);
   return as_result(to_python(j));
 }
@@ -699,7 +729,13 @@ PYBIND11_MODULE(_isu, m) {
         "one-sigmas that meet every requirement.",
         "target"_a = py::none(), "spec"_a = py::none(), "latitude"_a = 45.0, "dt_min"_a = py::none(), "set"_a = std::vector<std::string>{},
         "earth_rate"_a = py::none(), "gravity"_a = py::none(), "aids"_a = py::none(), "spectra"_a = py::none(),
-        "weight"_a = std::map<std::string, double>{}, "at_most_baseline"_a = false);
+        "weight"_a = std::map<std::string, double>{}, "at_most_baseline"_a = false, "at_least"_a = std::map<std::string, std::string>{});
+  m.def("trade", &isu::py_trade,
+        "The trade (isu.trade/1 as a dict), as isu allocate --catalogue: every combination of a catalogue's gyros, accelerometers and "
+        "laboratories judged by the allocation, a designed plan, the time to target and the costs; the cheapest under \"best\".",
+        "catalogue"_a, "target"_a = py::none(), "latitude"_a = 45.0, "dt_min"_a = py::none(), "earth_rate"_a = py::none(),
+        "gravity"_a = py::none(), "aids"_a = py::none(), "weight"_a = std::map<std::string, double>{},
+        "at_least"_a = std::map<std::string, std::string>{}, "threads"_a = 0);
   m.def("caltime", &isu::py_caltime, "Calibration-coefficient errors against data time (isu.caltime/1 as a dict).",
         "spec"_a = py::none(), "spectra"_a = py::none(), "sensor"_a = "both", "axis"_a = "both", "bubble"_a = "none",
         "kernel"_a = "exact", "dt_min"_a = std::vector<double>{2, 5, 10, 15, 20, 30, 40, 50}, "latitude"_a = 45.0,

@@ -347,6 +347,50 @@ class Allocate(unittest.TestCase):
             isu.allocate(target="case1.level.up=10arcsec", weight={"gyro.bias": -1.0})
 
 
+class Trade(unittest.TestCase):
+    def catalogue(self):
+        import tempfile
+        d = tempfile.mkdtemp()
+        specs = os.path.join(SOURCE, "cases", "instruments")
+        path = os.path.join(d, "catalogue.json")
+        with open(path, "w") as f:
+            json.dump({"schema": "isu.catalogue/1", "name": "small", "currency": "EUR",
+                       "gyros": [{"name": "ERC", "spec": os.path.join(specs, "chart6-10.json"), "cost": 100},
+                                 {"name": "RLG", "spec": os.path.join(specs, "navigation-grade-rlg.json"), "cost": 300}],
+                       "accelerometers": [{"name": "ERC", "spec": os.path.join(specs, "chart6-10.json"), "cost": 50}],
+                       "laboratories": [{"name": "source pier", "laboratory": "source", "cost": 0}],
+                       "cost_per_hour": {"calibration": 1000, "alignment": 600}}, f)
+        return path
+
+    def test_the_cheapest_meets_the_targets_through_the_budget(self):
+        t = isu.trade(self.catalogue(), target="case1.gyrocompass.azimuth=3mrad")
+        self.assertEqual(t["schema"], "isu.trade/1")
+        self.assertEqual(len(t["rows"]), 2)
+        best = t["rows"][t["best"]["row"]]
+        self.assertEqual(best["total_cost"], min(r["total_cost"] for r in t["rows"] if r["feasible"]))
+        b = isu.budget(spec=t["best"]["spec"], orientation="case1", method="gyrocompass", dt_min=best["alignment_time_s"] / 60 * 1.0001)
+        for r in b["results"]:
+            if r["method"] == "gyrocompass":
+                self.assertLessEqual(abs(r["combined"]["azimuth_rad"]), 3e-3 * (1 + 1e-3))
+
+    @unittest.skipUnless(BINARY, "ISU_BINARY not set")
+    def test_agrees_with_the_command_line(self):
+        path = self.catalogue()
+        p = isu.trade(path, target="case1.gyrocompass.azimuth=3mrad", weight={"gyro.bias": 2.0})
+        c = cli_json("allocate", "--catalogue", path, "--target", "case1.gyrocompass.azimuth=3mrad", "--weight", "gyro.bias=2")
+        self.assertEqual([r["total_cost"] for r in p["rows"]], [r["total_cost"] for r in c["rows"]])
+
+    def test_bad_input(self):
+        with self.assertRaisesRegex(isu.InputError, "target"):
+            isu.trade(self.catalogue())
+        with self.assertRaisesRegex(FileNotFoundError, "catalogue"):
+            isu.trade("/no/such/catalogue.json", target="case1.level.up=10arcsec")
+        with self.assertRaisesRegex(isu.InputError, "at_least"):
+            isu.trade(self.catalogue(), target="case1.level.up=10arcsec", at_least={"gyro.bias": "1 arcsec"})
+        with self.assertRaisesRegex(isu.InputError, "threads"):
+            isu.trade(self.catalogue(), target="case1.level.up=10arcsec", threads=-1)
+
+
 class Caltime(unittest.TestCase):
     def test_curves_with_arrays(self):
         c = isu.caltime(sensor="gyro", axis="vertical", dt_min=[5, 10, 20])
