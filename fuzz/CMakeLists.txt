@@ -8,7 +8,7 @@ if(NOT ISU_FUZZ)
 endif()
 # libFuzzer targets, one per reader (docs/hardening.md). A tree of its own, built with clang:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DISU_FUZZ=ON; scripts/fuzz.sh runs them.
-foreach(reader spec orientation plan readings spectra caltime_plan sim_config published set merge noise_yaml imu_log)
+foreach(reader spec orientation plan readings spectra caltime_plan sim_config published set merge noise_yaml imu_log catalogue weights)
   add_executable(fuzz_${reader} fuzz_${reader}.cc)
   target_link_libraries(fuzz_${reader} PRIVATE isu_fuzz_readers)
   target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)

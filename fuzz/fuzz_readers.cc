@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "allocate/allocation.h"
+#include "allocate/trade.h"
 #include "caltime/caltime.h"
 #include "caltime/noise_integral.h"
 #include "imu_log/imu_log.h"
@@ -46,7 +48,7 @@ fs::path write_scratch(const std::string& name, const std::string& bytes) {
 const std::vector<std::string>& fuzz_reader_names() {
   static const std::vector<std::string> names = {"spec",         "orientation", "plan",      "readings", "spectra",
                                                  "caltime_plan", "sim_config",  "published", "set",      "merge",
-                                                 "noise_yaml",   "imu_log"};
+                                                 "noise_yaml",   "imu_log",     "catalogue", "weights"};
   return names;
 }
 
@@ -86,6 +88,20 @@ int fuzz_reader(const std::string& reader, const std::uint8_t* data, std::size_t
       // The YAML reader, then the noise integrals its terms feed (what budget --dt does with them).
       const InstrumentSpec spec = noise_only_spec_from_yaml(write_scratch("imu.yaml", bytes).string(), "fuzz");
       for (int k = 0; k < 6; ++k) (void)average_variance(spec.instrument_noise(k), 600.0);
+      return 0;
+    }
+    if (reader == "catalogue") {
+      // A trade's catalogue beside a spec it may name ("spec.json"); the reader alone (a trade designs plans).
+      write_scratch("spec.json", spec_to_json(default_instrument_spec()).dump());
+      (void)load_catalogue(write_scratch("catalogue.json", bytes).string(), "fuzz");
+      return 0;
+    }
+    if (reader == "weights") {
+      const AllocationWeights w = load_allocation_weights(write_scratch("weights.json", bytes).string(), "fuzz");
+      AllocateOptions o;
+      o.weights = w.weights;
+      o.at_least = w.at_least;
+      (void)o.IsValid(nullptr);
       return 0;
     }
     if (reader == "caltime_plan") {

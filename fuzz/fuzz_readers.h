@@ -13,7 +13,7 @@
 namespace isu {
 
 // "spec", "orientation", "plan", "readings", "spectra", "caltime_plan", "sim_config",
-// "published", "set", "merge".
+// "published", "set", "merge", "noise_yaml", "imu_log", "catalogue", "weights".
 const std::vector<std::string>& fuzz_reader_names();
 
 // Feeds the bytes to the named reader. Returns 0; lets any unexpected exception escape.

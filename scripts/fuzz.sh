@@ -10,7 +10,7 @@ ISU_EXTRA_PACKAGES="clang-14 libclang-rt-14-dev" ./scripts/install-packages.sh
 seconds="${FUZZ_SECONDS:-60}"
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DISU_FUZZ=ON \
   -DISU_BUILD_TESTS=OFF -DISU_BUILD_BENCHMARKS=OFF
-readers=(spec orientation plan readings spectra caltime_plan sim_config published set merge noise_yaml imu_log)
+readers=(spec orientation plan readings spectra caltime_plan sim_config published set merge noise_yaml imu_log catalogue weights)
 cmake --build build-fuzz -j "$(nproc)" --target "${readers[@]/#/fuzz_}"
 
 seed_dirs() {  # the seeds of one reader
@@ -23,6 +23,7 @@ seed_dirs() {  # the seeds of one reader
     sim_config) echo cases/simulate ;;
     published) echo cases/published ;;
     noise_yaml) echo cases/noise ;;
+    catalogue) echo cases/trade ;;
   esac
   echo "fuzz/seeds/$1"
 }
