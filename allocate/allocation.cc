@@ -179,7 +179,8 @@ std::vector<std::string> allocation_term_names() {
     add(coefficient_name(i));
   }
   for (const char* n : {"autocollimator", "autocollimator.azimuth", "autocollimator.zenith", "quantization", "gyro.quantization",
-                        "accelerometer.quantization", "noise", "gyro.noise", "accelerometer.noise"})
+                        "accelerometer.quantization", "noise", "gyro.noise", "accelerometer.noise", "laboratory", "laboratory.tilt",
+                        "laboratory.vibration"})
     add(n);
   return names;
 }
@@ -264,7 +265,8 @@ AllocationResult allocate(const AllocateOptions& options) {
     baseline_variance.push_back(sigma * sigma);
     groups.push_back("autocollimator");
   }
-  const int kGyroQ = int(out.terms.size()), kAccelQ = kGyroQ + 1, kGyroN = kGyroQ + 2, kAccelN = kGyroQ + 3;
+  const int kGyroQ = int(out.terms.size()), kAccelQ = kGyroQ + 1, kGyroN = kGyroQ + 2, kAccelN = kGyroQ + 3, kLabTilt = kGyroQ + 4,
+            kLabVibration = kGyroQ + 5;
   if (timed) {
     out.terms.push_back({"gyro.quantization", "pulse", 1.0, 0.0, spec.gyro_quantization_pulses,
                          weight_of(options.weights, "gyro.quantization", "quantization")});
@@ -276,7 +278,14 @@ AllocationResult allocate(const AllocateOptions& options) {
     baseline_variance.push_back(spec.accel_quantization_pulses * spec.accel_quantization_pulses);
     baseline_variance.push_back(1.0);
     baseline_variance.push_back(1.0);
-    for (const char* g : {"quantization", "quantization", "noise", "noise"}) groups.push_back(g);
+    // The laboratory's pier tilt (its angular displacement, and the tilt rate the gyros sense) and its
+    // vibration: each a scale on the spectrum's one-sigma, its shape kept.
+    out.terms.push_back({"laboratory.tilt", "x the laboratory's tilt", 1.0, 0.0, 1.0, weight_of(options.weights, "laboratory.tilt", "laboratory")});
+    out.terms.push_back({"laboratory.vibration", "x the laboratory's vibration", 1.0, 0.0, 1.0,
+                         weight_of(options.weights, "laboratory.vibration", "laboratory")});
+    baseline_variance.push_back(1.0);
+    baseline_variance.push_back(1.0);
+    for (const char* g : {"quantization", "quantization", "noise", "noise", "laboratory", "laboratory"}) groups.push_back(g);
   }
   const int n_terms = int(out.terms.size()), n_targets = int(options.targets.size());
 
@@ -358,10 +367,14 @@ AllocationResult allocate(const AllocateOptions& options) {
         if (!pulse_output) continue;  // no readout to quantize
         const double per_pulse = 1.0 / (*req.dt_s * std::sqrt(3.0));  // one-sigma pulse rate per pulse of bound
         p.a(k, gyro ? kGyroQ : kAccelQ) += a * per_pulse * per_pulse;
-      } else if (x.name.find(".noise") != std::string_view::npos && x.name.rfind("laboratory", 0) != 0 && kind_has_terms) {
+      } else if (x.name.rfind("laboratory.tilt", 0) == 0) {
+        p.a(k, kLabTilt) += a * x.size * x.size;  // tilt_E, tilt_N and the tilt rates
+      } else if (x.name.rfind("laboratory.vibration", 0) == 0) {
+        p.a(k, kLabVibration) += a * x.size * x.size;
+      } else if (x.name.find(".noise") != std::string_view::npos && kind_has_terms) {
         p.a(k, gyro ? kGyroN : kAccelN) += a * x.size * x.size;
       } else {
-        p.fixed[k] += a * x.size * x.size;  // the laboratory's tilt and vibration (and a noise the spec has no terms for)
+        p.fixed[k] += a * x.size * x.size;  // a noise the spec has no terms for (the spectra's, Table A-1's by default)
       }
     }
   }
@@ -398,7 +411,7 @@ AllocationResult allocate(const AllocateOptions& options) {
     if (p.fixed[k] >= p.tau2[k]) {
       const AllocationTarget& t = options.targets[std::size_t(k)];
       throw AllocationFloorError(std::size_t(k), std::sqrt(p.fixed[k]), "--target", "\"" + excerpt(t.text) + "\" (" + t.orientation.name + ", " + method_name(t.method) + ") cannot be met: what no " +
-                                       "allocated term lowers (the laboratory's tilt and vibration" +
+                                       "allocated term lowers (instrument noise the spec has no terms for" +
                                        std::string(t.navigation ? ", the alignment's and the navigation's noise" : "") +
                                        std::string(options.at_most_baseline ? ", the terms held at zero" : "") +
                                        std::string(options.held.empty() ? "" : ", the terms held at their baseline") + ") already gives " +
@@ -547,8 +560,9 @@ AllocationResult allocate(const AllocateOptions& options) {
     out.complementarity = std::max(out.complementarity, std::abs(lambda[k] * c[std::size_t(k)]));
   }
 
-  // The terms and the spec.
+  // The terms, the spec and the laboratory.
   out.spec = spec;
+  out.laboratory = req.spectra;
   for (int i = 0; i < n_terms; ++i) {
     AllocatedTerm& t = out.terms[std::size_t(i)];
     const double sigma = std::sqrt(v[std::size_t(i)]);
@@ -575,6 +589,10 @@ AllocationResult allocate(const AllocateOptions& options) {
         d.rate_random_walk *= sigma;
         d.quantization *= sigma;
       }
+    } else if (i == kLabTilt) {
+      out.laboratory.angular_displacement = req.spectra.angular_displacement.scaled(sigma * sigma);
+    } else if (i == kLabVibration) {
+      out.laboratory.environment_acceleration = req.spectra.environment_acceleration.scaled(sigma * sigma);
     }
   }
   out.spec.name = spec.name + " (allocated)";

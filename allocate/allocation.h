@@ -11,8 +11,10 @@
 /// exact sensitivities: the problem is convex in the variances. It is solved by NLopt (SLSQP on the
 /// logarithms of the variances), and the result carries its KKT residuals.
 ///
+/// With a data time the laboratory's pier tilt and vibration are terms too (scales on their spectra).
+///
 /// Limits: the spec's correlations are taken as zero (a correlation is not linear in the variances);
-/// the laboratory's tilt and vibration are kept as they are and take their part of each target first.
+/// an instrument noise the spec has no terms for (the spectra's) is kept and takes its part first.
 ///
 /// Errors: InputError (AllocateOptions::IsValid names the field; a target that the fixed parts alone
 /// exceed names the target and that floor), GeometryError (a method singular at a case).
@@ -76,7 +78,8 @@ struct AllocateOptions {
   /// The requirements (at least one).
   std::vector<AllocationTarget> targets;
   /// The weight of each term by group ("gyro.bias", "accelerometer.misalignment", "autocollimator",
-  /// "quantization", "noise") or by term ("gyro2.bias"); the term's own name wins; 1 by default.
+  /// "quantization", "noise", "laboratory") or by term ("gyro2.bias", "laboratory.tilt"); the term's own
+  /// name wins; 1 by default.
   std::map<std::string, double> weights;
   /// No term above its baseline one-sigma (what exists is the most one can ask for).
   bool at_most_baseline = false;
@@ -124,6 +127,9 @@ struct AllocationResult {
   double complementarity = 0.0;  ///< the largest |multiplier x slack| (relative)
   int iterations = 0;          ///< the optimiser's evaluations
   InstrumentSpec spec;         ///< the baseline with the allowable one-sigmas (correlations dropped)
+  /// The baseline's spectra with the allowable laboratory: its tilt and vibration scaled (with a data
+  /// time; what isu budget --spectra reads back).
+  CaltimeSpectra laboratory;
 };
 
 /// A target the parts no allocated term lowers already exceed: which target (its index in

@@ -53,7 +53,8 @@ nlohmann::json allocation_to_json(const AllocateOptions& o, const AllocationResu
   j["kkt"] = {{"stationarity", r.stationarity}, {"feasibility", r.feasibility}, {"complementarity", r.complementarity}};
   j["evaluations"] = r.iterations;
   j["notes"] = {"the spec's correlations are taken as zero (a correlation is not linear in the variances)",
-                "the laboratory's tilt and vibration are kept and take their part of each target first",
+                "with a data time the laboratory's tilt and vibration are terms (scales on their spectra); an instrument noise the spec "
+                "has no terms for (the spectra's) is kept and takes its part of each target first",
                 "a free term (no target depends on it) keeps its baseline one-sigma"};
   return j;
 }

@@ -127,7 +127,7 @@ TradeRow trade_combination(const TradeOptions& options, std::size_t gyro, std::s
   a.weights = options.weights;
   a.at_least = options.at_least;
   a.at_most_baseline = true;
-  a.held = {"quantization", "noise", "autocollimator"};
+  a.held = {"quantization", "noise", "autocollimator", "laboratory"};
   AllocationResult alloc;
   try {
     alloc = allocate(a);

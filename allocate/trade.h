@@ -6,7 +6,7 @@
 ///
 /// Each combination (and each alignment data time the catalogue offers) is judged in four steps:
 ///  1. the allocation (allocation.h) of the calibration one-sigmas at that data time, the hardware's
-///     noise, quantization and autocollimator held as they are and no one-sigma above the instrument's
+///     noise, quantization, autocollimator and laboratory held as they are and no one-sigma above the instrument's
 ///     own (what it is known to without a calibration);
 ///  2. design_plan (calibration/plan_design.h) against the allocated one-sigmas that are below the
 ///     instrument's own, in the laboratory's noise and on its table: the calibration plan and its time;

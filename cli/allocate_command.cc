@@ -139,6 +139,8 @@ void print_trade(std::ostream& os, const TradeOptions& o, const TradeResult& r) 
 int trade_command(const Args& args) {
   if (args.flag("at-most-baseline"))
     throw InputError("--at-most-baseline", "given with --catalogue; allowed: without it (the trade holds every one-sigma at most the instrument's own)");
+  if (args.has("laboratory-out"))
+    throw InputError("--laboratory-out", "given with --catalogue; allowed: without it (the trade's laboratories are the catalogue's)");
   TradeOptions o;
   {
     const AllocateOptions a = allocate_options_from_args(args);
@@ -188,16 +190,22 @@ int allocate_command(int argc, char** argv) {
   for (const char* key : {"plan-out", "plot"})
     if (args.has(key)) throw InputError(std::string("--") + key, "given without --catalogue; allowed: with --catalogue (the trade) only");
   const AllocateOptions o = allocate_options_from_args(args);
+  if (args.has("laboratory-out") && !o.budget.dt_s)
+    throw InputError("--laboratory-out", "given without --dt; allowed: with --dt (the laboratory's tilt and vibration enter through the alignment's data time)");
   const AllocationResult r = allocate(o);
-  const bool to_stdout = (args.has("out") && args.value("out") == "-") || (args.has("spec-out") && args.value("spec-out") == "-");
+  const bool to_stdout = (args.has("out") && args.value("out") == "-") || (args.has("spec-out") && args.value("spec-out") == "-") ||
+                         (args.has("laboratory-out") && args.value("laboratory-out") == "-");
   if (!args.flag("quiet") && !to_stdout) print_allocation(std::cout, o, r);
   std::vector<OutputItem> outputs;
   if (args.has("out")) outputs.push_back({args.value("out"), allocation_to_json(o, r).dump(1) + "\n", "--out"});
   if (args.has("spec-out")) outputs.push_back({args.value("spec-out"), spec_to_json(r.spec).dump(2) + "\n", "--spec-out"});
+  if (args.has("laboratory-out"))
+    outputs.push_back({args.value("laboratory-out"), spectra_to_json(r.laboratory).dump(2) + "\n", "--laboratory-out"});
   write_outputs(outputs);
   if (!args.flag("quiet") && !to_stdout) {
     if (args.has("out")) std::cout << "\nwrote " << args.value("out") << "\n";
     if (args.has("spec-out")) std::cout << "wrote the allowable spec for isu budget: " << args.value("spec-out") << "\n";
+    if (args.has("laboratory-out")) std::cout << "wrote the allowable laboratory for isu budget --spectra: " << args.value("laboratory-out") << "\n";
   }
   return 0;
 }

@@ -133,6 +133,8 @@ std::vector<CommandSpec> make_specs() {
     al.push_back({"out", "FILE|-", "write the allocation (isu.allocation/1), or with --catalogue the trade (isu.trade/1), to FILE, or - for standard output"});
     al.push_back({"spec-out", "FILE|-", "write the allowable instrument spec (isu.instrument/1) for isu budget --spec; with --catalogue: the cheapest "
                                         "combination with its plan's one-sigmas"});
+    al.push_back({"laboratory-out", "FILE|-", "with --dt: write the allowable laboratory (isu.spectra/1: the pier tilt and vibration scaled) "
+                                              "for isu budget --spectra"});
     al.push_back({"plan-out", "FILE|-", "with --catalogue: write the cheapest combination's calibration plan (isu.plan/1)"});
     al.push_back({"plot", "FILE|-", "with --catalogue: write the chart of cost against the binding target's floor, with the front (SVG, by gnuplot)"});
     al.push_back(kQuiet);

@@ -62,6 +62,23 @@ TEST(AllocateCommand, BadInputNamesTheOption) {
   }
 }
 
+TEST(AllocateCommand, TheAllowableLaboratoryAndSpecMeetTheTargetsThroughIsuBudget) {
+  const std::string spec = temp("alloc-lab-spec.json"), lab = temp("alloc-lab.json"), budget = temp("alloc-lab-budget.json");
+  const CommandRun r = run("allocate --target case1.level.up=20arcsec --target case1.gyrocompass.azimuth=2mrad --dt 10 --spec-out " + spec +
+                           " --laboratory-out " + lab);
+  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_EQ(run("budget --spec " + spec + " --spectra " + lab + " --dt 10 --orientation case1 --quiet --out " + budget).status, 0);
+  const nlohmann::json b = nlohmann::json::parse(read(budget));
+  for (const auto& res : b["results"]) {
+    if (res["method"] == "level") {
+      EXPECT_NEAR(res["combined"]["cone_angles_rad"]["up"].get<double>(), 20.0 * 4.84813681109536e-6, 1e-3 * 20.0 * 4.84813681109536e-6);
+    } else {
+      EXPECT_LE(res["combined"]["azimuth_rad"].get<double>(), 2e-3 * (1.0 + 1e-3));
+    }
+  }
+  EXPECT_EQ(run("allocate --target case1.level.up=20arcsec --laboratory-out " + lab).status, 2);
+}
+
 TEST(AllocateCommand, AWeightsFileGivesWhatTheFlagsGive) {
   const std::string file = temp("weights.json"), a = temp("alloc-flags.json"), b = temp("alloc-file.json");
   std::ofstream(file) << R"({"schema": "isu.weights/1", "weights": {"gyro.bias": 3, "autocollimator": 0.5},

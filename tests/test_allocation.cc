@@ -86,10 +86,20 @@ TEST(Allocation, TheAllowableSpecMeetsEveryTargetThroughTheBudget) {
   o.budget.dt_s = 600.0;
   const AllocationResult r = allocate(o);
   EXPECT_LT(r.stationarity, 1e-5);
+  // The laboratory's tilt and vibration are allocated too: the budget reads them in r.laboratory.
+  int laboratory_terms = 0;
+  for (const AllocatedTerm& t : r.terms)
+    if (t.name.rfind("laboratory.", 0) == 0) {
+      ++laboratory_terms;
+      EXPECT_FALSE(t.free) << t.name;
+      EXPECT_NE(t.allowed, 1.0) << t.name;
+    }
+  EXPECT_EQ(laboratory_terms, 2);
   int binding = 0;
   for (const AllocatedTarget& t : r.targets) {
     BudgetRequest req;
     req.spec = r.spec;
+    req.spectra = r.laboratory;
     req.dt_s = o.budget.dt_s;
     const BudgetResult b = run_budget_case(req, t.target.orientation, t.target.method);
     const double value = measure_value(*b.combined, t.target.measure);
@@ -235,7 +245,8 @@ TEST(Allocation, AWorstCaseTargetSharesItsBoundSumEquallyAndTheBudgetMeetsIt) {
   EXPECT_NEAR(measure_value(b2.worst_case, ErrorMeasure::kAzimuth), 3e-3, 3e-6);
 }
 
-TEST(Allocation, ATargetBelowTheLaboratorysFloorIsRefusedNamingIt) {
+TEST(Allocation, ATargetBelowWhatNoTermLowersIsRefusedNamingIt) {
+  // The source's spec has no noise terms: its gyros' Table A-1 noise is kept, and 0.1 arcsec is below it.
   AllocateOptions o = for_targets({"case1.gyrocompass.azimuth=0.1arcsec"});
   o.budget.dt_s = 60.0;
   try {

@@ -148,9 +148,10 @@ TEST(Trade, NoRowBeatsARowOfTheFrontOnBothCostAndFloor) {
   ASSERT_FALSE(r.pareto.empty());
   EXPECT_EQ(r.pareto.front(), *r.best);
   for (std::size_t p : r.pareto)
-    for (const TradeRow& x : r.rows)
-      if (x.feasible)
-        EXPECT_FALSE(x.total_cost < r.rows[p].total_cost && x.binding_floor_ratio < r.rows[p].binding_floor_ratio);
+    for (const TradeRow& x : r.rows) {
+      if (!x.feasible) continue;
+      EXPECT_FALSE(x.total_cost < r.rows[p].total_cost && x.binding_floor_ratio < r.rows[p].binding_floor_ratio);
+    }
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const TradeRow& x = r.rows[i];
     if (!x.feasible || std::find(r.pareto.begin(), r.pareto.end(), i) != r.pareto.end()) continue;
