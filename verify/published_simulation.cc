@@ -9,13 +9,9 @@
 
 namespace isu {
 
-std::pair<double, double> group_rms_range(const std::vector<double>& e, int group, double central) {
-  std::vector<double> rms;
-  for (std::size_t g = 0; g + std::size_t(group) <= e.size(); g += std::size_t(group)) {
-    double s = 0.0;
-    for (int i = 0; i < group; ++i) s += e[g + std::size_t(i)] * e[g + std::size_t(i)];
-    rms.push_back(std::sqrt(s / group));
-  }
+namespace {
+
+std::pair<double, double> central_range(std::vector<double> rms, double central) {
   if (rms.empty()) return {0.0, 0.0};
   std::sort(rms.begin(), rms.end());
   auto quantile = [&](double p) {
@@ -28,6 +24,41 @@ std::pair<double, double> group_rms_range(const std::vector<double>& e, int grou
   return {quantile(tail), quantile(1.0 - tail)};
 }
 
+}  // namespace
+
+std::pair<double, double> group_rms_range(const std::vector<double>& e, int group, double central) {
+  std::vector<double> rms;
+  for (std::size_t g = 0; g + std::size_t(group) <= e.size(); g += std::size_t(group)) {
+    double s = 0.0;
+    for (int i = 0; i < group; ++i) s += e[g + std::size_t(i)] * e[g + std::size_t(i)];
+    rms.push_back(std::sqrt(s / group));
+  }
+  return central_range(std::move(rms), central);
+}
+
+std::pair<double, double> resampled_rms_range(const std::vector<double>& e, int group, double central, int groups) {
+  if (e.empty() || group < 1 || groups < 1) return {0.0, 0.0};
+  // splitmix64: a fixed, portable stream of indices (the same errors give the same range everywhere).
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto next = [&state]() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  const std::uint64_t n = e.size();
+  std::vector<double> rms(static_cast<std::size_t>(groups));
+  for (auto& r : rms) {
+    double s = 0.0;
+    for (int i = 0; i < group; ++i) {
+      const double x = e[std::size_t(next() % n)];
+      s += x * x;
+    }
+    r = std::sqrt(s / group);
+  }
+  return central_range(std::move(rms), central);
+}
+
 const nlohmann::json& SimulationVerifier::run(const std::string& preset, const std::string& where) {
   auto it = runs_.find(preset);
   if (it != runs_.end()) return it->second;
@@ -38,6 +69,7 @@ const nlohmann::json& SimulationVerifier::run(const std::string& preset, const s
     throw InputError(where + ": quantity.preset", e.what());
   }
   config.trials = kVerifyTrials;
+  config.seed = seed_;
   const SimOutput out = run_simulation(config, 0, config.trials, 0);
   return runs_[preset] = simulation_to_json(config, preset, out, "");
 }
@@ -77,7 +109,7 @@ std::optional<RangeEvaluation> SimulationVerifier::operator()(const PublishedRec
                                                       "\" match; the selection must name exactly one");
   std::vector<double> e;
   for (const auto& v : (*found)["per_trial_arcsec"]) e.push_back(v.get<double>());
-  const auto [lo, hi] = group_rms_range(e, 10, 0.99);
+  const auto [lo, hi] = resampled_rms_range(e, 10, 0.99, kVerifyGroups);
   return RangeEvaluation{(*found)["rms_arcsec"].get<double>(), lo, hi};
 }
 
