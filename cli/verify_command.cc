@@ -37,28 +37,31 @@ std::vector<double> chart_order(const std::string& chart) {
 // The counts per chart as a Markdown table, the last row the totals.
 void print_summary(const std::vector<VerifyOutcome>& outcomes) {
   struct Counts {
-    int records = 0, reproduce = 0, known = 0;
+    int records = 0, reproduce = 0, readings = 0, known = 0;
   };
   std::map<std::string, Counts> by_chart;
   for (const auto& o : outcomes) {
     Counts& c = by_chart[o.record.chart];
     ++c.records;
-    c.reproduce += o.record.status == "reproduces";
+    const bool reading = !o.record.reading.empty();
+    c.reproduce += o.record.status == "reproduces" && !reading;
+    c.readings += reading;
     c.known += o.record.status != "reproduces";
   }
   std::vector<std::string> charts;
   for (const auto& [chart, counts] : by_chart) charts.push_back(chart);
   std::stable_sort(charts.begin(), charts.end(), [](const std::string& a, const std::string& b) { return chart_order(a) < chart_order(b); });
-  std::printf("| chart | records | reproduce | known discrepancies |\n|---|---|---|---|\n");
+  std::printf("| chart | records | reproduce | readings | known discrepancies |\n|---|---|---|---|---|\n");
   Counts total;
   for (const auto& chart : charts) {
     const Counts& c = by_chart[chart];
-    std::printf("| %s | %d | %d | %d |\n", chart.c_str(), c.records, c.reproduce, c.known);
+    std::printf("| %s | %d | %d | %d | %d |\n", chart.c_str(), c.records, c.reproduce, c.readings, c.known);
     total.records += c.records;
     total.reproduce += c.reproduce;
+    total.readings += c.readings;
     total.known += c.known;
   }
-  std::printf("| all | %d | %d | %d |\n", total.records, total.reproduce, total.known);
+  std::printf("| all | %d | %d | %d | %d |\n", total.records, total.reproduce, total.readings, total.known);
 }
 
 }  // namespace
@@ -73,21 +76,22 @@ int verify_command(int argc, char** argv) {
     std::printf("%s\n", verify_outcomes_to_json(outcomes).dump(1).c_str());
     return std::any_of(outcomes.begin(), outcomes.end(), [](const VerifyOutcome& o) { return !o.ok; }) ? 1 : 0;
   }
-  int failed = 0, reproduced = 0, known = 0;
+  int failed = 0, reproduced = 0, readings = 0, known = 0;
   if (!args.flag("quiet") && !summary)
     std::printf("%-44s %-6s %13s %13s %11s %10s  %s\n", "record", "chart", "printed", "ours", "difference",
                 "tolerance", "status");
   for (const auto& o : outcomes) {
     const char* verdict;
     std::string moved;
-    if (o.ok) verdict = o.record.status == "reproduces" ? "reproduces" : "known-discrepancy";
+    if (o.ok) verdict = o.record.status != "reproduces" ? "known-discrepancy" : o.record.reading.empty() ? "reproduces" : "reading";
     else if (o.ours_moved) {
       moved = "FAIL: isu's value moved from the recorded " + format_number(*o.record.ours, 9) + " by more than " +
               format_number(o.record.ours_tolerance, 3);
       verdict = moved.c_str();
     } else verdict = o.record.status == "reproduces" ? "FAIL: outside tolerance" : "FAIL: now agrees (update the record)";
     failed += !o.ok;
-    reproduced += o.ok && o.record.status == "reproduces";
+    reproduced += o.ok && o.record.status == "reproduces" && o.record.reading.empty();
+    readings += o.ok && o.record.status == "reproduces" && !o.record.reading.empty();
     known += o.ok && o.record.status != "reproduces";
     if ((!args.flag("quiet") && !summary) || !o.ok) {
       // A range for the 10-trial rule, else the absolute tolerance. (Appended, not `"[" + s`:
@@ -104,8 +108,8 @@ int verify_command(int argc, char** argv) {
     if (failed) std::fprintf(stderr, "verify: %d records failed\n", failed);
     return failed ? 1 : 0;
   }
-  std::printf("\nverify: %zu records from %s: %d reproduce, %d known discrepancies, %d failed\n", outcomes.size(),
-              dir.c_str(), reproduced, known, failed);
+  std::printf("\nverify: %zu records from %s: %d reproduce, %d readings (agree by construction), %d known discrepancies, %d failed\n",
+              outcomes.size(), dir.c_str(), reproduced, readings, known, failed);
   return failed ? 1 : 0;
 }
 

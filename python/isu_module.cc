@@ -585,15 +585,16 @@ py::object py_verify(std::optional<std::string> published) {
     py::gil_scoped_release release;
     outcomes = verify_published(published.value_or(""), "published");
   }
-  int reproduce = 0, known = 0, failed = 0;
+  int reproduce = 0, readings = 0, known = 0, failed = 0;
   for (const auto& o : outcomes) {
     if (!o.ok) ++failed;
-    else if (o.record.status == "reproduces") ++reproduce;
+    else if (o.record.status == "reproduces" && o.record.reading.empty()) ++reproduce;
+    else if (o.record.status == "reproduces") ++readings;
     else ++known;
   }
   nlohmann::json j = {{"schema", "isu.verify/1"}, {"isu_version", isu_version()},
                       {"published", published.value_or(cases_dir("published"))},
-                      {"counts", {{"records", outcomes.size()}, {"reproduce", reproduce}, {"known_discrepancies", known}, {"failed", failed}}},
+                      {"counts", {{"records", outcomes.size()}, {"reproduce", reproduce}, {"readings", readings}, {"known_discrepancies", known}, {"failed", failed}}},
                       {"records", verify_outcomes_to_json(outcomes)}};
   return as_result(to_python(j));
 }

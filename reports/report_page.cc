@@ -89,14 +89,17 @@ void budget_section(std::ostringstream& os, const ReportContent& c) {
 }
 
 void verification_section(std::ostringstream& os, const ReportContent& c) {
-  int reproduce = 0, known = 0, failed = 0;
+  int reproduce = 0, readings = 0, known = 0, failed = 0;
   for (const auto& o : c.verification) {
     failed += !o.ok;
-    reproduce += o.ok && o.record.status == "reproduces";
+    reproduce += o.ok && o.record.status == "reproduces" && o.record.reading.empty();
+    readings += o.ok && o.record.status == "reproduces" && !o.record.reading.empty();
     known += o.ok && o.record.status != "reproduces";
   }
   os << "<h2 id=\"verification\">Verification against the source's published numbers</h2>\n<p>" << c.verification.size()
-     << " records (cases/published): <b>" << reproduce << " reproduce</b>, " << known << " known discrepancies (isu follows the math; "
+     << " records (cases/published): <b>" << reproduce << " reproduce</b>, " << readings
+     << " readings (the printed value is isu's reading of illegible text: they agree by construction), " << known
+     << " known discrepancies (isu follows the math; "
      << "each record says why), " << failed << " failed. Hover a row for its reason. The records are recomputed from the "
         "source's own inputs, whatever this report's.</p>\n<table>\n"
      << "<tr><th class=\"l\">record</th><th class=\"l\">chart</th><th>printed</th><th>isu</th><th>difference</th>"
@@ -106,7 +109,7 @@ void verification_section(std::ostringstream& os, const ReportContent& c) {
     // Appended rather than `"[" + s`, on which GCC 12 warns falsely (-Wrestrict).
     std::string tol = o.ranged ? std::string(1, '[') : num(o.record.tolerance, 3);
     if (o.ranged) tol.append(num(o.low, 3)).append(", ").append(num(o.high, 3)).append("]");
-    os << "<tr class=\"" << cls << "\" title=\"" << html_escape(o.record.reason) << "\"><td class=\"l\">" << html_escape(o.record.id)
+    os << "<tr class=\"" << cls << "\" title=\"" << html_escape(o.record.reading.empty() ? o.record.reason : std::string("reading: ").append(o.record.reading)) << "\"><td class=\"l\">" << html_escape(o.record.id)
        << "</td><td class=\"l\">" << html_escape(o.record.chart) << "</td><td>" << num(o.record.printed, 6) << "</td><td>"
        << num(o.ours, 6) << "</td><td>" << num(o.difference, 3) << "</td><td>" << tol << "</td><td class=\"l\">"
        << html_escape(o.ok ? o.record.status : "FAILED (" + o.record.status + ")") << "</td></tr>\n";

@@ -342,6 +342,31 @@ TEST(Cli, VerifyFailsOnAMissedNumberAndOnAKnownDiscrepancyThatNowAgrees) {
   EXPECT_NE(r.out.find("now agrees"), std::string::npos) << r.out;
 }
 
+// A reading (the printed value is isu's reading of illegible text) is counted apart from the
+// reproductions, still fails when it leaves its tolerance, and is refused on a known discrepancy.
+TEST(Cli, VerifyCountsAReadingApartAndStillChecksIt) {
+  const std::string dir = temp("published-reading");
+  std::system(("mkdir -p " + dir).c_str());
+  const std::string q = R"({"kind": "T", "orientation": "case1", "row": 1, "col": 3})";  // = 1
+  auto write_record = [&](const std::string& status, double printed, const std::string& more) {
+    write(dir + "/r.json", std::string(R"({"records": [{"id": "x", "chart": "3-2", "quantity": )") + q + R"(, "printed": )" +
+                               std::to_string(printed) + R"(, "tolerance": 0.001, "status": ")" + status + "\"" + more + "}]}");
+  };
+  write_record("reproduces", 1.0, R"(, "reading": "the digit taken from the math")");
+  CommandRun r = run("verify --published " + dir);
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("0 reproduce, 1 readings"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("reading"), std::string::npos) << r.out;
+  r = run("verify --summary --published " + dir);
+  EXPECT_NE(r.out.find("| all | 1 | 0 | 1 | 0 |"), std::string::npos) << r.out;
+  write_record("reproduces", 0.9, R"(, "reading": "the digit taken from the math")");
+  EXPECT_EQ(run("verify --published " + dir).status, 1);
+  write_record("known-discrepancy", 0.9, R"(, "reason": "test", "ours": 1.0, "ours_tolerance": 1e-9, "reading": "x")");
+  r = run("verify --published " + dir);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("records[0].reading"), std::string::npos) << r.out;
+}
+
 // A known discrepancy pins isu's own value: without "ours" it is refused, and a change of isu's
 // number beyond "ours_tolerance" fails although the record still disagrees with the printed value.
 TEST(Cli, VerifyFailsWhenIsusOwnValueOnAKnownDiscrepancyMoves) {

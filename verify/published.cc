@@ -127,7 +127,7 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
     for (std::size_t i = 0; i < recs.size(); ++i) {
       const JsonObject r(recs[i], f.string() + ": records[" + std::to_string(i) + "]");
       r.allow_only({"id", "chart", "quantity", "printed", "printed_text", "tolerance", "status", "reason", "note", "ours",
-                    "ours_tolerance"});
+                    "ours_tolerance", "reading"});
       PublishedRecord rec;
       rec.file = f.filename().string();
       rec.id = r.get_string("id");
@@ -150,6 +150,12 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
       rec.status = r.get_string("status");
       if (rec.status != "reproduces" && rec.status != "known-discrepancy")
         throw InputError(r.path("status"), "\"" + excerpt(rec.status) + "\"; allowed: reproduces, known-discrepancy");
+      if (r.has("reading")) {
+        rec.reading = r.get_string("reading");
+        if (rec.status != "reproduces" || rec.reading.empty())
+          throw InputError(r.path("reading"), "on a " + rec.status + " record" + std::string(rec.reading.empty() ? " (empty)" : "") +
+                                                  "; allowed: on a reproduces record, saying how the printed value was read");
+      }
       if (rec.status == "known-discrepancy") rec.reason = r.get_string("reason");
       else if (r.has("reason")) rec.reason = r.get_string("reason");
       if (rec.status == "known-discrepancy" || r.has("ours") || r.has("ours_tolerance")) {

@@ -27,6 +27,10 @@ struct PublishedRecord {
   std::string tolerance_rule;
   std::string status;  ///< "reproduces" or "known-discrepancy"
   std::string reason;  ///< For a known discrepancy: why the printed number disagrees with the math.
+  /// Set when the printed value is isu's own reading of illegible text (a digit or an exponent
+  /// reconstructed, a range's end read one way): such a record agrees by construction, and the counts
+  /// give it as a reading, not a reproduction. Says what was read and how.
+  std::string reading;
   /// isu's own value when the record was last reviewed, and how far it may move (absolute): required
   /// of a known discrepancy, which would otherwise pass at any size of disagreement.
   std::optional<double> ours;

@@ -24,6 +24,7 @@ nlohmann::json verify_outcomes_to_json(const std::vector<VerifyOutcome>& outcome
     nlohmann::json e = {{"id", o.record.id}, {"chart", o.record.chart}, {"status", o.record.status},
                         {"printed", o.record.printed}, {"ours", o.ours}, {"difference", o.difference},
                         {"within", o.within}, {"ours_moved", o.ours_moved}, {"ok", o.ok}};
+    if (!o.record.reading.empty()) e["reading"] = o.record.reading;
     if (o.ranged) e["range"] = {o.low, o.high};
     else e["tolerance"] = o.record.tolerance;
     if (o.record.ours) e["recorded_ours"] = *o.record.ours;

@@ -542,7 +542,8 @@ class MoreCommands(unittest.TestCase):
         self.assertEqual(v["counts"]["failed"], 0)
         self.assertEqual(v["counts"]["records"], len(v["records"]))
         self.assertGreaterEqual(v["counts"]["records"], 949)
-        self.assertEqual(v["counts"]["reproduce"] + v["counts"]["known_discrepancies"], v["counts"]["records"])
+        self.assertEqual(v["counts"]["reproduce"] + v["counts"]["readings"] + v["counts"]["known_discrepancies"], v["counts"]["records"])
+        self.assertGreater(v["counts"]["readings"], 0)
         if BINARY:
             p = subprocess.run([BINARY, "verify", "--json"], capture_output=True, text=True, check=True)
             cli = json.loads(p.stdout)
