@@ -408,7 +408,7 @@ TEST(Cli, VerifyComparesGyroThreesOutputMisalignmentWithTheSourcesSign) {
       EXPECT_NEAR(e["difference"].get<double>(), -1.0 / std::sqrt(6.0) + 0.407, 1e-12);
     }
   EXPECT_TRUE(found);
-  EXPECT_EQ(j.size(), 949u);
+  EXPECT_EQ(j.size(), 973u);
   for (const auto& e : j) EXPECT_TRUE(e["ok"].get<bool>()) << e.dump();
 }
 

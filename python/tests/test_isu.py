@@ -541,7 +541,7 @@ class MoreCommands(unittest.TestCase):
         self.assertEqual(v["schema"], "isu.verify/1")
         self.assertEqual(v["counts"]["failed"], 0)
         self.assertEqual(v["counts"]["records"], len(v["records"]))
-        self.assertGreaterEqual(v["counts"]["records"], 949)
+        self.assertGreaterEqual(v["counts"]["records"], 973)
         self.assertEqual(v["counts"]["reproduce"] + v["counts"]["readings"] + v["counts"]["known_discrepancies"], v["counts"]["records"])
         self.assertGreater(v["counts"]["readings"], 0)
         if BINARY:
@@ -562,7 +562,7 @@ class Report(unittest.TestCase):
             self.assertEqual(r["dir"], mine)
             self.assertFalse(r["charts_rendered"])
             self.assertGreater(r["charts"], 10)
-            self.assertGreaterEqual(r["verified_records"], 949)
+            self.assertGreaterEqual(r["verified_records"], 973)
             self.assertTrue(os.path.isfile(r["index_html"]))
             self.assertNotIn("pdf", r)
             if BINARY:
