@@ -94,6 +94,7 @@ void EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits,
   if (estimator_is_iterative(estimator)) {
     const IterativeEstimator& it = iterative_.at(estimator);
     Eigen::VectorXd carried = it.carried0;  // the prior mean of the first window's state
+    carried.head<6>() += data.prior_centre_offset;  // centred where this trial's prior is
     for (int j = 0; j < steps; ++j) {
       const Eigen::Ref<const Eigen::VectorXd> X = window_accel(data, j);
       const Eigen::MatrixXd& G = it.gains[std::size_t(j)];
@@ -108,7 +109,13 @@ void EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits,
     return;
   }
   // A thread's buffers, reused from window to window and trial to trial.
-  thread_local Eigen::VectorXd y, y2, xw, gw(6);
+  thread_local Eigen::VectorXd y, y2, xw, gw(6), b;
+  // A posterior estimate's b for this trial's prior centre (the model's b when it is the nominal).
+  auto b_of = [&](const LinearEstimate& e) -> const Eigen::VectorXd& {
+    if (data.prior_centre_offset.isZero()) return e.b;
+    b = e.b + e.B_static * data.prior_centre_offset;
+    return b;
+  };
   for (int j = 0; j < steps; ++j) {
     const Mat3& T_true = data.T_true_at_prediction[std::size_t(j)];
     Mat3 T_est;
@@ -121,7 +128,7 @@ void EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits,
       case Estimator::kB:
       case Estimator::kC: {
         const LinearEstimate& e = linear_.at(estimator);
-        apply(e, window_accel(data, j), e.b, bits, rounding, false, false, y);
+        apply(e, window_accel(data, j), b_of(e), bits, rounding, false, false, y);
         T_est = level_matrix(y, T_true);
         break;
       }
@@ -133,7 +140,7 @@ void EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits,
       case Estimator::kE: {
         const LinearEstimate& e = linear_.at(estimator);
         window_accel_gyro(data, j, xw);
-        apply(e, xw, e.b, bits, rounding, true, true, y);
+        apply(e, xw, b_of(e), bits, rounding, true, true, y);
         T_est = gyrocompass(y);
         break;
       }
@@ -141,7 +148,7 @@ void EstimatorBank::errors(const TrialData& data, Estimator estimator, int bits,
         const LinearEstimate& c = linear_.at(Estimator::kC);
         window_accel_gyro(data, j, xw);
         apply(average_gw_, xw, average_gw_.b, bits, rounding, true, true, y2);  // g and w averages
-        apply(c, window_accel(data, j), c.b, bits, rounding, false, false, y);  // g
+        apply(c, window_accel(data, j), b_of(c), bits, rounding, false, false, y);  // g
         gw << y, y2.tail<3>();
         T_est = gyrocompass(gw);
         break;

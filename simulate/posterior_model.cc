@@ -206,6 +206,7 @@ LinearEstimate PosteriorModel::posterior_mean(MeasurementSet set, Target target,
   LinearEstimate e;
   e.M = Cm * G;
   e.b = Cm * (e0_ - G * (Hm * e0_));
+  e.B_static = (Cm - e.M * Hm).leftCols(6);
   return e;
 }
 

@@ -34,6 +34,9 @@ namespace isu {
 struct LinearEstimate {
   Eigen::MatrixXd M;
   Eigen::VectorXd b;
+  // d b / d (the prior mean's static part m_g, m_w): C (I - G H) on those six columns, so that a
+  // trial whose prior is centred elsewhere has b + B_static * (its offset).
+  Eigen::MatrixXd B_static;
 };
 
 // The measurements an estimator reads: the accelerometer integrals (level), or the

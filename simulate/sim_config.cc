@@ -164,9 +164,17 @@ void parse_sensors(const JsonObject& o, Sensors& s, const fs::path& base) {
 }
 
 void parse_estimation(const JsonObject& o, SimConfig& c) {
-  o.allow_only({"prior_tilt", "prior_azimuth", "prior_gravity", "prior_earth_rate", "prior_motion",
+  o.allow_only({"prior_tilt", "prior_azimuth", "prior_gravity", "prior_earth_rate", "prior_motion", "prior_centre",
                 "asymptotic_steps", "prediction_delay", "word_rounding", "mirror1_body", "comment"});
   auto& p = c.prior;
+  if (o.has("prior_centre")) {
+    const std::string centre = o.get_string("prior_centre");
+    if (centre == "drawn") p.centre = EstimatorPrior::Centre::kDrawn;
+    else if (centre == "nominal") p.centre = EstimatorPrior::Centre::kNominal;
+    else
+      throw InputError(o.path("prior_centre"), "\"" + excerpt(centre) + "\"; allowed: drawn (off the truth by a draw from the prior's widths, "
+                                                 "per trial) or nominal (the nominal orientation, the truth without a static misalignment)");
+  }
   if (o.has("prior_tilt")) p.tilt_sigma_rad = o.get_non_negative_quantity("prior_tilt", dim::kAngle, "\"0.1 deg\"");
   if (o.has("prior_azimuth"))
     p.azimuth_sigma_rad = o.get_non_negative_quantity("prior_azimuth", dim::kAngle, "\"0.1 deg\"");

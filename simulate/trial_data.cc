@@ -184,6 +184,15 @@ void simulate_trial(const ScenarioSetup& s, RandomStream& rng, TrialData& out) {
       out.east_gyro_quanta[std::size_t(i / s.window.K)] += east_per_quantum[k] * (out.gyro[3 * i + k] - dth[k]);
     }
   }
+  // The prior's centre: drawn last, so that every other draw of the trial is the same either way.
+  out.prior_centre_offset.setZero();
+  if (c.prior.centre == EstimatorPrior::Centre::kDrawn) {
+    const Vec3 d(c.prior.azimuth_sigma_rad * rng.normal(), c.prior.tilt_sigma_rad * rng.normal(), c.prior.tilt_sigma_rad * rng.normal());
+    const double angle = d.norm();
+    const Mat3 centre = (angle > 0.0 ? Eigen::AngleAxisd(angle, d / angle).toRotationMatrix() : Mat3::Identity()) * T_static;
+    out.prior_centre_offset.head<3>() = centre.transpose() * g_E - s.T0.transpose() * g_E;
+    out.prior_centre_offset.tail<3>() = centre.transpose() * w_E - s.T0.transpose() * w_E;
+  }
   out.T_true_at_prediction.resize(std::size_t(s.steps));
   for (int j = 0; j < s.steps; ++j) out.T_true_at_prediction[std::size_t(j)] = s.RL_at_prediction[std::size_t(j)] * T_static;
 }

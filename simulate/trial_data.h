@@ -45,6 +45,9 @@ struct TrialData {
   // without one). A whole quantum is the source's "one quantum error" event.
   std::vector<double> east_gyro_quanta;
   std::vector<Mat3> T_true_at_prediction;  // per window
+  // The prior's centre for this trial minus the model's (T0's): its static g and w_E components
+  // (estimation.prior_centre drawn; zero when nominal).
+  Eigen::Matrix<double, 6, 1> prior_centre_offset = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
 TrialData simulate_trial(const ScenarioSetup& setup, RandomStream& rng);
