@@ -108,8 +108,10 @@ int verify_command(int argc, char** argv) {
     if (failed) std::fprintf(stderr, "verify: %d records failed\n", failed);
     return failed ? 1 : 0;
   }
-  std::printf("\nverify: %zu records from %s: %d reproduce, %d readings (agree by construction), %d known discrepancies, %d failed\n",
-              outcomes.size(), dir.c_str(), reproduced, readings, known, failed);
+  // --quiet prints nothing but errors: the failed records above, and no summary.
+  if (!args.flag("quiet"))
+    std::printf("\nverify: %zu records from %s: %d reproduce, %d readings (agree by construction), %d known discrepancies, %d failed\n",
+                outcomes.size(), dir.c_str(), reproduced, readings, known, failed);
   return failed ? 1 : 0;
 }
 

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <random>
@@ -160,6 +161,13 @@ extern "C" void remove_temporary_and_reraise(int sig) {
   std::raise(sig);
 }
 
+// A reader that stopped reading standard output (head, a pager): the process ends quietly as the
+// standard tools do, by SIGPIPE's default action (status 141 in a shell), its temporary files removed.
+[[noreturn]] void end_by_closed_pipe() {
+  remove_temporary_and_reraise(SIGPIPE);
+  std::_Exit(128 + SIGPIPE);
+}
+
 // A complete temporary file beside its target, not yet renamed over it.
 struct Staged {
   fs::path tmp, target;
@@ -299,8 +307,10 @@ void write_outputs(const std::vector<OutputItem>& items) {
       if (resolved[i].kind == Kind::kStandardOutput) {
         std::cout.flush();
         const auto& c = items[i].contents;
-        if (std::fwrite(c.data(), 1, c.size(), stdout) != c.size() || std::fflush(stdout) != 0)
+        if (std::fwrite(c.data(), 1, c.size(), stdout) != c.size() || std::fflush(stdout) != 0) {
+          if (errno == EPIPE) end_by_closed_pipe();
           fail("standard output", "write failed", errno);
+        }
       }
     }
   } catch (...) {
@@ -424,6 +434,9 @@ void flush_standard_output() {
   const int error = errno;
   if (!flushed || std::ferror(stdout) || !std::cout) {
     std::clearerr(stdout);
+    // A reader that stopped reading (head, a pager): end quietly as the standard tools do, by the
+    // default action of SIGPIPE (status 141 in a shell). Any temporary file is removed first.
+    if (error == EPIPE) end_by_closed_pipe();
     throw OutputError(std::string("cannot write standard output: ") +
                       (error ? std::strerror(error) : "an earlier write failed"));
   }

@@ -78,6 +78,8 @@ void check_distinct_paths(const std::vector<NamedPath>& outputs, const std::vect
 
 // Flushes standard output (the tables the commands print) and throws OutputError if anything
 // written to it was lost (a full disk, a closed pipe).
+// A closed pipe (EPIPE: a reader such as head that stopped) ends the process quietly by SIGPIPE's
+// default action instead, as the standard tools end (status 141 in a shell).
 void flush_standard_output();
 
 // The SIGINT/SIGTERM handler removes the temporary file of a write in progress, then lets the

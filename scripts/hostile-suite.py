@@ -9,8 +9,8 @@ inputs: a refusal is a ValueError, TypeError or FileNotFoundError whose one-line
 argument and says what is allowed; never a crash, a hang or another exception.
 The process cases: SIGTERM, SIGINT, SIGHUP and SIGQUIT at several moments of a run that writes an
 output, a file-size limit (ulimit -f), concurrent writers of one output and a closed pipe: no
-temporary file is left behind, an output is either absent or whole, and the file-size limit is
-exit 5 with one message.
+temporary file is left behind, an output is either absent or whole, the file-size limit is
+exit 5 with one message, and a closed pipe ends quietly by SIGPIPE, as the standard tools do.
 
 Handled well means:
   - no signal (no crash, no abort) and no hang (each case has 60 s);
@@ -471,7 +471,10 @@ def process_cases(root):
     p.stdout.close()
     p.wait(timeout=60)
     err = p.stderr.read().decode(errors="replace")
-    out.append(("a closed pipe", "ok" if p.returncode in (0, 5) else "exit %d" % p.returncode, err.strip()[:200]))
+    # Ends as the standard tools do (issue 35): quietly, by SIGPIPE's default action (or exit 0 if the
+    # table fitted the pipe before the reader went), never with a message.
+    quiet = p.returncode in (0, -signal.SIGPIPE) and not err.strip()
+    out.append(("a closed pipe", "ok" if quiet else "exit %d" % p.returncode, err.strip()[:200]))
     return out
 
 

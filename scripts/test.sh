@@ -13,4 +13,6 @@ ISU_EXTRA_PACKAGES="chromium poppler-utils pybind11-dev python3-dev python3-nump
 echo "running: every test (ctest; about a minute)" >&2
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 echo "running: isu verify (every published number)" >&2
-./build/cli/isu verify --quiet
+# The table goes to a file and its last line, the counts, to the log; a failed record is printed on failure.
+if ! ./build/cli/isu verify > build/verify.txt; then grep FAIL build/verify.txt; tail -n 1 build/verify.txt; exit 1; fi
+tail -n 1 build/verify.txt

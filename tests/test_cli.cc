@@ -413,9 +413,13 @@ TEST(Cli, VerifyComparesGyroThreesOutputMisalignmentWithTheSourcesSign) {
 }
 
 TEST(Cli, VerifyReproducesThePublishedNumbers) {
-  const CommandRun r = run("verify --quiet --published " + std::string(ISU_SOURCE_DIR) + "/cases/published");
+  const CommandRun r = run("verify --published " + std::string(ISU_SOURCE_DIR) + "/cases/published");
   EXPECT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find(" 0 failed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" 0 failed"), std::string::npos) << r.out.size() << " bytes, ending " << r.out.substr(r.out.size() > 300 ? r.out.size() - 300 : 0);
+  // --quiet prints nothing but errors: on success, nothing at all.
+  const CommandRun quiet = run("verify --quiet --published " + std::string(ISU_SOURCE_DIR) + "/cases/published");
+  EXPECT_EQ(quiet.status, 0);
+  EXPECT_EQ(quiet.out, "");
 }
 
 }  // namespace

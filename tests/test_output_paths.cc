@@ -242,8 +242,10 @@ TEST(OutputPaths, AProcFileDescriptorLinkWritesThroughToTheProcessOutput) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["results"].size(), 1u);
 }
 
-TEST(OutputPaths, LostStandardOutputIsAnErrorNotExitZero) {
-  // A pipe whose reader has gone: every write gets EPIPE, as `isu budget | head -c0` can.
+TEST(OutputPaths, LostStandardOutputEndsQuietlyBySigpipeNotExitZero) {
+  // A pipe whose reader has gone: every write gets EPIPE, as `isu budget | head -c0` can. isu ends as
+  // the standard tools do, by SIGPIPE's default action and without a message (issue 35); never with
+  // exit 0 as if the output had been read.
   const fs::path d = fresh_folder("stdout");
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"budget"}, {"budget", "--out", "-"}, {"caltime", "--dt", "10"}, {"help"}}) {
@@ -252,9 +254,8 @@ TEST(OutputPaths, LostStandardOutputIsAnErrorNotExitZero) {
     ::close(fds[0]);
     const auto [status, err] = run_with_stdout(args, fds[1], d / "err.txt");
     ::close(fds[1]);
-    EXPECT_EQ(status, 5) << args[0] << ": " << err;
-    EXPECT_NE(err.find("standard output"), std::string::npos) << err;
-    EXPECT_NE(err.find(std::strerror(EPIPE)), std::string::npos) << err;
+    EXPECT_EQ(status, -1) << args[0] << ": ended by a signal, not an exit: " << err;
+    EXPECT_EQ(err, "") << args[0];
   }
 }
 
@@ -390,3 +391,20 @@ TEST(OutputPaths, AFileSizeLimitIsAnOutputErrorNotASignal) {
 
 }  // namespace
 }  // namespace isu
+
+namespace {
+
+// A reader that stops reading (head): isu ends quietly as the standard tools do, by SIGPIPE (141 in a
+// shell), with no message; the table's own flush and a JSON stream to "-" alike. A file stays a file.
+TEST(OutputPaths, AClosedPipeEndsQuietlyAsTheStandardToolsDo) {
+  const std::string isu = ISU_BINARY;
+  for (const std::string& args : {std::string("budget --out -"), std::string("simulate --trials 2000 --out -")}) {
+    const isu_test::CommandRun r =
+        isu_test::run_shell("(" + isu + " " + args + "; echo \"status $?\" >&2) | head -c 1 > " + isu_test::temp("head-read.txt"));
+    EXPECT_NE(r.out.find("status 141"), std::string::npos) << args << ": " << r.out;
+    EXPECT_EQ(r.out.find("Broken pipe"), std::string::npos) << args << ": " << r.out;
+    EXPECT_EQ(r.out.find("isu "), std::string::npos) << args << ": no message: " << r.out;
+  }
+}
+
+}  // namespace
