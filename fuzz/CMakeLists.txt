@@ -1,7 +1,10 @@
 # The readers under fuzzing, as a library: the libFuzzer targets link it, and so does the
 # regression test of the normal suite (tests/test_fuzz_regressions.cc).
 add_library(isu_fuzz_readers STATIC fuzz_readers.cc)
-target_link_libraries(isu_fuzz_readers PUBLIC isu::isu PRIVATE isu_warnings)
+# The parts the readers use, not isu::isu: that one builds the Ceres solver module first, which no
+# reader loads and which is most of a fuzzing tree's build time.
+target_link_libraries(isu_fuzz_readers PUBLIC isu::models isu::imu_log isu::caltime isu::calibration isu::allocate isu::simulate isu::verify
+                      PRIVATE isu_warnings)
 
 if(NOT ISU_FUZZ)
   return()
