@@ -106,13 +106,18 @@ struct EstimatorPrior {
   double gravity_sigma_m_s2 = 0.0;    ///< |g| uncertainty of the prior
   double earth_rate_sigma_rad_s = 0.0;  ///< Earth-rate uncertainty of the prior (rad/s).
   int asymptotic_steps = 3;  ///< C-asymptotic: windows after which the gain is frozen
-  /// Where the static part of the prior is centred (estimation.prior_centre): kDrawn (the default),
-  /// a nominal orientation off the trial's true one by a rotation drawn per trial from the prior's own
-  /// widths (tilt_sigma_rad, azimuth_sigma_rad), as a laboratory's nominal setting is not its true
-  /// one; kNominal, the nominal orientation T0 itself, which is the truth when the laboratory's
-  /// static misalignment is 0 (the prior then knows the truth to its width: estimates B, C and E gain
-  /// what no laboratory has).
-  enum class Centre { kDrawn, kNominal } centre = Centre::kDrawn;
+  /// Where the static part of the prior is centred (estimation.prior_centre).
+  enum class Centre {
+    /// A nominal orientation off the trial's true one by a rotation drawn per trial from the prior's
+    /// own widths (tilt_sigma_rad, azimuth_sigma_rad), as a laboratory's nominal setting is not its
+    /// true one: the default.
+    kDrawn,
+    /// The nominal orientation T0 itself, which is the truth when the laboratory's static
+    /// misalignment is 0: the prior then knows the truth to its width, and B, C and E gain what no
+    /// laboratory has.
+    kNominal
+  };
+  Centre centre = Centre::kDrawn;  ///< Where the prior is centred (estimation.prior_centre: drawn or nominal).
 };
 
 /// One sweep: every combination of its estimators, orientations, windows, quantizations, word lengths and noises.

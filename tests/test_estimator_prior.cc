@@ -71,7 +71,9 @@ TEST(EstimatorPrior, TheDrawsChangeNoOtherTrialDataAndEStaysBelowD) {
   for (std::size_t r = 0; r < drawn_out.results.size(); ++r) {
     const SimResult& a = drawn_out.results[r];
     const SimResult& b = nominal_out.results[r];
-    if (a.estimator == Estimator::kA || a.estimator == Estimator::kD) EXPECT_EQ(a.per_trial_rad, b.per_trial_rad) << estimator_code(a.estimator);
+    if (a.estimator == Estimator::kA || a.estimator == Estimator::kD) {
+      EXPECT_EQ(a.per_trial_rad, b.per_trial_rad) << estimator_code(a.estimator);
+    }
     if (a.estimator == Estimator::kD) d_rms = rms(a.per_trial_rad);
     if (a.estimator == Estimator::kE) {
       e_drawn = rms(a.per_trial_rad);

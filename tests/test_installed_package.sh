@@ -73,7 +73,7 @@ grep -q "not this build's solver module" "$work/foreign-module.txt" || fail "a f
 mkdir -p "$work/copied/cli"
 cp "$build/cli/isu" "$work/copied/cli/isu"
 cp -r "$build/share" "$work/copied/share"
-"$work/copied/cli/isu" verify --quiet > "$work/copied-verify.txt"
+"$work/copied/cli/isu" verify > "$work/copied-verify.txt"
 grep -q "from $work/copied/share/isu/cases/published" "$work/copied-verify.txt" || fail "a copied build tree did not use its own data"
 "$work/copied/cli/isu" report --no-simulation --gnuplot none --quiet --dir "$work/copied-report"
 [ -s "$work/copied-report/index.html" ] || fail "a copied build tree did not write its report"
