@@ -76,7 +76,7 @@ int verify_command(int argc, char** argv) {
     std::printf("%s\n", verify_outcomes_to_json(outcomes).dump(1).c_str());
     return std::any_of(outcomes.begin(), outcomes.end(), [](const VerifyOutcome& o) { return !o.ok; }) ? 1 : 0;
   }
-  int failed = 0, reproduced = 0, readings = 0, known = 0;
+  const VerifyCounts n = count_outcomes(outcomes);
   if (!args.flag("quiet") && !summary)
     std::printf("%-44s %-6s %13s %13s %11s %10s  %s\n", "record", "chart", "printed", "ours", "difference",
                 "tolerance", "status");
@@ -89,10 +89,6 @@ int verify_command(int argc, char** argv) {
               format_number(o.record.ours_tolerance, 3);
       verdict = moved.c_str();
     } else verdict = o.record.status == "reproduces" ? "FAIL: outside tolerance" : "FAIL: now agrees (update the record)";
-    failed += !o.ok;
-    reproduced += o.ok && o.record.status == "reproduces" && o.record.reading.empty();
-    readings += o.ok && o.record.status == "reproduces" && !o.record.reading.empty();
-    known += o.ok && o.record.status != "reproduces";
     if ((!args.flag("quiet") && !summary) || !o.ok) {
       // A range for the 10-trial rule, else the absolute tolerance. (Appended, not `"[" + s`:
       // GCC 12 warns falsely, -Wrestrict, on that operator+.)
@@ -105,14 +101,14 @@ int verify_command(int argc, char** argv) {
   if (summary) {
     // The table counts the records' statuses; a failed record is also named on standard error.
     print_summary(outcomes);
-    if (failed) std::fprintf(stderr, "verify: %d records failed\n", failed);
-    return failed ? 1 : 0;
+    if (n.failed) std::fprintf(stderr, "verify: %d records failed\n", n.failed);
+    return n.failed ? 1 : 0;
   }
   // --quiet prints nothing but errors: the failed records above, and no summary.
   if (!args.flag("quiet"))
     std::printf("\nverify: %zu records from %s: %d reproduce, %d readings (agree by construction), %d known discrepancies, %d failed\n",
-                outcomes.size(), dir.c_str(), reproduced, readings, known, failed);
-  return failed ? 1 : 0;
+                outcomes.size(), dir.c_str(), n.reproduce, n.readings, n.known, n.failed);
+  return n.failed ? 1 : 0;
 }
 
 }  // namespace isu

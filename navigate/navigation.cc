@@ -160,9 +160,6 @@ void propagate_along_trajectory(const NavigateOptions& o, const AlignmentErrorIn
   };
   Eigen::MatrixXd Ma(na, M.cols()), P_init = reduce(P_start), P_proc = Eigen::MatrixXd::Zero(na, na);
   for (int a = 0; a < na; ++a) Ma.row(a) = M.row(active[std::size_t(a)]);
-  // The initial attitude's part of Ma alone (the sensor errors' part is the rest): the two parts that
-  // cancel at an equilibrium (final_position_uncancelled).
-  Eigen::MatrixXd Ma_start = Ma;
   auto full_covariance = [&]() {
     Eigen::MatrixXd P = Eigen::MatrixXd::Zero(kCount, kCount);
     const Eigen::MatrixXd Pa = Ma * Cc * Ma.transpose() + P_init + P_proc;
@@ -219,8 +216,6 @@ void propagate_along_trajectory(const NavigateOptions& o, const AlignmentErrorIn
     Ma.block(row_f, 0, 3, kCoefficientCount) = sens.force_per_coefficient;
     Ma.block(row_f + 3, 0, 3, kCoefficientCount) = sens.rate_per_coefficient;
     Ma = step.Phi * Ma;
-    Ma_start.middleRows(row_f, 6).setZero();
-    Ma_start = step.Phi * Ma_start;
     P_init = step.Phi * P_init * step.Phi.transpose();
     P_proc = step.Phi * P_proc * step.Phi.transpose() + step.Qd;
     const bool end = k + 2 == S.size();
@@ -236,7 +231,6 @@ void propagate_along_trajectory(const NavigateOptions& o, const AlignmentErrorIn
     if (active[std::size_t(a)] == kPosition) rn = a;
   const Eigen::MatrixXd g = Ma.middleRows(rn, 2);
   out.final_position_per_input = g;
-  out.final_position_uncancelled = Ma_start.middleRows(rn, 2).cwiseAbs() + (g - Ma_start.middleRows(rn, 2)).cwiseAbs();
   const Eigen::MatrixXd gC = g * Cc;
   for (int i = 0; i < int(g.cols()); ++i) {
     const double v = gC.col(i).dot(g.col(i));

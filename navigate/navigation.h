@@ -127,7 +127,8 @@ struct NavigationResult {
   /// What the two parts of each entry of final_position_per_input (the initial attitude's, through the
   /// alignment, and the sensor errors') add up to in magnitude (m per SI), before they cancel. An entry
   /// far below its magnitude here is a cancellation (at rest the alignment absorbs the east gyro's and
-  /// the level accelerometers' biases), its value rounding: isu allocate treats it as zero.
+  /// the level accelerometers' biases), its value rounding: isu allocate treats it as zero. At rest
+  /// only (the equilibrium it is for); empty along a trajectory, whose propagation it would slow.
   Eigen::MatrixXd final_position_uncancelled;
   /// What the model assumed and left out, in words.
   std::vector<std::string> notes;

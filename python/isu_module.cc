@@ -292,20 +292,34 @@ py::object py_navigate(const py::object& spec, const py::object& orientation, do
   return as_result(to_python(j));
 }
 
+// isu allocate's --target (one text or a list) as the allocation's targets; InputError naming "target".
+std::vector<AllocationTarget> allocation_targets_of(const py::object& target, double latitude_rad) {
+  const std::vector<std::string> texts = words(target, "target");
+  if (texts.empty()) throw InputError("target", "missing; allowed: one or more CASE.METHOD.MEASURE=VALUE, e.g. all.gyrocompass.azimuth=1mrad");
+  check_list_length("target", texts.size(), kMaxListEntries);
+  std::vector<AllocationTarget> out;
+  for (const auto& t : texts)
+    for (auto& x : parse_allocation_targets(t, latitude_rad, "target")) out.push_back(std::move(x));
+  return out;
+}
+
+// at_least={"gyro.bias": "0.001 deg/h"} as SI least one-sigmas; InputError naming "at_least".
+std::map<std::string, double> at_least_of(const std::map<std::string, std::string>& at_least) {
+  std::map<std::string, double> out;
+  for (const auto& [name, value] : at_least) out[name] = parse_at_least(name + "=" + value, "at_least").second;
+  return out;
+}
+
 py::object py_allocate(const py::object& target, const py::object& spec, double latitude, std::optional<double> dt_min,
                        const std::vector<std::string>& set, std::optional<std::string> earth_rate, std::optional<std::string> gravity,
                        std::optional<std::string> aids, std::optional<std::string> spectra, const std::map<std::string, double>& weight,
                        bool at_most_baseline, const std::map<std::string, std::string>& at_least) {
   AllocateOptions o;
   o.budget = budget_request_of(spec, py::str("case1"), latitude, py::str("level"), dt_min, set, earth_rate, gravity, aids, spectra, std::nullopt);
-  const std::vector<std::string> texts = words(target, "target");
-  if (texts.empty()) throw InputError("target", "missing; allowed: one or more CASE.METHOD.MEASURE=VALUE, e.g. all.gyrocompass.azimuth=1mrad");
-  check_list_length("target", texts.size(), kMaxListEntries);
-  for (const auto& t : texts)
-    for (auto& x : parse_allocation_targets(t, o.budget.earth.latitude_rad, "target")) o.targets.push_back(std::move(x));
+  o.targets = allocation_targets_of(target, o.budget.earth.latitude_rad);
   o.weights = weight;
   o.at_most_baseline = at_most_baseline;
-  for (const auto& [name, value] : at_least) o.at_least[name] = parse_at_least(name + "=" + value, "at_least").second;
+  o.at_least = at_least_of(at_least);
   std::string why;
   if (!o.IsValid(&why)) {
     if (why.rfind("AllocateOptions.weights.", 0) == 0) throw InputError("weight", why.substr(std::string("AllocateOptions.weights.").size()));
@@ -324,13 +338,9 @@ py::object py_trade(const std::string& catalogue, const py::object& target, doub
   TradeOptions o;
   o.budget = budget_request_of(py::none(), py::str("case1"), latitude, py::str("level"), dt_min, {}, earth_rate, gravity, aids, std::nullopt,
                                std::nullopt);
-  const std::vector<std::string> texts = words(target, "target");
-  if (texts.empty()) throw InputError("target", "missing; allowed: one or more CASE.METHOD.MEASURE=VALUE, e.g. all.gyrocompass.azimuth=1mrad");
-  check_list_length("target", texts.size(), kMaxListEntries);
-  for (const auto& t : texts)
-    for (auto& x : parse_allocation_targets(t, o.budget.earth.latitude_rad, "target")) o.targets.push_back(std::move(x));
+  o.targets = allocation_targets_of(target, o.budget.earth.latitude_rad);
   o.weights = weight;
-  for (const auto& [name, value] : at_least) o.at_least[name] = parse_at_least(name + "=" + value, "at_least").second;
+  o.at_least = at_least_of(at_least);
   o.catalogue = load_catalogue(catalogue, "catalogue");
   if (o.budget.dt_s) o.catalogue.alignment_times_s = {*o.budget.dt_s};
   o.budget.dt_s.reset();
@@ -585,16 +595,10 @@ py::object py_verify(std::optional<std::string> published) {
     py::gil_scoped_release release;
     outcomes = verify_published(published.value_or(""), "published");
   }
-  int reproduce = 0, readings = 0, known = 0, failed = 0;
-  for (const auto& o : outcomes) {
-    if (!o.ok) ++failed;
-    else if (o.record.status == "reproduces" && o.record.reading.empty()) ++reproduce;
-    else if (o.record.status == "reproduces") ++readings;
-    else ++known;
-  }
+  const VerifyCounts n = count_outcomes(outcomes);
   nlohmann::json j = {{"schema", "isu.verify/1"}, {"isu_version", isu_version()},
                       {"published", published.value_or(cases_dir("published"))},
-                      {"counts", {{"records", outcomes.size()}, {"reproduce", reproduce}, {"readings", readings}, {"known_discrepancies", known}, {"failed", failed}}},
+                      {"counts", {{"records", outcomes.size()}, {"reproduce", n.reproduce}, {"readings", n.readings}, {"known_discrepancies", n.known}, {"failed", n.failed}}},
                       {"records", verify_outcomes_to_json(outcomes)}};
   return as_result(to_python(j));
 }

@@ -89,13 +89,8 @@ void budget_section(std::ostringstream& os, const ReportContent& c) {
 }
 
 void verification_section(std::ostringstream& os, const ReportContent& c) {
-  int reproduce = 0, readings = 0, known = 0, failed = 0;
-  for (const auto& o : c.verification) {
-    failed += !o.ok;
-    reproduce += o.ok && o.record.status == "reproduces" && o.record.reading.empty();
-    readings += o.ok && o.record.status == "reproduces" && !o.record.reading.empty();
-    known += o.ok && o.record.status != "reproduces";
-  }
+  const VerifyCounts n = count_outcomes(c.verification);
+  const int reproduce = n.reproduce, readings = n.readings, known = n.known, failed = n.failed;
   os << "<h2 id=\"verification\">Verification against the source's published numbers</h2>\n<p>" << c.verification.size()
      << " records (cases/published): <b>" << reproduce << " reproduce</b>, " << readings
      << " readings (the printed value is isu's reading of illegible text: they agree by construction), " << known

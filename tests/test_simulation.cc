@@ -468,7 +468,7 @@ TEST(Verification, TenTrialRangeCoversItsOwnGroups) {
   std::vector<double> e;
   RandomStream rng(5, 0);
   for (int i = 0; i < 2000; ++i) e.push_back(std::abs(rng.normal()));
-  const auto [lo, hi] = group_rms_range(e, 10, 0.99);
+  const auto [lo, hi] = resampled_rms_range(e, 10, 0.99, kVerifyGroups);
   EXPECT_LT(lo, 1.0);
   EXPECT_GT(hi, 1.0);
   // A 10-sample rms of |N(0,1)|: its 99 % range is roughly [0.5, 1.5].

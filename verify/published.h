@@ -63,6 +63,16 @@ struct VerifyOutcome {
   bool ok = false;          ///< reproduces and within, or known-discrepancy and outside; and not moved
 };
 
+/// The counts of judged records as verify, the report and Python give them.
+struct VerifyCounts {
+  ///@{
+  /// ok and reproducing (not a reading); ok readings; ok known discrepancies; not ok.
+  int reproduce = 0, readings = 0, known = 0, failed = 0;
+  ///@}
+};
+/// Counts `outcomes`: a reading (PublishedRecord::reading) is not counted as a reproduction.
+VerifyCounts count_outcomes(const std::vector<VerifyOutcome>& outcomes);
+
 /// Reads every *.json in `dir` (each {"records": [...]}), strictly.
 std::vector<PublishedRecord> load_published(const std::string& dir, const std::string& field = "published");
 

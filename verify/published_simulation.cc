@@ -26,16 +26,6 @@ std::pair<double, double> central_range(std::vector<double> rms, double central)
 
 }  // namespace
 
-std::pair<double, double> group_rms_range(const std::vector<double>& e, int group, double central) {
-  std::vector<double> rms;
-  for (std::size_t g = 0; g + std::size_t(group) <= e.size(); g += std::size_t(group)) {
-    double s = 0.0;
-    for (int i = 0; i < group; ++i) s += e[g + std::size_t(i)] * e[g + std::size_t(i)];
-    rms.push_back(std::sqrt(s / group));
-  }
-  return central_range(std::move(rms), central);
-}
-
 std::pair<double, double> resampled_rms_range(const std::vector<double>& e, int group, double central, int groups) {
   if (e.empty() || group < 1 || groups < 1) return {0.0, 0.0};
   // splitmix64: a fixed, portable stream of indices (the same errors give the same range everywhere).

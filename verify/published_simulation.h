@@ -22,12 +22,9 @@ namespace isu {
 inline constexpr int kVerifyTrials = 2000;
 inline constexpr int kVerifyGroups = 20000;
 
-// The central quantiles (0.5 % and 99.5 % for central 0.99) of the rms of consecutive groups of
-// `group` errors.
-std::pair<double, double> group_rms_range(const std::vector<double>& errors, int group, double central);
-
-// The same for `groups` groups of `group` errors drawn from `errors` with replacement (a fixed
-// generator: the same errors give the same range).
+// The central quantiles (0.5 % and 99.5 % for central 0.99) of the rms of `groups` groups of
+// `group` errors drawn from `errors` with replacement (a fixed generator: the same errors give the
+// same range).
 std::pair<double, double> resampled_rms_range(const std::vector<double>& errors, int group, double central, int groups);
 
 class SimulationVerifier {

@@ -11,6 +11,17 @@
 
 namespace isu {
 
+VerifyCounts count_outcomes(const std::vector<VerifyOutcome>& outcomes) {
+  VerifyCounts c;
+  for (const auto& o : outcomes) {
+    if (!o.ok) ++c.failed;
+    else if (o.record.status != "reproduces") ++c.known;
+    else if (o.record.reading.empty()) ++c.reproduce;
+    else ++c.readings;
+  }
+  return c;
+}
+
 std::vector<VerifyOutcome> verify_published(const std::string& dir_given, const std::string& field) {
   const std::string dir = dir_given.empty() ? cases_dir("published") : dir_given;
   // The simulation presets sit beside the published records (cases/simulate).
