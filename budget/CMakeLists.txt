@@ -11,6 +11,7 @@ add_library(isu_budget
   noise_budget.cc
   budget.cc
   budget_json.cc
+  target_answer_text.cc
 )
 add_library(isu::budget ALIAS isu_budget)
 target_link_libraries(isu_budget PUBLIC isu::models isu::caltime PRIVATE $<BUILD_INTERFACE:isu_ceres_jet> Boost::headers isu_warnings)

@@ -13,12 +13,11 @@ int budget_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("budget"));
   check_command_outputs(args, command_spec("budget"));
   const AngleUnit unit = args.has("units") ? parse_angle_unit(args.value("units"), "--units") : AngleUnit{};
-  std::vector<BudgetTargetAnswers> targets;
-  for (const auto& t : args.values("target")) targets.push_back({parse_budget_target(t, "--target"), {}});
+  std::vector<BudgetTarget> wanted;
+  for (const auto& t : args.values("target")) wanted.push_back(parse_budget_target(t, "--target"));
   const BudgetRequest req = budget_request_from_args(args);
   const auto results = run_budget(req);
-  NoiseVarianceCache cache(req);
-  for (auto& t : targets) t.answers = time_to_target(req, results, t.target, cache);
+  const std::vector<BudgetTargetAnswers> targets = answer_targets(req, results, wanted);
   const bool to_stdout = args.has("out") && args.value("out") == "-";
   // Written (streamed, compact) and checked before anything is printed, so that neither the table
   // nor the file shows a NaN as a result.

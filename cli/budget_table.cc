@@ -9,6 +9,7 @@
 #include "models/input_error.h"
 #include "models/orientation.h"
 #include "models/units.h"
+#include "budget/target_answer_text.h"
 
 namespace isu {
 namespace {
@@ -37,12 +38,6 @@ std::string two_digits(double v) {
   const double e = std::floor(std::log10(std::abs(v)));
   const double r = std::round(v / std::pow(10.0, e - 1)) * std::pow(10.0, e - 1);
   return e >= 1 ? fmt("%.0f", r) : fmt(("%." + std::to_string(int(1 - e)) + "f").c_str(), r);
-}
-
-// A target as the user gave it ("1deg" from "total=1deg").
-std::string target_as_given(const BudgetTarget& t) {
-  const auto eq = t.text.find('=');
-  return eq == std::string::npos ? t.text : t.text.substr(eq + 1);
 }
 
 std::string minutes(double s) {
@@ -169,21 +164,8 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
     for (std::size_t i = 0; i < results.size() && i < t.answers.size(); ++i) {
       const auto& r = results[i];
       const auto& a = t.answers[i];
-      os << "  " << r.orientation.name << " " << method_name(r.method) << ": ";
-      if (r.method == Method::kLevel && t.target.measure == ErrorMeasure::kAzimuth) {
-        // No data time changes it: level alignment takes its azimuth from the autocollimator.
-        os << (a.dt_s ? "given by the autocollimator (met: " : "given by the autocollimator (not met: ") << angle(a.calibration_rad, u) << " "
-           << u.name << ")\n";
-      } else if (a.dt_s && *a.dt_s <= kMinDataTimeS) {
-        os << "met already at the shortest data time searched, " << fmt("%.4g s", *a.dt_s) << "\n";
-      } else if (a.dt_s) {
-        os << minutes(*a.dt_s) << " (" << fmt("%.4g s", *a.dt_s) << ")\n";
-      } else {
-        os << "never: " << a.reason << "; calibration part " << angle(a.calibration_rad, u) << " " << u.name << ", least combined "
-           << angle(a.floor_rad, u) << " " << u.name;
-        if (a.floor_dt_s > 0.0) os << " at " << minutes(a.floor_dt_s);
-        os << "\n";
-      }
+      os << "  " << r.orientation.name << " " << method_name(r.method) << ": "
+         << target_answer_text(r, t.target, a, u.rad, u.name, u.name == "deg" ? "%.5f" : (u.name == "mrad" ? "%.4f" : "%.2f")) << "\n";
     }
   }
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "budget/budget.h"
+#include "budget/target_answer_text.h"
 
 namespace isu {
 
@@ -14,11 +15,6 @@ struct AngleUnit {
 };
 AngleUnit parse_angle_unit(const std::string& text, const std::string& field);
 
-// One --target with its answers, one per result (in the order of the results).
-struct BudgetTargetAnswers {
-  BudgetTarget target;
-  std::vector<TargetAnswer> answers;
-};
 
 // The readable terminal table of a budget: per orientation and method, the one-sigma and
 // worst-case cone angles and total rotation; with a data time, each case's parts (calibration,

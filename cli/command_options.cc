@@ -272,16 +272,22 @@ std::vector<CommandSpec> make_specs() {
                      "contributors, the simulation and the verification table.",
                      budget_options()};
   report.options.push_back({"dir", "DIR", "the report's folder; default: report"});
-  report.options.push_back({"trials", "N", "simulation trials per chart, 1 to 100000; default: 100"});
+  report.options.push_back({"target", "MEASURE=ANGLE", "a target of the answers' time-to-target table, as isu budget --target "
+                                                       "(azimuth=1mrad, level=60arcsec, ...; repeatable)", true});
+  report.options.push_back({"appendix", "verification|none", "after the answers: the source's verification (its Section 5 charts and every "
+                                                             "published record) or nothing; default: verification for the source's own "
+                                                             "inputs, none for a what-if"});
+  report.options.push_back({"paper", "a4|letter", "the PDF's paper; default: a4"});
+  report.options.push_back({"trials", "N", "the appendix's simulation trials per chart, 1 to 100000 (implies --appendix verification); default: 100"});
   report.options.push_back({"gnuplot", "PROGRAM|none", "the gnuplot program, or none to write data and scripts only; default: gnuplot"});
-  report.options.push_back({"no-simulation", "", "leave out the simulation charts"});
+  report.options.push_back({"no-simulation", "", "leave out the appendix's simulation charts"});
   report.options.push_back({"pdf", "", "also print the page to report.pdf in the folder (headless Chromium), for archiving"});
   report.options.push_back({"chromium", "PROGRAM", "with --pdf: the Chromium program; default: chromium"});
   for (const auto& o : log_options()) report.options.push_back(o);  // a static log: its Allan deviation charts
   report.options.push_back({"calibration", "FILE", "with a log in counts: an isu.calibration/1 with triads (isu calibrate --log) for units"});
   report.options.push_back({"start", "SECONDS", "with a log: use it from this time (it must be still from here); default: its first sample"});
   report.options.push_back({"end", "SECONDS", "with a log: use it up to this time; default: its last sample"});
-  report.options.push_back(kQuiet);
+  report.options.push_back({"quiet", "", "print nothing but errors (no progress lines on standard error, no summary)"});
   v.push_back(report);
 
   CommandSpec design{"design-plan", "",

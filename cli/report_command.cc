@@ -34,6 +34,20 @@ int report_command(int argc, char** argv) {
   o.option_prefix = "--";
   o.request = budget_request_from_args(args);
   o.dir = args.value_or("dir", "report");
+  for (const auto& t : args.values("target")) o.targets.push_back(parse_budget_target(t, "--target"));
+  if (args.has("appendix")) {
+    const std::string a = args.value("appendix");
+    if (a == "verification") o.appendix = ReportAppendix::kVerification;
+    else if (a == "none") o.appendix = ReportAppendix::kNone;
+    else throw InputError("--appendix", "\"" + excerpt(a) + "\" is not an appendix; allowed: verification, none");
+  }
+  if (args.has("paper")) {
+    const std::string p = args.value("paper");
+    if (p == "a4") o.paper = ReportPaper::kA4;
+    else if (p == "letter") o.paper = ReportPaper::kLetter;
+    else throw InputError("--paper", "\"" + excerpt(p) + "\" is not a paper; allowed: a4, letter");
+    if (!args.flag("pdf")) throw InputError("--paper", "given without --pdf; allowed: with --pdf (the paper of the PDF)");
+  }
   if (args.has("trials")) {
     const double t = parse_number(args.value("trials"), "--trials");
     if (t != std::floor(t) || t < 1 || t > 100000)
@@ -41,6 +55,11 @@ int report_command(int argc, char** argv) {
     o.trials = int(t);
   }
   if (args.flag("no-simulation")) o.trials = 0;
+  // Trials are the appendix's: asking for them asks for it, unless --appendix none says otherwise.
+  if (args.has("trials") && !o.appendix) o.appendix = ReportAppendix::kVerification;
+  if (args.has("trials") && o.appendix == ReportAppendix::kNone)
+    throw InputError("--trials", "given with --appendix none; allowed: --trials with --appendix verification (the simulation is the "
+                                 "verification appendix's)");
   o.gnuplot = args.value_or("gnuplot", "gnuplot");
   o.pdf = args.flag("pdf");
   o.chromium = args.value_or("chromium", "chromium");
@@ -49,15 +68,22 @@ int report_command(int argc, char** argv) {
   o.inputs.sets = args.values("set");
   o.inputs.log_file = args.value_or("log", "");
   o.inputs.calibration_file = args.value_or("calibration", "");
+  o.inputs.laboratory = args.value_or("laboratory", "");
   o.inputs.command_line = command_line(argc, argv);
+  const bool quiet = args.flag("quiet");
+  if (!quiet) o.progress = [](const std::string& line) { std::cerr << "isu report: " << line << std::endl; };
   if (has_log(args)) {
     if (args.has("calibration")) o.calibration = raw_to_physical_from_calibration(args.value("calibration"), "--calibration");
     std::tie(o.log_start_s, o.log_end_s) = log_span_from_args(args);
     o.log = log_from_args(args);
   }
   const ReportOutcome r = write_report(o);
-  if (!args.flag("quiet")) {
-    std::cout << "isu report: " << r.charts << " charts, " << r.verified_records << " verified records\n";
+  if (!quiet) {
+    std::cout << "isu report: " << r.charts << " charts, ";
+    if (r.appendix == ReportAppendix::kVerification)
+      std::cout << r.verified_records << " verified records in the appendix\n";
+    else
+      std::cout << "no appendix (--appendix verification adds the source's verification)\n";
     if (!r.charts_rendered)
       std::cout << "gnuplot not found: wrote the chart data (data/) and gnuplot scripts (charts/) without rendering them; "
                    "install gnuplot-nox, or run gnuplot charts/*.gp in " << r.dir << "\n";

@@ -8,6 +8,7 @@ add_library(isu_imu_log
   allan_deviations.cc
   allan_edf.cc
   allan_analysis.cc
+  allan_term_text.cc
   calibrated_log.cc
 )
 add_library(isu::imu_log ALIAS isu_imu_log)

@@ -50,6 +50,7 @@
 #include "models/instrument_spec.h"
 #include "models/version.h"
 #include "reports/report_run.h"
+#include "budget/target_answer_text.h"
 #include "result_class_py.h"
 #include "simulate/sim_config.h"
 #include "simulate/simulate_json.h"
@@ -248,8 +249,7 @@ py::object py_budget(const py::object& spec, const py::object& orientation, doub
   for (const auto& t : target) targets.push_back(parse_budget_target(t, "target"));
   const auto results = run_budget(req);
   nlohmann::json j = budget_to_json(req, results);
-  NoiseVarianceCache cache(req);
-  for (const auto& t : targets) j["targets"].push_back(target_answers_to_json(t, results, time_to_target(req, results, t, cache)));
+  for (const auto& a : answer_targets(req, results, targets)) j["targets"].push_back(target_answers_to_json(a.target, results, a.answers));
   require_finite(j);
   return as_result(to_python(j));
 }
@@ -530,7 +530,8 @@ py::object py_report(const std::string& dir, const py::object& spec, const py::o
                      std::optional<std::string> spectra, int trials, const std::string& gnuplot, bool pdf, const std::string& chromium,
                      std::optional<std::string> log, std::optional<std::string> log_gyro, std::optional<std::string> log_accel,
                      std::optional<std::string> log_format, const py::object& calibration, std::optional<double> start_s,
-                     std::optional<double> end_s) {
+                     std::optional<double> end_s, std::optional<std::string> appendix, const std::string& paper,
+                     const std::vector<std::string>& target) {
   ReportOptions o;
   o.request = budget_request_of(spec, orientation, latitude, method, dt_min, set, std::nullopt, std::nullopt, std::nullopt, spectra,
                                 std::nullopt);
@@ -538,6 +539,16 @@ py::object py_report(const std::string& dir, const py::object& spec, const py::o
   if (trials < 0 || trials > 100000)
     throw InputError("trials", std::to_string(trials) + " is not allowed; allowed: a whole number from 0 (no simulation) to 100000");
   o.trials = trials;
+  if (appendix) {
+    if (*appendix == "verification") o.appendix = ReportAppendix::kVerification;
+    else if (*appendix == "none") o.appendix = ReportAppendix::kNone;
+    else throw InputError("appendix", "\"" + excerpt(*appendix) + "\" is not an appendix; allowed: \"verification\", \"none\", None (by the inputs)");
+  }
+  if (paper == "a4") o.paper = ReportPaper::kA4;
+  else if (paper == "letter") o.paper = ReportPaper::kLetter;
+  else throw InputError("paper", "\"" + excerpt(paper) + "\" is not a paper; allowed: \"a4\", \"letter\"");
+  check_list_length("target", target.size(), kMaxListEntries);
+  for (const auto& t : target) o.targets.push_back(parse_budget_target(t, "target"));
   o.gnuplot = gnuplot;
   o.pdf = pdf;
   o.chromium = chromium;
@@ -564,7 +575,8 @@ py::object py_report(const std::string& dir, const py::object& spec, const py::o
     r = write_report(o);
   }
   nlohmann::json j = {{"schema", "isu.report/1"}, {"dir", r.dir}, {"index_html", r.index_html}, {"charts", r.charts},
-                      {"charts_rendered", r.charts_rendered}, {"verified_records", r.verified_records}};
+                      {"charts_rendered", r.charts_rendered}, {"verified_records", r.verified_records},
+                      {"appendix", report_appendix_name(r.appendix)}};
   if (!r.pdf.empty()) j["pdf"] = r.pdf;
   return as_result(to_python(j));
 }
@@ -771,7 +783,7 @@ PYBIND11_MODULE(_isu, m) {
         "dt_min"_a = py::none(), "set"_a = std::vector<std::string>{}, "spectra"_a = py::none(), "trials"_a = 100,
         "gnuplot"_a = "gnuplot", "pdf"_a = false, "chromium"_a = "chromium", "log"_a = py::none(), "log_gyro"_a = py::none(),
         "log_accel"_a = py::none(), "log_format"_a = py::none(), "calibration"_a = py::none(), "start_s"_a = py::none(),
-        "end_s"_a = py::none());
+        "end_s"_a = py::none(), "appendix"_a = py::none(), "paper"_a = "a4", "target"_a = std::vector<std::string>{});
   m.def("import_noise", &isu::py_import_noise,
         "A Kalibr / allan_variance_ros imu.yaml as an instrument spec (isu.instrument/1 as a dict), into base; as isu import-noise.",
         "yaml"_a, "base"_a = py::none(), "name"_a = py::none());

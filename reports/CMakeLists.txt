@@ -5,11 +5,15 @@ add_library(isu_reports
   simulation_charts.cc
   allan_charts.cc
   report_page.cc
+  report_answers.cc
+  report_appendix.cc
   report_inputs.cc
   plan_design_charts.cc
   navigation_charts.cc
   trade_chart.cc
   external_programs.cc
+  child_process.cc
+  chromium_printer.cc
   report_run.cc
 )
 add_library(isu::reports ALIAS isu_reports)

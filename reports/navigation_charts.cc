@@ -10,7 +10,7 @@
 
 namespace isu {
 
-std::vector<Chart> navigation_charts(const BudgetRequest& request) {
+std::vector<Chart> navigation_charts(const BudgetRequest& request, NavigationSummary* summary) {
   NavigateOptions o;
   o.budget = request;
   o.orientation = request.orientations.empty() ? nominal_case(1, request.earth.latitude_rad) : request.orientations.front();
@@ -26,6 +26,9 @@ std::vector<Chart> navigation_charts(const BudgetRequest& request) {
   h.x_from_zero = h.y_from_zero = true;
   NavigationResult aligned;
   double top = 0.0;
+  NavigationSummary sum;
+  sum.orientation = o.orientation.name;
+  sum.duration_s = o.duration_s;
   for (InitialAttitude initial : {InitialAttitude::kAligned, InitialAttitude::kIndependent, InitialAttitude::kPerfect}) {
     o.initial = initial;
     NavigationResult r = run_navigation(o);
@@ -36,6 +39,8 @@ std::vector<Chart> navigation_charts(const BudgetRequest& request) {
       s.y.push_back(p.horizontal_m);
       top = std::max(top, p.horizontal_m);
     }
+    const double last = r.points.empty() ? 0.0 : r.points.back().horizontal_m;
+    (initial == InitialAttitude::kAligned ? sum.aligned_m : initial == InitialAttitude::kIndependent ? sum.independent_m : sum.perfect_m) = last;
     h.series.push_back(std::move(s));
     if (initial == InitialAttitude::kAligned) aligned = std::move(r);
   }
@@ -54,6 +59,7 @@ std::vector<Chart> navigation_charts(const BudgetRequest& request) {
   c.xlabel = "source";
   c.ylabel = "share of the variance (%)";
   for (std::size_t i = 0; i < std::min<std::size_t>(12, aligned.contributors.size()); ++i) {
+    if (i < 3) sum.contributors.emplace_back(aligned.contributors[i].name, aligned.contributors[i].share);
     c.bar_labels.push_back(aligned.contributors[i].name);
     c.bar_values.push_back(100.0 * aligned.contributors[i].share);
   }
@@ -61,6 +67,7 @@ std::vector<Chart> navigation_charts(const BudgetRequest& request) {
     c.bar_labels.push_back("(no contributor)");
     c.bar_values.push_back(0.0);
   }
+  if (summary) *summary = sum;
   return {h, c};
 }
 

@@ -101,39 +101,8 @@ std::vector<double> alignment_times_s() {
   return t;
 }
 
-double noise_total_rotation(const BudgetResult& r, const CaltimeConditions& c, const CaltimeSpectra& s, double T) {
-  // Each body axis k reads the averaged noise of its instruments. The Appendix A input spectra
-  // are given for vertical and horizontal input axes; an axis at elevation e mixes them as
-  // sin^2(e) V + cos^2(e) H (exact for the accelerometer's g-pickup term, an interpolation for
-  // the gyro). Normalised like the budget's inputs: d(g.B)/g, d(w.B)/Omega.
-  const double g = r.geometry.earth.gravity_m_s2, W = r.geometry.earth.earth_rate_rad_s;
-  auto var = [&](Sensor sensor, SensorAxis axis) {
-    const CoefficientErrors e = noise_errors(c, s, sensor, axis, BubbleModel::kNone, KernelChoice::kExact, T);
-    return sensor == Sensor::kGyro ? std::pow(e.beta1_deg_h * unit::kDegPerHour / W, 2) : std::pow(e.beta4_g * unit::kStandardGravity / g, 2);
-  };
-  const double gv = var(Sensor::kGyro, SensorAxis::kVertical), gh = var(Sensor::kGyro, SensorAxis::kHorizontal);
-  const double av = var(Sensor::kAccelerometer, SensorAxis::kVertical), ah = var(Sensor::kAccelerometer, SensorAxis::kHorizontal);
-  Eigen::Matrix<double, 6, 1> sigma2;
-  for (int k = 0; k < 3; ++k) {
-    const double up2 = std::pow(r.geometry.T_true(0, k), 2);  // sin^2 of the axis elevation
-    sigma2[k] = up2 * av + (1.0 - up2) * ah;
-    sigma2[k + 3] = up2 * gv + (1.0 - up2) * gh;
-  }
-  const auto& J = r.sensitivity.J_dTTt_dx;  // 9 x inputs
-  auto element_var = [&](int i, int j) {
-    double v = 0.0;
-    for (int k = 0; k < std::min<int>(6, int(J.cols())); ++k) v += J(3 * i + j, k) * J(3 * i + j, k) * sigma2[k];
-    return v;
-  };
-  return std::sqrt(element_var(0, 1) + element_var(0, 2) + element_var(1, 2));
-}
-
 std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std::vector<BudgetResult>& budget,
-                                         const CaltimeSpectra& spectra, const std::vector<PublishedRecord>& published,
-                                         const std::string& noise_label) {
-  CaltimeConditions c;
-  c.spec = request.spec;
-  c.earth = request.earth;
+                                         const std::vector<PublishedRecord>& published, const std::string& noise_label) {
   const std::vector<double> T = alignment_times_s();
   std::vector<double> minutes;
   for (double t : T) minutes.push_back(t / unit::kMinute);
@@ -147,24 +116,24 @@ std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std
     ch.xlabel = "alignment time T (min)";
     ch.ylabel = "total rotation angle (arcsec)";
     ch.logx = ch.logy = true;
-    ch.caption = "Quantization: worst case of Chart 3-6 over T; noise: one-sigma of " + noise_label +
-                 " averaged over T; calibration: one-sigma of the spec; sum: their plain sum.";
+    ch.caption = "The budget's parts at each data time T (isu budget --dt T): quantization, the worst case of Chart 3-6; noise, the "
+                 "one-sigma of " + noise_label + " averaged over T; calibration, the one-sigma of the spec; combined, the root sum of "
+                 "squares of the calibration, the quantization as a one-sigma (each readout error uniform within its bound: bound/sqrt 3) "
+                 "and the noise, as isu budget's combined one-sigma.";
     if (published.empty()) ch.caption += " The source's Section 3.3 points are not drawn: they belong to its own instrument and latitude.";
     Series q{"readout quantization (worst case)", minutes, {}}, n{"instrument and laboratory noise (one-sigma)", minutes, {}},
-        cal{"calibration (one-sigma)", minutes, {}}, sum{"sum", minutes, {}};
+        cal{"calibration (one-sigma)", minutes, {}}, combined{"combined (one-sigma, root sum of squares)", minutes, {}};
     for (const double t : T) {
       BudgetRequest req = request;
       req.dt_s = t;
       const BudgetResult rq = run_budget_case(req, r.orientation, r.method);
       const double qv = rq.quantization ? rq.quantization->total / unit::kArcsec : 0.0;
-      const double nv = noise_total_rotation(r, c, spectra, t) / unit::kArcsec;
-      const double cv = r.one_sigma.total / unit::kArcsec;
       q.y.push_back(qv);
-      n.y.push_back(nv);
-      cal.y.push_back(cv);
-      sum.y.push_back(qv + nv + cv);
+      n.y.push_back(rq.noise ? rq.noise->total / unit::kArcsec : 0.0);
+      cal.y.push_back(r.one_sigma.total / unit::kArcsec);
+      combined.y.push_back(rq.combined ? rq.combined->total / unit::kArcsec : r.one_sigma.total / unit::kArcsec);
     }
-    ch.series = {q, n, cal, sum};
+    ch.series = {q, n, cal, combined};
     // Section 3.3's printed quantization formulas (arcsec x min) for case 1.
     for (const auto& p : published) {
       const auto& qj = p.quantity;

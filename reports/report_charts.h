@@ -1,9 +1,10 @@
 #pragma once
 // The report's charts, built from the engines (docs/report.md):
 //   - Figures 2-1..2-6: calibration-coefficient error against data time (caltime engine);
-//   - alignment error against alignment time per orientation and method: quantization (worst
-//     case), instrument noise and calibration (one-sigma) and their sum, with the source's
-//     Section 3.3 quantization formulas overlaid;
+//   - alignment error against alignment time per orientation and method: the budget's parts at
+//     each T (quantization worst case, noise and calibration one-sigma) and their combined
+//     one-sigma (root sum of squares, as isu budget's), with the source's Section 3.3 quantization
+//     formulas overlaid;
 //   - the one-sigma variance breakdown by contributing coefficient, as bars;
 //   - Figures 5-3..5-13 from the simulation presets, with the Table 5-1 entries overlaid, and
 //     ours against every printed Table 5 entry.
@@ -25,21 +26,27 @@ std::vector<Chart> calibration_time_charts(const CaltimeConditions& conditions, 
 std::vector<double> calibration_data_times_min();
 // Alignment time grid (s) shared by the alignment charts.
 std::vector<double> alignment_times_s();
-// One-sigma total rotation (rad) of the instrument noise averaged over T, for a geometry.
-double noise_total_rotation(const BudgetResult& r, const CaltimeConditions& conditions, const CaltimeSpectra& spectra, double T_s);
 
 // `published` holds the source's printed points to overlay; pass none when the report's inputs
 // are not the source's (ReportInputs::source_inputs), since they belong to its instrument.
 std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std::vector<BudgetResult>& budget,
-                                         const CaltimeSpectra& spectra, const std::vector<PublishedRecord>& published,
-                                         const std::string& noise_label);
+                                         const std::vector<PublishedRecord>& published, const std::string& noise_label);
 
 std::vector<Chart> contributor_charts(const std::vector<BudgetResult>& budget, std::size_t top);
 
 // What the calibration costs in navigation (reports/navigation_charts.cc): the horizontal position
 // one-sigma against time after gyrocompassing in the request's first orientation, from the aligned,
 // uncorrelated and perfect starts, the Schuler period marked; and the final variance's contributors.
-std::vector<Chart> navigation_charts(const BudgetRequest& request);
+// The navigation answer of the report: the horizontal position one-sigma at the end of the
+// navigation charts' run (reports/navigation_charts.cc) for each start, and the largest
+// contributors of the aligned start.
+struct NavigationSummary {
+  std::string orientation;
+  double duration_s = 0.0;
+  double aligned_m = 0.0, independent_m = 0.0, perfect_m = 0.0;
+  std::vector<std::pair<std::string, double>> contributors;  // name, share of the variance
+};
+std::vector<Chart> navigation_charts(const BudgetRequest& request, NavigationSummary* summary = nullptr);
 
 // The Allan deviation of a log's channels with their fitted curves (isu report --log).
 struct AllanAnalysis;

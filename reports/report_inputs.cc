@@ -9,6 +9,7 @@ std::string ReportInputs::differences(const BudgetRequest& r) const {
   if (!spec_file.empty()) d.push_back("the spec " + spec_file);
   if (!sets.empty()) d.push_back(std::to_string(sets.size()) + (sets.size() == 1 ? " --set" : " --set options"));
   if (!spectra_file.empty()) d.push_back("the spectra " + spectra_file);
+  if (!laboratory.empty() && laboratory != "source") d.push_back("the laboratory " + laboratory);
   const Earth e = Earth::source_default();
   if (r.earth.latitude_rad != e.latitude_rad) d.push_back("the latitude");
   if (r.earth.earth_rate_rad_s != e.earth_rate_rad_s) d.push_back("the earth rate");

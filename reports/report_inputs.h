@@ -15,6 +15,7 @@ struct ReportInputs {
   std::string spectra_file;  // empty: the built-in Appendix A spectra
   std::vector<std::string> sets;  // each --set, as given
   std::string log_file, calibration_file;
+  std::string laboratory;    // --laboratory as given; empty: the source's
   std::string command_line;  // the isu command as run
 
   // The source's own instrument, spectra and earth: its printed numbers (Section 3.3's

@@ -12,10 +12,15 @@
 namespace isu {
 namespace {
 
-std::string num(double v, int digits = 4) { return html_escape(format_number(v, digits)); }
+std::string num(double v, int digits = 4) { return page_number(v, digits); }
 
 const char* kStyle = R"(
 body { font-family: sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
+td.w { overflow-wrap: anywhere; text-align: left; } td.l, th.l { white-space: nowrap; } td.w, th.w { white-space: normal; }
+caption { caption-side: bottom; text-align: left; font-size: 0.85em; color: #444; padding-top: 0.3em; }
+.title-page { text-align: center; padding-top: 25%; }
+.title-page h1 { font-size: 2em; } .title-page table { margin: 2em auto; font-size: 1em; }
+.title-page td, .title-page th { border: none; }
 h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #999; margin-top: 2em; }
 table { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0; }
 th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: right; }
@@ -24,12 +29,49 @@ tr.known td { background: #fff7e0; } tr.fail td { background: #ffd9d9; }
 figure { margin: 1.5em 0; } figure img { width: 100%; max-width: 900px; border: 1px solid #ddd; }
 figcaption { font-size: 0.85em; color: #444; }
 .note { background: #f3f3f3; padding: 0.5em 1em; border-left: 4px solid #3a6ea5; }
-pre { background: #f7f7f7; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
+pre { background: #f7f7f7; padding: 0.5em; font-size: 0.8em; overflow-x: auto; white-space: pre-wrap; overflow-wrap: anywhere; }
+@media print {
+  body { margin: 0; max-width: none; font-size: 9pt; }
+  table { font-size: 7.5pt; max-width: 100%; }
+  figure { break-inside: avoid; margin: 0.8em 0; } figure img { width: auto; max-width: 100%; max-height: 105mm; }
+  h2 { break-after: avoid; } h3 { break-after: avoid; }
+  .title-page { break-after: page; }
+  .appendix { break-before: page; }
+  details > pre { display: block; }
+  a { color: inherit; text-decoration: none; }
+}
 )";
 
 void row(std::ostringstream& os, const std::string& name, const std::string& value_html) {
-  os << "<tr><th class=\"l\">" << html_escape(name) << "</th><td class=\"l\">" << value_html << "</td></tr>\n";
+  os << "<tr><th class=\"l\">" << html_escape(name) << "</th><td class=\"w\">" << value_html << "</td></tr>\n";
 }
+
+// The printed page: the paper, its margins and the page numbers (CSS paged media; headless
+// Chromium prints them). The title page has no number.
+std::string page_style(ReportPaper paper) {
+  return std::string("@page { size: ") + (paper == ReportPaper::kA4 ? "A4" : "letter") +
+         "; margin: 16mm 14mm 18mm 14mm; @bottom-center { content: \"page \" counter(page) \" of \" counter(pages); "
+         "font-family: sans-serif; font-size: 8pt; color: #555; } }\n@page :first { @bottom-center { content: none; } }\n";
+}
+
+void title_page(std::ostringstream& os, const ReportContent& c, const std::string& kind, const std::string& differences) {
+  const auto& in = c.inputs;
+  os << "<section class=\"title-page\">\n<h1>" << html_escape(kind) << "</h1>\n<p style=\"font-size:1.4em\">" << html_escape(c.request.spec.name)
+     << "</p>\n<table>\n";
+  row(os, "instrument", html_escape(c.request.spec.name) + (in.spec_file.empty() ? std::string(" (built-in)") : " (<code>" + html_escape(in.spec_file) + "</code>)"));
+  row(os, "date", html_escape(c.date));
+  row(os, "isu version", html_escape(isu_version()));
+  if (!in.command_line.empty()) row(os, "command", "<code>" + html_escape(in.command_line) + "</code>");
+  row(os, "appendix", c.appendix == ReportAppendix::kVerification ? std::string("the source's verification (Section 5 charts, every published record)")
+                                                                   : std::string("none"));
+  os << "</table>\n";
+  if (!differences.empty())
+    os << "<p class=\"note\" style=\"text-align:left\">A what-if report: made from " << html_escape(differences)
+       << " instead of the source's inputs (all listed under Inputs). Its charts draw the source's printed points only where they "
+          "do not depend on those inputs.</p>\n";
+  os << "</section>\n";
+}
+
 
 void inputs_section(std::ostringstream& os, const ReportContent& c) {
   const auto& r = c.request;
@@ -66,58 +108,8 @@ void inputs_section(std::ostringstream& os, const ReportContent& c) {
      << html_escape(spec_to_json(r.spec).dump(2)) << "</pre></details>\n";
 }
 
-void budget_section(std::ostringstream& os, const ReportContent& c) {
-  os << "<h2 id=\"budget\">Alignment error budget</h2>\n"
-     << "<p>One-sigma from the calibration one-sigmas (J &Sigma; J<sup>T</sup>), worst case from the bounds; arcsec. "
-        "Cone angles of U, E, N and the total rotation angle (Chart 4-3).</p>\n<table>\n"
-     << "<tr><th class=\"l\">orientation</th><th class=\"l\">method</th><th>1&sigma; up</th><th>1&sigma; east</th><th>1&sigma; north</th>"
-        "<th>1&sigma; total</th><th>worst up</th><th>worst east</th><th>worst north</th><th>worst total</th>"
-     << (c.request.dt_s ? "<th>quantization total</th>" : "") << "<th class=\"l\">largest contributors (share of the one-sigma variance)</th></tr>\n";
-  for (const auto& r : c.budget) {
-    auto a = [](double rad) { return num(rad / unit::kArcsec); };
-    os << "<tr><td class=\"l\">" << html_escape(r.orientation.name) << "</td><td class=\"l\">" << method_name(r.method) << "</td><td>"
-       << a(r.one_sigma.cone.up) << "</td><td>" << a(r.one_sigma.cone.east) << "</td><td>" << a(r.one_sigma.cone.north) << "</td><td>"
-       << a(r.one_sigma.total) << "</td><td>" << a(r.worst_case.cone.up) << "</td><td>" << a(r.worst_case.cone.east) << "</td><td>"
-       << a(r.worst_case.cone.north) << "</td><td>" << a(r.worst_case.total) << "</td>";
-    if (c.request.dt_s) os << "<td>" << (r.quantization ? a(r.quantization->total) : std::string("-")) << "</td>";
-    os << "<td class=\"l\">";
-    for (std::size_t i = 0; i < std::min<std::size_t>(3, r.one_sigma.contributors.size()); ++i)
-      os << (i ? ", " : "") << html_escape(std::string(r.one_sigma.contributors[i].name)) << " " << num(100.0 * r.one_sigma.contributors[i].total, 3) << "%";
-    os << "</td></tr>\n";
-  }
-  os << "</table>\n";
-}
-
-void verification_section(std::ostringstream& os, const ReportContent& c) {
-  const VerifyCounts n = count_outcomes(c.verification);
-  const int reproduce = n.reproduce, readings = n.readings, known = n.known, failed = n.failed;
-  os << "<h2 id=\"verification\">Verification against the source's published numbers</h2>\n<p>" << c.verification.size()
-     << " records (cases/published): <b>" << reproduce << " reproduce</b>, " << readings
-     << " readings (the printed value is isu's reading of illegible text: they agree by construction), " << known
-     << " known discrepancies (isu follows the math; "
-     << "each record says why), " << failed << " failed. Hover a row for its reason. The records are recomputed from the "
-        "source's own inputs, whatever this report's.</p>\n<table>\n"
-     << "<tr><th class=\"l\">record</th><th class=\"l\">chart</th><th>printed</th><th>isu</th><th>difference</th>"
-        "<th>tolerance or range</th><th class=\"l\">status</th></tr>\n";
-  for (const auto& o : c.verification) {
-    const std::string cls = !o.ok ? "fail" : o.record.status == "reproduces" ? "" : "known";
-    // Appended rather than `"[" + s`, on which GCC 12 warns falsely (-Wrestrict).
-    std::string tol = o.ranged ? std::string(1, '[') : num(o.record.tolerance, 3);
-    if (o.ranged) tol.append(num(o.low, 3)).append(", ").append(num(o.high, 3)).append("]");
-    os << "<tr class=\"" << cls << "\" title=\"" << html_escape(o.record.reading.empty() ? o.record.reason : std::string("reading: ").append(o.record.reading)) << "\"><td class=\"l\">" << html_escape(o.record.id)
-       << "</td><td class=\"l\">" << html_escape(o.record.chart) << "</td><td>" << num(o.record.printed, 6) << "</td><td>"
-       << num(o.ours, 6) << "</td><td>" << num(o.difference, 3) << "</td><td>" << tol << "</td><td class=\"l\">"
-       << html_escape(o.ok ? o.record.status : "FAILED (" + o.record.status + ")") << "</td></tr>\n";
-  }
-  os << "</table>\n";
-}
-
-void charts_section(std::ostringstream& os, const ReportContent& c) {
-  os << "<h2 id=\"charts\">Charts</h2>\n";
-  if (!c.charts_rendered)
-    os << "<p class=\"note\">The charts were not rendered (gnuplot was not found). Their data and gnuplot scripts are in "
-          "data/ and charts/; run <code>gnuplot charts/*.gp</code> in this folder, then <code>isu report</code> again.</p>\n";
-  for (const auto& [heading, charts] : c.chart_groups) {
+void charts_section(std::ostringstream& os, const ReportContent& c, const ChartGroups& groups) {
+  for (const auto& [heading, charts] : groups) {
     os << "<h3>" << html_escape(heading) << "</h3>\n";
     for (const auto& ch : charts) {
       os << "<figure id=\"" << html_escape(ch.name) << "\">\n";
@@ -169,27 +161,37 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
+std::string page_number(double v, int digits) { return html_escape(format_number(v, digits)); }
+
 std::string report_page(const ReportContent& c) {
   std::ostringstream os;
   const std::string differences = c.inputs.differences(c.request);
-  const std::string kind = differences.empty() ? "isu report: " : "isu what-if report: ";
-  os << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << kind << html_escape(c.request.spec.name)
-     << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n"
-     << "<h1>" << kind << html_escape(c.request.spec.name) << "</h1>\n";
-  if (!differences.empty())
-    os << "<p class=\"note\">A what-if report: made from " << html_escape(differences)
-       << " instead of the source's inputs (all listed under Inputs). Its charts draw the source's printed points only where they "
-          "do not depend on those inputs.</p>\n";
-  os
-     << "<p>Alignment error budget, calibration time, Monte Carlo simulation and verification, from <code>isu report</code> "
-        "(the analysis of the 1968 NASA/ERC&ndash;Univac strapdown calibration and alignment study, Volume 2).</p>\n";
+  const std::string kind = differences.empty() ? "isu report" : "isu what-if report";
+  os << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << kind << ": " << html_escape(c.request.spec.name)
+     << "</title>\n<style>" << kStyle << page_style(c.paper) << "</style>\n</head>\n<body>\n";
+  title_page(os, c, kind + ": " + c.request.spec.name, differences);
+  os << "<p>Alignment error budget, calibration time and navigation error from <code>isu report</code> (the analysis of the 1968 "
+        "NASA/ERC&ndash;Univac strapdown calibration and alignment study, Volume 2)"
+     << (c.appendix == ReportAppendix::kVerification ? ", with the source's verification in the appendix" : "") << ".</p>\n";
   if (!c.note.empty()) os << "<p class=\"note\">" << html_escape(c.note) << "</p>\n";
-  os << "<p><a href=\"#inputs\">Inputs</a> &middot; <a href=\"#budget\">Budget</a> &middot; <a href=\"#verification\">Verification</a>"
-        " &middot; <a href=\"#charts\">Charts</a></p>\n";
+  os << "<p><a href=\"#answers\">Answers</a> &middot; <a href=\"#inputs\">Inputs</a> &middot; <a href=\"#charts\">Charts</a>";
+  if (c.appendix == ReportAppendix::kVerification) os << " &middot; <a href=\"#appendix\">Appendix: verification</a>";
+  os << "</p>\n";
+  answers_section(os, c);
   inputs_section(os, c);
-  budget_section(os, c);
-  charts_section(os, c);
-  verification_section(os, c);
+  os << "<h2 id=\"charts\">Charts</h2>\n";
+  if (!c.charts_rendered)
+    os << "<p class=\"note\">The charts were not rendered (gnuplot was not found). Their data and gnuplot scripts are in "
+          "data/ and charts/; run <code>gnuplot charts/*.gp</code> in this folder, then <code>isu report</code> again.</p>\n";
+  charts_section(os, c, c.chart_groups);
+  if (c.appendix == ReportAppendix::kVerification) {
+    os << "<section class=\"appendix\">\n<h2 id=\"appendix\">Appendix: the source's verification</h2>\n<p>The source's own numbers, "
+          "recomputed from its own inputs (whatever this report's): the Section 5 Monte Carlo charts and every record of "
+          "cases/published. <code>isu report --appendix none</code> leaves this out.</p>\n";
+    charts_section(os, c, c.appendix_chart_groups);
+    verification_section(os, c);
+    os << "</section>\n";
+  }
   os << "</body>\n</html>\n";
   return os.str();
 }

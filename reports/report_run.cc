@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
+#include <mutex>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <future>
 #include <string>
 #include <thread>
@@ -19,8 +22,11 @@
 #include "models/output_file.h"
 #include "models/units.h"
 #include "models/version.h"
+#include "reports/child_process.h"
+#include "reports/chromium_printer.h"
 #include "reports/external_programs.h"
 #include "reports/report_charts.h"
+#include "budget/target_answer_text.h"
 #include "reports/report_page.h"
 #include "verify/published_simulation.h"
 
@@ -43,15 +49,28 @@ std::string read_log(const fs::path& log) {
 }
 
 // Renders the scripts with one gnuplot per core, each on every n-th script; their logs are
-// joined into gnuplot.log (the warnings go there, not to the terminal).
-void run_gnuplot(const std::string& gnuplot, const std::string& option, const fs::path& build, const std::vector<std::string>& scripts) {
+// joined into gnuplot.log (the warnings go there, not to the terminal). `done(k)` after each
+// gnuplot that ends, with the number of scripts rendered so far.
+void run_gnuplot(const std::string& gnuplot, const std::string& option, const fs::path& build, const std::vector<std::string>& scripts,
+                 const std::function<void(int)>& done) {
   const std::size_t n = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, std::max<std::size_t>(1, scripts.size()));
   std::vector<std::future<int>> runs;
+  std::mutex mutex;
+  int rendered = 0;
   for (std::size_t part = 0; part < n; ++part) {
-    std::string cmd = "cd " + shell_quoted(build.string()) + " && " + shell_quoted(gnuplot);
-    for (std::size_t i = part; i < scripts.size(); i += n) cmd.append(" ").append(shell_quoted(scripts[i]));
-    cmd.append(" > gnuplot-").append(std::to_string(part)).append(".log 2>&1");
-    runs.push_back(std::async(std::launch::async, [cmd] { return std::system(cmd.c_str()); }));
+    ChildRun run;
+    run.argv = {gnuplot};
+    for (std::size_t i = part; i < scripts.size(); i += n) run.argv.push_back(scripts[i]);
+    const int count = int(run.argv.size()) - 1;
+    run.cwd = build.string();
+    run.stdout_path = run.stderr_path = (build / ("gnuplot-" + std::to_string(part) + ".log")).string();
+    runs.push_back(std::async(std::launch::async, [run, count, &mutex, &rendered, &done] {
+      const int status = run_child(run);
+      std::lock_guard<std::mutex> lock(mutex);
+      rendered += count;
+      if (done) done(rendered);
+      return status;
+    }));
   }
   bool failed = false;
   for (auto& r : runs) failed |= r.get() != 0;
@@ -75,24 +94,20 @@ std::string read_text(const fs::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-// index.html printed to PDF by headless Chromium: the page as a browser shows it, charts
-// included (they are embedded). The profile is a throwaway folder inside the staged report.
-void print_pdf(const std::string& chromium, const fs::path& folder) {
-  const fs::path profile = folder / ".chromium-profile";
-  const std::string cmd = shell_quoted(chromium) +
-                          " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking"
-                          " --disable-component-update --disable-sync --user-data-dir=" + shell_quoted(profile.string()) +
-                          " --no-pdf-header-footer --print-to-pdf=" + shell_quoted((folder / "report.pdf").string()) + " " +
-                          shell_quoted("file://" + fs::absolute(folder / "index.html").string()) + " > " +
-                          shell_quoted((folder / "chromium.log").string()) + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  fs::remove_all(profile);
-  if (status != 0 || !fs::exists(folder / "report.pdf") || fs::file_size(folder / "report.pdf") == 0)
-    throw std::runtime_error("headless Chromium did not print the page to PDF: " + read_log(folder / "chromium.log"));
-  fs::remove(folder / "chromium.log");
+// Today's date (UTC), YYYY-MM-DD, for the title page.
+std::string today_utc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+  return buf;
 }
 
 }  // namespace
+
+const char* report_appendix_name(ReportAppendix a) { return a == ReportAppendix::kNone ? "none" : "verification"; }
+const char* report_paper_name(ReportPaper p) { return p == ReportPaper::kA4 ? "a4" : "letter"; }
 
 bool ReportOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& message) {
@@ -104,12 +119,23 @@ bool ReportOptions::IsValid(std::string* why) const {
     return fail("ReportOptions.trials: " + std::to_string(trials) + " is not allowed; allowed: a whole number from 0 (no simulation) to 100000");
   if (gnuplot.empty()) return fail("ReportOptions.gnuplot: empty; allowed: a program name or path, or \"none\"");
   if (pdf && chromium.empty()) return fail("ReportOptions.chromium: empty; allowed: a program name or path");
+  for (const auto& t : targets)
+    if (!(t.target_rad > 0.0) || !std::isfinite(t.target_rad))
+      return fail("ReportOptions.targets: \"" + t.text + "\" is not allowed; allowed: a target above 0 (parse_budget_target)");
   return request.IsValid(why);
+}
+
+ReportAppendix ReportOptions::resolved_appendix() const {
+  if (appendix) return *appendix;
+  return inputs.source_inputs(request) ? ReportAppendix::kVerification : ReportAppendix::kNone;
 }
 
 ReportOutcome write_report(const ReportOptions& o) {
   if (std::string why; !o.IsValid(&why)) throw InputError("", why);
   const std::string& prefix = o.option_prefix;
+  auto progress = [&](const std::string& line) {
+    if (o.progress) o.progress(line);
+  };
   // Checks the folder (check_output_directory) and refuses one that is not an earlier report,
   // before anything is computed.
   StagedFolder staged(o.dir, prefix + "dir", kReportMarker);
@@ -124,51 +150,90 @@ ReportOutcome write_report(const ReportOptions& o) {
   if (o.pdf && !program_exists(gnuplot))
     throw InputError(prefix + "pdf", "a PDF without its charts is not made: gnuplot \"" + excerpt(gnuplot) +
                                          "\" was not found; allowed: install gnuplot-nox, or leave out " + prefix + "pdf");
+  // Chromium starts now, once, and is up by the time the page is written; its profile is a
+  // throwaway folder inside the staged report.
+  std::unique_ptr<ChromiumPrinter> printer;
+  if (o.pdf) {
+    progress("PDF: starting headless Chromium");
+    printer = std::make_unique<ChromiumPrinter>(o.chromium, (build / ".chromium-profile").string(), (build / "chromium.log").string());
+  }
 
   const BudgetRequest& request = o.request;
   const CaltimeSpectra& spectra = request.spectra;
   ReportContent content;
   content.request = request;
   content.inputs = o.inputs;
+  content.appendix = o.resolved_appendix();
+  content.paper = o.paper;
+  content.date = today_utc();
+  content.calibration = o.calibration;
+  const bool appendix = content.appendix == ReportAppendix::kVerification;
   const std::string noise_label = content.inputs.noise_label(request);
+  progress("budget: " + std::to_string(request.orientations.size()) + " orientations");
   content.budget = run_budget(request);
-  content.simulation_trials = o.trials;
-  const std::string published_dir = cases_dir("published"), presets_dir = cases_dir("simulate");
-  SimulationVerifier simulation(presets_dir);
-  const auto published = load_published(published_dir, prefix + "published");
-  // The verification (most of it the Table 5 simulations) runs beside the charts that do not need
-  // it; the simulation charts below wait for it.
-  std::future<std::vector<VerifyOutcome>> verification =
-      std::async(std::launch::async, [&] { return verify_records(published, std::ref(simulation)); });
+  content.targets = answer_targets(request, content.budget, o.targets);
+  content.simulation_trials = appendix ? o.trials : 0;
+  const bool source_inputs = content.inputs.source_inputs(request);
+  const std::vector<PublishedRecord> published =
+      appendix || source_inputs ? load_published(cases_dir("published"), prefix + "published") : std::vector<PublishedRecord>{};
+  const std::string presets_dir = cases_dir("simulate");
 
+  // Every group of charts (and the verification) is computed on its own thread; the simulation
+  // charts wait for the verification, whose Table 5 simulations they draw.
+  std::future<std::vector<VerifyOutcome>> verification;
+  if (appendix)
+    verification = std::async(std::launch::async, [&] {
+      SimulationVerifier simulation(presets_dir);
+      return verify_records(published, std::ref(simulation));
+    });
   CaltimeConditions caltime;
   caltime.spec = request.spec;
   caltime.earth = request.earth;
-  content.chart_groups.emplace_back("Calibration-coefficient error against data time (Figures 2-1..2-6)",
-                                    calibration_time_charts(caltime, spectra, noise_label));
-  content.chart_groups.emplace_back("Alignment error against alignment time",
-                                    alignment_time_charts(request, content.budget, spectra,
-                                                          content.inputs.source_inputs(request) ? published : std::vector<PublishedRecord>{},
-                                                          noise_label));
-  content.chart_groups.emplace_back("One-sigma variance by contributing coefficient", contributor_charts(content.budget, 12));
-  content.chart_groups.emplace_back("What the calibration costs in navigation (isu navigate)", navigation_charts(request));
-  content.chart_groups.emplace_back("Calibration plans: designed against standard (isu design-plan)",
-                                    plan_design_charts(request.spec, request.earth, cases_dir("plans")));
+  NavigationSummary navigation;
+  std::optional<AllanAnalysis> allan;
+  std::vector<std::pair<std::string, std::function<std::vector<Chart>()>>> groups = {
+      {"Alignment error against alignment time",
+       [&] { return alignment_time_charts(request, content.budget, source_inputs ? published : std::vector<PublishedRecord>{}, noise_label); }},
+      {"One-sigma variance by contributing coefficient", [&] { return contributor_charts(content.budget, 12); }},
+      {"What the calibration costs in navigation (isu navigate)", [&] { return navigation_charts(request, &navigation); }},
+      {"Calibration-coefficient error against data time (Figures 2-1..2-6)",
+       [&] { return calibration_time_charts(caltime, spectra, noise_label); }},
+      {"Calibration plans: designed against standard (isu design-plan)",
+       [&] { return plan_design_charts(request.spec, request.earth, cases_dir("plans")); }},
+  };
   if (o.log)
-    content.chart_groups.emplace_back("Allan deviation from the log",
-                                      allan_charts(analyse_allan(*o.log, {}, o.calibration, o.log_start_s, o.log_end_s)));
-  content.verification = verification.get();
-  if (o.trials > 0)
-    content.chart_groups.emplace_back("Monte Carlo alignment simulation (Figures 5-3..5-13, Tables 5-1..5-4)",
-                                      simulation_charts(o.trials, presets_dir, content.verification));
+    groups.emplace_back("Allan deviation from the log", [&] {
+      allan = analyse_allan(*o.log, {}, o.calibration, o.log_start_s, o.log_end_s);
+      return allan_charts(*allan);
+    });
+  std::vector<std::future<std::vector<Chart>>> computed;
+  for (const auto& g : groups) computed.push_back(std::async(std::launch::async, g.second));
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    content.chart_groups.emplace_back(groups[i].first, computed[i].get());
+    progress("charts: group " + std::to_string(i + 1) + " of " + std::to_string(groups.size() + (appendix && o.trials > 0)) + ", " +
+             groups[i].first);
+  }
+  content.navigation = navigation;
+  content.allan = std::move(allan);
+  if (appendix) {
+    content.verification = verification.get();
+    progress("verification: " + std::to_string(content.verification.size()) + " records of cases/published");
+    if (o.trials > 0) {
+      content.appendix_chart_groups.emplace_back("Monte Carlo alignment simulation (Figures 5-3..5-13, Tables 5-1..5-4)",
+                                                 simulation_charts(o.trials, presets_dir, content.verification));
+      progress("charts: group " + std::to_string(groups.size() + 1) + " of " + std::to_string(groups.size() + 1) +
+               ", the Section 5 simulation (" + std::to_string(o.trials) + " trials)");
+    }
+  }
 
   ReportFiles files;
   std::vector<std::string> scripts;
-  for (const auto& [heading, charts] : content.chart_groups)
-    for (const auto& ch : charts) {
-      add_chart_files(ch, files);
-      scripts.push_back("charts/" + ch.name + ".gp");
-    }
+  for (const ChartGroups* g : {&content.chart_groups, &content.appendix_chart_groups})
+    for (const auto& [heading, charts] : *g)
+      for (const auto& ch : charts) {
+        add_chart_files(ch, files);
+        scripts.push_back("charts/" + ch.name + ".gp");
+      }
   nlohmann::json budget_json = budget_to_json(request, content.budget);
   require_finite(budget_json);
   files.emplace_back("budget.json", budget_json.dump(2) + "\n");
@@ -180,7 +245,10 @@ ReportOutcome write_report(const ReportOptions& o) {
 
   content.charts_rendered = program_exists(gnuplot);
   if (content.charts_rendered) {
-    run_gnuplot(gnuplot, prefix + "gnuplot", build, scripts);
+    const int total = int(scripts.size());
+    run_gnuplot(gnuplot, prefix + "gnuplot", build, scripts, [&](int rendered) {
+      progress("charts: " + std::to_string(rendered) + " of " + std::to_string(total) + " rendered (gnuplot)");
+    });
     for (const auto& s : scripts) {
       const fs::path stem = build / fs::path(s).replace_extension("");
       for (const char* ext : {".svg", ".png"})
@@ -190,8 +258,15 @@ ReportOutcome write_report(const ReportOptions& o) {
   } else {
     content.note = "gnuplot (Debian package gnuplot-nox) was not found: the chart data and gnuplot scripts are written, the charts are not.";
   }
+  progress("page: index.html");
   write_output((build / "index.html").string(), report_page(content));
-  if (o.pdf) print_pdf(o.chromium, build);
+  if (o.pdf) {
+    progress(std::string("PDF: report.pdf (headless Chromium, ") + (o.paper == ReportPaper::kA4 ? "A4" : "US Letter") + ")");
+    printer->print(fs::absolute(build / "index.html").string(), (build / "report.pdf").string());
+    printer.reset();  // every Chromium process has ended
+    fs::remove_all(build / ".chromium-profile");
+    fs::remove(build / "chromium.log");
+  }
   staged.commit();
 
   ReportOutcome out;
@@ -201,6 +276,7 @@ ReportOutcome write_report(const ReportOptions& o) {
   out.charts = int(scripts.size());
   out.verified_records = int(content.verification.size());
   out.charts_rendered = content.charts_rendered;
+  out.appendix = content.appendix;
   return out;
 }
 
