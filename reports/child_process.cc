@@ -140,7 +140,7 @@ int open_output(const char* path) {
     if (r == program) {
       status = st;
       program_ended = true;
-      alarm(5);  // what it left behind has 5 s to end by itself
+      alarm(3);  // what it left behind has 3 s to end by itself
     }
   }
   if (WIFEXITED(status)) _exit(WEXITSTATUS(status));

@@ -3,7 +3,7 @@
 // started themselves. Each runs under a keeper: a child of isu that is its own process group and
 // a child subreaper (prctl PR_SET_CHILD_SUBREAPER), so that every process the program leaves
 // behind (Chromium's crash handler double-forks into a session of its own) is re-parented to the
-// keeper, which waits for all of them and kills what is still running 5 s after the program
+// keeper, which waits for all of them and kills what is still running 3 s after the program
 // itself ended. A SIGINT, SIGTERM or SIGHUP to isu while a program runs makes the keepers kill
 // everything they hold and waits for them; then the signal takes its course.
 #include <string>

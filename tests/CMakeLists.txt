@@ -91,7 +91,21 @@ if(ISU_BROWSER_TESTS)
   # The PDF test turns the PDF's first page into an image with poppler's pdftoppm (poppler-utils).
   find_program(ISU_PDFTOPPM NAMES pdftoppm REQUIRED)
   target_compile_definitions(test_report PRIVATE ISU_BROWSER_TESTS ISU_CHROMIUM="${ISU_CHROMIUM}" ISU_PDFTOPPM="${ISU_PDFTOPPM}")
+  # The PDF's pages, paper and text (poppler's pdfinfo and pdftotext).
+  find_program(ISU_PDFINFO NAMES pdfinfo REQUIRED)
+  find_program(ISU_PDFTOTEXT NAMES pdftotext REQUIRED)
+  isu_add_test(test_report_pdf)
+  add_dependencies(test_report_pdf isu)
+  target_compile_definitions(test_report_pdf PRIVATE ISU_CHROMIUM="${ISU_CHROMIUM}" ISU_PDFINFO="${ISU_PDFINFO}" ISU_PDFTOTEXT="${ISU_PDFTOTEXT}")
 endif()
+
+# The report as a lab engineer sends it: the answers first, the appendix, progress, no leftovers.
+isu_add_test(test_report_answers)
+add_dependencies(test_report_answers isu)
+
+# The programs isu starts (gnuplot, Chromium) end with everything they start.
+isu_add_test(test_child_process)
+target_link_libraries(test_child_process PRIVATE isu::reports)
 
 # Every input the fuzzers keep (fuzz/regressions, fuzz/seeds) replayed through the readers.
 isu_add_test(test_fuzz_regressions)
