@@ -5,6 +5,7 @@ add_library(isu_cli STATIC
   command_paths.cc
   budget_request_args.cc
   text_table.cc
+  output_format.cc
   budget_table.cc
   budget_command.cc
   verify_command.cc

@@ -15,6 +15,7 @@
 #include "cli/command_options.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/output_format.h"
 #include "cli/log_options.h"
 #include "models/output_file.h"
 #include "cli/text_table.h"
@@ -36,6 +37,7 @@ int allan_command(int argc, char** argv) {
   const CommandSpec& spec = command_spec("allan");
   const Args args(argc, argv, spec);
   check_command_outputs(args, spec);
+  const OutputFormat format = output_format(args);
   if (!has_log(args)) throw InputError("--log", "missing; allowed: --log FILE, or --log-gyro FILE with --log-accel FILE");
   const ImuLog log = log_from_args(args);
   std::optional<RawToPhysical> cal;
@@ -58,7 +60,7 @@ int allan_command(int argc, char** argv) {
   nlohmann::json j = allan_to_json(a);
   require_finite(j);
   std::vector<OutputItem> outputs;
-  if (args.has("out")) outputs.push_back({args.value("out"), j.dump(1) + "\n", "--out"});
+  if (args.has("out")) outputs.push_back({args.value("out"), output_text(j, format, 1), "--out"});
   if (args.has("spec-out")) outputs.push_back({args.value("spec-out"), spec_to_json(allan_noise_spec(a)).dump(2) + "\n", "--spec-out"});
   if (args.has("spectra-out")) outputs.push_back({args.value("spectra-out"), allan_spectra_json(a).dump(2) + "\n", "--spectra-out"});
   if (args.has("yaml-out")) outputs.push_back({args.value("yaml-out"), allan_kalibr_yaml(a), "--yaml-out"});

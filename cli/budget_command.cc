@@ -6,12 +6,14 @@
 #include "cli/budget_table.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/output_format.h"
 
 namespace isu {
 
 int budget_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("budget"));
   check_command_outputs(args, command_spec("budget"));
+  const OutputFormat format = output_format(args);
   const AngleUnit unit = args.has("units") ? parse_angle_unit(args.value("units"), "--units") : AngleUnit{};
   std::vector<BudgetTarget> wanted;
   for (const auto& t : args.values("target")) wanted.push_back(parse_budget_target(t, "--target"));
@@ -25,6 +27,7 @@ int budget_command(int argc, char** argv) {
   for (const auto& t : targets) target_json.push_back(target_answers_to_json(t.target, results, t.answers));
   std::string text = budget_json_text(req, results, target_json);
   text += '\n';
+  if (format == OutputFormat::kCsv) text = output_text(nlohmann::json::parse(text), format, -1);
   if (!args.flag("quiet") && !to_stdout) print_budget_table(std::cout, req, results, unit, targets);
   if (args.has("out")) {
     // Compact: the budget of many orientations is large, and the indentation would be 45 % of it.

@@ -15,6 +15,7 @@
 #include "cli/args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/output_format.h"
 #include "cli/noise_option.h"
 #include "cli/log_options.h"
 #include "models/input_error.h"
@@ -96,6 +97,7 @@ int simulate_calibration_command(int argc, char** argv) {
 int calibrate_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("calibrate"));
   check_command_outputs(args, command_spec("calibrate"));
+  const OutputFormat format = output_format(args);
   if (has_log(args) && args.has("readings")) throw InputError("--readings", "given with a log; allowed: readings or a log, not both");
   if (has_log(args) && !args.has("plan")) return log_calibration(args);  // no rate table
   if (!has_log(args) && (args.has("plan") || args.has("spec")))
@@ -192,7 +194,7 @@ int calibrate_command(int argc, char** argv) {
   }
   // Both outputs, or neither: a --spec-out that cannot be written leaves --out as it was.
   std::vector<OutputItem> outputs;
-  if (args.has("out")) outputs.push_back({args.value("out"), j.dump(1) + "\n", "--out"});
+  if (args.has("out")) outputs.push_back({args.value("out"), output_text(j, format, 1), "--out"});
   if (args.has("spec-out")) outputs.push_back({args.value("spec-out"), j["spec"].dump(2) + "\n", "--spec-out"});
   write_outputs(outputs);
   if (table && args.has("out")) std::printf("wrote %s\n", args.value("out").c_str());

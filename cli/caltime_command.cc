@@ -12,6 +12,7 @@
 #include "cli/args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/output_format.h"
 #include "cli/text_table.h"
 #include "models/data_time.h"
 #include "models/enum_names.h"
@@ -34,6 +35,7 @@ std::vector<E> choices(const Args& args, const std::string& name, const std::str
 int caltime_command(int argc, char** argv) {
   const Args args(argc, argv, command_spec("caltime"));
   check_command_outputs(args, command_spec("caltime"));
+  const OutputFormat format = output_format(args);
   CaltimeConditions c;
   if (args.has("spec")) c.spec = load_instrument_spec(args.value("spec"), "--spec");
   apply_overrides(c.spec, args.values("set"), "--set");
@@ -124,7 +126,7 @@ int caltime_command(int argc, char** argv) {
     else std::printf("  total data time: not reachable (a target cannot be met)\n");
   }
   if (args.has("out")) {
-    write_output(args.value("out"), out.dump(2) + "\n", "--out");
+    write_output(args.value("out"), output_text(out, format, 2), "--out");
     if (table) std::printf("\nwrote %s\n", args.value("out").c_str());
   }
   return 0;

@@ -28,6 +28,7 @@ std::vector<OptionSpec> budget_options() {
 }
 
 const OptionSpec kQuiet{"quiet", "", "print nothing but errors"};
+const OptionSpec kFormat{"format", "json|csv", "the format of --out: JSON, or a CSV table (a header row, units in the column names, docs/csv.md); default: csv when --out ends in .csv, else json"};
 
 // The budget's options for a command that takes the same spec and site but means some of them its own
 // way: `help` replaces an option's text (and makes it single), an empty text leaves the option out.
@@ -74,6 +75,7 @@ std::vector<CommandSpec> make_specs() {
                             true});
   budget.options.push_back({"units", "UNIT", "angles in the table: arcsec, mrad or deg (the JSON keeps rad and arcsec); default: arcsec"});
   budget.options.push_back({"out", "FILE|-", "write the JSON budget (isu.budget/1) to FILE, or - for standard output; default: none"});
+  budget.options.push_back(kFormat);
   budget.options.push_back(kQuiet);
   v.push_back(budget);
 
@@ -95,6 +97,7 @@ std::vector<CommandSpec> make_specs() {
     nav.push_back({"times", "MINUTES,...", "the times of the terminal table, minutes or each with its unit; default: every tenth of the duration"});
     nav.push_back({"units", "UNIT", "lengths in the table: m or nmi (the JSON keeps metres and gives nmi beside); default: m"});
     nav.push_back({"out", "FILE|-", "write the result (isu.navigate/1) to FILE, or - for standard output; default: none"});
+    nav.push_back(kFormat);
     nav.push_back(kQuiet);
     v.push_back({"navigate", "",
                  "What the calibration costs in navigation: the free-inertial position, velocity and attitude error of the aligned "
@@ -160,6 +163,7 @@ std::vector<CommandSpec> make_specs() {
                 {"latitude", "DEG", "geodetic latitude in degrees; default: 45"},
                 {"set", "KEY=VALUE", "override a spec term with its unit (repeatable)", true},
                 {"out", "FILE|-", "write the curves (isu.caltime/1) to FILE, or - for standard output"},
+                kFormat,
                 kQuiet}});
 
   v.push_back({"import-noise", "FILE.yaml --out FILE|- [OPTIONS]",
@@ -182,6 +186,7 @@ std::vector<CommandSpec> make_specs() {
                 {"start", "SECONDS", "use the log from this time (it must be still from here); default: its first sample"},
                 {"end", "SECONDS", "use the log up to this time; default: its last sample"},
                 {"out", "FILE|-", "write the deviations and the fits (isu.allan/1)"},
+                kFormat,
                 {"spec-out", "FILE|-", "write the fitted noise as an instrument spec (isu.instrument/1)"},
                 {"spectra-out", "FILE|-", "write the fitted noise as a spectra file (isu.spectra/1)"},
                 {"deviation", "LIST", "the deviations: oadev (overlapping Allan), mdev (modified Allan), ohdev (overlapping Hadamard: blind "
@@ -239,6 +244,7 @@ std::vector<CommandSpec> make_specs() {
                 {"sigma-from", "prior|fit|larger", "without a plan: the noise scale of the one-sigmas: each interval's own scatter "
                                                    "(prior), the fit's residuals (fit) or the larger; default: larger"},
                 {"out", "FILE|-", "write the calibration (isu.calibration/1); default: none"},
+                kFormat,
                 {"spec-out", "FILE|-", "write the calibrated instrument spec (isu.instrument/1) for isu budget --spec"},
                 {"hold-unobservable", "", "hold the coefficients the plan cannot observe at their nominal values"},
                 {"noise", "MODEL", "with --readings: weigh the readings with this noise model instead of the one they carry: spec, none, "

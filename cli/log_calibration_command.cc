@@ -10,6 +10,7 @@
 #include "calibration/tableless_spec.h"
 #include "models/instrument_spec.h"
 #include "cli/log_options.h"
+#include "cli/output_format.h"
 #include "models/output_file.h"
 #include "cli/text_table.h"
 #include "models/input_error.h"
@@ -51,6 +52,7 @@ void print_result(const ImuLog& log, const TablelessResult& r) {
 }  // namespace
 
 int log_calibration(const Args& args) {
+  const OutputFormat format = output_format(args);
   const ImuLog log = log_from_args(args);
   TablelessOptions o;
   o.detection = static_options_from_args(args);
@@ -84,7 +86,7 @@ int log_calibration(const Args& args) {
   if (table) print_result(log, r);
   // Both outputs, or neither.
   std::vector<OutputItem> outputs;
-  if (args.has("out")) outputs.push_back({args.value("out"), j.dump(1) + "\n", "--out"});
+  if (args.has("out")) outputs.push_back({args.value("out"), output_text(j, format, 1), "--out"});
   if (args.has("spec-out")) outputs.push_back({args.value("spec-out"), j["spec"].dump(2) + "\n", "--spec-out"});
   write_outputs(outputs);
   if (table && args.has("out")) std::printf("wrote %s\n", args.value("out").c_str());

@@ -9,6 +9,7 @@
 #include "cli/budget_request_args.h"
 #include "cli/command_paths.h"
 #include "cli/commands.h"
+#include "cli/output_format.h"
 #include "cli/text_table.h"
 #include "models/input_error.h"
 #include "models/units.h"
@@ -131,12 +132,13 @@ int navigate_command(int argc, char** argv) {
   const bool nmi = args.has("units") && args.value("units") == "nmi";
   if (args.has("units") && !nmi && args.value("units") != "m")
     throw InputError("--units", "\"" + args.value("units") + "\"; allowed: m, nmi");
+  const OutputFormat format = output_format(args);
   const NavigateOptions options = navigate_options_from_args(args);
   const NavigationResult r = run_navigation(options);
   const std::vector<std::size_t> rows = table_rows(args, r);
   const bool to_stdout = args.has("out") && args.value("out") == "-";
   std::string text;
-  if (args.has("out")) text = navigation_to_json(r).dump(1) + "\n";
+  if (args.has("out")) text = output_text(navigation_to_json(r), format, 1);
   if (!args.flag("quiet") && !to_stdout) print_navigation(std::cout, r, rows, nmi);
   if (args.has("out")) {
     write_output(args.value("out"), std::move(text), "--out");

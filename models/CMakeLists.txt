@@ -2,6 +2,7 @@
 # Header-only templates for the models; no Ceres here (it stays in budget/).
 add_library(isu_models
   units.cc
+  document_csv.cc
   earth.cc
   orientation.cc
   mounting.cc

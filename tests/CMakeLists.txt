@@ -103,6 +103,10 @@ endif()
 isu_add_test(test_report_answers)
 add_dependencies(test_report_answers isu)
 
+# --format csv: the documents as tables.
+isu_add_test(test_csv_output)
+add_dependencies(test_csv_output isu)
+
 # The programs isu starts (gnuplot, Chromium) end with everything they start.
 isu_add_test(test_child_process)
 target_link_libraries(test_child_process PRIVATE isu::reports)
