@@ -156,7 +156,8 @@ int calibrate_command(int argc, char** argv) {
   require_finite(j);
   const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
   // A warning reaches the terminal even with --quiet or --out -: standard error is for it.
-  for (const auto& w : res.warnings) std::fprintf(stderr, "isu calibrate: warning: %s\n", w.c_str());
+  if (!args.flag("quiet"))  // the warnings are in the JSON too
+    for (const auto& w : res.warnings) std::fprintf(stderr, "isu calibrate: warning: %s\n", w.c_str());
   if (table) {
     std::printf("isu calibrate: %s (%zu positions, %d readings), chi2 %.1f, %s\n", r.plan.name.c_str(), r.positions.size(),
                 res.residual_count, res.chi2, res.solver_report.c_str());

@@ -37,8 +37,10 @@ int import_noise_command(int argc, char** argv) {
   const NoiseImport imported = import_noise(yaml, base, args.has("base") ? args.value("base") : yaml,
                                             args.has("name") ? std::optional<std::string>(args.value("name")) : std::nullopt);
   write_output(args.value("out"), imported.spec_json.dump(2) + "\n", "--out");
-  // Remarks reach the terminal even with --quiet or --out -: standard error is for them.
-  for (const auto& r : imported.remarks) std::cerr << "isu import-noise: remark: " << r << "\n";
+  // Remarks reach the terminal with --out - (standard error is for them), but not with --quiet,
+  // which prints nothing but errors: a remark is a check to make, not an error.
+  if (!args.flag("quiet"))
+    for (const auto& r : imported.remarks) std::cerr << "isu import-noise: remark: " << r << "\n";
   if (args.value("out") != "-" && !args.flag("quiet")) {
     std::cout << "isu import-noise: " << yaml << (args.has("base") ? " into " + args.value("base") : std::string()) << " -> "
               << args.value("out") << "\n";

@@ -82,7 +82,8 @@ int log_calibration(const Args& args) {
   }
   require_finite(j);
   const bool table = !args.flag("quiet") && !(args.has("out") && args.value("out") == "-");
-  for (const auto& w : r.warnings) std::fprintf(stderr, "isu calibrate: warning: %s\n", w.c_str());
+  if (!args.flag("quiet"))  // the warnings are in the JSON too
+    for (const auto& w : r.warnings) std::fprintf(stderr, "isu calibrate: warning: %s\n", w.c_str());
   if (table) print_result(log, r);
   // Both outputs, or neither.
   std::vector<OutputItem> outputs;

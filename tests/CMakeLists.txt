@@ -103,6 +103,10 @@ endif()
 isu_add_test(test_report_answers)
 add_dependencies(test_report_answers isu)
 
+# --quiet in every command.
+isu_add_test(test_quiet)
+add_dependencies(test_quiet isu)
+
 # --format csv: the documents as tables.
 isu_add_test(test_csv_output)
 add_dependencies(test_csv_output isu)
