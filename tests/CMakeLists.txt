@@ -51,6 +51,8 @@ add_dependencies(test_cli isu)
 add_test(NAME isu_verify_published COMMAND isu verify --published ${PROJECT_SOURCE_DIR}/cases/published)
 # The table of counts in docs/published-numbers.md is generated from the records: stale fails.
 add_test(NAME docs_published_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/published-table.sh --check $<TARGET_FILE:isu>)
+# The README's default table is generated from isu budget: stale fails.
+add_test(NAME readme_default_table COMMAND ${PROJECT_SOURCE_DIR}/scripts/readme-default.sh --check $<TARGET_FILE:isu>)
 # The hostile suite (issue 31): several hundred bad inputs against every command, classified
 # (scripts/hostile-suite.py says what handled well means); every case in a temporary folder.
 find_program(ISU_PYTHON3 python3)
@@ -96,6 +98,8 @@ if(ISU_BROWSER_TESTS)
   find_program(ISU_PDFTOTEXT NAMES pdftotext REQUIRED)
   isu_add_test(test_report_pdf)
   add_dependencies(test_report_pdf isu)
+  # Every isu command the README shows runs verbatim (some print PDFs: Chromium).
+  add_test(NAME readme_commands COMMAND ${PROJECT_SOURCE_DIR}/scripts/readme-commands.sh ${PROJECT_BINARY_DIR})
   target_compile_definitions(test_report_pdf PRIVATE ISU_CHROMIUM="${ISU_CHROMIUM}" ISU_PDFINFO="${ISU_PDFINFO}" ISU_PDFTOTEXT="${ISU_PDFTOTEXT}")
 endif()
 
