@@ -58,10 +58,14 @@ TEST(CalibrationInputs, AChiSquareFarBeyondItsExpectationIsWarned) {
   EXPECT_EQ(fits.status, 0) << fits.out;
   EXPECT_EQ(fits.out.find("warning"), std::string::npos) << fits.out;
   EXPECT_TRUE(nlohmann::json::parse(read(out))["warnings"].empty());
-  const auto misfit = run("calibrate --quiet --readings " + bad + " --out " + out);
+  const auto misfit = run("calibrate --readings " + bad + " --out " + out);
   EXPECT_EQ(misfit.status, 0) << misfit.out;  // a warning, not a refusal: the solve is still the best fit
   EXPECT_NE(misfit.out.find("warning: the chi-square"), std::string::npos) << misfit.out;
   EXPECT_NE(misfit.out.find("far beyond its expectation"), std::string::npos) << misfit.out;
+  // --quiet prints nothing but errors: the warning is in the output's "warnings" alone.
+  const auto quiet = run("calibrate --quiet --readings " + bad + " --out " + out);
+  EXPECT_EQ(quiet.status, 0);
+  EXPECT_EQ(quiet.out, "");
   const auto warnings = nlohmann::json::parse(read(out))["warnings"];
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].get<std::string>().find("degrees of freedom"), std::string::npos);

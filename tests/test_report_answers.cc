@@ -8,6 +8,7 @@
 #include <csignal>
 #include <ctime>
 #include <filesystem>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -147,6 +148,39 @@ TEST(ReportAnswers, ProgressGoesToStandardErrorAndQuietSilencesEverything) {
   const auto quiet = run(kWhatIf + " --quiet --dir " + d.string());
   EXPECT_EQ(quiet.status, 0);
   EXPECT_EQ(quiet.out, "");
+}
+
+// A report with a log answers with the log's calibration and its Allan terms, as isu allan
+// prints them; a spec with datasheet noise and no pulse output designs its plans with that noise.
+TEST(ReportAnswers, ALogsCalibrationAndAllanTermsAndASpecsOwnNoise) {
+  const fs::path d = folder("log");
+  fs::create_directories(d);
+  const std::string x = std::string(ISU_XSENS_DIR) + "/";
+  const std::string log = " --log-gyro " + x + "xsens_gyro.txt --log-accel " + x + "xsens_acc.txt --log-format "
+                          "time=s,gyro=rate:counts,accelerometer=acceleration:counts";
+  const std::string cal = (d / "cal.json").string();
+  ASSERT_EQ(run("calibrate --quiet" + log + " --out " + cal).status, 0);
+  const auto r = run("report --quiet --gnuplot none --set gyro.bias=0.1deg/h" + log + " --calibration " + cal + " --end 50 --dir " + (d / "r").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string page = read((d / "r/index.html").string());
+  const auto answers = page.find("id=\"answers\""), inputs = page.find("id=\"inputs\"");
+  const auto calibration = page.find("The log's calibration", answers), allan = page.find("fitted IEEE Std 952 terms", answers);
+  EXPECT_LT(calibration, inputs);
+  EXPECT_LT(allan, inputs);
+  // The gyro x random walk as isu allan prints it.
+  const auto a = run("allan" + log + " --calibration " + cal + " --end 50");
+  ASSERT_EQ(a.status, 0) << a.out;
+  const auto row = a.out.find("\ngx ");
+  ASSERT_NE(row, std::string::npos) << a.out;
+  const std::string line = a.out.substr(row + 1, a.out.find('\n', row + 1) - row - 1);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(line, m, std::regex(R"re([0-9.]+ \+- [0-9.]+ deg/sqrt\(h\))re"))) << line;
+  EXPECT_NE(page.find("<td class=\"l\">gx</td><td>-</td><td>" + m.str() + "</td>", allan), std::string::npos) << m.str();
+
+  const fs::path t = folder("tactical");
+  const auto tr = run("report --quiet --gnuplot none --spec " + std::string(ISU_SOURCE_DIR) + "/cases/instruments/tactical-mems.json --dir " + t.string());
+  ASSERT_EQ(tr.status, 0) << tr.out;
+  EXPECT_NE(read((t / "index.html").string()).find("the spec's own noise terms"), std::string::npos);
 }
 
 bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }

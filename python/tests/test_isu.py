@@ -562,7 +562,9 @@ class Report(unittest.TestCase):
             self.assertEqual(r["dir"], mine)
             self.assertFalse(r["charts_rendered"])
             self.assertGreater(r["charts"], 10)
-            self.assertGreaterEqual(r["verified_records"], 973)
+            # A what-if: no verification appendix unless asked for.
+            self.assertEqual(r["appendix"], "none")
+            self.assertEqual(r["verified_records"], 0)
             self.assertTrue(os.path.isfile(r["index_html"]))
             self.assertNotIn("pdf", r)
             if BINARY:
@@ -577,6 +579,8 @@ class Report(unittest.TestCase):
             with open(os.path.join(mine, "budget.json")) as f:
                 before = f.read()
             again = isu.report(dir=mine, trials=0, gnuplot="none")
+            self.assertEqual(again["appendix"], "verification")  # the source's own inputs
+            self.assertGreaterEqual(again["verified_records"], 973)
             with open(os.path.join(mine, "budget.json")) as f:
                 self.assertNotEqual(f.read(), before)
             self.assertEqual(again["charts"], r["charts"])
@@ -594,6 +598,10 @@ class Report(unittest.TestCase):
                 isu.report(dir=os.path.join(d, "r1"), trials=-1, gnuplot="none")
             with self.assertRaisesRegex(isu.InputError, "^pdf: needs headless Chromium"):
                 isu.report(dir=os.path.join(d, "r2"), trials=0, pdf=True, chromium="no-such-chromium")
+            with self.assertRaisesRegex(isu.InputError, "^appendix: \"some\" is not an appendix"):
+                isu.report(dir=os.path.join(d, "r5"), trials=0, gnuplot="none", appendix="some")
+            with self.assertRaisesRegex(isu.InputError, "^paper: \"a5\" is not a paper"):
+                isu.report(dir=os.path.join(d, "r6"), trials=0, gnuplot="none", paper="a5")
             with self.assertRaisesRegex(isu.InputError, "^calibration: given without a log"):
                 isu.report(dir=os.path.join(d, "r3"), trials=0, gnuplot="none", calibration="cal.json")
             with self.assertRaises(FileNotFoundError):
