@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "models/input_error.h"
+#include "reports/child_process.h"
 
 namespace isu {
 
@@ -32,8 +33,11 @@ std::string render_gnuplot_svg(const std::string& script, const std::string& fie
   {
     std::ofstream(base + "/chart.gp") << script;
   }
-  const int rc = std::system(("gnuplot " + shell_quoted(base + "/chart.gp") + " > " + shell_quoted(base + "/chart.svg") + " 2> " +
-                              shell_quoted(base + "/gnuplot.log")).c_str());
+  ChildRun run;  // under a keeper: nothing gnuplot starts outlives it (reports/child_process.h)
+  run.argv = {"gnuplot", base + "/chart.gp"};
+  run.stdout_path = base + "/chart.svg";
+  run.stderr_path = base + "/gnuplot.log";
+  const int rc = run_child(run);
   std::ifstream in(base + "/chart.svg", std::ios::binary);
   const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::ifstream log_in(base + "/gnuplot.log");
