@@ -51,7 +51,10 @@ std::array<Eigen::MatrixXd, 6> information(const DesignMatrix& dm, const std::ve
 // The same for whole repetitions n_d, summing only the points used (a rounded plan uses a few
 // dozen of the hundreds): each point's outer products are formed once.
 struct PointOuterProducts {
-  std::vector<std::array<Eigen::MatrixXd, 6>> outer;  // per design point, per block
+  // Per block b, one row per design point: its rows_dᵀ rows_d flattened (size_b² columns), so that a
+  // plan's sum runs over contiguous memory.
+  std::array<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>, 6> flat;
+  std::array<Eigen::Index, 6> size{};  // size_b
 };
 PointOuterProducts outer_products(const DesignMatrix& dm);
 std::array<Eigen::MatrixXd, 6> information_counts(const PointOuterProducts& p, const std::vector<double>& n);

@@ -93,21 +93,29 @@ std::array<Eigen::MatrixXd, 6> information(const DesignMatrix& dm, const std::ve
 
 PointOuterProducts outer_products(const DesignMatrix& dm) {
   PointOuterProducts p;
-  p.outer.resize(std::size_t(dm.cost_s.size()));
-  for (Eigen::Index d = 0; d < dm.cost_s.size(); ++d)
-    for (int b = 0; b < 6; ++b) {
+  const Eigen::Index D = dm.cost_s.size();
+  for (int b = 0; b < 6; ++b) {
+    const Eigen::Index s = dm.R[std::size_t(b)].cols();
+    p.size[std::size_t(b)] = s;
+    p.flat[std::size_t(b)].resize(D, s * s);
+    for (Eigen::Index d = 0; d < D; ++d) {
       const Eigen::VectorXd r = dm.R[std::size_t(b)].row(d).transpose();
-      p.outer[std::size_t(d)][std::size_t(b)] = r * r.transpose();
+      const Eigen::MatrixXd o = r * r.transpose();
+      p.flat[std::size_t(b)].row(d) = Eigen::Map<const Eigen::RowVectorXd>(o.data(), s * s);
     }
+  }
   return p;
 }
 
 std::array<Eigen::MatrixXd, 6> information_counts(const PointOuterProducts& p, const std::vector<double>& n) {
   std::array<Eigen::MatrixXd, 6> M;
-  for (int b = 0; b < 6; ++b) M[std::size_t(b)] = Eigen::MatrixXd::Zero(blocks()[std::size_t(b)].size, blocks()[std::size_t(b)].size);
-  for (std::size_t d = 0; d < n.size(); ++d)
-    if (n[d] > 0)
-      for (int b = 0; b < 6; ++b) M[std::size_t(b)] += n[d] * p.outer[d][std::size_t(b)];
+  for (int b = 0; b < 6; ++b) {
+    const Eigen::Index s = p.size[std::size_t(b)];
+    Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(s * s);
+    for (std::size_t d = 0; d < n.size(); ++d)
+      if (n[d] > 0) sum.noalias() += n[d] * p.flat[std::size_t(b)].row(Eigen::Index(d));
+    M[std::size_t(b)] = Eigen::Map<const Eigen::MatrixXd>(sum.data(), s, s);
+  }
   return M;
 }
 

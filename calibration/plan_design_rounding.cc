@@ -69,6 +69,34 @@ class Rounding {
   }
 
   // --- the measures of a whole plan ---
+  // The information of plan `c`: from the last plan summed in full, when the two differ in at most
+  // four points (the searches ask about plans a move or two apart), else summed in full (and kept).
+  // Always relative to a full sum, so no rounding accumulates.
+  std::array<Eigen::MatrixXd, 6> info(const std::vector<double>& c) const {
+    if (base_plan_.size() == c.size()) {
+      std::size_t changed[4];
+      int k = 0;
+      for (std::size_t d = 0; d < D_ && k <= 4; ++d)
+        if (c[d] != base_plan_[d]) {
+          if (k < 4) changed[k] = d;
+          ++k;
+        }
+      if (k <= 4) {
+        std::array<Eigen::MatrixXd, 6> M = base_info_;
+        for (int i = 0; i < k; ++i) {
+          const std::size_t d = changed[i];
+          for (int b = 0; b < 6; ++b) {
+            const Eigen::Index s = outer_.size[std::size_t(b)];
+            M[std::size_t(b)] += (c[d] - base_plan_[d]) * Eigen::Map<const Eigen::MatrixXd>(outer_.flat[std::size_t(b)].row(Eigen::Index(d)).data(), s, s);
+          }
+        }
+        return M;
+      }
+    }
+    base_info_ = information_counts(outer_, c);
+    base_plan_ = c;
+    return base_info_;
+  }
   double cost(const std::vector<double>& c) const {
     double s = 0.0;
     for (std::size_t d = 0; d < D_; ++d) s += c[d] * pts_[d].cost_s;
@@ -80,15 +108,15 @@ class Rounding {
   static double positions(const std::vector<double>& c) { return std::accumulate(c.begin(), c.end(), 0.0); }
   double violation(const std::vector<double>& c) const {  // targets: 1 or below when met
     if (positions(c) > max_positions_) return INFINITY;
-    const Evaluation e = evaluate(information_counts(outer_, c), targets_, tc_, o_.min_conditioning);
+    const Evaluation e = evaluate(info(c), targets_, tc_, o_.min_conditioning);
     return met(e) ? *std::max_element(e.h.begin(), e.h.end()) : INFINITY;
   }
   double max_ratio(const std::vector<double>& c) const {  // the worst target's ratio, whatever the conditioning
-    const Evaluation e = evaluate(information_counts(outer_, c), targets_, tc_);
+    const Evaluation e = evaluate(info(c), targets_, tc_);
     return e.ok ? *std::max_element(e.h.begin(), e.h.end()) : INFINITY;
   }
   double objective(const std::vector<double>& c) const {  // a fixed time: the weighted sum of variances
-    const Evaluation e = evaluate(information_counts(outer_, c), targets_, tc_);
+    const Evaluation e = evaluate(info(c), targets_, tc_);
     return e.ok ? std::accumulate(e.h.begin(), e.h.end(), 0.0) : INFINITY;
   }
   bool within_time(const std::vector<double>& c) const { return cost(c) <= T_ * (1.0 + 1e-9); }
@@ -166,7 +194,7 @@ class Rounding {
   // new). D_ when none fits.
   template <typename Fits>
   std::size_t most_informative_on_the_null_space(const std::vector<double>& n, const Fits& fits) const {
-    const auto M = information_counts(outer_, n);
+    const auto M = info(n);
     std::array<Eigen::MatrixXd, 6> null;
     for (int b = 0; b < 6; ++b) {
       const Eigen::MatrixXd A = column_scale_[std::size_t(b)].asDiagonal() * M[std::size_t(b)] * column_scale_[std::size_t(b)].asDiagonal();
@@ -258,11 +286,12 @@ class Rounding {
   // observability first, then conditioning, then the targets.
   std::vector<double> greedy_additions(std::vector<double> n) const {
     for (int guard = 0; guard < 100000; ++guard) {
-      const Evaluation e = evaluate(information_counts(outer_, n), targets_, tc_, o_.min_conditioning, true);
+      const Evaluation e = evaluate(info(n), targets_, tc_, o_.min_conditioning, true);
       if (!fixed_time_ && met(e)) break;
-      auto fits = [&](std::size_t d) {
-        return positions(n) + 1.0 <= max_positions_ && (!fixed_time_ || cost(n) + pts_[d].cost_s <= T_ * (1.0 + 1e-9));
-      };
+      // The plan's positions and cost once per addition, not once per point asked about.
+      const bool room = positions(n) + 1.0 <= max_positions_;
+      const double spent = fixed_time_ ? cost(n) : 0.0;
+      auto fits = [&](std::size_t d) { return room && (!fixed_time_ || spent + pts_[d].cost_s <= T_ * (1.0 + 1e-9)); };
       const std::size_t pick = !e.ok ? most_informative_on_the_null_space(n, fits)
                                : !e.well_conditioned() ? most_informative_on_the_weakest(e, fits)
                                                        : most_helpful(n, e, fits);
@@ -354,7 +383,7 @@ class Rounding {
   // objective most (within the time) is made, until none does.
   std::vector<double> exchange(std::vector<double> n) const {
     for (int round = 0; round < 60; ++round) {
-      const Evaluation e = evaluate(information_counts(outer_, n), targets_, tc_);
+      const Evaluation e = evaluate(info(n), targets_, tc_);
       if (!e.ok) break;
       const double now = std::accumulate(e.h.begin(), e.h.end(), 0.0);
       const std::vector<double> g = descent(dm_, e, std::vector<double>(targets_.size(), 1.0), targets_, tc_, false);
@@ -397,6 +426,8 @@ class Rounding {
   const std::size_t D_;
   const double max_positions_;
   std::map<int, double> time_of_;            // candidate -> relaxed table time
+  mutable std::vector<double> base_plan_;               // info(): the last plan summed in full
+  mutable std::array<Eigen::MatrixXd, 6> base_info_;  // and its information
   std::map<int, std::size_t> shortest_;      // candidate -> its shortest design point
   std::map<int, double> dwell2_of_;          // candidate -> Σ n_d t_d²
   double dwell2_top_ = 0.0;
