@@ -333,6 +333,12 @@ TEST(ReportInputs, NameWhatDiffersFromTheSourcesInputsAndWhereTheNoiseComesFrom)
   EXPECT_EQ(in.noise_label(request), "the spectra of lab.json");
   request.spec = isu::load_instrument_spec(std::string(ISU_SOURCE_DIR) + "/cases/instruments/tactical-mems.json");
   EXPECT_EQ(in.noise_label(request), "the spec's datasheet noise with the laboratory terms of the spectra of lab.json");
+  // Another laboratory (--laboratory none: a still pier) is a what-if too; --laboratory source is not.
+  isu::ReportInputs lab;
+  lab.laboratory = "source";
+  EXPECT_TRUE(lab.source_inputs(isu::BudgetRequest{}));
+  lab.laboratory = "none";
+  EXPECT_EQ(lab.differences(isu::BudgetRequest{}), "the laboratory none");
 }
 
 }  // namespace
