@@ -1,11 +1,13 @@
 #include "reports/chromium_printer.h"
 
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+#include <thread>
 #include <fcntl.h>
 #include <poll.h>
 #include <unistd.h>
@@ -50,6 +52,23 @@ std::string base64_decode(const std::string& in) {
     }
   }
   return out;
+}
+
+// An absolute path as a file: URL, every byte but the unreserved ones and '/' percent-encoded (a
+// report folder may have spaces, '#' or '?' in its name).
+std::string file_url(const std::string& path) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string url = "file://";
+  for (const unsigned char c : path) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      url += char(c);
+    } else {
+      url += '%';
+      url += hex[c >> 4];
+      url += hex[c & 15];
+    }
+  }
+  return url;
 }
 
 }  // namespace
@@ -108,9 +127,8 @@ std::string ChromiumPrinter::send(const std::string& method, const std::string& 
   return std::to_string(id);
 }
 
-// The answer to command `id` (its JSON), or with `event` non-empty the first message of that
-// method after it.
-std::string ChromiumPrinter::await(int id, double timeout_s, const std::string& event) {
+// The answer to command `id` (its JSON); the events and other answers before it are dropped.
+std::string ChromiumPrinter::await(int id, double timeout_s) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
     for (std::size_t end; (end = buffer_.find('\0')) != std::string::npos;) {
@@ -118,7 +136,7 @@ std::string ChromiumPrinter::await(int id, double timeout_s, const std::string& 
       buffer_.erase(0, end + 1);
       const auto j = nlohmann::json::parse(msg, nullptr, false);
       if (j.is_discarded()) continue;
-      if (!event.empty() ? j.value("method", "") == event : j.value("id", -1) == id) {
+      if (j.value("id", -1) == id) {
         if (j.contains("error")) throw std::runtime_error("headless Chromium refused: " + j["error"].dump());
         return msg;
       }
@@ -142,9 +160,21 @@ void ChromiumPrinter::print(const std::string& html_path, const std::string& pdf
   const std::string target_id = target["result"]["targetId"].get<std::string>();
   const int attach = std::stoi(send("Target.attachToTarget", nlohmann::json{{"targetId", target_id}, {"flatten", true}}.dump()));
   const std::string session = nlohmann::json::parse(await(attach, timeout_s))["result"]["sessionId"].get<std::string>();
-  await(std::stoi(send("Page.enable", "{}", session)), timeout_s);
-  send("Page.navigate", nlohmann::json{{"url", "file://" + html_path}}.dump(), session);
-  await(0, timeout_s, "Page.loadEventFired");
+  const std::string url = file_url(html_path);
+  await(std::stoi(send("Page.navigate", nlohmann::json{{"url", url}}.dump(), session)), timeout_s);
+  // Loaded when the page itself says so: its document is the report's and complete (its embedded
+  // charts decoded). Asked, not waited for as an event, so that about:blank's own load can never
+  // be taken for it.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    const int asked = std::stoi(send("Runtime.evaluate",
+                                     R"({"expression":"location.protocol === 'file:' && document.readyState === 'complete'","returnByValue":true})", session));
+    const auto state = nlohmann::json::parse(await(asked, timeout_s));
+    if (state["result"]["result"].value("value", false)) break;
+    if (std::chrono::steady_clock::now() > until)
+      throw std::runtime_error("headless Chromium did not load the page within " + std::to_string(int(timeout_s)) + " s: " + last_lines(log_path_));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   const int printing = std::stoi(send("Page.printToPDF", R"({"preferCSSPageSize":true,"printBackground":true,"displayHeaderFooter":false})", session));
   const auto answer = nlohmann::json::parse(await(printing, timeout_s));
   const std::string pdf = base64_decode(answer["result"]["data"].get<std::string>());

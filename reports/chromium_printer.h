@@ -26,7 +26,7 @@ class ChromiumPrinter {
 
  private:
   std::string send(const std::string& method, const std::string& params_json, const std::string& session = "");
-  std::string await(int id, double timeout_s, const std::string& event = "");
+  std::string await(int id, double timeout_s);
   std::string log_path_;
   int to_chromium_ = -1, from_chromium_ = -1;
   int next_id_ = 1;

@@ -129,11 +129,13 @@ TEST(ReportPdf, AWhatIfPrintsOnA4WithATitlePagePageNumbersAndNothingCut) {
   EXPECT_TRUE(left.empty()) << left.front();
 }
 
+// Letter when asked, in a folder whose name has a space and a '#' (the page's file: URL is encoded).
 TEST(ReportPdf, LetterWhenAsked) {
-  const fs::path d = folder("letter");
-  const auto r = run("report --quiet --set gyro.bias=0.01deg/h --orientation case1 --method level --pdf --paper letter --dir " + d.string());
+  const fs::path d = folder("letter with space#and hash");
+  const auto r = run("report --quiet --set gyro.bias=0.01deg/h --orientation case1 --method level --pdf --paper letter --dir '" + d.string() + "'");
   ASSERT_EQ(r.status, 0) << r.out;
-  const auto sizes = page_sizes(d / "report.pdf");
+  // Quoted for the shell pdfinfo runs in (appended: GCC 12 warns falsely on "'" + string, -Wrestrict).
+  const auto sizes = page_sizes(fs::path(std::string(1, '\'').append((d / "report.pdf").string()).append(1, '\'')));
   ASSERT_FALSE(sizes.empty());
   for (const auto& s : sizes) {
     EXPECT_NEAR(s.width, 612.0, 1.5);  // 8.5 in x 11 in
