@@ -32,8 +32,12 @@ void parts_table(std::ostringstream& os, const ReportContent& c) {
   auto part = [](const std::optional<ErrorBlock>& b) { return b ? arcsec(b->total) : std::string("-"); };
   for (const auto& r : c.budget) {
     os << "<tr>" << case_cells(r) << cell(arcsec(r.one_sigma.total)) << cell(arcsec(r.worst_case.total));
-    if (dt)
-      os << cell(part(r.quantization)) << cell(part(r.quantization_one_sigma)) << cell(part(r.noise)) << cell(part(r.combined));
+    if (dt) {
+      // A spec with no pulse output at all reads no quantization: "none", as isu budget says.
+      const bool none = !c.request.spec.gyro_pulse_output && !c.request.spec.accel_pulse_output;
+      os << cell(none ? "none" : part(r.quantization)) << cell(none ? "none" : part(r.quantization_one_sigma)) << cell(part(r.noise))
+         << cell(part(r.combined));
+    }
     os << "</tr>\n";
   }
   os << "<caption>Total rotation angle (arcsec, Chart 4-3). ";
@@ -41,8 +45,8 @@ void parts_table(std::ostringstream& os, const ReportContent& c) {
     os << "At the data time " << page_number(*c.request.dt_s / unit::kMinute) << " min. The combined one-sigma is the root sum of "
           "squares of the independent parts (their element variances add): the calibration, the quantization as a one-sigma (each "
           "readout error uniform within its bound: bound/&radic;3) and the noise, as <code>isu budget</code>'s combined. Worst cases "
-          "are bounds and are not combined. &ldquo;-&rdquo;: no such part (mirror alignment reads no noise; a spec without pulse "
-          "weights has no quantization).";
+          "are bounds and are not combined. &ldquo;-&rdquo;: no such part (mirror alignment reads no noise); &ldquo;none&rdquo;: "
+          "the spec gives no pulse weight or resolution, so nothing is quantized.";
   else
     os << "Without a data time only the calibration part is budgeted: <code>--dt</code> adds the quantization, the noise and the "
           "combined one-sigma.";

@@ -178,9 +178,13 @@ TEST(ReportAnswers, ALogsCalibrationAndAllanTermsAndASpecsOwnNoise) {
   EXPECT_NE(page.find("<td class=\"l\">gx</td><td>-</td><td>" + m.str() + "</td>", allan), std::string::npos) << m.str();
 
   const fs::path t = folder("tactical");
-  const auto tr = run("report --quiet --gnuplot none --spec " + std::string(ISU_SOURCE_DIR) + "/cases/instruments/tactical-mems.json --dir " + t.string());
+  const auto tr = run("report --quiet --gnuplot none --dt 10 --spec " + std::string(ISU_SOURCE_DIR) + "/cases/instruments/tactical-mems.json --dir " +
+                      t.string());
   ASSERT_EQ(tr.status, 0) << tr.out;
-  EXPECT_NE(read((t / "index.html").string()).find("the spec's own noise terms"), std::string::npos);
+  const std::string tp = read((t / "index.html").string());
+  EXPECT_NE(tp.find("the spec's own noise terms"), std::string::npos);
+  // No pulse output: the quantization is "none", as isu budget says, not a zero.
+  EXPECT_NE(tp.find("<td>none</td><td>none</td>"), std::string::npos);
 }
 
 bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
