@@ -13,9 +13,9 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-std::string minutes(double s) { return fmt(s < 60.0 ? "%.3g min" : "%.4g min", s / unit::kMinute); }
-
 }  // namespace
+
+std::string minutes_text(double s) { return fmt(s < 60.0 ? "%.3g min" : "%.4g min", s / unit::kMinute); }
 
 std::vector<BudgetTargetAnswers> answer_targets(const BudgetRequest& request, const std::vector<BudgetResult>& results,
                                                 const std::vector<BudgetTarget>& targets) {
@@ -37,9 +37,9 @@ std::string target_answer_text(const BudgetResult& r, const BudgetTarget& t, con
   if (r.method == Method::kLevel && t.measure == ErrorMeasure::kAzimuth)
     return (a.dt_s ? "given by the autocollimator (met: " : "given by the autocollimator (not met: ") + angle(a.calibration_rad) + ")";
   if (a.dt_s && *a.dt_s <= kMinDataTimeS) return "met already at the shortest data time searched, " + fmt("%.4g s", *a.dt_s);
-  if (a.dt_s) return minutes(*a.dt_s) + " (" + fmt("%.4g s", *a.dt_s) + ")";
+  if (a.dt_s) return minutes_text(*a.dt_s) + " (" + fmt("%.4g s", *a.dt_s) + ")";
   std::string s = "never: " + a.reason + "; calibration part " + angle(a.calibration_rad) + ", least combined " + angle(a.floor_rad);
-  if (a.floor_dt_s > 0.0) s += " at " + minutes(a.floor_dt_s);
+  if (a.floor_dt_s > 0.0) s += " at " + minutes_text(a.floor_dt_s);
   return s;
 }
 

@@ -19,6 +19,9 @@ struct BudgetTargetAnswers {
 std::vector<BudgetTargetAnswers> answer_targets(const BudgetRequest& request, const std::vector<BudgetResult>& results,
                                                 const std::vector<BudgetTarget>& targets);
 
+/// A data time `s` (s) in minutes as the budget prints it: "0.5 min", "12.3 min" (3 or 4 digits).
+std::string minutes_text(double s);
+
 /// The target as the user gave it ("1deg" from "total=1deg").
 std::string target_as_given(const BudgetTarget& target);
 

@@ -40,9 +40,6 @@ std::string two_digits(double v) {
   return e >= 1 ? fmt("%.0f", r) : fmt(("%." + std::to_string(int(1 - e)) + "f").c_str(), r);
 }
 
-std::string minutes(double s) {
-  return fmt(s < 60.0 ? "%.3g min" : "%.4g min", s / unit::kMinute);
-}
 
 }  // namespace
 
@@ -59,7 +56,7 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
      << "latitude " << fmt("%.4g", req.earth.latitude_rad / unit::kDeg) << " deg, earth rate "
      << fmt("%.5g", req.earth.earth_rate_rad_s / unit::kDegPerHour) << " deg/h, g "
      << fmt("%.6g", req.earth.gravity_m_s2) << " m/s^2, aids " << aids_to_string(req.aids);
-  if (req.dt_s) os << ", data time " << minutes(*req.dt_s);
+  if (req.dt_s) os << ", data time " << minutes_text(*req.dt_s);
   os << "\n";
   // What the budget assumes (issue 29): the laboratory of the noise part, what each case is, and
   // where level alignment's azimuth comes from.
@@ -127,7 +124,7 @@ void print_budget_table(std::ostream& os, const BudgetRequest& req, const std::v
   print_columns(os, roll_pitch_heading, 2);
 
   if (req.dt_s) {
-    os << "\nparts over the data time of " << minutes(*req.dt_s) << " (one-sigma; quantization as a uniform error within its bound, "
+    os << "\nparts over the data time of " << minutes_text(*req.dt_s) << " (one-sigma; quantization as a uniform error within its bound, "
        << "bound / sqrt(3); combined = root sum of squares of the three parts):\n";
     std::vector<std::vector<std::string>> parts = {{"orientation", "method", "part", "up", "east", "north", "azimuth", "total"}};
     auto part_row = [&](const BudgetResult& r, const char* name, const ErrorBlock& b, bool first) {

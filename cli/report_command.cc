@@ -35,17 +35,9 @@ int report_command(int argc, char** argv) {
   o.request = budget_request_from_args(args);
   o.dir = args.value_or("dir", "report");
   for (const auto& t : args.values("target")) o.targets.push_back(parse_budget_target(t, "--target"));
-  if (args.has("appendix")) {
-    const std::string a = args.value("appendix");
-    if (a == "verification") o.appendix = ReportAppendix::kVerification;
-    else if (a == "none") o.appendix = ReportAppendix::kNone;
-    else throw InputError("--appendix", "\"" + excerpt(a) + "\" is not an appendix; allowed: verification, none");
-  }
+  if (args.has("appendix")) o.appendix = parse_report_appendix(args.value("appendix"), "--appendix");
   if (args.has("paper")) {
-    const std::string p = args.value("paper");
-    if (p == "a4") o.paper = ReportPaper::kA4;
-    else if (p == "letter") o.paper = ReportPaper::kLetter;
-    else throw InputError("--paper", "\"" + excerpt(p) + "\" is not a paper; allowed: a4, letter");
+    o.paper = parse_report_paper(args.value("paper"), "--paper");
     if (!args.flag("pdf")) throw InputError("--paper", "given without --pdf; allowed: with --pdf (the paper of the PDF)");
   }
   if (args.has("trials")) {

@@ -539,14 +539,8 @@ py::object py_report(const std::string& dir, const py::object& spec, const py::o
   if (trials < 0 || trials > 100000)
     throw InputError("trials", std::to_string(trials) + " is not allowed; allowed: a whole number from 0 (no simulation) to 100000");
   o.trials = trials;
-  if (appendix) {
-    if (*appendix == "verification") o.appendix = ReportAppendix::kVerification;
-    else if (*appendix == "none") o.appendix = ReportAppendix::kNone;
-    else throw InputError("appendix", "\"" + excerpt(*appendix) + "\" is not an appendix; allowed: \"verification\", \"none\", None (by the inputs)");
-  }
-  if (paper == "a4") o.paper = ReportPaper::kA4;
-  else if (paper == "letter") o.paper = ReportPaper::kLetter;
-  else throw InputError("paper", "\"" + excerpt(paper) + "\" is not a paper; allowed: \"a4\", \"letter\"");
+  if (appendix) o.appendix = parse_report_appendix(*appendix, "appendix");  // None: by the inputs
+  o.paper = parse_report_paper(paper, "paper");
   check_list_length("target", target.size(), kMaxListEntries);
   for (const auto& t : target) o.targets.push_back(parse_budget_target(t, "target"));
   o.gnuplot = gnuplot;

@@ -5,12 +5,15 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include "models/input_error.h"
 
 namespace isu {
 namespace {
@@ -226,5 +229,15 @@ ChildProcess::~ChildProcess() {
 }
 
 int run_child(const ChildRun& run) { return ChildProcess(run).wait(); }
+
+std::string log_tail(const std::string& path, const std::string& program) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(excerpt(line));
+  std::string out;
+  for (std::size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i) out += (out.empty() ? "" : " | ") + lines[i];
+  return out.empty() ? "(" + program + " wrote nothing to its log)" : out;
+}
 
 }  // namespace isu

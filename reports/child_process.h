@@ -46,4 +46,8 @@ class ChildProcess {
 // ChildProcess(run).wait().
 int run_child(const ChildRun& run);
 
+// The last three non-empty lines of a program's log, joined by " | " (each as excerpt() shows it: control bytes escaped, long lines cut), for a
+// message: "(PROGRAM wrote nothing to its log)" when there are none.
+std::string log_tail(const std::string& path, const std::string& program);
+
 }  // namespace isu

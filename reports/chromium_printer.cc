@@ -18,15 +18,6 @@
 namespace isu {
 namespace {
 
-std::string last_lines(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, out;
-  std::vector<std::string> lines;
-  while (std::getline(in, line))
-    if (!line.empty()) lines.push_back(line);
-  for (std::size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i) out += (out.empty() ? "" : " | ") + lines[i].substr(0, 300);
-  return out.empty() ? "(Chromium wrote nothing to its log)" : out;
-}
 
 std::string base64_decode(const std::string& in) {
   auto value = [](char c) -> int {
@@ -95,7 +86,7 @@ ChromiumPrinter::ChromiumPrinter(const std::string& chromium, const std::string&
   to_chromium_ = commands[1];
   from_chromium_ = answers[0];
   // Queued now; Chromium reads it when it is up, while isu computes the report.
-  send("Target.createTarget", R"({"url":"about:blank"})");
+  create_target_ = send("Target.createTarget", R"({"url":"about:blank"})");
 }
 
 ChromiumPrinter::~ChromiumPrinter() {
@@ -111,7 +102,7 @@ ChromiumPrinter::~ChromiumPrinter() {
   if (process_) process_->wait();
 }
 
-std::string ChromiumPrinter::send(const std::string& method, const std::string& params_json, const std::string& session) {
+int ChromiumPrinter::send(const std::string& method, const std::string& params_json, const std::string& session) {
   const int id = next_id_++;
   std::string msg = "{\"id\":" + std::to_string(id) + ",\"method\":\"" + method + "\"";
   if (!session.empty()) msg += ",\"sessionId\":\"" + session + "\"";
@@ -121,10 +112,10 @@ std::string ChromiumPrinter::send(const std::string& method, const std::string& 
   for (std::size_t done = 0; done < msg.size();) {
     const ssize_t n = ::write(to_chromium_, msg.data() + done, msg.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error("headless Chromium stopped reading its commands: " + last_lines(log_path_));
+    if (n <= 0) throw std::runtime_error("headless Chromium stopped reading its commands: " + log_tail(log_path_, "Chromium"));
     done += std::size_t(n);
   }
-  return std::to_string(id);
+  return id;
 }
 
 // The answer to command `id` (its JSON); the events and other answers before it are dropped.
@@ -142,7 +133,7 @@ std::string ChromiumPrinter::await(int id, double timeout_s) {
       }
     }
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now()).count();
-    if (left <= 0) throw std::runtime_error("headless Chromium did not answer within " + std::to_string(int(timeout_s)) + " s: " + last_lines(log_path_));
+    if (left <= 0) throw std::runtime_error("headless Chromium did not answer within " + std::to_string(int(timeout_s)) + " s: " + log_tail(log_path_, "Chromium"));
     pollfd p{from_chromium_, POLLIN, 0};
     const int r = poll(&p, 1, int(std::min<long long>(left, 1000)));
     if (r < 0 && errno == EINTR) continue;
@@ -150,35 +141,35 @@ std::string ChromiumPrinter::await(int id, double timeout_s) {
     char buf[65536];
     const ssize_t n = ::read(from_chromium_, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error("headless Chromium ended before it printed the page: " + last_lines(log_path_));
+    if (n <= 0) throw std::runtime_error("headless Chromium ended before it printed the page: " + log_tail(log_path_, "Chromium"));
     buffer_.append(buf, std::size_t(n));
   }
 }
 
 void ChromiumPrinter::print(const std::string& html_path, const std::string& pdf_path, double timeout_s) {
-  const auto target = nlohmann::json::parse(await(1, timeout_s));
+  const auto target = nlohmann::json::parse(await(create_target_, timeout_s));
   const std::string target_id = target["result"]["targetId"].get<std::string>();
-  const int attach = std::stoi(send("Target.attachToTarget", nlohmann::json{{"targetId", target_id}, {"flatten", true}}.dump()));
+  const int attach = send("Target.attachToTarget", nlohmann::json{{"targetId", target_id}, {"flatten", true}}.dump());
   const std::string session = nlohmann::json::parse(await(attach, timeout_s))["result"]["sessionId"].get<std::string>();
   const std::string url = file_url(html_path);
-  await(std::stoi(send("Page.navigate", nlohmann::json{{"url", url}}.dump(), session)), timeout_s);
+  await(send("Page.navigate", nlohmann::json{{"url", url}}.dump(), session), timeout_s);
   // Loaded when the page itself says so: its document is the report's and complete (its embedded
   // charts decoded). Asked, not waited for as an event, so that about:blank's own load can never
   // be taken for it.
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
-    const int asked = std::stoi(send("Runtime.evaluate",
-                                     R"({"expression":"location.protocol === 'file:' && document.readyState === 'complete'","returnByValue":true})", session));
+    const int asked = send("Runtime.evaluate",
+                           R"({"expression":"location.protocol === 'file:' && document.readyState === 'complete'","returnByValue":true})", session);
     const auto state = nlohmann::json::parse(await(asked, timeout_s));
     if (state["result"]["result"].value("value", false)) break;
     if (std::chrono::steady_clock::now() > until)
-      throw std::runtime_error("headless Chromium did not load the page within " + std::to_string(int(timeout_s)) + " s: " + last_lines(log_path_));
+      throw std::runtime_error("headless Chromium did not load the page within " + std::to_string(int(timeout_s)) + " s: " + log_tail(log_path_, "Chromium"));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  const int printing = std::stoi(send("Page.printToPDF", R"({"preferCSSPageSize":true,"printBackground":true,"displayHeaderFooter":false})", session));
+  const int printing = send("Page.printToPDF", R"({"preferCSSPageSize":true,"printBackground":true,"displayHeaderFooter":false})", session);
   const auto answer = nlohmann::json::parse(await(printing, timeout_s));
   const std::string pdf = base64_decode(answer["result"]["data"].get<std::string>());
-  if (pdf.compare(0, 5, "%PDF-") != 0) throw std::runtime_error("headless Chromium printed no PDF: " + last_lines(log_path_));
+  if (pdf.compare(0, 5, "%PDF-") != 0) throw std::runtime_error("headless Chromium printed no PDF: " + log_tail(log_path_, "Chromium"));
   write_output(pdf_path, pdf);
 }
 

@@ -25,11 +25,13 @@ class ChromiumPrinter {
   void print(const std::string& html_path, const std::string& pdf_path, double timeout_s = 120.0);
 
  private:
-  std::string send(const std::string& method, const std::string& params_json, const std::string& session = "");
+  // Sends a command; its id, for await().
+  int send(const std::string& method, const std::string& params_json, const std::string& session = "");
   std::string await(int id, double timeout_s);
   std::string log_path_;
   int to_chromium_ = -1, from_chromium_ = -1;
   int next_id_ = 1;
+  int create_target_ = 0;  // the id of the constructor's Target.createTarget
   std::string buffer_;  // answers read but not yet taken
   std::unique_ptr<ChildProcess> process_;
 };

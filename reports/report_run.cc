@@ -37,16 +37,6 @@ namespace {
 // The report marks its folder so that a later run knows it may replace it (models/output_file.h).
 constexpr const char* kReportMarker = ".isu-report";
 
-// The last lines of gnuplot's log, for the message: the log goes with the unfinished folder.
-std::string read_log(const fs::path& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  std::vector<std::string> lines;
-  while (std::getline(in, line))
-    if (!line.empty()) lines.push_back(line);
-  for (std::size_t i = lines.size() > 3 ? lines.size() - 3 : 0; i < lines.size(); ++i) last += (last.empty() ? "" : " | ") + excerpt(lines[i]);
-  return last.empty() ? "(gnuplot wrote nothing to its log)" : last;
-}
 
 // Renders the scripts with one gnuplot per core, each on every n-th script; their logs are
 // joined into gnuplot.log (the warnings go there, not to the terminal). `done(k)` after each
@@ -85,7 +75,7 @@ void run_gnuplot(const std::string& gnuplot, const std::string& option, const fs
   write_output((build / "gnuplot.log").string(), log);
   // The program --gnuplot names does not render the scripts: bad input to fix (exit 2), not isu's fault.
   if (failed)
-    throw InputError(option, "\"" + excerpt(gnuplot) + "\" failed on the report's scripts: " + read_log(build / "gnuplot.log") +
+    throw InputError(option, "\"" + excerpt(gnuplot) + "\" failed on the report's scripts: " + log_tail((build / "gnuplot.log").string(), "gnuplot") +
                                       "; allowed: a working gnuplot (Debian's gnuplot-nox), or --gnuplot none for the data and scripts alone");
 }
 
@@ -108,6 +98,18 @@ std::string today_utc() {
 
 const char* report_appendix_name(ReportAppendix a) { return a == ReportAppendix::kNone ? "none" : "verification"; }
 const char* report_paper_name(ReportPaper p) { return p == ReportPaper::kA4 ? "a4" : "letter"; }
+
+ReportAppendix parse_report_appendix(const std::string& text, const std::string& field) {
+  for (const ReportAppendix a : {ReportAppendix::kVerification, ReportAppendix::kNone})
+    if (text == report_appendix_name(a)) return a;
+  throw InputError(field, "\"" + excerpt(text) + "\" is not an appendix; allowed: verification, none");
+}
+
+ReportPaper parse_report_paper(const std::string& text, const std::string& field) {
+  for (const ReportPaper p : {ReportPaper::kA4, ReportPaper::kLetter})
+    if (text == report_paper_name(p)) return p;
+  throw InputError(field, "\"" + excerpt(text) + "\" is not a paper; allowed: a4, letter");
+}
 
 bool ReportOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& message) {

@@ -23,6 +23,9 @@ const char* report_appendix_name(ReportAppendix appendix);  // "none", "verifica
 // The PDF's paper: ISO A4 (210 x 297 mm) or US Letter (8.5 x 11 in).
 enum class ReportPaper { kA4, kLetter };
 const char* report_paper_name(ReportPaper paper);  // "a4", "letter"
+// The names back, for the command line and Python: InputError naming `field` for another.
+ReportAppendix parse_report_appendix(const std::string& text, const std::string& field);
+ReportPaper parse_report_paper(const std::string& text, const std::string& field);
 
 struct ReportOptions {
   BudgetRequest request;

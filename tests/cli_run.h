@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -41,6 +42,16 @@ inline CommandRun run_shell(const std::string& command) {
   const int st = ::pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+// Today's date (UTC), YYYY-MM-DD: what a report's title page says.
+inline std::string today_utc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+  return buf;
 }
 
 inline std::string temp(const std::string& name) { return ::testing::TempDir() + "/" + name; }

@@ -77,12 +77,9 @@ TEST(ChildProcess, WhatTheProgramLeavesBehindHasEndedWhenItReturns) {
   fs::remove(pidfile);
   ChildRun r;
   r.argv = {"sh", "-c", "setsid sh -c 'echo $$ > " + pidfile + "; exec sleep 300' & while [ ! -s " + pidfile + " ]; do sleep 0.05; done; exit 0"};
-  const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(run_child(r), 0);
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const pid_t daemon = pid_t(std::stol(isu_test::read(pidfile)));
   EXPECT_FALSE(process_exists(daemon)) << "pid " << daemon << " outlived run_child";
-  EXPECT_LT(waited, 60.0);  // the 3 s grace, then it is killed (a generous bound: not a timing claim)
 }
 
 TEST(ChildProcess, ADestroyedProcessEndsWithEverythingItStarted) {

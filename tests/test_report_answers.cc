@@ -28,20 +28,12 @@ namespace {
 namespace fs = std::filesystem;
 using isu_test::read;
 using isu_test::run;
+using isu_test::today_utc;
 
 fs::path folder(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("isu-answers-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
-}
-
-std::string today_utc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
-  return buf;
 }
 
 const std::string kWhatIf = "report --set gyro.bias=0.01deg/h --dt 10 --target azimuth=1mrad --gnuplot none";

@@ -24,6 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using isu_test::read;
 using isu_test::run;
+using isu_test::today_utc;
 using isu_test::run_shell;
 
 fs::path folder(const std::string& name) {
@@ -66,15 +67,6 @@ std::vector<std::string> processes_naming(const std::string& path) {
     if (cmd.find(path) != std::string::npos && cmd.find("pdftotext") == std::string::npos) found.push_back(pid + ": " + cmd.substr(0, 200));
   }
   return found;
-}
-
-std::string today_utc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
-  return buf;
 }
 
 TEST(ReportPdf, AWhatIfPrintsOnA4WithATitlePagePageNumbersAndNothingCut) {
