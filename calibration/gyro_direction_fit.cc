@@ -51,8 +51,18 @@ double direction_ssr(const ImuLog& log, const std::vector<DirectionMotion>& moti
   return ssr_of(motions, pass(log, motions, bias, p.data(), false));
 }
 
+void hold_in_normal_equations(Eigen::Matrix<double, 9, 9>& A, Eigen::Matrix<double, 9, 1>& g, const std::array<bool, 9>& held) {
+  for (int i = 0; i < 9; ++i) {
+    if (!held[std::size_t(i)]) continue;
+    A.row(i).setZero();
+    A.col(i).setZero();
+    A(i, i) = 1.0;
+    g[i] = 0.0;
+  }
+}
+
 GyroDirectionFit fit_gyro_directions(const ImuLog& log, const std::vector<DirectionMotion>& motions, const Vec3& bias,
-                                     const std::array<double, 9>& start, int max_iterations) {
+                                     const std::array<double, 9>& start, int max_iterations, const std::array<bool, 9>& held) {
   using Vec9 = Eigen::Matrix<double, 9, 1>;
   using Mat9 = Eigen::Matrix<double, 9, 9>;
   GyroDirectionFit f;
@@ -79,6 +89,7 @@ GyroDirectionFit fit_gyro_directions(const ImuLog& log, const std::vector<Direct
       }
       Mat9 A = JtJ;
       A.diagonal() += lambda * JtJ.diagonal().cwiseMax(1e-300);
+      hold_in_normal_equations(A, Jtr, held);
       const Vec9 step = -A.ldlt().solve(Jtr);
       const double trial = model_ssr(motions, f.rotations, d + step);
       const double predicted = -step.dot(Jtr);  // the linear model's decrease (half of it, to first order)

@@ -34,7 +34,13 @@ Eigen::Matrix3d direction_bias_jacobian(const DirectionMotion& m, const Preinteg
 // The sum of squared residuals at p (a pass without Jacobians).
 double direction_ssr(const ImuLog& log, const std::vector<DirectionMotion>& motions, const Eigen::Vector3d& bias, const std::array<double, 9>& p);
 
+// From `start`, with the parameters `held` fixed at their start values.
 GyroDirectionFit fit_gyro_directions(const ImuLog& log, const std::vector<DirectionMotion>& motions, const Eigen::Vector3d& bias,
-                                     const std::array<double, 9>& start, int max_iterations);
+                                     const std::array<double, 9>& start, int max_iterations, const std::array<bool, 9>& held = {});
+
+// Holds parameters in a Levenberg-Marquardt step of 9 (the accelerometers' fit and the gyros'): their
+// rows and columns of the normal equations A become the identity's and their gradient g zero, so that
+// their step is zero and the others' is that of the reduced problem.
+void hold_in_normal_equations(Eigen::Matrix<double, 9, 9>& A, Eigen::Matrix<double, 9, 1>& g, const std::array<bool, 9>& held);
 
 }  // namespace isu

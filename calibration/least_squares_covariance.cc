@@ -35,7 +35,7 @@ LeastSquaresCovariance least_squares_covariance(const Eigen::MatrixXd& J, const 
   for (Eigen::Index i = 0; i < p; ++i)
     if (!(c.column_scale[i] > 0.0))
       throw GeometryError("the " + what + " parameter " + names[std::size_t(i)] +
-                          " moves no residual: the log cannot determine it; allowed: positions that excite it");
+                          " moves no residual: the log cannot determine it; allowed: positions that excite it, or a prior (--spec) to hold it at");
   const Eigen::MatrixXd Js = J * c.column_scale.cwiseInverse().asDiagonal();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinU | Eigen::ComputeThinV);
   c.singular_values = svd.singularValues();
@@ -51,7 +51,8 @@ LeastSquaresCovariance least_squares_covariance(const Eigen::MatrixXd& J, const 
         if (std::abs(V(i, k)) >= 0.3 && named.find(names[std::size_t(i)]) == std::string::npos)
           named += (named.empty() ? "" : ", ") + names[std::size_t(i)];
     throw GeometryError("the " + what + " parameters " + named + " are not determined by this log (" + std::to_string(p - c.rank) +
-                        " direction(s) of the scaled information are zero); allowed: a log with more, and more varied, positions");
+                        " direction(s) of the scaled information are zero); allowed: a log with more, and more varied, positions, or a prior "
+                        "(--spec) to hold them at");
   }
   const Eigen::MatrixXd& U = svd.matrixU();
   const Eigen::VectorXd sinv = c.singular_values.cwiseInverse();
@@ -111,12 +112,98 @@ LeastSquaresCovariance least_squares_covariance(const Eigen::MatrixXd& J, const 
   return c;
 }
 
+LeastSquaresCovariance least_squares_covariance_holding(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const Eigen::MatrixXd& Sigma,
+                                                        SigmaFrom from, const std::vector<std::string>& names, const std::string& what,
+                                                        const std::vector<bool>& held, const Eigen::VectorXd& held_variance) {
+  const Eigen::Index p = J.cols();
+  std::vector<Eigen::Index> free, fixed;
+  for (Eigen::Index i = 0; i < p; ++i) (held.size() == std::size_t(p) && held[std::size_t(i)] ? fixed : free).push_back(i);
+  if (fixed.empty()) {
+    LeastSquaresCovariance c = least_squares_covariance(J, r, Sigma, from, names, what);
+    c.held.assign(std::size_t(p), false);
+    return c;
+  }
+  if (free.empty()) throw GeometryError("the " + what + " fit has every parameter held at its prior: the log determines none of them");
+  Eigen::MatrixXd Jf(J.rows(), Eigen::Index(free.size())), Jh(J.rows(), Eigen::Index(fixed.size()));
+  std::vector<std::string> free_names;
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    Jf.col(Eigen::Index(k)) = J.col(free[k]);
+    free_names.push_back(names[std::size_t(free[k])]);
+  }
+  Eigen::VectorXd Vh(Eigen::Index(fixed.size()));
+  for (std::size_t k = 0; k < fixed.size(); ++k) {
+    Jh.col(Eigen::Index(k)) = J.col(fixed[k]);
+    Vh[Eigen::Index(k)] = held_variance[fixed[k]];
+  }
+  const LeastSquaresCovariance f = least_squares_covariance(Jf, r, Sigma, from, free_names, what);
+  // What the held values' errors move the free estimates by: dp_f = -A_f J_h e_h.
+  const Eigen::MatrixXd M = f.response * Jh;  // p_f x p_h
+  const Eigen::MatrixXd consider = M * Vh.asDiagonal() * M.transpose();
+  const Eigen::MatrixXd cross = -M * Vh.asDiagonal();
+  LeastSquaresCovariance c = f;
+  const auto expand = [&](const Eigen::MatrixXd& Cf) {
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(p, p);
+    for (std::size_t a = 0; a < free.size(); ++a) {
+      for (std::size_t b = 0; b < free.size(); ++b)
+        C(free[a], free[b]) = Cf(Eigen::Index(a), Eigen::Index(b)) + consider(Eigen::Index(a), Eigen::Index(b));
+      for (std::size_t b = 0; b < fixed.size(); ++b) C(free[a], fixed[b]) = C(fixed[b], free[a]) = cross(Eigen::Index(a), Eigen::Index(b));
+    }
+    for (std::size_t b = 0; b < fixed.size(); ++b) C(fixed[b], fixed[b]) = Vh[Eigen::Index(b)];
+    return C;
+  };
+  c.prior = expand(f.prior);
+  c.fit = expand(f.fit);
+  c.used = expand(f.used);
+  c.response = Eigen::MatrixXd::Zero(p, J.rows());
+  c.weakest_direction = Eigen::VectorXd::Zero(p);
+  c.column_scale = J.colwise().norm().transpose();
+  for (std::size_t a = 0; a < free.size(); ++a) {
+    c.response.row(free[a]) = f.response.row(Eigen::Index(a));
+    c.weakest_direction[free[a]] = f.weakest_direction[Eigen::Index(a)];
+  }
+  c.held = held;
+  return c;
+}
+
+std::vector<int> undetermined_parameters(const Eigen::MatrixXd& J, const std::vector<bool>& held) {
+  std::vector<int> free, out;
+  for (Eigen::Index i = 0; i < J.cols(); ++i)
+    if (!(held.size() == std::size_t(J.cols()) && held[std::size_t(i)])) free.push_back(int(i));
+  if (free.empty()) return out;
+  Eigen::MatrixXd Js(J.rows(), Eigen::Index(free.size()));
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    const double norm = J.col(free[k]).norm();
+    if (!(norm > 0.0)) {
+      out.push_back(free[k]);
+      Js.col(Eigen::Index(k)).setZero();
+    } else {
+      Js.col(Eigen::Index(k)) = J.col(free[k]) / norm;
+    }
+  }
+  if (!out.empty()) return out;
+  if (J.rows() < Js.cols()) return free;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  // Each parameter's largest weight in a null direction; the heaviest first.
+  std::vector<std::pair<double, int>> weight;
+  for (Eigen::Index i = 0; i < Js.cols(); ++i) {
+    double w = 0.0;
+    for (Eigen::Index k = 0; k < sv.size(); ++k)
+      if (!(sv[k] > 1e-10 * sv[0])) w = std::max(w, std::abs(svd.matrixV()(i, k)));
+    if (w >= 0.3) weight.push_back({w, free[std::size_t(i)]});
+  }
+  std::stable_sort(weight.begin(), weight.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [w, i] : weight) out.push_back(i);
+  return out;
+}
+
 std::vector<WeakParameter> weakly_determined(const LeastSquaresCovariance& c, const Eigen::VectorXd& scale, double fraction,
                                              double weak_ratio) {
   std::vector<WeakParameter> out;
   const Eigen::Index p = c.used.rows();
   const double smin = c.singular_values[p - 1], smax = c.singular_values[0];
   for (Eigen::Index i = 0; i < p; ++i) {
+    if (c.held.size() == std::size_t(p) && c.held[std::size_t(i)]) continue;
     WeakParameter w;
     w.index = int(i);
     w.one_sigma = std::sqrt(std::max(0.0, c.used(i, i)));

@@ -51,12 +51,29 @@ struct LeastSquaresCovariance {
   double chi2_expected = 0.0;         ///< E[r^T Sigma^-1 r] under the prior noise
   double fit_to_prior = 0.0;          ///< rho
   bool can_judge_itself = true;       ///< n - p >= 5
+  /// The parameters held at a prior (least_squares_covariance_holding): fixed in the fit, their
+  /// variance the prior's, and what their error moves the free ones by in the free ones' covariance.
+  std::vector<bool> held;
 };
 
 /// Throws GeometryError when J_s is rank-deficient, naming `names` of the parameters that dominate
 /// the null directions (`what` names the fit). Sigma must be symmetric positive semi-definite, n x n.
 LeastSquaresCovariance least_squares_covariance(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const Eigen::MatrixXd& Sigma,
                                                 SigmaFrom from, const std::vector<std::string>& names, const std::string& what);
+
+/// The same with the parameters `held` fixed at a prior of variance `held_variance` (p each; zero
+/// where free): the free parameters' covariance from their own columns J_f, plus the held ones' error
+/// carried through the fit (the estimate moves by -A_f J_h e_h for an error e_h of the held values):
+///   C_ff = C_f + A_f J_h V_h J_h^T A_f^T,  C_fh = -A_f J_h V_h,  C_hh = V_h.
+/// n and p count the free parameters; `response` has zero rows, `weakest_direction` zeros, for the held.
+LeastSquaresCovariance least_squares_covariance_holding(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const Eigen::MatrixXd& Sigma,
+                                                        SigmaFrom from, const std::vector<std::string>& names, const std::string& what,
+                                                        const std::vector<bool>& held, const Eigen::VectorXd& held_variance);
+
+/// The free parameters (not `held`) that the data cannot determine: those whose column is zero, and
+/// those of weight at least 0.3 in a null direction of the free columns' scaled Jacobian (singular
+/// value at most 1e-10 of the largest), the heaviest first. Empty when the free parameters are all determined.
+std::vector<int> undetermined_parameters(const Eigen::MatrixXd& J, const std::vector<bool>& held);
 
 /// (J^T J)^-1 of a whitened Jacobian J (n x p, n >= p), from its column-pivoted QR, J P = Q R:
 /// (J^T J)^-1 = P R^-1 R^-T P^T. Singular as ceres::Covariance's DENSE_SVD decides it
@@ -78,7 +95,7 @@ struct WeakParameter {
   ///@}
   std::string reason;  ///< Why it is weak, in words.
 };
-/// The weakly determined parameters of `c`, each with its reason.
+/// The weakly determined parameters of `c`, each with its reason (none of those `c` holds).
 std::vector<WeakParameter> weakly_determined(const LeastSquaresCovariance& c, const Eigen::VectorXd& scale, double fraction,
                                              double weak_ratio);
 

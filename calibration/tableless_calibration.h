@@ -34,6 +34,23 @@ namespace isu {
 /// is gyro_triad_matrix, rotation_preintegration.h).
 Eigen::Matrix3d accel_triad_matrix(const double* p);
 
+/// What a table-less calibration holds a parameter at when the log cannot see it (docs/lab-data.md,
+/// "Parameters the log does not determine"): each axis's one-sigmas from the instrument's spec
+/// (tableless_prior, tableless_spec.h). The nominal: 0 for an angle; in SI a scale of 1 and a bias of 0;
+/// in counts, which have no nominal of their own, the median of the triad's three estimates (the axes of
+/// one chip share their nominal sensitivity and offset).
+struct TablelessPrior {
+  std::string source;  ///< Where the one-sigmas come from ("--spec imu.json").
+  ///@{
+  /// Per axis x, y, z: the misalignment (rad; the larger of the instrument's two), the scale factor
+  /// (relative) and the bias (m/s^2 or rad/s).
+  Eigen::Vector3d accel_misalignment_rad = Eigen::Vector3d::Zero(), accel_scale_relative = Eigen::Vector3d::Zero(),
+                  accel_bias_m_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_misalignment_rad = Eigen::Vector3d::Zero(), gyro_scale_relative = Eigen::Vector3d::Zero(),
+                  gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  ///@}
+};
+
 /// How calibrate_without_table detects the static intervals and fits.
 struct TablelessOptions {
   StaticOptions detection;  ///< The static-interval detector's settings (imu_log/static_intervals.h).
@@ -58,6 +75,10 @@ struct TablelessOptions {
   /// weak_ratio times the largest.
   double weak_fraction = 1e-2;
   double weak_ratio = 1e-3;  ///< The singular-value ratio below which the weakest direction is weak.
+  /// With a prior, a parameter the log cannot see (a zero direction of the information), or one weakly
+  /// determined whose one-sigma exceeds the prior's, is held at the prior's nominal with its one-sigma
+  /// and the rest fitted again; without one, a parameter the log cannot see is refused.
+  std::optional<TablelessPrior> prior;
   /// Gravity from 1 to 100 m/s^2, the detection options, at least 1 iteration.
   bool IsValid(std::string* why) const;
 };
@@ -100,6 +121,20 @@ struct TriadCalibration {
     double one_sigma = 0.0;  ///< Its one-sigma.
   };
   std::vector<Weak> weakly_determined;  ///< The weakly determined parameters.
+  /// Parameters held at the prior (TablelessOptions::prior): their estimate is the prior's nominal,
+  /// their one-sigma the prior's, and the others' covariance carries their uncertainty.
+  struct Held {
+    ///@{
+    /// The parameter, why it is held, and what would determine it.
+    std::string name, reason, remedy;
+    ///@}
+    ///@{
+    /// The nominal it is held at and the prior's one-sigma (the parameter's unit); the one-sigma the
+    /// log alone gave it (infinite when it cannot see it at all).
+    double value = 0.0, one_sigma = 0.0, one_sigma_from_log = 0.0;
+    ///@}
+  };
+  std::vector<Held> held_at_prior;  ///< The parameters held at the prior.
 };
 
 /// One static interval's residuals.

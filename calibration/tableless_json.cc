@@ -1,4 +1,6 @@
 #include "calibration/tableless_json.h"
+
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "models/version.h"
@@ -72,7 +74,7 @@ nlohmann::json tableless_to_json(const ImuLog& log, const TablelessOptions& o, c
                      {"rule", "formed in scaled coordinates (columns equilibrated); prior: the sandwich of the unweighted fit with each "
                               "residual's own noise; fit: (J^T J)^-1 SSR/(n - p); larger: the prior widened by the fit's reduced chi^2 when "
                               "above 1. The gyro bias's from the initial rest"}};
-  nlohmann::json noise = nlohmann::json::object(), weak = nlohmann::json::array();
+  nlohmann::json noise = nlohmann::json::object(), weak = nlohmann::json::array(), held = nlohmann::json::array();
   for (const auto* t : {&r.accel, &r.gyro}) {
     const char* triad = t == &r.accel ? "accelerometer" : "gyro";
     noise[triad] = {{"prior_residual_one_sigma", t->prior_residual_scale},
@@ -84,9 +86,17 @@ nlohmann::json tableless_to_json(const ImuLog& log, const TablelessOptions& o, c
                     {"unit", t == &r.accel ? "m/s^2" : "rad"}};
     for (const auto& w : t->weakly_determined)
       weak.push_back({{"triad", triad}, {"name", w.name}, {"one_sigma", w.one_sigma}, {"reason", w.reason}, {"would_determine_it", w.remedy}});
+    for (const auto& h : t->held_at_prior) {
+      // The log's own one-sigma is infinite for a parameter it cannot see: null in JSON.
+      const nlohmann::json from_log = std::isfinite(h.one_sigma_from_log) ? nlohmann::json(h.one_sigma_from_log) : nlohmann::json(nullptr);
+      held.push_back({{"triad", triad}, {"name", h.name}, {"value", h.value}, {"one_sigma", h.one_sigma}, {"one_sigma_from_log", from_log},
+                      {"reason", h.reason}, {"would_determine_it", h.remedy}});
+    }
   }
   j["noise_scale"] = noise;
   j["weakly_determined"] = weak;
+  j["held_at_prior"] = held;
+  j["prior_for_unseen"] = o.prior ? nlohmann::json(o.prior->source) : nlohmann::json(nullptr);
   j["notes"] = r.notes;
   nlohmann::json res = nlohmann::json::array();
   for (const auto& e : r.residuals)

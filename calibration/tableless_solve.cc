@@ -4,9 +4,12 @@
 #include "calibration/tableless_solve.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <optional>
+#include <string>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -156,6 +159,87 @@ Eigen::VectorXd parameter_scales(const std::vector<std::string>& names, const Ei
   return s;
 }
 
+// --- Holding parameters the log cannot see at the prior (TablelessOptions::prior). ---
+
+double median_of_three(const double* v) { return std::max(std::min(v[0], v[1]), std::min(std::max(v[0], v[1]), v[2])); }
+
+// Parameter `name`'s prior nominal and one-sigma in its own unit (TablelessPrior): `p` the triad's 9
+// fitted parameters, whose scale factors start at `scale_at` (accelerometers 3, gyros 6) and biases at 6.
+struct PriorValue {
+  double value = 0.0, one_sigma = 0.0;
+};
+PriorValue prior_value(const std::string& name, const double* p, bool accel, bool counts, const TablelessPrior& prior) {
+  const int scale_at = accel ? 3 : 6;
+  const double scale = counts ? median_of_three(p + scale_at) : 1.0;
+  PriorValue v;
+  if (name[0] == 'b') {
+    const int axis = name.back() - 'x';
+    v.value = counts ? median_of_three(p + 6) : 0.0;
+    v.one_sigma = prior.accel_bias_m_s2[axis] / std::abs(scale);
+  } else if (name[0] == 's' || name[0] == 'k') {
+    const int axis = name.back() - 'x';
+    v.value = scale;
+    v.one_sigma = std::abs(scale) * (accel ? prior.accel_scale_relative : prior.gyro_scale_relative)[axis];
+  } else {
+    // An angle a_yz, g_xz: the first letter after '_' is the instrument whose axis it tilts.
+    const int axis = name[2] - 'x';
+    v.one_sigma = (accel ? prior.accel_misalignment_rad : prior.gyro_misalignment_rad)[axis];
+  }
+  return v;
+}
+
+// What one triad's fit holds at the prior, kept across its rounds of fitting.
+struct Holding {
+  std::array<bool, 9> held{};
+  Eigen::VectorXd variance = Eigen::VectorXd::Zero(9);
+  std::vector<TriadCalibration::Held> list;
+  std::vector<bool> mask() const { return std::vector<bool>(held.begin(), held.end()); }
+  // Holds parameter i at its prior in `start` (the next round's start), with why.
+  void hold(int i, const std::vector<std::string>& names, std::array<double, 9>& start, bool accel, bool counts, const TablelessPrior& prior,
+            double sigma_from_log, const std::string& reason) {
+    const PriorValue v = prior_value(names[std::size_t(i)], start.data(), accel, counts, prior);
+    start[std::size_t(i)] = v.value;
+    held[std::size_t(i)] = true;
+    variance[i] = v.one_sigma * v.one_sigma;
+    list.push_back({names[std::size_t(i)], reason + "; held at the prior (" + prior.source + "): " + format_number(v.value, 6) + " +- " +
+                                              format_number(v.one_sigma, 2),
+                    "", v.value, v.one_sigma, sigma_from_log});
+  }
+};
+
+// The next parameter to hold, or -1: with a prior, the first the log cannot see at all, else the weakly
+// determined one whose one-sigma exceeds the prior's by the largest factor. `cov` is null when the
+// free parameters are not all determined (then `undetermined` names them).
+struct HoldChoice {
+  int index = -1;
+  double sigma_from_log = 0.0;
+  std::string reason;
+};
+HoldChoice next_to_hold(const std::vector<int>& undetermined, const LeastSquaresCovariance* cov, const Eigen::VectorXd& scales,
+                        const std::vector<std::string>& names, const double* p, bool accel, bool counts, const TablelessOptions& o) {
+  HoldChoice c;
+  if (!o.prior) return c;
+  if (!undetermined.empty()) {
+    c.index = undetermined.front();
+    c.sigma_from_log = std::numeric_limits<double>::infinity();
+    c.reason = "the log cannot see it (a zero direction of the information)";
+    return c;
+  }
+  double worst = 1.0;
+  for (const WeakParameter& w : weakly_determined(*cov, scales, o.weak_fraction, o.weak_ratio)) {
+    const PriorValue v = prior_value(names[std::size_t(w.index)], p, accel, counts, *o.prior);
+    const double ratio = v.one_sigma > 0.0 ? w.one_sigma / v.one_sigma : std::numeric_limits<double>::infinity();
+    if (ratio > worst) {
+      worst = ratio;
+      c.index = w.index;
+      c.sigma_from_log = w.one_sigma;
+      c.reason = "the log determines it to one-sigma " + format_number(w.one_sigma, 2) + ", " +
+                 (std::isfinite(ratio) ? format_number(ratio, 3) + " times" : std::string("more than")) + " the prior's";
+    }
+  }
+  return c;
+}
+
 // The triad's covariance fields from a least-squares covariance.
 void take_covariance(const LeastSquaresCovariance& c, TriadCalibration& t) {
   t.covariance = c.used;
@@ -176,7 +260,9 @@ struct AccelFit {
   int iterations = 0;
 };
 
-AccelFit fit_accelerometers(const std::vector<StaticInterval>& iv, double g, int max_iterations) {
+// The fit from the guess of each axis's range, or from `start` with the parameters `held` fixed there.
+AccelFit fit_accelerometers(const std::vector<StaticInterval>& iv, double g, int max_iterations, const std::array<double, 9>* start = nullptr,
+                            const std::array<bool, 9>& held = {}) {
   AccelFit f;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const auto& v : iv) {
@@ -191,7 +277,7 @@ AccelFit fit_accelerometers(const std::vector<StaticInterval>& iv, double g, int
     f.guess[std::size_t(3 + k)] = g / half;  // each axis saw about +g and -g
     f.guess[std::size_t(6 + k)] = 0.5 * (hi[k] + lo[k]);
   }
-  f.p = f.guess;
+  f.p = start ? *start : f.guess;
   // Levenberg-Marquardt on the 9 parameters (the normal equations are 9 x 9), to a relative change
   // of the cost of 1e-14 or a scaled step of 1e-14.
   using Vec9 = Eigen::Matrix<double, 9, 1>;
@@ -203,9 +289,10 @@ AccelFit fit_accelerometers(const std::vector<StaticInterval>& iv, double g, int
   for (int it = 0; it < max_iterations; ++it) {
     ++f.iterations;
     const Mat9 JtJ = J.transpose() * J;
-    const Vec9 Jtr = J.transpose() * r;
+    Vec9 Jtr = J.transpose() * r;
     Mat9 A = JtJ;
     A.diagonal() += lambda * JtJ.diagonal().cwiseMax(1e-300);
+    hold_in_normal_equations(A, Jtr, held);
     const Vec9 step = -A.ldlt().solve(Jtr);
     std::array<double, 9> trial = f.p;
     for (int i = 0; i < 9; ++i) trial[std::size_t(i)] += step[i];
@@ -342,29 +429,48 @@ AccelStep calibrate_accelerometer_triad(const ImuLog& log, const std::vector<Sta
   const double g = o.gravity_m_s2;
   AccelStep a;
   a.fit = fit_accelerometers(iv, g, o.max_iterations);
-  const double* pa = a.fit.p.data();
-  a.M = accel_triad_matrix(pa);
   res.accel.names = {"a_yz", "a_zy", "a_zx", "s_x", "s_y", "s_z", "b_x", "b_y", "b_z"};
   const std::string araw = log.accel_counts ? log.accel_unit : std::string("m/s^2");
   res.accel.units = {"rad", "rad", "rad", "m/s^2 per " + araw, "m/s^2 per " + araw, "m/s^2 per " + araw, araw, araw, araw};
-  // Each interval's |a| - g has the noise of its mean: u^T M Sigma_mean M^T u, from its own scatter.
   const std::size_t m_iv = iv.size();
-  a.noise_var = Eigen::VectorXd::Zero(Eigen::Index(m_iv));
-  a.units.resize(m_iv);
-  a.mean_var.resize(m_iv);
   const double sample_time = log.sample_time_s();
-  for (std::size_t k = 0; k < m_iv; ++k) {
-    a.units[k] = calibrated_accel(pa, iv[k].accel_mean).normalized();
-    a.mean_var[k] = mean_variance(log.accel, iv[k], log.accel_counts, sample_time);
-    const Vec3 mu = a.M.transpose() * a.units[k];
-    a.noise_var[Eigen::Index(k)] = mu.cwiseProduct(mu).dot(a.mean_var[k]);
-  }
-  {
+  Holding holding;
+  // Each round fits with what is held so far; with a prior, a parameter the log cannot see (or sees
+  // worse than the prior) is held and the rest fitted again.
+  for (;;) {
+    const double* pa = a.fit.p.data();
+    a.M = accel_triad_matrix(pa);
+    // Each interval's |a| - g has the noise of its mean: u^T M Sigma_mean M^T u, from its own scatter.
+    a.noise_var = Eigen::VectorXd::Zero(Eigen::Index(m_iv));
+    a.units.resize(m_iv);
+    a.mean_var.resize(m_iv);
+    for (std::size_t k = 0; k < m_iv; ++k) {
+      a.units[k] = calibrated_accel(pa, iv[k].accel_mean).normalized();
+      a.mean_var[k] = mean_variance(log.accel, iv[k], log.accel_counts, sample_time);
+      const Vec3 mu = a.M.transpose() * a.units[k];
+      a.noise_var[Eigen::Index(k)] = mu.cwiseProduct(mu).dot(a.mean_var[k]);
+    }
     Eigen::MatrixXd J;
     Eigen::VectorXd r;
     gravity_jacobian(iv, g, pa, J, r);
-    a.cov = least_squares_covariance(J, r, Eigen::MatrixXd(a.noise_var.asDiagonal()), o.sigma_from, res.accel.names, "accelerometer");
+    const std::vector<int> unseen = undetermined_parameters(J, holding.mask());
+    std::optional<LeastSquaresCovariance> cov;
+    if (unseen.empty() || !o.prior)
+      cov = least_squares_covariance_holding(J, r, Eigen::MatrixXd(a.noise_var.asDiagonal()), o.sigma_from, res.accel.names, "accelerometer",
+                                             holding.mask(), holding.variance);
+    const Eigen::VectorXd est = Eigen::Map<const Eigen::VectorXd>(pa, 9);
+    const HoldChoice next = next_to_hold(unseen, cov ? &*cov : nullptr, parameter_scales(res.accel.names, est, pa + 3, g), res.accel.names, pa,
+                                         true, log.accel_counts, o);
+    if (next.index < 0) {
+      a.cov = std::move(*cov);
+      break;
+    }
+    std::array<double, 9> start = a.fit.p;
+    holding.hold(next.index, res.accel.names, start, true, log.accel_counts, *o.prior, next.sigma_from_log, next.reason);
+    a.fit = fit_accelerometers(iv, g, o.max_iterations, &start, holding.held);
   }
+  res.accel.held_at_prior = holding.list;
+  const double* pa = a.fit.p.data();
   take_covariance(a.cov, res.accel);
   res.accel.estimate = Eigen::Map<const Eigen::VectorXd>(pa, 9);
   res.accel.iterations = a.fit.iterations;
@@ -624,13 +730,31 @@ void assemble_gyro_triad(const ImuLog& log, const std::array<double, 9>& pg, con
   res.gyro.frame = res.accel.frame;
 }
 
+// The parameters the remedy is sought for: the weakly determined, then those held at the prior.
+std::vector<int> remedy_targets(const std::vector<WeakParameter>& weak, const TriadCalibration& t) {
+  std::vector<int> targets;
+  for (const auto& w : weak) targets.push_back(w.index);
+  for (const auto& h : t.held_at_prior)
+    targets.push_back(int(std::find(t.names.begin(), t.names.end(), h.name) - t.names.begin()));
+  return targets;
+}
+
+// The held parameters' remedy: the observation `best` found for all targets (remedy_targets; the held
+// come after the `weak` first), with each one-sigma before and after.
+void held_remedies(std::size_t weak, const BestObservation& best, const std::string& what, TriadCalibration& t) {
+  for (std::size_t k = 0; k < t.held_at_prior.size(); ++k) {
+    TriadCalibration::Held& h = t.held_at_prior[k];
+    h.remedy = what + " (one-sigma " + format_number(h.one_sigma, 2) + " -> " + format_number(best.one_sigma_after[Eigen::Index(weak + k)], 2) + ")";
+  }
+}
+
 // The accelerometer parameters the log leaves weakly determined, each with the position (gravity
 // along a cube direction of the accelerometer frame) that would determine it best.
 void weak_accelerometer_parameters(const AccelStep& a, double g, const TablelessOptions& o, TablelessResult& res) {
   const double* pa = a.fit.p.data();
   const Eigen::VectorXd scales = parameter_scales(res.accel.names, res.accel.estimate, pa + 3, g);
   const auto weak = weakly_determined(a.cov, scales, o.weak_fraction, o.weak_ratio);
-  if (weak.empty()) return;
+  if (weak.empty() && res.accel.held_at_prior.empty()) return;
   const auto dirs = cube_directions();
   std::vector<Eigen::MatrixXd> rows;
   const Eigen::Matrix3d Mi = a.M.inverse();
@@ -638,8 +762,7 @@ void weak_accelerometer_parameters(const AccelStep& a, double g, const Tableless
     const GravityMagnitude gm{Mi * (g * d) + res.accel.bias, g};
     rows.push_back(block_jacobian<GravityMagnitude, 1>(gm, pa));
   }
-  std::vector<int> targets;
-  for (const auto& w : weak) targets.push_back(w.index);
+  const std::vector<int> targets = remedy_targets(weak, res.accel);
   std::vector<double> sorted(a.noise_var.data(), a.noise_var.data() + a.noise_var.size());
   std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
   const BestObservation best = best_added_observation(res.accel.covariance, rows, sorted[sorted.size() / 2], targets);
@@ -650,6 +773,8 @@ void weak_accelerometer_parameters(const AccelStep& a, double g, const Tableless
                  format_number(weak[t].one_sigma, 2) + " -> " + format_number(best.one_sigma_after[Eigen::Index(t)], 2) + ")";
     res.accel.weakly_determined.push_back(w);
   }
+  if (best.index >= 0) held_remedies(weak.size(), best, "a position with gravity along " + dirs[std::size_t(best.index)].second +
+                                                        " of the accelerometer frame", res.accel);
 }
 
 // The gyro parameters the log leaves weakly determined, each with the turn (a quarter turn about a
@@ -659,7 +784,7 @@ void weak_gyro_parameters(const std::array<double, 9>& pg, const Vec3& bg, const
                           TablelessResult& res) {
   const Eigen::VectorXd scales = parameter_scales(gyro_names, res.gyro.estimate.head(9), pg.data() + 6, 0.0);
   const auto weak = weakly_determined(gyro_cov, scales, o.weak_fraction, o.weak_ratio);
-  if (weak.empty()) return;
+  if (weak.empty() && res.gyro.held_at_prior.empty()) return;
   const Eigen::Matrix3d Mgi = gyro_triad_matrix(pg.data()).inverse();
   ImuLog turn;
   const std::size_t steps = 101;
@@ -689,8 +814,7 @@ void weak_gyro_parameters(const std::array<double, 9>& pg, const Vec3& bg, const
                        char('x' + face / 2));
     }
   }
-  std::vector<int> targets;
-  for (const auto& w : weak) targets.push_back(w.index);
+  const std::vector<int> targets = remedy_targets(weak, res.gyro);
   const BestObservation best = best_added_observation(res.gyro.covariance.topLeftCorner(9, 9), rows, noise.Sigma.diagonal().mean(), targets);
   for (std::size_t t = 0; t < weak.size(); ++t) {
     TriadCalibration::Weak w{gyro_names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma};
@@ -699,10 +823,15 @@ void weak_gyro_parameters(const std::array<double, 9>& pg, const Vec3& bg, const
                  format_number(best.one_sigma_after[Eigen::Index(t)], 2) + ")";
     res.gyro.weakly_determined.push_back(w);
   }
+  if (best.index >= 0) held_remedies(weak.size(), best, labels[std::size_t(best.index)] + " of the accelerometer frame", res.gyro);
 }
 
 // Warnings on what the fits cannot say of themselves, and on a model that does not fit.
 void fit_warnings(TablelessResult& res) {
+  for (const auto* t : {&res.accel, &res.gyro})
+    for (const auto& h : t->held_at_prior)
+      res.warnings.push_back(std::string(t == &res.accel ? "accelerometer " : "gyro ") + h.name + ": " + h.reason +
+                             " (its one-sigma is the prior's, not the log's)");
   for (const auto* t : {&res.accel, &res.gyro})
     if (!t->can_judge_itself)
       res.warnings.push_back(std::string("the ") + (t == &res.accel ? "accelerometer" : "gyro") + " fit has n - p = " +
@@ -731,21 +860,43 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
   // Gyros: the bias from the initial rest, then the 9 parameters of T_g K_g.
   const Vec3 bg = iv[rest_index].gyro_mean;
   const Motions mv = motions_between(iv, a.units);
-  const GyroDirectionFit gfit = fit_gyro_directions(log, mv.motions, bg, gyro_fit_start(log, mv.motions, bg), o.max_iterations);
-  const std::array<double, 9> pg = gfit.p;
-  res.gyro.iterations = gfit.iterations;
-  res.gyro.passes = gfit.passes;
   const std::vector<std::string> gyro_names = {"g_yz", "g_zy", "g_xz", "g_zx", "g_xy", "g_yx", "k_x", "k_y", "k_z"};
-  const GyroResidualNoise noise = gyro_residual_noise(log, iv, rest_index, a, mv, gfit, gyro_triad_matrix(pg.data()), bg, res.accel.covariance);
-  const LeastSquaresCovariance gyro_cov = least_squares_covariance(noise.Jg, noise.r, noise.Sigma, o.sigma_from, gyro_names, "gyro");
-  take_covariance(gyro_cov, res.gyro);
-  res.gyro.prior_residual_scale = std::sqrt(noise.Sigma.diagonal().mean());
-  assemble_gyro_triad(log, pg, bg, gyro_names, gyro_cov, noise, o.sigma_from, res);
+  std::array<double, 9> start = gyro_fit_start(log, mv.motions, bg);
+  Holding holding;
+  GyroDirectionFit gfit;
+  int iterations = 0, passes = 0;
+  std::optional<GyroResidualNoise> noise;
+  std::optional<LeastSquaresCovariance> gyro_cov;
+  // As the accelerometers' (calibrate_accelerometer_triad): rounds that hold what the log cannot see.
+  for (;;) {
+    gfit = fit_gyro_directions(log, mv.motions, bg, start, o.max_iterations, holding.held);
+    iterations += gfit.iterations;
+    passes += gfit.passes;
+    noise = gyro_residual_noise(log, iv, rest_index, a, mv, gfit, gyro_triad_matrix(gfit.p.data()), bg, res.accel.covariance);
+    const std::vector<int> unseen = undetermined_parameters(noise->Jg, holding.mask());
+    gyro_cov.reset();
+    if (unseen.empty() || !o.prior)
+      gyro_cov = least_squares_covariance_holding(noise->Jg, noise->r, noise->Sigma, o.sigma_from, gyro_names, "gyro", holding.mask(),
+                                                  holding.variance);
+    const Eigen::VectorXd est = Eigen::Map<const Eigen::VectorXd>(gfit.p.data(), 9);
+    const HoldChoice next = next_to_hold(unseen, gyro_cov ? &*gyro_cov : nullptr, parameter_scales(gyro_names, est, gfit.p.data() + 6, 0.0),
+                                         gyro_names, gfit.p.data(), false, log.gyro_counts, o);
+    if (next.index < 0) break;
+    start = gfit.p;
+    holding.hold(next.index, gyro_names, start, false, log.gyro_counts, *o.prior, next.sigma_from_log, next.reason);
+  }
+  res.gyro.held_at_prior = holding.list;
+  const std::array<double, 9> pg = gfit.p;
+  res.gyro.iterations = iterations;
+  res.gyro.passes = passes;
+  take_covariance(*gyro_cov, res.gyro);
+  res.gyro.prior_residual_scale = std::sqrt(noise->Sigma.diagonal().mean());
+  assemble_gyro_triad(log, pg, bg, gyro_names, *gyro_cov, *noise, o.sigma_from, res);
   for (std::size_t k = 0; k < mv.motions.size(); ++k) res.residuals[k + 1].direction_rad = direction_residual(mv.motions[k], gfit.rotations[k]).norm();
   res.gyro.residual_rms = std::sqrt(gfit.ssr / double(mv.motions.size()));
 
   weak_accelerometer_parameters(a, o.gravity_m_s2, o, res);
-  weak_gyro_parameters(pg, bg, gyro_names, gyro_cov, noise, o, res);
+  weak_gyro_parameters(pg, bg, gyro_names, *gyro_cov, *noise, o, res);
   fit_warnings(res);
   return res;
 }

@@ -56,6 +56,29 @@ std::vector<int> mapped_indices() {
 
 }  // namespace
 
+TablelessPrior tableless_prior(const InstrumentSpec& spec, const std::string& source) {
+  TablelessPrior p;
+  p.source = source;
+  const auto sigma = [&](int flat) { return spec.one_sigma[flat]; };
+  for (int k = 0; k < 3; ++k) {
+    p.accel_bias_m_s2[k] = sigma(accel_index(k, kAccelBias));
+    p.accel_scale_relative[k] = sigma(accel_index(k, kAccelScaleFactor));
+    p.accel_misalignment_rad[k] = std::max(sigma(accel_index(k, kAccelMisalignment1)), sigma(accel_index(k, kAccelMisalignment2)));
+    p.gyro_bias_rad_s[k] = sigma(gyro_index(k, kGyroBias));
+    p.gyro_scale_relative[k] = sigma(gyro_index(k, kGyroScaleFactor));
+    p.gyro_misalignment_rad[k] = std::max(sigma(gyro_index(k, kGyroMisalignmentS)), sigma(gyro_index(k, kGyroMisalignmentO)));
+  }
+  bool along = true;
+  for (int k = 0; k < 3; ++k)
+    along = along && spec.mounting.gyro[std::size_t(k)].input.dot(Vec3::Unit(k)) >= 0.99 &&
+            spec.mounting.accel[std::size_t(k)].input.dot(Vec3::Unit(k)) >= 0.99;
+  if (!along)
+    for (Eigen::Vector3d* v : {&p.accel_bias_m_s2, &p.accel_scale_relative, &p.accel_misalignment_rad, &p.gyro_bias_rad_s,
+                               &p.gyro_scale_relative, &p.gyro_misalignment_rad})
+      v->setConstant(v->maxCoeff());
+  return p;
+}
+
 void check_calibrated_frame_mounting(const Mounting& m, const std::string& prior_field) {
   // The mounting's input axes must lie along the calibrated body axes, instrument k along B_k.
   for (int k = 0; k < 3; ++k) {

@@ -35,6 +35,12 @@ namespace isu {
 InstrumentSpec tableless_calibrated_spec(const TablelessResult& result, const InstrumentSpec& prior, const std::string& source,
                                          bool keep_pulse_output, const std::string& prior_field = "--spec");
 
+/// The prior a table-less calibration holds what the log cannot see at (TablelessOptions::prior): the
+/// spec's one-sigmas of each instrument's bias, scale factor and misalignment (the larger of its two),
+/// instrument k for axis k when the mounting puts its input axis along B_k, else the triad's largest
+/// for every axis. `source` names the spec ("--spec imu.json").
+TablelessPrior tableless_prior(const InstrumentSpec& spec, const std::string& source);
+
 /// Refuses (InputError naming `field`) a mounting whose instrument k's input axes do not lie along B_k.
 void check_calibrated_frame_mounting(const Mounting& mounting, const std::string& field);
 

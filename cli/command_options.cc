@@ -232,7 +232,8 @@ std::vector<CommandSpec> make_specs() {
                 {"plan", "FILE", "with a log: the rate table's plan (isu.plan/1) its positions follow, in order; without: no rate table"},
                 {"spec", "FILE", "with a log and a plan: the instrument's pulse weights and mounting; with a log alone: the prior of the "
                                  "terms a table-less calibration cannot see (g-sensitivity, compliance, ...), its mounting and noise, "
-                                 "for --spec-out; default: the source's Chart 6-10"},
+                                 "for --spec-out (default: the source's Chart 6-10), and the prior a triad parameter the log cannot see, "
+                                 "or sees worse than the spec, is held at (without --spec: refused, or reported weakly determined)"},
                 {"gravity", "VALUE", "the local gravity magnitude with its unit, for a log; default: 9.80665 m/s^2"},
                 {"initial-static", "SECONDS", "the log begins at rest this long (the detector's reference); default: without a plan, "
                                               "found from the data; with a plan, 30"},

@@ -30,11 +30,12 @@ void print_result(const ImuLog& log, const TablelessResult& r) {
   std::vector<std::vector<std::string>> rows = {{"triad", "parameter", "estimate", "one-sigma", "prior", "fit", "unit", ""}};
   for (const auto* t : {&r.accel, &r.gyro})
     for (std::size_t i = 0; i < t->names.size(); ++i) {
-      bool weak = false;
+      bool weak = false, held = false;
       for (const auto& w : t->weakly_determined) weak = weak || w.name == t->names[i];
+      for (const auto& h : t->held_at_prior) held = held || h.name == t->names[i];
       rows.push_back({t == &r.accel ? "accelerometer" : "gyro", t->names[i], format_cell("%.8g", t->estimate[Eigen::Index(i)]),
                       format_cell("%.3g", t->one_sigma[Eigen::Index(i)]), format_cell("%.3g", t->one_sigma_prior[Eigen::Index(i)]),
-                      format_cell("%.3g", t->one_sigma_fit[Eigen::Index(i)]), t->units[i], weak ? "weakly determined" : ""});
+                      format_cell("%.3g", t->one_sigma_fit[Eigen::Index(i)]), t->units[i], held ? "held at prior" : weak ? "weakly determined" : ""});
     }
   print_columns(std::cout, rows, 2);
   for (const auto* t : {&r.accel, &r.gyro})
@@ -43,6 +44,10 @@ void print_result(const ImuLog& log, const TablelessResult& r) {
     for (const auto& w : t->weakly_determined)
       std::printf("weakly determined: %s %s: %s; %s\n", t == &r.accel ? "accelerometer" : "gyro", w.name.c_str(), w.reason.c_str(),
                   w.remedy.empty() ? "no single position found that would help" : ("would be determined by " + w.remedy).c_str());
+  for (const auto* t : {&r.accel, &r.gyro})
+    for (const auto& h : t->held_at_prior)
+      std::printf("held at prior: %s %s: %s; %s\n", t == &r.accel ? "accelerometer" : "gyro", h.name.c_str(), h.reason.c_str(),
+                  h.remedy.empty() ? "no single position found that would help" : ("would be determined by " + h.remedy).c_str());
   std::printf("gravity magnitude |a| - g over the intervals: rms %.4g m/s^2 before (the initial guess), %.4g m/s^2 after; "
               "per-sample noise %.4g m/s^2\n",
               r.gravity_rms_before, r.gravity_rms_after, r.sample_noise_m_s2);
@@ -72,6 +77,9 @@ int log_calibration(const Args& args) {
   const bool prior_given = args.has("spec");
   const InstrumentSpec prior = prior_given ? load_instrument_spec(args.value("spec"), "--spec") : default_instrument_spec();
   if (args.has("spec-out")) check_calibrated_frame_mounting(prior.mounting, "--spec");
+  // What the log cannot see is held at the given spec's one-sigmas (the source's Chart 6-10 is no
+  // prior for an instrument the log is of, so without --spec it is refused).
+  if (prior_given) o.prior = tableless_prior(prior, "--spec " + args.value("spec"));
   const TablelessResult r = calibrate_without_table(log, o);
   nlohmann::json j = tableless_to_json(log, o, r);
   std::optional<InstrumentSpec> spec;

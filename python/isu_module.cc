@@ -451,6 +451,7 @@ py::object py_calibrate_log(std::optional<std::string> log, std::optional<std::s
   if (std::string why; !o.IsValid(&why)) throw InputError("", why);
   const InstrumentSpec prior = spec_of(spec, {});
   check_calibrated_frame_mounting(prior.mounting, "spec");
+  if (!spec.is_none()) o.prior = tableless_prior(prior, "spec");
   TablelessResult r;
   {
     py::gil_scoped_release release;

@@ -110,6 +110,10 @@ struct HandTurnedPlan {
   Vec3 preferred_axis = Vec3::Zero();
   double axis_spread = 1.0;
   bool start_z_horizontal = false;
+  // Turns about axes in the plane normal to this (body frame) when it is not zero: a log whose gyro
+  // about that normal never turns.
+  Vec3 turn_plane_normal = Vec3::Zero();
+  bool earth_rate = true;  // the earth's rotation in the gyros
 };
 
 // Small rotations of a hold: three sinusoids per axis from 2 to 8 Hz, zero at the hold's start.
@@ -169,7 +173,11 @@ inline isu::ImuLog simulate_hand_turned_log(const HandTurnedUnit& u, const HandT
   t = plan.rest_s;
   for (int k = 0; k < plan.positions; ++k) {
     const double T = plan.turn_min_s + (plan.turn_max_s - plan.turn_min_s) * uniform(rng);
-    const Vec3 axis = plan.axis_spread >= 1.0 ? random_unit() : Vec3((plan.preferred_axis + plan.axis_spread * random_unit()).normalized());
+    Vec3 axis = plan.axis_spread >= 1.0 ? random_unit() : Vec3((plan.preferred_axis + plan.axis_spread * random_unit()).normalized());
+    if (plan.turn_plane_normal.norm() > 0.0) {
+      const Vec3 nrm = plan.turn_plane_normal.normalized();
+      axis = (axis - axis.dot(nrm) * nrm).normalized();
+    }
     segs.push_back({true, t, t + T, axis, (60.0 + 100.0 * uniform(rng)) * pi / 180.0, Tremor{}});
     t += T;
     const double H = plan.hold_min_s + (plan.hold_max_s - plan.hold_min_s) * uniform(rng);
@@ -185,7 +193,8 @@ inline isu::ImuLog simulate_hand_turned_log(const HandTurnedUnit& u, const HandT
   const Vec3 ba(u.accel[6], u.accel[7], u.accel[8]);
   const Vec3 gravity_up(0, 0, plan.gravity_m_s2);
   const double W = 7.292115e-5;
-  const Vec3 earth_world = W * Vec3(std::cos(plan.latitude_rad), 0.0, std::sin(plan.latitude_rad));  // north, west, up
+  const Vec3 earth_world =
+      plan.earth_rate ? Vec3(W * Vec3(std::cos(plan.latitude_rad), 0.0, std::sin(plan.latitude_rad))) : Vec3::Zero();  // north, west, up
   // Body-to-world orientation at each segment's start.
   Eigen::Matrix3d R = plan.start_z_horizontal ? exp_so3(Vec3(pi / 2, 0, 0)) : exp_so3(random_unit() * pi * uniform(rng));
   std::size_t seg = 0;

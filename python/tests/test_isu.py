@@ -620,6 +620,11 @@ class RawLog(unittest.TestCase):
         self.assertEqual(c["spec"]["schema"], "isu.instrument/1")
         self.assertEqual(c["accelerometer_covariance"].shape, (9, 9))
         self.assertEqual(c["gyro_covariance"].shape, (12, 12))
+        # No spec, no prior to hold at; with one, it is named (the Xsens log sees every parameter).
+        self.assertIsNone(c["prior_for_unseen"])
+        self.assertEqual(c["held_at_prior"], [])
+        with_spec = isu.calibrate_log(**self.xsens(), gravity=9.81744, spec=os.path.join(SOURCE, "cases", "instruments", "tactical-mems.json"))
+        self.assertEqual(with_spec["prior_for_unseen"], "spec")
         if BINARY:
             j = cli_json("calibrate", "--log-gyro", self.xsens()["log_gyro"], "--log-accel", self.xsens()["log_accel"],
                          "--log-format", XSENS_FORMAT, "--gravity", "9.81744m/s^2")
