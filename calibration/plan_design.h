@@ -84,6 +84,11 @@ struct DesignTarget {
 DesignTarget coefficient_target(int flat_index, double sigma_display);
 /// "gyro.bias=0.01deg/h" (each gyro) or "gyro2.bias=..." (one): one target per coefficient.
 std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, const std::string& field);
+/// The targets a table-less calibration names (isu calibrate --log --out FILE, its weakly_determined
+/// and held_at_prior entries' design_target, tableless_spec.h name_design_targets): each the Chart
+/// 6-1 coefficient the parameter weighs on most, at the one-sigma the log gave the rest of its group.
+/// InputError naming `field` for a file that is not such a calibration, or that names none.
+std::vector<DesignTarget> weak_parameter_targets(const std::string& path, const std::string& field);
 /// "case2.gyrocompass.azimuth=20arcsec": the one-sigma of that measure of the budget of the
 /// calibrated instrument (its calibration part) for the spec's mounting at `earth`.
 DesignTarget parse_budget_design_target(const std::string& text, const InstrumentSpec& spec, const Earth& earth,

@@ -1,12 +1,14 @@
 // The targets of a plan design: coefficient one-sigmas and alignment-budget one-sigmas, each as
 // the matrix W of tr(Wᵀ Σ W) <= sigma² (plan_design.h).
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "budget/budget.h"
 #include "calibration/plan_design.h"
 #include "models/input_error.h"
+#include "models/json_fields.h"
 #include "models/instrument_terms.h"
 #include "models/orientation.h"
 #include "models/units.h"
@@ -62,6 +64,34 @@ std::vector<DesignTarget> parse_coefficient_targets(const std::string& text, con
     t.field = field;
     out.push_back(t);
   }
+  return out;
+}
+
+std::vector<DesignTarget> weak_parameter_targets(const std::string& path, const std::string& field) {
+  const nlohmann::json j = read_json_file(path, field);
+  const JsonObject root(j, path);
+  if (!root.has("schema") || root.raw("schema") != "isu.calibration/1" || !root.has("weakly_determined"))
+    throw InputError(field, "\"" + excerpt(path) + "\" is not the isu.calibration/1 of isu calibrate --log (no weakly_determined); allowed: "
+                            "the --out of a table-less calibration");
+  std::vector<DesignTarget> out;
+  for (const char* list : {"weakly_determined", "held_at_prior"}) {
+    if (!root.has(list)) continue;
+    const nlohmann::json& entries = root.raw(list);
+    if (!entries.is_array()) throw InputError(root.path(list), "not an array; allowed: the entries isu calibrate --log writes");
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      const JsonObject e(entries[k], root.path(list) + "[" + std::to_string(k) + "]");
+      if (!e.has("design_target"))
+        throw InputError(e.path("design_target"), "missing; allowed: a calibration whose spec's mounting puts instrument k along B_k "
+                                                  "(isu calibrate --log names each weak parameter's coefficient then)");
+      for (DesignTarget& t : parse_coefficient_targets(e.get_string("design_target"), e.path("design_target"))) {
+        t.field = field;
+        out.push_back(t);
+      }
+    }
+  }
+  if (out.empty())
+    throw InputError(field, "\"" + excerpt(path) + "\" names no weakly determined or held parameter (the log determined every one); "
+                            "allowed: a calibration that lists some, or --target");
   return out;
 }
 

@@ -119,6 +119,12 @@ struct TriadCalibration {
     std::string name, reason, remedy;
     ///@}
     double one_sigma = 0.0;  ///< Its one-sigma.
+    /// The Chart 6-1 coefficient it weighs on most and a target for isu design-plan
+    /// (name_design_targets, tableless_spec.h); empty until named.
+    ///@{
+    /// "gyro3.scale_factor" and "gyro3.scale_factor=120ppm".
+    std::string coefficient, design_target;
+    ///@}
   };
   std::vector<Weak> weakly_determined;  ///< The weakly determined parameters.
   /// Parameters held at the prior (TablelessOptions::prior): their estimate is the prior's nominal,
@@ -132,6 +138,10 @@ struct TriadCalibration {
     /// The nominal it is held at and the prior's one-sigma (the parameter's unit); the one-sigma the
     /// log alone gave it (infinite when it cannot see it at all).
     double value = 0.0, one_sigma = 0.0, one_sigma_from_log = 0.0;
+    ///@}
+    ///@{
+    /// As Weak's: the Chart 6-1 coefficient it weighs on most, and a design-plan target.
+    std::string coefficient, design_target;
     ///@}
   };
   std::vector<Held> held_at_prior;  ///< The parameters held at the prior.

@@ -84,13 +84,16 @@ nlohmann::json tableless_to_json(const ImuLog& log, const TablelessOptions& o, c
                     {"fit_can_judge_itself", t->can_judge_itself},
                     {"used", t->sigma_rule},
                     {"unit", t == &r.accel ? "m/s^2" : "rad"}};
-    for (const auto& w : t->weakly_determined)
+    for (const auto& w : t->weakly_determined) {
       weak.push_back({{"triad", triad}, {"name", w.name}, {"one_sigma", w.one_sigma}, {"reason", w.reason}, {"would_determine_it", w.remedy}});
+      if (!w.coefficient.empty()) weak.back().update({{"coefficient", w.coefficient}, {"design_target", w.design_target}});
+    }
     for (const auto& h : t->held_at_prior) {
       // The log's own one-sigma is infinite for a parameter it cannot see: null in JSON.
       const nlohmann::json from_log = std::isfinite(h.one_sigma_from_log) ? nlohmann::json(h.one_sigma_from_log) : nlohmann::json(nullptr);
       held.push_back({{"triad", triad}, {"name", h.name}, {"value", h.value}, {"one_sigma", h.one_sigma}, {"one_sigma_from_log", from_log},
                       {"reason", h.reason}, {"would_determine_it", h.remedy}});
+      if (!h.coefficient.empty()) held.back().update({{"coefficient", h.coefficient}, {"design_target", h.design_target}});
     }
   }
   j["noise_scale"] = noise;

@@ -203,7 +203,7 @@ struct Holding {
     variance[i] = v.one_sigma * v.one_sigma;
     list.push_back({names[std::size_t(i)], reason + "; held at the prior (" + prior.source + "): " + format_number(v.value, 6) + " +- " +
                                               format_number(v.one_sigma, 2),
-                    "", v.value, v.one_sigma, sigma_from_log});
+                    "", v.value, v.one_sigma, sigma_from_log, "", ""});
   }
 };
 
@@ -767,7 +767,7 @@ void weak_accelerometer_parameters(const AccelStep& a, double g, const Tableless
   std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
   const BestObservation best = best_added_observation(res.accel.covariance, rows, sorted[sorted.size() / 2], targets);
   for (std::size_t t = 0; t < weak.size(); ++t) {
-    TriadCalibration::Weak w{res.accel.names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma};
+    TriadCalibration::Weak w{res.accel.names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma, "", ""};
     if (best.index >= 0)
       w.remedy = "a position with gravity along " + dirs[std::size_t(best.index)].second + " of the accelerometer frame (one-sigma " +
                  format_number(weak[t].one_sigma, 2) + " -> " + format_number(best.one_sigma_after[Eigen::Index(t)], 2) + ")";
@@ -817,7 +817,7 @@ void weak_gyro_parameters(const std::array<double, 9>& pg, const Vec3& bg, const
   const std::vector<int> targets = remedy_targets(weak, res.gyro);
   const BestObservation best = best_added_observation(res.gyro.covariance.topLeftCorner(9, 9), rows, noise.Sigma.diagonal().mean(), targets);
   for (std::size_t t = 0; t < weak.size(); ++t) {
-    TriadCalibration::Weak w{gyro_names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma};
+    TriadCalibration::Weak w{gyro_names[std::size_t(weak[t].index)], weak[t].reason, "", weak[t].one_sigma, "", ""};
     if (best.index >= 0)
       w.remedy = labels[std::size_t(best.index)] + " of the accelerometer frame (one-sigma " + format_number(weak[t].one_sigma, 2) + " -> " +
                  format_number(best.one_sigma_after[Eigen::Index(t)], 2) + ")";

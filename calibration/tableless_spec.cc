@@ -1,5 +1,6 @@
 #include "calibration/tableless_spec.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/LU>
@@ -68,19 +69,22 @@ TablelessPrior tableless_prior(const InstrumentSpec& spec, const std::string& so
     p.gyro_scale_relative[k] = sigma(gyro_index(k, kGyroScaleFactor));
     p.gyro_misalignment_rad[k] = std::max(sigma(gyro_index(k, kGyroMisalignmentS)), sigma(gyro_index(k, kGyroMisalignmentO)));
   }
-  bool along = true;
-  for (int k = 0; k < 3; ++k)
-    along = along && spec.mounting.gyro[std::size_t(k)].input.dot(Vec3::Unit(k)) >= 0.99 &&
-            spec.mounting.accel[std::size_t(k)].input.dot(Vec3::Unit(k)) >= 0.99;
-  if (!along)
+  if (!along_calibrated_axes(spec.mounting))
     for (Eigen::Vector3d* v : {&p.accel_bias_m_s2, &p.accel_scale_relative, &p.accel_misalignment_rad, &p.gyro_bias_rad_s,
                                &p.gyro_scale_relative, &p.gyro_misalignment_rad})
       v->setConstant(v->maxCoeff());
   return p;
 }
 
+bool along_calibrated_axes(const Mounting& m) {
+  for (int k = 0; k < 3; ++k)
+    if (m.gyro[std::size_t(k)].input.dot(Vec3::Unit(k)) < 0.99 || m.accel[std::size_t(k)].input.dot(Vec3::Unit(k)) < 0.99) return false;
+  return true;
+}
+
 void check_calibrated_frame_mounting(const Mounting& m, const std::string& prior_field) {
   // The mounting's input axes must lie along the calibrated body axes, instrument k along B_k.
+  if (along_calibrated_axes(m)) return;
   for (int k = 0; k < 3; ++k) {
     const Vec3 e = Vec3::Unit(k);
     if (m.gyro[std::size_t(k)].input.dot(e) < 0.99 || m.accel[std::size_t(k)].input.dot(e) < 0.99)
@@ -116,7 +120,78 @@ TriadTerms triad_terms(const TablelessResult& r, const Mounting& m, const std::s
     J.col(i) = (map_terms(xp, x, ac, gc, m) - map_terms(xm, x, ac, gc, m)) / (2.0 * h);
   }
   t.covariance = J * C * J.transpose();
+  t.jacobian = J;
   return t;
+}
+
+void name_design_targets(TablelessResult& r, const Mounting& m, const std::string& prior_field) {
+  const TriadTerms t = triad_terms(r, m, prior_field);
+  std::vector<bool> taken(t.index.size(), false);
+  for (TriadCalibration* triad : {&r.accel, &r.gyro}) {
+    const bool gyro_triad = triad == &r.gyro;
+    const int offset = gyro_triad ? kAccelParams : 0;
+    const int scale_at = gyro_triad ? 6 : 3;
+    const auto is_named = [&](const std::string& name) {
+      for (const auto& w : triad->weakly_determined)
+        if (w.name == name) return true;
+      for (const auto& h : triad->held_at_prior)
+        if (h.name == name) return true;
+      return false;
+    };
+    const auto group_of = [](const std::string& name) -> std::string {
+      return name[0] == 's' || name[0] == 'k' ? "scale_factor" : name[0] == 'b' ? "bias" : "misalignment";
+    };
+    // A parameter's one-sigma in its coefficient's SI terms: relative for a scale factor, a raw bias
+    // times its axis's scale, an angle as it is.
+    const auto si_sigma = [&](std::size_t i) {
+      const std::string& name = triad->names[i];
+      const double sd = triad->one_sigma[Eigen::Index(i)];
+      if (name[0] == 's' || name[0] == 'k') return sd / std::abs(triad->estimate[Eigen::Index(i)]);
+      if (name[0] == 'b') return sd * std::abs(triad->estimate[Eigen::Index(scale_at + (name.back() - 'x'))]);
+      return sd;
+    };
+    const auto name_one = [&](const std::string& name, std::string& coefficient, std::string& target) {
+      const std::size_t i = std::size_t(std::find(triad->names.begin(), triad->names.end(), name) - triad->names.begin());
+      if (i >= triad->names.size() || i >= 9) return;  // the gyro bias (the rest's mean) has no peer of its own kind to fit
+      const std::string group = group_of(name);
+      // The instrument it belongs to (scale factor and bias: its axis; an angle a_yz, g_zx: the axis of
+      // its first letter, whose sensing axis it tilts), and of that instrument's coefficients of its
+      // group the one it explains most of, not already named for another parameter.
+      const int axis = group == "misalignment" ? name[2] - 'x' : name.back() - 'x';
+      const double sd = triad->one_sigma[Eigen::Index(i)];
+      std::ptrdiff_t best = -1;
+      double best_share = -1.0;
+      for (std::size_t j = 0; j < t.index.size(); ++j) {
+        const int flat = t.index[j];
+        const bool gyro_flat = flat < gyro_index(kInstrumentsPerKind, 0);
+        const int instrument = gyro_flat ? flat / kGyroTermCount : (flat - gyro_index(kInstrumentsPerKind, 0)) / kAccelTermCount;
+        if (gyro_flat != gyro_triad || instrument != axis || std::string(coefficient_info(flat).group) != group) continue;
+        const double part = t.jacobian(Eigen::Index(j), offset + int(i)) * sd;
+        const double var = t.covariance(Eigen::Index(j), Eigen::Index(j));
+        const double share = (var > 0.0 ? part * part / var : 0.0) - (taken[j] ? 2.0 : 0.0);
+        if (share > best_share) best_share = share, best = std::ptrdiff_t(j);
+      }
+      if (best < 0) return;
+      taken[std::size_t(best)] = true;
+      const int flat = t.index[std::size_t(best)];
+      const TermInfo& info = coefficient_info(flat);
+      coefficient = coefficient_name(flat);
+      // The target: the median of the one-sigmas the log gave the triad's other parameters of the group.
+      std::vector<double> peers;
+      for (std::size_t k = 0; k < 9; ++k)
+        if (group_of(triad->names[k]) == group && !is_named(triad->names[k])) peers.push_back(si_sigma(k));
+      double goal = 0.1 * si_sigma(i);
+      if (!peers.empty()) {
+        std::sort(peers.begin(), peers.end());
+        goal = peers[peers.size() / 2];
+      }
+      // In the display unit; a relative one in ppm (the unit the --target parser reads).
+      const bool relative = std::string(info.display_unit) == "1";
+      target = coefficient + "=" + (relative ? format_number(goal * 1e6, 3) + "ppm" : format_number(goal / info.display_unit_si, 3) + info.display_unit);
+    };
+    for (auto& w : triad->weakly_determined) name_one(w.name, w.coefficient, w.design_target);
+    for (auto& h : triad->held_at_prior) name_one(h.name, h.coefficient, h.design_target);
+  }
 }
 
 InstrumentSpec tableless_calibrated_spec(const TablelessResult& r, const InstrumentSpec& prior, const std::string& source, bool keep_pulse_output,

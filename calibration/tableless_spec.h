@@ -35,11 +35,24 @@ namespace isu {
 InstrumentSpec tableless_calibrated_spec(const TablelessResult& result, const InstrumentSpec& prior, const std::string& source,
                                          bool keep_pulse_output, const std::string& prior_field = "--spec");
 
+/// Names, for each weakly determined or held parameter of `result`, the Chart 6-1 coefficient of
+/// `mounting` it stands for (its own kind, scale factor, bias or misalignment, on the instrument it
+/// belongs to: of that instrument's coefficients of the kind, the one whose variance it explains most,
+/// each named once) and a target one-sigma for `isu design-plan --weak-from`: the median one-sigma the
+/// log gave the triad's other parameters of the kind (relative for scale factors, SI for biases), i.e.
+/// as well as the log determined the rest; a tenth of its own where there are none. Fills each entry's
+/// `coefficient` and `design_target` ("gyro3.scale_factor=23ppm"). InputError naming `prior_field` for
+/// a mounting off the calibrated axes.
+void name_design_targets(TablelessResult& result, const Mounting& mounting, const std::string& prior_field = "--spec");
+
 /// The prior a table-less calibration holds what the log cannot see at (TablelessOptions::prior): the
 /// spec's one-sigmas of each instrument's bias, scale factor and misalignment (the larger of its two),
 /// instrument k for axis k when the mounting puts its input axis along B_k, else the triad's largest
 /// for every axis. `source` names the spec ("--spec imu.json").
 TablelessPrior tableless_prior(const InstrumentSpec& spec, const std::string& source);
+
+/// Whether the mounting puts instrument k's input axes (gyro and accelerometer) along B_k.
+bool along_calibrated_axes(const Mounting& mounting);
 
 /// Refuses (InputError naming `field`) a mounting whose instrument k's input axes do not lie along B_k.
 void check_calibrated_frame_mounting(const Mounting& mounting, const std::string& field);
@@ -50,6 +63,8 @@ struct TriadTerms {
   std::vector<int> index;  ///< The flat indices of the mapped coefficients.
   Eigen::VectorXd value;  ///< Their values (SI).
   Eigen::MatrixXd covariance;  ///< Their covariance (SI).
+  /// d value / d (the 21 triad parameters: accelerometers 9, gyros 12), by central differences.
+  Eigen::MatrixXd jacobian;
 };
 /// The table-less calibration's triads as Chart 6-1 coefficients of `mounting`; InputError naming `prior_field`.
 TriadTerms triad_terms(const TablelessResult& result, const Mounting& mounting, const std::string& prior_field = "--spec");

@@ -308,6 +308,9 @@ std::vector<CommandSpec> make_specs() {
   design.options.push_back({"budget-target", "CASE.METHOD.MEASURE=VALUE",
                             "a target one-sigma of the calibrated instrument's alignment budget (its calibration part), e.g. "
                             "case2.gyrocompass.azimuth=20arcsec; measures azimuth, level, up, east, north, total (repeatable)", true});
+  design.options.push_back({"weak-from", "FILE", "targets from a table-less calibration (isu calibrate --log --out FILE): each weakly "
+                                                 "determined or held parameter's coefficient, at the one-sigma the log gave the rest of "
+                                                 "its group (its design_target) (repeatable)", true});
   design.options.push_back({"alignment-time", "DURATION", "the data time of the alignment a --budget-target is for, whose noise and "
                                                           "quantization are said beside the designed calibration part; default: 10 min"});
   design.options.push_back({"total-time", "DURATION", "instead of the shortest time: spend this table time best (A-optimal on the "

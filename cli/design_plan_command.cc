@@ -78,6 +78,8 @@ int design_plan_command(int argc, char** argv) {
   for (const auto& t : args.values("target"))
     for (auto& d : parse_coefficient_targets(t, "--target")) o.targets.push_back(d);
   for (const auto& t : args.values("budget-target")) o.targets.push_back(parse_budget_design_target(t, o.spec, o.earth, "--budget-target"));
+  for (const auto& f : args.values("weak-from"))
+    for (auto& d : weak_parameter_targets(f, "--weak-from")) o.targets.push_back(d);
   o.prior_targets = args.flag("prior-targets");
   // --max-time, and its earlier name --max-total-time (both kept: scripts use either).
   if (args.has("max-time") && args.has("max-total-time"))

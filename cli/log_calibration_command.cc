@@ -42,12 +42,14 @@ void print_result(const ImuLog& log, const TablelessResult& r) {
     std::printf("%s one-sigmas: %s (n - p = %d)\n", t == &r.accel ? "accelerometer" : "gyro", t->sigma_rule.c_str(), t->degrees_of_freedom);
   for (const auto* t : {&r.accel, &r.gyro})
     for (const auto& w : t->weakly_determined)
-      std::printf("weakly determined: %s %s: %s; %s\n", t == &r.accel ? "accelerometer" : "gyro", w.name.c_str(), w.reason.c_str(),
-                  w.remedy.empty() ? "no single position found that would help" : ("would be determined by " + w.remedy).c_str());
+      std::printf("weakly determined: %s %s: %s; %s%s\n", t == &r.accel ? "accelerometer" : "gyro", w.name.c_str(), w.reason.c_str(),
+                  w.remedy.empty() ? "no single position found that would help" : ("would be determined by " + w.remedy).c_str(),
+                  w.design_target.empty() ? "" : ("; a rate table's plan: isu design-plan --target " + w.design_target).c_str());
   for (const auto* t : {&r.accel, &r.gyro})
     for (const auto& h : t->held_at_prior)
-      std::printf("held at prior: %s %s: %s; %s\n", t == &r.accel ? "accelerometer" : "gyro", h.name.c_str(), h.reason.c_str(),
-                  h.remedy.empty() ? "no single position found that would help" : ("would be determined by " + h.remedy).c_str());
+      std::printf("held at prior: %s %s: %s; %s%s\n", t == &r.accel ? "accelerometer" : "gyro", h.name.c_str(), h.reason.c_str(),
+                  h.remedy.empty() ? "no single position found that would help" : ("would be determined by " + h.remedy).c_str(),
+                  h.design_target.empty() ? "" : ("; a rate table's plan: isu design-plan --target " + h.design_target).c_str());
   std::printf("gravity magnitude |a| - g over the intervals: rms %.4g m/s^2 before (the initial guess), %.4g m/s^2 after; "
               "per-sample noise %.4g m/s^2\n",
               r.gravity_rms_before, r.gravity_rms_after, r.sample_noise_m_s2);
@@ -80,7 +82,9 @@ int log_calibration(const Args& args) {
   // What the log cannot see is held at the given spec's one-sigmas (the source's Chart 6-10 is no
   // prior for an instrument the log is of, so without --spec it is refused).
   if (prior_given) o.prior = tableless_prior(prior, "--spec " + args.value("spec"));
-  const TablelessResult r = calibrate_without_table(log, o);
+  TablelessResult r = calibrate_without_table(log, o);
+  // Each weak or held parameter's coefficient and a target that isu design-plan --weak-from takes.
+  if (along_calibrated_axes(prior.mounting)) name_design_targets(r, prior.mounting);
   nlohmann::json j = tableless_to_json(log, o, r);
   std::optional<InstrumentSpec> spec;
   if (args.has("spec-out")) {

@@ -457,6 +457,7 @@ py::object py_calibrate_log(std::optional<std::string> log, std::optional<std::s
     py::gil_scoped_release release;
     r = calibrate_without_table(l, o);
   }
+  name_design_targets(r, prior.mounting, "spec");
   nlohmann::json j = tableless_to_json(l, o, r);
   j["spec"] = spec_to_json(tableless_calibrated_spec(r, prior, l.source, !spec.is_none(), "spec"));
   require_finite(j);
@@ -616,7 +617,8 @@ py::object py_design_plan(const py::object& target, const py::object& budget_tar
                           const std::vector<std::string>& set, double latitude, std::optional<std::string> noise,
                           std::optional<std::string> laboratory, bool quantization, std::optional<int> max_positions,
                           std::optional<double> max_time_s, std::optional<double> total_time_s, double alignment_time_s,
-                          const py::object& compare, std::optional<std::string> candidates, bool prior_targets) {
+                          const py::object& compare, std::optional<std::string> candidates, bool prior_targets,
+                          const py::object& weak_from) {
   DesignOptions o;
   o.spec = spec_of(spec, set);
   o.earth = earth_from_text(latitude, std::nullopt, std::nullopt);
@@ -629,6 +631,9 @@ py::object py_design_plan(const py::object& target, const py::object& budget_tar
   for (const auto& t : targets)
     for (auto& d : parse_coefficient_targets(t, "target")) o.targets.push_back(d);
   for (const auto& t : budget_targets) o.targets.push_back(parse_budget_design_target(t, o.spec, o.earth, "budget_target"));
+  if (!weak_from.is_none())
+    for (const auto& f : words(weak_from, "weak_from"))
+      for (auto& d : weak_parameter_targets(f, "weak_from")) o.targets.push_back(d);
   o.prior_targets = prior_targets;
   if (candidates) set_candidate_kinds(*candidates, "candidates", o.candidates);
   // Checked here to name the keywords (DesignOptions::IsValid names its own fields).
@@ -787,7 +792,7 @@ PYBIND11_MODULE(_isu, m) {
         "target"_a = py::none(), "budget_target"_a = py::none(), "spec"_a = py::none(), "set"_a = std::vector<std::string>{},
         "latitude"_a = 45.0, "noise"_a = py::none(), "laboratory"_a = py::none(), "quantization"_a = true,
         "max_positions"_a = py::none(), "max_time_s"_a = py::none(), "total_time_s"_a = py::none(), "alignment_time_s"_a = 600.0,
-        "compare"_a = "plans", "candidates"_a = py::none(), "prior_targets"_a = false);
+        "compare"_a = "plans", "candidates"_a = py::none(), "prior_targets"_a = false, "weak_from"_a = py::none());
   m.def("verify", &isu::py_verify, "Every published number of the source recomputed (isu.verify/1 as a dict), as isu verify --json.",
         "published"_a = py::none());
   m.def("simulate", &isu::py_simulate, "The Monte Carlo alignment simulation of Section 5 (isu.simulate/1 as a dict).",

@@ -50,6 +50,18 @@ const TriadCalibration::Held* held(const TriadCalibration& t, const std::string&
   return nullptr;
 }
 
+// The log as the default --log format reads it: t gx gy gz ax ay az per line.
+void write_log(const ImuLog& log, const std::string& path) {
+  std::string text;
+  char line[256];
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const auto g = log.gyro.row(Eigen::Index(i)), a = log.accel.row(Eigen::Index(i));
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", log.t_s[i], g[0], g[1], g[2], a[0], a[1], a[2]);
+    text += line;
+  }
+  isu_test::write(path, text);
+}
+
 std::size_t index_of(const TriadCalibration& t, const std::string& name) {
   return std::size_t(std::find(t.names.begin(), t.names.end(), name) - t.names.begin());
 }
@@ -169,15 +181,8 @@ TEST(TablelessPrior, ThePriorIsTheSpecsOneSigmasPerAxis) {
 TEST(TablelessPrior, TheCommandLineHoldsAtTheSpecAndSaysSo) {
   std::mt19937_64 rng(33);
   const ImuLog log = isu_test::simulate_hand_turned_log(isu_test::tactical_si(), no_turn_about_z(), rng);
-  std::string text;
-  char line[256];
-  for (std::size_t i = 0; i < log.size(); ++i) {
-    const auto g = log.gyro.row(Eigen::Index(i)), a = log.accel.row(Eigen::Index(i));
-    std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", log.t_s[i], g[0], g[1], g[2], a[0], a[1], a[2]);
-    text += line;
-  }
   const std::string path = isu_test::temp("no_turn_about_z.txt"), cal = isu_test::temp("no_turn_about_z.json");
-  isu_test::write(path, text);
+  write_log(log, path);
   const std::string spec = std::string(ISU_SOURCE_DIR) + "/cases/instruments/tactical-mems.json";
   const auto r = isu_test::run("calibrate --log " + path + " --spec " + spec + " --out " + cal);
   ASSERT_EQ(r.status, 0) << r.out;
@@ -197,6 +202,52 @@ TEST(TablelessPrior, TheCommandLineHoldsAtTheSpecAndSaysSo) {
   ASSERT_EQ(w.status, 0) << w.out;
   EXPECT_NE(w.out.find("weakly determined: gyro k_z"), std::string::npos) << w.out;
   EXPECT_TRUE(nlohmann::json::parse(isu_test::read(cal))["held_at_prior"].empty());
+}
+
+// What a rate table would have to determine: each weak or held parameter names its own Chart 6-1
+// coefficient (the z gyro's scale factor and its two misalignments, each once) at the one-sigma the log
+// gave the rest of its kind, and isu design-plan --weak-from designs a plan that meets them.
+TEST(TablelessPrior, WeakParametersBecomeDesignPlanTargets) {
+  std::mt19937_64 rng(33);
+  const ImuLog log = isu_test::simulate_hand_turned_log(isu_test::tactical_si(), no_turn_about_z(), rng);
+  TablelessResult r = calibrate_without_table(log, TablelessOptions{});
+  name_design_targets(r, default_instrument_spec().mounting);
+  std::vector<std::string> coefficients;
+  for (const auto& w : r.gyro.weakly_determined) {
+    if (w.name == "k_z") {
+      EXPECT_EQ(w.coefficient, "gyro3.scale_factor");
+      // The median of k_x's and k_y's relative one-sigmas, in ppm.
+      std::vector<double> peers = {r.gyro.one_sigma[6] / r.gyro.estimate[6] * 1e6, r.gyro.one_sigma[7] / r.gyro.estimate[7] * 1e6};
+      const double target = std::stod(w.design_target.substr(w.design_target.find('=') + 1));
+      EXPECT_NEAR(target, std::max(peers[0], peers[1]), 0.01 * target) << w.design_target;
+      EXPECT_NE(w.design_target.find("ppm"), std::string::npos) << w.design_target;
+    }
+    if (w.name == "g_zy" || w.name == "g_zx") {
+      EXPECT_EQ(w.coefficient.rfind("gyro3.misalignment_", 0), 0u) << w.coefficient;
+    }
+    coefficients.push_back(w.coefficient);
+  }
+  std::sort(coefficients.begin(), coefficients.end());
+  EXPECT_EQ(std::adjacent_find(coefficients.begin(), coefficients.end()), coefficients.end()) << "a coefficient named twice";
+
+  const std::string path = isu_test::temp("weak_targets.txt"), cal = isu_test::temp("weak_targets.json");
+  write_log(log, path);
+  ASSERT_EQ(isu_test::run("calibrate --quiet --log " + path + " --out " + cal).status, 0);
+  const std::string plan = isu_test::temp("weak_targets_plan.json");
+  const auto d = isu_test::run("design-plan --weak-from " + cal + " --out " + plan);
+  ASSERT_EQ(d.status, 0) << d.out;
+  for (const char* c : {"gyro3.scale_factor", "gyro3.misalignment_S", "gyro3.misalignment_O"}) EXPECT_NE(d.out.find(c), std::string::npos) << d.out;
+  // Not a table-less calibration, and one that names nothing: refused, naming the option.
+  const auto bad = isu_test::run("design-plan --weak-from " + plan);
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--weak-from"), std::string::npos) << bad.out;
+  auto j = nlohmann::json::parse(isu_test::read(cal));
+  j["weakly_determined"] = nlohmann::json::array();
+  const std::string none = isu_test::temp("weak_targets_none.json");
+  isu_test::write(none, j.dump());
+  const auto empty = isu_test::run("design-plan --weak-from " + none);
+  EXPECT_EQ(empty.status, 2) << empty.out;
+  EXPECT_NE(empty.out.find("names no weakly determined or held parameter"), std::string::npos) << empty.out;
 }
 
 }  // namespace

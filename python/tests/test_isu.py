@@ -160,6 +160,21 @@ class DesignPlan(unittest.TestCase):
         self.assertIn("target", str(e.exception))
 
 
+    def test_a_table_less_calibrations_weak_parameters_are_targets(self):
+        # A calibration document as isu calibrate --log writes it, with one weak and one held parameter.
+        cal = {"schema": "isu.calibration/1",
+               "weakly_determined": [{"triad": "gyro", "name": "k_z", "design_target": "gyro3.scale_factor=100ppm"}],
+               "held_at_prior": [{"triad": "gyro", "name": "g_zx", "design_target": "gyro3.misalignment_S=5arcsec"}]}
+        with tempfile.TemporaryDirectory() as dd:
+            path = os.path.join(dd, "cal.json")
+            with open(path, "w") as f:
+                json.dump(cal, f)
+            d = isu.design_plan(weak_from=path, compare="none")
+            self.assertEqual([t["name"] for t in d["targets"]], ["gyro3.scale_factor", "gyro3.misalignment_S"])
+            self.assertTrue(all(t["met"] for t in d["targets"]))
+            with self.assertRaisesRegex(isu.InputError, r"^weak_from: "):
+                isu.design_plan(weak_from=os.path.join(SOURCE, "cases", "instruments", "tactical-mems.json"))
+
     def test_fewer_positions_than_a_gyro_has_terms_are_refused_naming_the_keyword(self):
         with self.assertRaisesRegex(isu.InputError, r"^max_positions: 13; allowed: a whole number from 14"):
             isu.design_plan(target="gyro.bias=0.05deg/h", max_positions=13)
