@@ -99,17 +99,22 @@ int design_plan_command(int argc, char** argv) {
     throw InputError("--target", "missing; allowed: target one-sigmas (--target gyro.bias=0.01deg/h, --budget-target "
                                  "case2.gyrocompass.azimuth=20arcsec) or a total time to spend best (--total-time 4h)");
   if (std::string why; !o.IsValid(&why)) throw InputError("", why);
-
-  const DesignResult r = design_plan(o);
-
+  // Everything the report needs is read before the design, which takes the time.
   const double alignment_s = args.has("alignment-time")
                                  ? parse_number_or_quantity(args.value("alignment-time"), dim::kTime, unit::kMinute, "--alignment-time", "10, 10min, 600s")
                                  : 10.0 * unit::kMinute;
+  if (!(alignment_s > 0.0 && alignment_s <= 1e8))
+    throw InputError("--alignment-time", "\"" + excerpt(args.value("alignment-time")) + "\" is " + format_number(alignment_s) +
+                                             " s; allowed: above 0 s, up to 1e8 s");
   // The plans to compare with: the installed cases/plans, or the files given.
   std::vector<std::string> compare_files;
   const std::string compare = args.value_or("compare", "plans");
   if (compare == "plans") compare_files = plan_files(cases_dir("plans"));
   else if (compare != "none") compare_files = split_commas(compare);
+  for (const auto& f : compare_files) load_calibration_plan(f, "--compare");
+
+  const DesignResult r = design_plan(o);
+
   const PlanDesignReportInputs in = plan_design_report_inputs(o, r, noise, alignment_s, compare_files);
   const nlohmann::json report = plan_design_report_json(o, r, in);
   const std::vector<PlanComparison>& comparisons = in.comparisons;

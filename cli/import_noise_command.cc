@@ -34,9 +34,9 @@ int import_noise_command(int argc, char** argv) {
   if (!args.has("out")) throw InputError("--out", "missing; allowed: --out FILE (the spec to write) or --out - (standard output)");
   const std::optional<nlohmann::json> base = args.has("base") ? std::optional<nlohmann::json>(read_json_file(args.value("base"), "--base"))
                                                                : std::nullopt;
-  const NoiseImport imported = import_noise(yaml, base, args.has("base") ? args.value("base") : yaml,
+  const NoiseImport imported = import_noise(yaml, base ? &*base : nullptr, args.has("base") ? args.value("base") : yaml,
                                             args.has("name") ? std::optional<std::string>(args.value("name")) : std::nullopt);
-  write_output(args.value("out"), imported.spec_json.dump(2) + "\n", "--out");
+  write_output(args.value("out"), imported.document, "--out");
   // Remarks reach the terminal with --out - (standard error is for them), but not with --quiet,
   // which prints nothing but errors: a remark is a check to make, not an error.
   if (!args.flag("quiet"))

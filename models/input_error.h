@@ -48,11 +48,11 @@ inline std::string excerpt(std::string_view text) {
   return out;
 }
 
-/// "cannot open file "PATH": REASON" (the system's reason for `error_number`, an errno), as
+/// "cannot open file "PATH": REASON; allowed: ..." (the system's reason for `error_number`, an errno), as
 /// MissingFileError for ENOENT and InputError otherwise.
 [[noreturn]] inline void throw_cannot_open(const std::string& field, const std::string& path, int error_number) {
   std::string why("cannot open file \"");  // appended: GCC 12 warns falsely (-Wrestrict) on literal + string
-  why.append(excerpt(path)).append("\": ").append(std::strerror(error_number));
+  why.append(excerpt(path)).append("\": ").append(std::strerror(error_number)).append("; allowed: an existing file this user may read");
   if (error_number == ENOENT) throw MissingFileError(field, why);
   throw InputError(field, why);
 }

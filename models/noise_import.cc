@@ -50,22 +50,23 @@ double display_value(const std::string& text) { return std::stod(text); }
 
 }  // namespace
 
-NoiseImport import_noise(const std::string& yaml_path, const std::optional<nlohmann::json>& base_json, const std::string& base_label,
+NoiseImport import_noise(const std::string& yaml_path, const nlohmann::json* base_json, const std::string& base_label,
                          const std::optional<std::string>& name) {
   NoiseImport out;
   const YamlNoiseTerms yaml = read_noise_yaml_terms(yaml_path, yaml_path);
-  out.spec_json = base_json ? *base_json
+  // The base's own JSON is edited, so that the written spec keeps its form and every term it holds.
+  nlohmann::json doc = base_json ? *base_json
                             : nlohmann::json{{"schema", "isu.instrument/1"},
                                              {"name", "noise of " + yaml_path + " (no calibration terms)"},
                                              {"gyro", nlohmann::json::object()},
                                              {"accelerometer", nlohmann::json::object()}};
-  const InstrumentSpec base = parse_instrument_spec(out.spec_json, base_label);
-  if (name) out.spec_json["name"] = *name;
+  const InstrumentSpec base = parse_instrument_spec(doc, base_label);
+  if (name) doc["name"] = *name;
   for (const bool gyro : {true, false}) {
     const char* kind = gyro ? "gyro" : "accelerometer";
     const std::optional<double> given[] = {gyro ? yaml.gyro_random_walk : yaml.accel_random_walk, std::nullopt,
                                            gyro ? yaml.gyro_rate_random_walk : yaml.accel_rate_random_walk, std::nullopt};
-    nlohmann::json& kind_json = out.spec_json[kind];
+    nlohmann::json& kind_json = doc[kind];
     if (!kind_json.is_object()) kind_json = nlohmann::json::object();
     const DatasheetNoise& before = base.noise[gyro ? 0 : 3];
     const auto& list = terms(gyro);
@@ -97,7 +98,8 @@ NoiseImport import_noise(const std::string& yaml_path, const std::optional<nlohm
                               "robustness: check the value before a budget relies on it");
     }
   }
-  out.spec = parse_instrument_spec(out.spec_json, yaml_path);
+  out.spec = parse_instrument_spec(doc, yaml_path);
+  out.document = doc.dump(2) + "\n";
   return out;
 }
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the base spec is given as JSON; the result holds parsed data and the written text
 
 #include "models/instrument_spec.h"
 
@@ -23,15 +23,15 @@ struct NoiseImportTerm {
 };
 
 struct NoiseImport {
-  nlohmann::json spec_json;  // isu.instrument/1, the base's JSON with the YAML's terms
-  InstrumentSpec spec;       // the same, parsed back
+  InstrumentSpec spec;       // the imported spec: the base's terms with the YAML's noise
+  std::string document;      // the same as isu.instrument/1 text in the base's own form (what --out writes)
   std::vector<NoiseImportTerm> terms;
   std::vector<std::string> remarks;  // values far outside the usual range, named with it
 };
 
-// `base_json`: the base spec's JSON (nullopt: a compact spec with no calibration terms, named after
-// the YAML). `name`: replaces the spec's name. Throws InputError naming the YAML's key or the field.
-NoiseImport import_noise(const std::string& yaml_path, const std::optional<nlohmann::json>& base_json, const std::string& base_label,
+// `base_json`: the base spec's JSON (null: a compact spec with no calibration terms, named after the
+// YAML). `name`: replaces the spec's name. Throws InputError naming the YAML's key or the field.
+NoiseImport import_noise(const std::string& yaml_path, const nlohmann::json* base_json, const std::string& base_label,
                          const std::optional<std::string>& name);
 
 }  // namespace isu

@@ -589,10 +589,10 @@ py::object py_import_noise(const std::string& yaml, const py::object& base, std:
     label = "base";
     base_json = json_of(base);
   }
-  const NoiseImport imported = import_noise(yaml, base_json, label, name);
+  const NoiseImport imported = import_noise(yaml, base_json ? &*base_json : nullptr, label, name);
   const py::object warn = py::module_::import("warnings").attr("warn");
   for (const auto& r : imported.remarks) warn("isu.import_noise: " + r, py::module_::import("builtins").attr("UserWarning"), 2);
-  return as_result(to_python(imported.spec_json));
+  return as_result(to_python(nlohmann::json::parse(imported.document)));
 }
 
 // isu verify: every published record recomputed (isu.verify/1: the records as isu verify --json
@@ -655,6 +655,7 @@ py::object py_design_plan(const py::object& target, const py::object& budget_tar
   std::vector<std::string> files;
   if (compare.is_none() || (py::isinstance<py::str>(compare) && compare.cast<std::string>() == "plans")) files = plan_files(cases_dir("plans"));
   else if (!(py::isinstance<py::str>(compare) && compare.cast<std::string>() == "none")) files = words(compare, "compare");
+  for (const auto& f : files) load_calibration_plan(f, "compare");  // read before the design, which takes the time
   DesignResult r;
   PlanDesignReportInputs in;
   {

@@ -162,10 +162,10 @@ ENV_CASES = [
     ("ISU_SOLVER_MODULE={tmp}/missing.so", "calibrate --readings {tmp}/readings.json"),
 ]
 EXTRA = [
-    "report --dir {tmp}/a/../../b/rep --no-simulation --gnuplot none --quiet",
+    "report --dir {tmp}/a/../../b/rep --no-simulation --appendix none --gnuplot none --quiet",
     "report --dir {tmp}/" + "n" * 300 + " --gnuplot none",
     "report --dir {tmp}/still.txt --gnuplot none",
-    "report --gnuplot {tmp}/missing-gnuplot --dir {tmp}/r2",
+    "report --gnuplot {tmp}/missing-gnuplot --appendix none --dir {tmp}/r2",
     "apply-calibration --log {tmp}/still.txt --calibration {tmp}/bad.json --out {tmp}/o.txt",
     "apply-calibration --log {tmp}/still.txt --calibration {tmp}/missing.json --out {tmp}/o.txt",
     "apply-calibration --log {tmp}/still.txt --out {tmp}/o.txt",

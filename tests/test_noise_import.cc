@@ -32,7 +32,8 @@ std::string yaml_file() {
 
 TEST(NoiseImport, TheBasesOtherTermsStayAndItsCompactFormToo) {
   const nlohmann::json base = read_json_file(kCases + "instruments/tactical-mems.json", "base");
-  const NoiseImport r = import_noise(yaml_file(), base, "tactical-mems.json", std::nullopt);
+  const NoiseImport r = import_noise(yaml_file(), &base, "tactical-mems.json", std::nullopt);
+  const nlohmann::json written = nlohmann::json::parse(r.document);
   // The bias instability the YAML does not have stays, in every instrument.
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(r.spec.noise[std::size_t(k)].bias_instability, 0.5 * 4.84813681109536e-6, 1e-15) << k;
@@ -48,13 +49,13 @@ TEST(NoiseImport, TheBasesOtherTermsStayAndItsCompactFormToo) {
     EXPECT_NEAR(r.spec.noise[std::size_t(k)].bias_instability, direct.noise[std::size_t(k)].bias_instability, 1e-15);
   }
   // Compact: one datasheet per kind, the base's calibration terms as the base wrote them.
-  EXPECT_FALSE(r.spec_json["gyro"].contains("instruments"));
-  EXPECT_EQ(r.spec_json["gyro"]["datasheet"]["scale_factor"], "300 ppm");
-  EXPECT_EQ(r.spec_json["gyro"]["datasheet"]["bias_instability"], "0.5 deg/h");
-  EXPECT_LT(r.spec_json.dump(2).size(), 2 * base.dump(2).size());
+  EXPECT_FALSE(written["gyro"].contains("instruments"));
+  EXPECT_EQ(written["gyro"]["datasheet"]["scale_factor"], "300 ppm");
+  EXPECT_EQ(written["gyro"]["datasheet"]["bias_instability"], "0.5 deg/h");
+  EXPECT_LT(r.document.size(), 2 * base.dump(2).size());
   // One unit per term, the datasheet's.
-  EXPECT_EQ(r.spec_json["accelerometer"]["datasheet"]["velocity_random_walk"], "0.0084 m/s/sqrt(h)");
-  EXPECT_EQ(r.spec_json["accelerometer"]["datasheet"]["acceleration_random_walk"], "183.5489183 ug/sqrt(h)");
+  EXPECT_EQ(written["accelerometer"]["datasheet"]["velocity_random_walk"], "0.0084 m/s/sqrt(h)");
+  EXPECT_EQ(written["accelerometer"]["datasheet"]["acceleration_random_walk"], "183.5489183 ug/sqrt(h)");
   // What happened to each term.
   auto action = [&](const std::string& kind, const std::string& term) {
     for (const auto& t : r.terms)
@@ -74,15 +75,16 @@ TEST(NoiseImport, AnExpandedBaseKeepsItsInstrumentsAndLosesTheReplacedTermFromEa
   nlohmann::json base = spec_to_json(default_instrument_spec());  // the expanded form, an instrument each
   ASSERT_TRUE(base["gyro"].contains("instruments"));
   base["gyro"]["instruments"][1]["datasheet"] = {{"angle_random_walk", "0.01 deg/sqrt(h)"}, {"bias_instability", "0.02 deg/h"}};
-  const NoiseImport r = import_noise(yaml_file(), base, "expanded", std::string("renamed"));
-  EXPECT_EQ(r.spec_json["name"], "renamed");
-  EXPECT_EQ(r.spec_json["gyro"]["instruments"].size(), 3u);
-  EXPECT_FALSE(r.spec_json["gyro"]["instruments"][1]["datasheet"].contains("angle_random_walk"));
-  EXPECT_EQ(r.spec_json["gyro"]["instruments"][1]["datasheet"]["bias_instability"], "0.02 deg/h");
+  const NoiseImport r = import_noise(yaml_file(), &base, "expanded", std::string("renamed"));
+  const nlohmann::json written = nlohmann::json::parse(r.document);
+  EXPECT_EQ(written["name"], "renamed");
+  EXPECT_EQ(written["gyro"]["instruments"].size(), 3u);
+  EXPECT_FALSE(written["gyro"]["instruments"][1]["datasheet"].contains("angle_random_walk"));
+  EXPECT_EQ(written["gyro"]["instruments"][1]["datasheet"]["bias_instability"], "0.02 deg/h");
   EXPECT_NEAR(r.spec.noise[1].random_walk, 4.36e-5, 1e-12);       // the YAML's, for every gyro
   EXPECT_NEAR(r.spec.noise[1].bias_instability, 0.02 * 4.84813681109536e-6, 1e-15);  // gyro 2's own stays
   EXPECT_EQ(r.spec.noise[0].bias_instability, 0.0);
-  EXPECT_EQ(r.spec_json["gyro"]["instruments"][0]["one_sigma"], base["gyro"]["instruments"][0]["one_sigma"]);
+  EXPECT_EQ(written["gyro"]["instruments"][0]["one_sigma"], base["gyro"]["instruments"][0]["one_sigma"]);
 }
 
 TEST(CliNoiseImport, PrintsWhatWasKeptReplacedAndAddedAndRemarks) {

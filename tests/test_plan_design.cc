@@ -374,7 +374,12 @@ TEST(CliDesignPlan, BadInputGetsOneMessageNamingTheFieldAndWhatIsAllowed) {
            {"design-plan --target gyro.bias=0.01deg/h --dwell-times 10h", "dwell"},
            {"design-plan --budget-target case9.level.up=1arcsec", "--budget-target"},
            {"design-plan --budget-target case2.mirror.up=1arcsec", "--budget-target"},
-           {"design-plan --target gyro.bias=1e-6deg/h --max-total-time 1h", "floor"}}) {
+           {"design-plan --target gyro.bias=1e-6deg/h --max-total-time 1h", "floor"},
+           // What the report needs is read before the design: with a target the design would refuse
+           // (its floor), the message is still the report's bad input.
+           {"design-plan --target gyro.bias=1e-6deg/h --max-total-time 1h --alignment-time -5", "--alignment-time"},
+           {"design-plan --target gyro.bias=1e-6deg/h --max-total-time 1h --alignment-time 0s", "--alignment-time"},
+           {"design-plan --target gyro.bias=1e-6deg/h --max-total-time 1h --compare " + temp("no-such-plan.json"), "--compare"}}) {
     const auto r = run(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_NE(r.out.find(field), std::string::npos) << args << "\n" << r.out;

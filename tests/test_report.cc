@@ -344,7 +344,9 @@ TEST(ReportInputs, NameWhatDiffersFromTheSourcesInputsAndWhereTheNoiseComesFrom)
 }  // namespace
 
 // The report's folder as bad input: built beside its target and never replacing other files;
-// missing parents, trailing slashes, long names and link loops; a failing or relative gnuplot.
+// missing parents, trailing slashes, long names and link loops; a failing or relative gnuplot. (The
+// folder's handling is the same for every report: these build ones without the appendix, the
+// quickest.)
 namespace {
 using namespace isu_test;  // run, file, temp, expect_one_clear_message, ... (tests/cli_run.h, bad_input_cases.h)
 
@@ -353,23 +355,23 @@ TEST(Report, AReportIsBuiltBesideItsFolderAndNeverReplacesOtherFiles) {
   fs::remove_all(mine);
   fs::create_directories(mine);
   write((mine / "thesis.tex").string(), "precious");
-  expect_one_clear_message({{"report --no-simulation --gnuplot none --dir " + mine.string(), {"--dir", "not_a_report", "not an earlier isu report"}}});
+  expect_one_clear_message({{"report --no-simulation --appendix none --gnuplot none --dir " + mine.string(), {"--dir", "not_a_report", "not an earlier isu report"}}});
   EXPECT_EQ(read((mine / "thesis.tex").string()), "precious");
 
   const fs::path dir = temp("report_staged");
   fs::remove_all(dir);
-  ASSERT_EQ(run("report --quiet --no-simulation --gnuplot none --dir " + dir.string()).status, 0);
+  ASSERT_EQ(run("report --quiet --no-simulation --appendix none --gnuplot none --dir " + dir.string()).status, 0);
   const std::string page = read((dir / "index.html").string());
   ASSERT_FALSE(page.empty());
   EXPECT_TRUE(fs::exists(dir / ".isu-report"));
   // A rerun that fails midway (gnuplot fails) leaves the earlier report whole and no temporary folder.
-  const auto failed = run("report --quiet --no-simulation --gnuplot false --dir " + dir.string());
+  const auto failed = run("report --quiet --no-simulation --appendix none --gnuplot false --dir " + dir.string());
   EXPECT_NE(failed.status, 0) << failed.out;
   EXPECT_EQ(read((dir / "index.html").string()), page);
   for (const auto& e : fs::directory_iterator(dir.parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".report_staged.isu-"), std::string::npos) << e.path();
   // A rerun that succeeds replaces it.
-  EXPECT_EQ(run("report --quiet --no-simulation --gnuplot none --dir " + dir.string()).status, 0);
+  EXPECT_EQ(run("report --quiet --no-simulation --appendix none --gnuplot none --dir " + dir.string()).status, 0);
   EXPECT_TRUE(fs::exists(dir / "index.html"));
 }
 
@@ -386,7 +388,7 @@ TEST(Report, ParentsTrailingSlashesLongNamesAndLinkLoops) {
   const std::string base = temp(std::string("report-dirs") + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(base);
   std::filesystem::create_directories(base);
-  const std::string report = "report --quiet --no-simulation --gnuplot none --dir ";
+  const std::string report = "report --quiet --no-simulation --appendix none --gnuplot none --dir ";
   auto r = isu_test::run(report + base + "/a/b/c/rep");
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_TRUE(std::filesystem::exists(base + "/a/b/c/rep/index.html"));
@@ -419,7 +421,7 @@ TEST(Report, AFailingOrRelativeGnuplot) {
   isu_test::write(base + "/wrap.sh", "#!/bin/sh\nexec gnuplot \"$@\"\n");
   ::chmod((base + "/fail.sh").c_str(), 0755);
   ::chmod((base + "/wrap.sh").c_str(), 0755);
-  const std::string report = "report --quiet --no-simulation --dir ";
+  const std::string report = "report --quiet --no-simulation --appendix none --dir ";
   auto r = run_shell("cd " + base + " && " + ISU_BINARY + " " + report + "r1 --gnuplot ./fail.sh");
   EXPECT_EQ(r.status, 2) << r.out;
   const std::string script = std::filesystem::path(base + "/fail.sh").lexically_normal().string();
