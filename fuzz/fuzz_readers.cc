@@ -114,7 +114,7 @@ int fuzz_reader(const std::string& reader, const std::uint8_t* data, std::size_t
       std::ofstream(dir / "records.json", std::ios::binary) << bytes;
       for (const auto& rec : load_published(dir.string())) {
         // Recompute the budget-engine records (the simulation ones need the presets).
-        if (rec.tolerance_rule.empty()) evaluate_published_quantity(rec.quantity, rec.id);
+        if (rec.quantity.evaluate) rec.quantity.evaluate();
       }
       return 0;
     }

@@ -136,11 +136,9 @@ std::vector<Chart> alignment_time_charts(const BudgetRequest& request, const std
     ch.series = {q, n, cal, combined};
     // Section 3.3's printed quantization formulas (arcsec x min) for case 1.
     for (const auto& p : published) {
-      const auto& qj = p.quantity;
-      if (qj.value("kind", "") != "quantization_alignment" || qj.value("orientation", "") != r.orientation.name ||
-          qj.value("method", "") != method)
-        continue;
-      Series s{"Section 3.3 printed: " + format_number(p.printed) + " arcsec min / T (" + qj.value("measure", "") + ")", {}, {}, true};
+      const PublishedQuantity& qj = p.quantity;
+      if (qj.kind != "quantization_alignment" || qj.orientation != r.orientation.name || qj.method != method) continue;
+      Series s{"Section 3.3 printed: " + format_number(p.printed) + " arcsec min / T (" + qj.measure + ")", {}, {}, true};
       for (const double m : {2.0, 5.0, 10.0, 20.0, 50.0}) {
         s.x.push_back(m);
         s.y.push_back(p.printed / m);

@@ -50,13 +50,12 @@ Series printed_points(const std::vector<VerifyOutcome>& outcomes, const std::str
                       int K_only) {
   Series s{"Table 5-1 printed (" + estimator + (orientation.empty() ? "" : ", " + orientation) + ")", {}, {}, true};
   for (const auto& o : outcomes) {
-    const auto& q = o.record.quantity;
-    if (q.value("kind", "") != "simulation_rms" || q.value("preset", "") != "table5-1") continue;
-    const auto& sel = q["select"];
-    if (sel.value("estimator", "") != estimator) continue;
-    if (!orientation.empty() && sel.value("orientation", "") != orientation) continue;
-    if (K_only > 0 && sel.value("K", 0) != K_only) continue;
-    s.x.push_back(sel.value("K", 1) * sel.value("dt_s", 0.0) / unit::kMinute);
+    const auto& q = o.record.quantity.simulation;
+    if (!q || q->preset != "table5-1") continue;
+    if (q->estimator.value_or("") != estimator) continue;
+    if (!orientation.empty() && q->orientation.value_or("") != orientation) continue;
+    if (K_only > 0 && q->K.value_or(0.0) != K_only) continue;
+    s.x.push_back(q->K.value_or(1.0) * q->dt_s.value_or(0.0) / unit::kMinute);
     s.y.push_back(o.record.printed);
   }
   return s;
@@ -159,7 +158,7 @@ std::vector<Chart> simulation_charts(int trials, const std::string& dir, const s
   Series rep{"reproduces (within the 10-trial range)", {}, {}, true}, known{"known discrepancy (see its reason)", {}, {}, true};
   double lo = 1e300, hi = 0;
   for (const auto& o : outcomes) {
-    if (o.record.quantity.value("kind", "") != "simulation_rms") continue;
+    if (!o.record.quantity.simulation) continue;
     Series& s = o.within ? rep : known;
     s.x.push_back(o.record.printed);
     s.y.push_back(o.ours);

@@ -222,9 +222,26 @@ TEST(BadInput, VerifyNeedsRecordsEachWithItsOwnId) {
                                   "ours": 2, "ours_tolerance": 0.001}]})";
   write((twice / "a.json").string(), records);
   write((twice / "b.json").string(), records);
+  // A quantity is read and checked with its record, before anything is computed: its field named.
+  const fs::path bad = fs::path(temp("v_bad_quantity"));
+  fs::create_directories(bad);
+  const auto record = [](const std::string& quantity) {
+    return R"({"records": [{"id": "x.1", "chart": "2-1", "quantity": )" + quantity + R"(, "printed": 1, "tolerance": 1, "status": "reproduces"}]})";
+  };
+  write((bad / "a.json").string(), record(R"({"kind": "T", "orientation": "case7", "row": 1, "col": 1})"));
+  const fs::path kind = fs::path(temp("v_bad_kind"));
+  fs::create_directories(kind);
+  write((kind / "a.json").string(), record(R"({"kind": "Q"})"));
+  const fs::path rule = fs::path(temp("v_bad_rule"));
+  fs::create_directories(rule);
+  write((rule / "a.json").string(), std::string(R"({"records": [{"id": "x.1", "chart": "5-1", "quantity": {"kind": "caltime_quantization", "term": "beta2"},
+                                   "printed": 1, "tolerance": "ten_trial_rms_99", "status": "reproduces"}]})"));
   expect_one_clear_message({
       {"verify --published " + empty.string(), {"--published", "holds no published records", "allowed"}},
       {"verify --published " + twice.string(), {"b.json", "records[0].id", "\"x.1\" is also the id of a.json: records[0]", "every record id once"}},
+      {"verify --published " + bad.string(), {"x.1: quantity.orientation", "\"case7\"", "allowed: case1..case4"}},
+      {"verify --published " + kind.string(), {"x.1: quantity.kind", "\"Q\"", "allowed: simulation_rms, T,"}},
+      {"verify --published " + rule.string(), {"tolerance", "caltime_quantization", "allowed: a number"}},
   });
 }
 

@@ -136,7 +136,7 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
                                            "; allowed: every record id once");
       first_place[rec.id] = f.filename().string() + ": records[" + std::to_string(i) + "]";
       rec.chart = r.get_string("chart");
-      rec.quantity = r.raw("quantity");
+      rec.quantity = parse_published_quantity(r.raw("quantity"), f.string() + ": " + rec.id);
       rec.printed = r.get_number("printed");
       rec.printed_text = r.has("printed_text") ? r.get_string("printed_text") : "";
       if (r.has("tolerance") && r.raw("tolerance").is_string()) {
@@ -147,6 +147,10 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
         rec.tolerance = r.get_number("tolerance");
         if (rec.tolerance < 0) throw InputError(r.path("tolerance"), format_number(rec.tolerance) + " is negative; allowed: zero or more");
       }
+      if (rec.quantity.simulation.has_value() != !rec.tolerance_rule.empty())
+        throw InputError(r.path("tolerance"), rec.quantity.simulation ? "a number on a simulation_rms record; allowed: \"ten_trial_rms_99\""
+                                                                      : "\"ten_trial_rms_99\" on a " + rec.quantity.kind +
+                                                                            " record; allowed: a number (absolute)");
       rec.status = r.get_string("status");
       if (rec.status != "reproduces" && rec.status != "known-discrepancy")
         throw InputError(r.path("status"), "\"" + excerpt(rec.status) + "\"; allowed: reproduces, known-discrepancy");
@@ -176,50 +180,73 @@ std::vector<PublishedRecord> load_published(const std::string& dir, const std::s
 
 namespace {
 
-double evaluate_t(const JsonObject& q) {
+// Each kind's parser reads and checks its fields once, when the records are loaded, and gives the
+// computation with the values bound: a malformed record is refused before anything is computed.
+using Evaluation = std::function<double()>;
+
+// "case1".."case4", checked.
+std::string orientation_of(const JsonObject& q) {
+  const std::string o = q.get_string("orientation");
+  for (int c = 1; c <= 4; ++c)
+    if (o == "case" + std::to_string(c)) return o;
+  throw InputError(q.path("orientation"), "unknown \"" + excerpt(o) + "\"; allowed: case1..case4");
+}
+
+Evaluation parse_t(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "row", "col"});
-  const auto& r = source_case(q.get_string("orientation"), Method::kLevel, q.path("orientation"));
+  const std::string o = orientation_of(q);
   const int e = element_row(q, "dT");
-  return r.orientation.T_earth_from_body(e / 3, e % 3);
+  return [o, e] { return source_case(o, Method::kLevel, o).orientation.T_earth_from_body(e / 3, e % 3); };
 }
 
 // g.B_k / g and w.B_k / W of the nominal orientation
-double evaluate_nominal_component(const JsonObject& q) {
+Evaluation parse_nominal_component(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "component"});
-  const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+  const std::string o = orientation_of(q);
   const int c = component_index(q.get_string("component"), q.path("component"));
-  return c < 3 ? r.geometry.g_body[c] / r.geometry.earth.gravity_m_s2
-               : r.geometry.w_body[c - 3] / r.geometry.earth.earth_rate_rad_s;
+  return [o, c] {
+    const auto& r = source_case(o, Method::kGyrocompass, o);
+    return c < 3 ? r.geometry.g_body[c] / r.geometry.earth.gravity_m_s2 : r.geometry.w_body[c - 3] / r.geometry.earth.earth_rate_rad_s;
+  };
 }
 
-double evaluate_sensitivity(const JsonObject& q) {
+Evaluation parse_sensitivity(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "input"});
   const Method m = parse_method(q.get_string("method"), q.path("method"));
-  const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+  const std::string o = orientation_of(q);
   const int e = element_row(q, matrix_of(q));
-  return stacked_alignment(r)(e, component_index(q.get_string("input"), q.path("input")));
+  const int input = component_index(q.get_string("input"), q.path("input"));
+  return [o, m, e, input] { return stacked_alignment(source_case(o, m, o))(e, input); };
 }
 
-double evaluate_component_sigma(const JsonObject& q) {
+Evaluation parse_component_sigma(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "component"});
-  const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+  const std::string o = orientation_of(q);
   const int c = component_index(q.get_string("component"), q.path("component"));
-  return c < 3 ? r.one_sigma_components.g[c] : r.one_sigma_components.w[c - 3];
+  return [o, c] {
+    const auto& r = source_case(o, Method::kGyrocompass, o);
+    return c < 3 ? r.one_sigma_components.g[c] : r.one_sigma_components.w[c - 3];
+  };
 }
 
-double evaluate_one_sigma(const JsonObject& q) {
+Evaluation parse_one_sigma(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "method", "matrix", "row", "col", "component_sigma"});
   const Method m = parse_method(q.get_string("method"), q.path("method"));
-  const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+  const std::string o = orientation_of(q);
   const std::string matrix = matrix_of(q);
   const int e = element_row(q, matrix);
   if (q.has("component_sigma")) {
     // Section 4.3 with given (e.g. the source's printed) component one-sigmas.
     const Eigen::VectorXd sigma = component_values(q.child("component_sigma"));
-    const Eigen::VectorXd row = stacked_alignment(r).row(e).transpose();
-    return std::sqrt(row.cwiseProduct(sigma).squaredNorm());
+    return [o, m, e, sigma] {
+      const Eigen::VectorXd row = stacked_alignment(source_case(o, m, o)).row(e).transpose();
+      return std::sqrt(row.cwiseProduct(sigma).squaredNorm());
+    };
   }
-  return (matrix == "dT" ? r.one_sigma.dT : r.one_sigma.dTTt)((e % 9) / 3, e % 3);
+  return [o, m, e, matrix] {
+    const auto& r = source_case(o, m, o);
+    return (matrix == "dT" ? r.one_sigma.dT : r.one_sigma.dTTt)((e % 9) / 3, e % 3);
+  };
 }
 
 // The source states a gyro misalignment as G_k.B_j, B_j the body axis along which isu's spin or output
@@ -234,70 +261,68 @@ double source_sign(int flat) {
   return 1.0;
 }
 
-double evaluate_error_coefficient(const JsonObject& q) {
+Evaluation parse_error_coefficient(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "component", "coefficient"});
-  const auto& r = source_case(q.get_string("orientation"), Method::kGyrocompass, q.path("orientation"));
+  const std::string o = orientation_of(q);
   const int c = component_index(q.get_string("component"), q.path("component"));
   const int flat = coefficient_index(q.get_string("coefficient"));
-  if (flat < 0) throw InputError(q.path("coefficient"), "unknown coefficient \"" + q.get_string("coefficient") + "\"");
-  return source_sign(flat) * r.components.J_x_dcoef(c, flat) * source_unit(flat).second;
+  if (flat < 0) throw InputError(q.path("coefficient"), "unknown coefficient \"" + excerpt(q.get_string("coefficient")) + "\"");
+  return [o, c, flat] { return source_sign(flat) * source_case(o, Method::kGyrocompass, o).components.J_x_dcoef(c, flat) * source_unit(flat).second; };
 }
 
-double evaluate_worst_coefficient(const JsonObject& q) {
+Evaluation parse_worst_coefficient(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "group", "component", "method", "matrix", "row", "col", "component_bounds"});
   const std::string group = q.get_string("group");
   if (group != "E1" && group != "E2" && group != "E3" && group != "E4")
     throw InputError(q.path("group"), "\"" + excerpt(group) + "\"; allowed: E1, E2, E3, E4");
   const bool component = q.has("component");
   const Method m = component ? Method::kGyrocompass : parse_method(q.get_string("method"), q.path("method"));
-  const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
+  const std::string o = orientation_of(q);
   if (q.has("component_bounds")) {
     // Charts 6-8, 6-9 the source's way: sum_k |c_k| x (the Chart 6-7 bound of component k).
     if (component) throw InputError(q.path("component_bounds"), "applies to a matrix element, not a component");
     const Eigen::VectorXd b = component_values(q.child("component_bounds"));
-    const Eigen::VectorXd row = stacked_alignment(r).row(element_row(q, matrix_of(q))).transpose();
-    return row.cwiseAbs().dot(b);
+    const int e = element_row(q, matrix_of(q));
+    return [o, m, e, b] { return Eigen::VectorXd(stacked_alignment(source_case(o, m, o)).row(e).transpose()).cwiseAbs().dot(b); };
   }
   // The row of J_out_coef (or of J_x_coef for a component) that the record asks for.
-  const Eigen::VectorXd row =
-      component ? Eigen::VectorXd(r.components.J_x_dcoef.row(component_index(q.get_string("component"), q.path("component"))).transpose())
-                : Eigen::VectorXd((stacked_alignment(r).row(element_row(q, matrix_of(q))) * r.components.J_x_dcoef).transpose());
-  double sum = 0.0;
-  for (int i = 0; i < kCoefficientCount; ++i) {
-    const auto [g, size] = source_unit(i);
-    if (g == group && in_source_worst_case(i)) sum += std::abs(row[i]) * size;
-  }
-  return sum;
+  const int c = component ? component_index(q.get_string("component"), q.path("component")) : -1;
+  const int e = component ? -1 : element_row(q, matrix_of(q));
+  return [o, m, c, e, group] {
+    const auto& r = source_case(o, m, o);
+    const Eigen::VectorXd row = c >= 0 ? Eigen::VectorXd(r.components.J_x_dcoef.row(c).transpose())
+                                       : Eigen::VectorXd((stacked_alignment(r).row(e) * r.components.J_x_dcoef).transpose());
+    double sum = 0.0;
+    for (int i = 0; i < kCoefficientCount; ++i) {
+      const auto [g, size] = source_unit(i);
+      if (g == group && in_source_worst_case(i)) sum += std::abs(row[i]) * size;
+    }
+    return sum;
+  };
 }
 
-double evaluate_quantization_component(const JsonObject& q) {
+Evaluation parse_quantization_component(const JsonObject& q) {
   q.allow_only({"kind", "component"});
-  const auto& r = source_case("case1", Method::kGyrocompass, q.path("component"));
   const std::string c = q.get_string("component");
-  if (c == "w") return r.quantization_components.w.maxCoeff();
-  if (c == "g") return r.quantization_components.g.maxCoeff();
-  throw InputError(q.path("component"), "\"" + excerpt(c) + "\"; allowed: g, w");
+  if (c != "w" && c != "g") throw InputError(q.path("component"), "\"" + excerpt(c) + "\"; allowed: g, w");
+  return [c] {
+    const auto& r = source_case("case1", Method::kGyrocompass, "case1");
+    return c == "w" ? r.quantization_components.w.maxCoeff() : r.quantization_components.g.maxCoeff();
+  };
 }
 
-double evaluate_quantization_alignment(const JsonObject& q) {
-  const double as = unit::kArcsec;
+Evaluation parse_quantization_alignment(const JsonObject& q) {
   q.allow_only({"kind", "orientation", "method", "measure", "instrument", "worst"});
   const Method m = parse_method(q.get_string("method"), q.path("method"));
-  const auto& r = source_case(q.get_string("orientation"), m, q.path("orientation"));
-  // Data time one minute: the value is (error x dt) in arcsec min.
-  std::vector<PropagationInput> inputs;
-  if (q.has("instrument")) {  // one instrument's readout alone, e.g. the east gyro
+  const std::string o = orientation_of(q);
+  int instrument = -1;  // one instrument's readout alone, e.g. the east gyro; -1: all of them
+  std::string name;
+  if (q.has("instrument")) {
     static const std::vector<std::string> names = {"gyro1", "gyro2", "gyro3", "accelerometer1", "accelerometer2", "accelerometer3"};
-    const std::string name = q.get_string("instrument");
+    name = q.get_string("instrument");
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) throw InputError(q.path("instrument"), "\"" + excerpt(name) + "\"; allowed: gyro1..3, accelerometer1..3");
-    const int k = int(it - names.begin());
-    const InstrumentSpec spec = default_instrument_spec();
-    PropagationInput in;
-    in.name = name;
-    in.size = (k < 3 ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses) / unit::kMinute;
-    in.J = stacked_alignment(r) * r.components.J_x_dpulse_rate.col(k);
-    inputs.push_back(in);
+    instrument = int(it - names.begin());
   }
   // "bound" (the default): the measure of the per-element bounds, as the source computes it
   // (Section 3.3: the elements' worst cases into the Chart 4-3 measures); "attainable": the
@@ -307,25 +332,41 @@ double evaluate_quantization_alignment(const JsonObject& q) {
   const std::string measure = q.get_string("measure");
   if (measure != "azimuth" && measure != "up_cone" && measure != "total")
     throw InputError(q.path("measure"), "\"" + excerpt(measure) + "\"; allowed: azimuth, up_cone, total");
-  if (worst == "attainable") {
-    const AttainableWorstCase w = inputs.empty() ? *r.quantization_attainable : attainable_worst_case(inputs);
-    return (measure == "azimuth" ? w.azimuth : measure == "up_cone" ? w.cone.up : w.total) / as;
-  }
-  const ErrorBlock b = inputs.empty() ? *r.quantization : propagate_worst_case(inputs);
-  return (measure == "azimuth" ? b.dTTt(1, 2) : measure == "up_cone" ? b.cone.up : b.total) / as;
+  return [o, m, instrument, name, worst, measure] {
+    const double as = unit::kArcsec;
+    const auto& r = source_case(o, m, o);
+    // Data time one minute: the value is (error x dt) in arcsec min.
+    std::vector<PropagationInput> inputs;
+    if (instrument >= 0) {
+      const InstrumentSpec spec = default_instrument_spec();
+      PropagationInput in;
+      in.name = name;
+      in.size = (instrument < 3 ? spec.gyro_quantization_pulses : spec.accel_quantization_pulses) / unit::kMinute;
+      in.J = stacked_alignment(r) * r.components.J_x_dpulse_rate.col(instrument);
+      inputs.push_back(in);
+    }
+    if (worst == "attainable") {
+      const AttainableWorstCase w = inputs.empty() ? *r.quantization_attainable : attainable_worst_case(inputs);
+      return (measure == "azimuth" ? w.azimuth : measure == "up_cone" ? w.cone.up : w.total) / as;
+    }
+    const ErrorBlock b = inputs.empty() ? *r.quantization : propagate_worst_case(inputs);
+    return (measure == "azimuth" ? b.dTTt(1, 2) : measure == "up_cone" ? b.cone.up : b.total) / as;
+  };
 }
 
 // Charts 2-1, 2-2: beta x dt, in deg, s, s, g s
-double evaluate_caltime_quantization(const JsonObject& q) {
+Evaluation parse_caltime_quantization(const JsonObject& q) {
   q.allow_only({"kind", "term"});
-  const CoefficientErrors e = quantization_errors(CaltimeConditions(), 1.0);
   const std::string t = q.get_string("term");
-  if (t == "beta1") return e.beta1_deg_h / 3600.0;
-  return term_value(e, t);
+  if (t != "beta1") term_value(CoefficientErrors(), t);  // an unknown term is refused here, naming the allowed ones
+  return [t] {
+    const CoefficientErrors e = quantization_errors(CaltimeConditions(), 1.0);
+    return t == "beta1" ? e.beta1_deg_h / 3600.0 : term_value(e, t);
+  };
 }
 
 // Appendix A.4: a + b/dt + c/dt^2 + d dt
-double evaluate_caltime_contribution(const JsonObject& q) {
+Evaluation parse_caltime_contribution(const JsonObject& q) {
   q.allow_only({"kind", "sensor", "axis", "bubble", "kernel", "source", "coefficient", "report_level", "dt_range_s",
                 "environment_acceleration_g2_per_hz"});
   CaltimeConditions c;
@@ -340,46 +381,81 @@ double evaluate_caltime_contribution(const JsonObject& q) {
   if (q.has("environment_acceleration_g2_per_hz"))
     spectra.environment_acceleration =
         spectrum_from_flat_pieces(q, "environment_acceleration_g2_per_hz", unit::kStandardGravity * unit::kStandardGravity);
-  const auto k = contribution_coefficients(c, spectra, sensor, axis, bubble, kernel, q.get_string("source"), range[0], range[1]);
+  const std::string source = q.get_string("source");
   const std::string which = q.get_string("coefficient");
-  if (which == "constant") return k.constant;
-  if (which == "per_dt") return k.per_dt;
-  if (which == "per_dt2") return k.per_dt2;
-  if (which == "dt") return k.dt;
-  throw InputError(q.path("coefficient"), "\"" + excerpt(which) + "\"; allowed: constant, per_dt, per_dt2, dt");
+  if (which != "constant" && which != "per_dt" && which != "per_dt2" && which != "dt")
+    throw InputError(q.path("coefficient"), "\"" + excerpt(which) + "\"; allowed: constant, per_dt, per_dt2, dt");
+  return [=] {
+    const auto k = contribution_coefficients(c, spectra, sensor, axis, bubble, kernel, source, range[0], range[1]);
+    return which == "constant" ? k.constant : which == "per_dt" ? k.per_dt : which == "per_dt2" ? k.per_dt2 : k.dt;
+  };
 }
 
-// Every record kind and its evaluator: the one table (docs/published-numbers.md lists the kinds).
-const std::vector<std::pair<std::string, double (*)(const JsonObject&)>>& record_kinds() {
-  static const std::vector<std::pair<std::string, double (*)(const JsonObject&)>> kinds = {
-      {"T", evaluate_t},
-      {"nominal_component", evaluate_nominal_component},
-      {"sensitivity", evaluate_sensitivity},
-      {"component_sigma", evaluate_component_sigma},
-      {"one_sigma", evaluate_one_sigma},
-      {"error_coefficient", evaluate_error_coefficient},
-      {"worst_coefficient", evaluate_worst_coefficient},
-      {"quantization_component", evaluate_quantization_component},
-      {"quantization_alignment", evaluate_quantization_alignment},
-      {"caltime_quantization", evaluate_caltime_quantization},
-      {"caltime_contribution", evaluate_caltime_contribution},
-      {"spectrum_piece", evaluate_spectrum_piece},
-      {"spectrum_rms", evaluate_spectrum_rms},
+// simulation_rms: the selection among a preset's results; the simulation verifier ranges it.
+SimulationSelection parse_simulation_selection(const JsonObject& q) {
+  q.allow_only({"kind", "preset", "select"});
+  SimulationSelection s;
+  s.preset = q.get_string("preset");
+  const JsonObject sel = q.child("select");
+  sel.allow_only({"estimator", "orientation", "K", "dt_s", "accelerometer_ft_s", "gyro_rad", "word_bits", "noise", "step"});
+  for (const auto& [key, field] : {std::pair<const char*, std::optional<std::string> SimulationSelection::*>{"estimator", &SimulationSelection::estimator},
+                                   {"orientation", &SimulationSelection::orientation},
+                                   {"noise", &SimulationSelection::noise}})
+    if (sel.has(key)) s.*field = sel.get_string(key);
+  for (const auto& [key, field] : {std::pair<const char*, std::optional<double> SimulationSelection::*>{"K", &SimulationSelection::K},
+                                   {"dt_s", &SimulationSelection::dt_s},
+                                   {"accelerometer_ft_s", &SimulationSelection::accelerometer_ft_s},
+                                   {"gyro_rad", &SimulationSelection::gyro_rad},
+                                   {"word_bits", &SimulationSelection::word_bits},
+                                   {"step", &SimulationSelection::step}})
+    if (sel.has(key)) s.*field = sel.get_number(key);
+  return s;
+}
+
+// Every record kind and its parser: the one table (docs/published-numbers.md lists the kinds).
+const std::vector<std::pair<std::string, Evaluation (*)(const JsonObject&)>>& record_kinds() {
+  static const std::vector<std::pair<std::string, Evaluation (*)(const JsonObject&)>> kinds = {
+      {"T", parse_t},
+      {"nominal_component", parse_nominal_component},
+      {"sensitivity", parse_sensitivity},
+      {"component_sigma", parse_component_sigma},
+      {"one_sigma", parse_one_sigma},
+      {"error_coefficient", parse_error_coefficient},
+      {"worst_coefficient", parse_worst_coefficient},
+      {"quantization_component", parse_quantization_component},
+      {"quantization_alignment", parse_quantization_alignment},
+      {"caltime_quantization", parse_caltime_quantization},
+      {"caltime_contribution", parse_caltime_contribution},
+      {"spectrum_piece", parse_spectrum_piece},
+      {"spectrum_rms", parse_spectrum_rms},
   };
   return kinds;
 }
 
 }  // namespace
 
-double evaluate_published_quantity(const nlohmann::json& quantity, const std::string& where) {
+PublishedQuantity parse_published_quantity(const nlohmann::json& quantity, const std::string& where) {
   const JsonObject q(quantity, where + ": quantity");
-  const std::string kind = q.get_string("kind");
-  std::string allowed;
-  for (const auto& [name, evaluate] : record_kinds()) {
-    if (name == kind) return evaluate(q);
-    allowed += (allowed.empty() ? "" : ", ") + name;
+  PublishedQuantity out;
+  out.kind = q.get_string("kind");
+  // What the report's charts pick records by.
+  for (const auto& [key, field] : {std::pair<const char*, std::string PublishedQuantity::*>{"orientation", &PublishedQuantity::orientation},
+                                   {"method", &PublishedQuantity::method},
+                                   {"measure", &PublishedQuantity::measure}})
+    if (q.has(key) && q.raw(key).is_string()) out.*field = q.get_string(key);
+  if (out.kind == "simulation_rms") {
+    out.simulation = parse_simulation_selection(q);
+    return out;
   }
-  throw InputError(q.path("kind"), "unknown kind \"" + excerpt(kind) + "\"; allowed: " + allowed);
+  std::string allowed = "simulation_rms";
+  for (const auto& [name, parse] : record_kinds()) {
+    if (name == out.kind) {
+      out.evaluate = parse(q);
+      return out;
+    }
+    allowed += ", " + name;
+  }
+  throw InputError(q.path("kind"), "unknown kind \"" + excerpt(out.kind) + "\"; allowed: " + allowed);
 }
 
 std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records, const ExtraEvaluator& extra) {
@@ -400,9 +476,10 @@ std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& re
       out.push_back(o);
       continue;
     }
-    if (!rec.tolerance_rule.empty())
-      throw InputError(rec.file + ": " + rec.id + ": tolerance", "\"" + excerpt(rec.tolerance_rule) + "\" needs a quantity this verifier can range (kind simulation_rms)");
-    o.ours = evaluate_published_quantity(rec.quantity, rec.file + ": " + rec.id);
+    if (!rec.tolerance_rule.empty() || !rec.quantity.evaluate)
+      throw InputError(rec.file + ": " + rec.id + ": tolerance", "\"" + excerpt(rec.tolerance_rule) + "\" and a " + rec.quantity.kind +
+                                                                   " quantity: a ranged record (kind simulation_rms) needs the simulation verifier");
+    o.ours = rec.quantity.evaluate();
     o.difference = o.ours - rec.printed;
     o.within = std::abs(o.difference) <= rec.tolerance;
     o.ours_moved = rec.ours && !(std::abs(o.ours - *rec.ours) <= rec.ours_tolerance);

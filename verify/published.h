@@ -9,16 +9,47 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // the records are read from JSON, the outcomes written to it; their files include json.hpp
 
 namespace isu {
+
+/// What a simulation_rms record selects among its preset's results (docs/published-numbers.md):
+/// the preset, and each result field the record names.
+struct SimulationSelection {
+  std::string preset;  ///< The preset (cases/simulate/PRESET.json) to run.
+  ///@{
+  /// The result's estimator, orientation and noise, where the record names them.
+  std::optional<std::string> estimator, orientation, noise;
+  ///@}
+  ///@{
+  /// The result's K, dt_s, quantization steps, word length and step, where the record names them.
+  std::optional<double> K, dt_s, accelerometer_ft_s, gyro_rad, word_bits, step;
+  ///@}
+};
+
+/// A record's quantity, read and checked once, when the records are loaded (docs/published-numbers.md):
+/// its kind, the fields the report's charts pick records by, and the computation with its values bound.
+struct PublishedQuantity {
+  std::string kind;  ///< "T", "one_sigma", ..., "simulation_rms"
+  ///@{
+  /// Where the kind names them ("" otherwise): the orientation ("case1"), the method, the measure.
+  std::string orientation, method, measure;
+  ///@}
+  std::optional<SimulationSelection> simulation;  ///< A simulation_rms record's selection.
+  /// Recomputes the quantity with the source's conditions (Chart 6-10 spec, latitude 45 deg, Omega 15
+  /// deg/h); empty for simulation_rms, which the simulation verifier ranges.
+  std::function<double()> evaluate;
+};
+
+/// Parses a record's quantity; InputError naming `where`'s field for a malformed one.
+PublishedQuantity parse_published_quantity(const nlohmann::json& quantity, const std::string& where);
 
 /// One published number of the source and how isu holds it (docs/published-numbers.md).
 struct PublishedRecord {
   std::string file;  ///< The records file it came from.
   std::string id;  ///< Its unique id.
   std::string chart;  ///< The chart or table it is printed in.
-  nlohmann::json quantity;  ///< What to compute: the quantity query (docs/published-numbers.md), as the record gives it.
+  PublishedQuantity quantity;  ///< What to compute (docs/published-numbers.md), parsed.
   double printed = 0.0;  ///< The value as printed (reconstructed where the OCR garbled it), in the quantity's unit.
   std::string printed_text;  ///< The text as the OCR gives it.
   double tolerance = 0.0;  ///< The absolute tolerance of the comparison.
@@ -75,10 +106,6 @@ VerifyCounts count_outcomes(const std::vector<VerifyOutcome>& outcomes);
 
 /// Reads every *.json in `dir` (each {"records": [...]}), strictly.
 std::vector<PublishedRecord> load_published(const std::string& dir, const std::string& field = "published");
-
-/// Recomputes one quantity with the source's conditions (Chart 6-10 spec, latitude 45 deg,
-/// Omega 15 deg/h). Throws InputError naming the record's field for a malformed quantity.
-double evaluate_published_quantity(const nlohmann::json& quantity, const std::string& where);
 
 /// Recomputes and judges each record; `extra` for the quantities beyond the budget engine.
 std::vector<VerifyOutcome> verify_records(const std::vector<PublishedRecord>& records, const ExtraEvaluator& extra = {});

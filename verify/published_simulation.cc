@@ -65,29 +65,26 @@ const nlohmann::json& SimulationVerifier::run(const std::string& preset, const s
 }
 
 std::optional<RangeEvaluation> SimulationVerifier::operator()(const PublishedRecord& record) {
-  if (!record.quantity.is_object() || record.quantity.value("kind", "") != "simulation_rms") return std::nullopt;
+  if (!record.quantity.simulation) return std::nullopt;
   const std::string where = record.file + ": " + record.id;
-  const JsonObject q(record.quantity, where + ": quantity");
-  q.allow_only({"kind", "preset", "select"});
+  const SimulationSelection& sel = *record.quantity.simulation;
   if (record.tolerance_rule != "ten_trial_rms_99")
     throw InputError(where + ": tolerance", "a simulation_rms record takes the tolerance \"ten_trial_rms_99\"");
-  const nlohmann::json& results = run(q.get_string("preset"), where)["results"];
-  const JsonObject sel = q.child("select");
-  sel.allow_only({"estimator", "orientation", "K", "dt_s", "accelerometer_ft_s", "gyro_rad", "word_bits", "noise", "step"});
+  const nlohmann::json& results = run(sel.preset, where)["results"];
   const nlohmann::json* found = nullptr;
   int matches = 0;
   for (const auto& r : results) {
     auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
     bool ok = true;
-    if (sel.has("estimator")) ok &= r["estimator"] == sel.get_string("estimator");
-    if (sel.has("orientation")) ok &= r["orientation"] == sel.get_string("orientation");
-    if (sel.has("noise")) ok &= r["noise"] == sel.get_string("noise");
-    if (sel.has("K")) ok &= r["K"].get<double>() == sel.get_number("K");
-    if (sel.has("step")) ok &= r["step"].get<double>() == sel.get_number("step");
-    if (sel.has("dt_s")) ok &= close(r["dt_s"].get<double>(), sel.get_number("dt_s"));
-    if (sel.has("accelerometer_ft_s")) ok &= close(r["quantization"]["accelerometer_ft_s"].get<double>(), sel.get_number("accelerometer_ft_s"));
-    if (sel.has("gyro_rad")) ok &= close(r["quantization"]["gyro_rad"].get<double>(), sel.get_number("gyro_rad"));
-    if (sel.has("word_bits")) ok &= !r["word_bits"].is_null() && r["word_bits"].get<double>() == sel.get_number("word_bits");
+    if (sel.estimator) ok &= r["estimator"] == *sel.estimator;
+    if (sel.orientation) ok &= r["orientation"] == *sel.orientation;
+    if (sel.noise) ok &= r["noise"] == *sel.noise;
+    if (sel.K) ok &= r["K"].get<double>() == *sel.K;
+    if (sel.step) ok &= r["step"].get<double>() == *sel.step;
+    if (sel.dt_s) ok &= close(r["dt_s"].get<double>(), *sel.dt_s);
+    if (sel.accelerometer_ft_s) ok &= close(r["quantization"]["accelerometer_ft_s"].get<double>(), *sel.accelerometer_ft_s);
+    if (sel.gyro_rad) ok &= close(r["quantization"]["gyro_rad"].get<double>(), *sel.gyro_rad);
+    if (sel.word_bits) ok &= !r["word_bits"].is_null() && r["word_bits"].get<double>() == *sel.word_bits;
     else ok &= r["word_bits"].is_null() || results.size() == 1;
     if (ok) {
       found = &r;
@@ -95,7 +92,7 @@ std::optional<RangeEvaluation> SimulationVerifier::operator()(const PublishedRec
     }
   }
   if (matches != 1)
-    throw InputError(where + ": quantity.select", std::to_string(matches) + " results of preset \"" + q.get_string("preset") +
+    throw InputError(where + ": quantity.select", std::to_string(matches) + " results of preset \"" + sel.preset +
                                                       "\" match; the selection must name exactly one");
   std::vector<double> e;
   for (const auto& v : (*found)["per_trial_arcsec"]) e.push_back(v.get<double>());

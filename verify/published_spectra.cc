@@ -40,47 +40,55 @@ double frequency(const JsonObject& q, const std::string& key) {
 
 }  // namespace
 
-double evaluate_spectrum_piece(const JsonObject& q) {
+std::function<double()> parse_spectrum_piece(const JsonObject& q) {
   q.allow_only({"kind", "spectrum", "at_hz", "measure"});
   const PrintedSpectrum p = printed_spectrum(q);
   const double f = q.get_number("at_hz", 0.0, 1e12, "Hz");
   const std::string measure = q.get_string("measure");
+  if (measure != "coefficient" && measure != "exponent" && measure != "from_hz" && measure != "to_hz" && measure != "centre_hz")
+    throw InputError(q.path("measure"), "\"" + excerpt(measure) + "\"; allowed: coefficient, exponent, from_hz, to_hz, centre_hz");
+  const PowerLawSegment* piece = nullptr;
   for (const auto& s : p.spectrum.segments)
-    if (f >= s.f_lo_hz && f < s.f_hi_hz) {
-      if (measure == "coefficient") return s.coeff / p.unit_si;
-      if (measure == "exponent") return s.exponent;
-      if (measure == "from_hz") return s.f_lo_hz;
-      if (measure == "to_hz") return s.f_hi_hz;
-      if (measure == "centre_hz") return 0.5 * (s.f_lo_hz + s.f_hi_hz);
-      throw InputError(q.path("measure"), "\"" + excerpt(measure) + "\"; allowed: coefficient, exponent, from_hz, to_hz, centre_hz");
-    }
-  if (measure == "coefficient") return 0.0;  // beyond the last piece: no power (Table A-3 "above 10^3: 0")
-  throw InputError(q.path("at_hz"), format_number(f) + " Hz lies in no piece of " + p.spectrum.name);
+    if (!piece && f >= s.f_lo_hz && f < s.f_hi_hz) piece = &s;  // the first that holds it
+  // Beyond the last piece: no power (Table A-3 "above 10^3: 0"), and no piece to measure otherwise.
+  if (!piece && measure != "coefficient") throw InputError(q.path("at_hz"), format_number(f) + " Hz lies in no piece of " + p.spectrum.name);
+  const PowerLawSegment s = piece ? *piece : PowerLawSegment{};
+  const double unit_si = p.unit_si;
+  const bool found = piece != nullptr;
+  return [s, unit_si, found, measure] {
+    if (measure == "coefficient") return found ? s.coeff / unit_si : 0.0;
+    if (measure == "exponent") return s.exponent;
+    if (measure == "from_hz") return s.f_lo_hz;
+    if (measure == "to_hz") return s.f_hi_hz;
+    return 0.5 * (s.f_lo_hz + s.f_hi_hz);
+  };
 }
 
-double evaluate_spectrum_rms(const JsonObject& q) {
+std::function<double()> parse_spectrum_rms(const JsonObject& q) {
   q.allow_only({"kind", "spectrum", "from_hz", "to_hz", "sensor_bandwidth_hz"});
   const PrintedSpectrum p = printed_spectrum(q);
   const double a = frequency(q, "from_hz"), b = frequency(q, "to_hz");
   if (!(b > a)) throw InputError(q.path("to_hz"), "must lie above from_hz");
   const double bw = q.has("sensor_bandwidth_hz") ? q.get_number("sensor_bandwidth_hz", 1e-6, 1e9, "Hz") : 0.0;
-  if (bw == 0.0) return std::sqrt(p.spectrum.integral(a, b) / p.unit_si);
-  // With a first-order sensor loop: P / (1 + (f/bw)^2), piece by piece (each smooth inside).
-  auto integrand = [&](double f) { return p.spectrum(f) / (1.0 + (f / bw) * (f / bw)); };
-  std::vector<double> edges = {a};
-  for (const double e : p.spectrum.breakpoints())
-    if (e > a && e < b) edges.push_back(e);
-  double total = 0.0;
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const double lo = edges[i], hi = i + 1 < edges.size() ? edges[i + 1] : b;
-    if (std::isinf(hi)) {
-      boost::math::quadrature::exp_sinh<double> tail;
-      total += tail.integrate([&](double x) { return integrand(lo + x); }, 0.0, kInf);
-    } else {
-      total += boost::math::quadrature::gauss_kronrod<double, 61>::integrate(integrand, lo, hi, 15, 1e-12);
+  return [p, a, b, bw] {
+    if (bw == 0.0) return std::sqrt(p.spectrum.integral(a, b) / p.unit_si);
+    // With a first-order sensor loop: P / (1 + (f/bw)^2), piece by piece (each smooth inside).
+    auto integrand = [&](double f) { return p.spectrum(f) / (1.0 + (f / bw) * (f / bw)); };
+    std::vector<double> edges = {a};
+    for (const double e : p.spectrum.breakpoints())
+      if (e > a && e < b) edges.push_back(e);
+    double total = 0.0;
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const double lo = edges[i], hi = i + 1 < edges.size() ? edges[i + 1] : b;
+      if (std::isinf(hi)) {
+        boost::math::quadrature::exp_sinh<double> tail;
+        total += tail.integrate([&](double x) { return integrand(lo + x); }, 0.0, kInf);
+      } else {
+        total += boost::math::quadrature::gauss_kronrod<double, 61>::integrate(integrand, lo, hi, 15, 1e-12);
+      }
     }
-  }
-  return std::sqrt(total / p.unit_si);
+    return std::sqrt(total / p.unit_si);
+  };
 }
 
 Spectrum spectrum_from_flat_pieces(const JsonObject& q, const std::string& key, double unit_si) {

@@ -9,13 +9,18 @@
 //     Model 2) in arcsec^2/Hz.
 //   spectrum_rms: {spectrum, from_hz, to_hz (a number or "inf"), sensor_bandwidth_hz (optional,
 //     a first-order loop)}: the rms of the spectrum over the band, in the table's unit's root.
+#include <functional>
+
 #include "models/json_fields.h"
 #include "models/spectrum.h"
 
 namespace isu {
 
-double evaluate_spectrum_piece(const JsonObject& q);
-double evaluate_spectrum_rms(const JsonObject& q);
+/// The records' parsers (verify/published.h): each checks its fields and gives the computation.
+///@{
+std::function<double()> parse_spectrum_piece(const JsonObject& q);
+std::function<double()> parse_spectrum_rms(const JsonObject& q);
+///@}
 
 // A replacement for one of the source's spectra given in a record: [[from_hz, to_hz, level], ...]
 // of flat pieces in the table's unit (the alternative readings of a garbled table).
