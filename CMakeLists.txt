@@ -30,6 +30,13 @@ if(ISU_SANITIZE OR ISU_FUZZ)
   # 16-byte-aligned blocks on x86-64, as glibc's does.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
+if(ISU_SANITIZE)
+  # The sanitizer suite starts thousands of processes (each test, each command a test runs, the
+  # hostile suite's 724 cases), and an instrumented position-independent executable of 200 MB spends
+  # half its start in the dynamic loader's relocations: 0.30 s against 0.16 s linked -no-pie for a
+  # budget. Only the sanitizer build's executables; the shipped build stays position-independent.
+  add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
+endif()
 if(ISU_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()

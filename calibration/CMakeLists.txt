@@ -30,13 +30,6 @@ add_library(isu_calibration
   noise_option.cc
 )
 add_library(isu::calibration ALIAS isu_calibration)
-# The plan design's linear algebra is most of the sanitizer suite's time (every report designs four
-# plans, the hostile suite a hundred): under the sanitizers its files are built at -O2, still fully
-# instrumented, so that the suite's minutes go to the checks and not to unoptimised Eigen kernels.
-if(ISU_SANITIZE)
-  set_source_files_properties(plan_information.cc plan_design.cc plan_design_evaluation.cc plan_design_points.cc
-                              plan_design_relaxation.cc plan_design_rounding.cc PROPERTIES COMPILE_OPTIONS -O2)
-endif()
 target_link_libraries(isu_calibration PUBLIC isu::budget isu::caltime isu::imu_log isu::models PRIVATE $<BUILD_INTERFACE:isu_ceres_jet> ${CMAKE_DL_LIBS} isu_warnings)
 # Where solver_module.cc looks for the module besides $ISU_SOLVER_MODULE: beside the program or
 # library that holds it (PREFIX/lib/isu, PREFIX/LIBDIR/isu), never a path of this build.

@@ -201,7 +201,8 @@ std::vector<WeakParameter> weakly_determined(const LeastSquaresCovariance& c, co
                                              double weak_ratio) {
   std::vector<WeakParameter> out;
   const Eigen::Index p = c.used.rows();
-  const double smin = c.singular_values[p - 1], smax = c.singular_values[0];
+  // The free parameters' singular values (fewer than p when some are held).
+  const double smin = c.singular_values[c.singular_values.size() - 1], smax = c.singular_values[0];
   for (Eigen::Index i = 0; i < p; ++i) {
     if (c.held.size() == std::size_t(p) && c.held[std::size_t(i)]) continue;
     WeakParameter w;
