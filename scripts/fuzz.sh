@@ -8,8 +8,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ISU_EXTRA_PACKAGES="clang-14 libclang-rt-14-dev" ./scripts/install-packages.sh
 seconds="${FUZZ_SECONDS:-60}"
-cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DISU_FUZZ=ON \
-  -DISU_BUILD_TESTS=OFF -DISU_BUILD_BENCHMARKS=OFF
+# OSS-Fuzz's flags: -O1 with line tables (quicker to build than -O2 -g, and the stacks still read).
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DISU_FUZZ=ON -DISU_BUILD_TESTS=OFF -DISU_BUILD_BENCHMARKS=OFF
 readers=(spec orientation plan readings spectra caltime_plan sim_config published set merge noise_yaml imu_log catalogue weights)
 cmake --build build-fuzz -j "$(nproc)" --target "${readers[@]/#/fuzz_}"
 

@@ -53,7 +53,7 @@ BASE = {
     "navigate": "--duration 10",
     "allocate": "--target case1.gyrocompass.azimuth=1mrad",
     "caltime": "--sensor gyro --axis vertical",
-    "design-plan": "--target gyro.bias=0.05deg/h --compare none",
+    "design-plan": "--target gyro.bias=0.05deg/h --compare none --dwell-times 60s",  # one dwell: half the design's time
     "simulate": "--trials 10",
     "simulate-calibration": "--plan {plans}/small-bias-scale-misalignment.json --out {tmp}/r.json",
     "allan": "--log {tmp}/still.txt",
@@ -314,7 +314,12 @@ def run_case(tmp, cmd, opt, value):
         args = [ISU] + opt.format(tmp=tmp, cases=CASES).split()
     else:
         base = "" if opt == "--log" else BASE[cmd].format(tmp=tmp, plans=os.path.join(CASES, "plans"))
-        args = [ISU] + cmd.format(tmp=tmp).split() + (base.split() if base else [])
+        base_args = base.split() if base else []
+        # The case's own option replaces the base's (every base option takes one value).
+        if opt in base_args:
+            i = base_args.index(opt)
+            del base_args[i:i + 2]
+        args = [ISU] + cmd.format(tmp=tmp).split() + base_args
         if opt is not None:
             args.append(opt)
             if value is not None:
