@@ -24,10 +24,16 @@ nlohmann::json coefficient_sigmas(const Eigen::VectorXd& sigma, const std::vecto
 
 }  // namespace
 
-PlanComparison compare_plan(const std::string& file, const DesignOptions& o, const std::string& field) {
+std::vector<ComparedPlan> load_compared_plans(const std::vector<std::string>& files, const std::string& field) {
+  std::vector<ComparedPlan> out;
+  for (const auto& f : files) out.push_back({f, load_calibration_plan(f, field)});
+  return out;
+}
+
+PlanComparison compare_plan(const ComparedPlan& compared, const DesignOptions& o) {
   PlanComparison c;
-  c.file = file;
-  const CalibrationPlan plan = load_calibration_plan(file, field);
+  c.file = compared.file;
+  const CalibrationPlan& plan = compared.plan;
   c.name = plan.name;
   c.total_time_s = plan_table_time_s(plan, o.table);
   std::vector<int> unobserved;
@@ -56,8 +62,7 @@ std::vector<std::string> plan_files(const std::string& dir) {
 }
 
 PlanDesignReportInputs plan_design_report_inputs(const DesignOptions& o, const DesignResult& r, const NoiseOption& noise,
-                                                 double alignment_time_s, const std::vector<std::string>& compare_files,
-                                                 const std::string& compare_field) {
+                                                 double alignment_time_s, const std::vector<ComparedPlan>& compared) {
   PlanDesignReportInputs in;
   in.alignment_time_s = alignment_time_s;
   // A budget target is the calibration part of an alignment; over the alignment's own data time
@@ -66,7 +71,7 @@ PlanDesignReportInputs plan_design_report_inputs(const DesignOptions& o, const D
   for (std::size_t k = 0; k < o.targets.size(); ++k)
     in.alignment.push_back(
         alignment_parts(o.targets[k], r.targets[k].predicted * o.targets[k].unit_si, o.spec, o.earth, laboratory, alignment_time_s));
-  for (const auto& f : compare_files) in.comparisons.push_back(compare_plan(f, o, compare_field));
+  for (const auto& c : compared) in.comparisons.push_back(compare_plan(c, o));
   in.noise = noise;
   return in;
 }

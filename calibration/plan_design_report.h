@@ -30,8 +30,16 @@ struct PlanComparison {
   std::vector<bool> estimated;                   ///< by the plan, less those it does not observe
 };
 
-/// The plan in `file` under the design's spec, noise and quantization, against its targets.
-PlanComparison compare_plan(const std::string& file, const DesignOptions& options, const std::string& field = "--compare");
+/// A plan to compare with, read once (before the design, so that a bad file is refused first).
+struct ComparedPlan {
+  std::string file;  ///< Where it was read from.
+  CalibrationPlan plan;  ///< The plan.
+};
+/// The plans of `files`, each read strictly; InputError naming `field`.
+std::vector<ComparedPlan> load_compared_plans(const std::vector<std::string>& files, const std::string& field = "--compare");
+
+/// The plan under the design's spec, noise and quantization, against its targets.
+PlanComparison compare_plan(const ComparedPlan& plan, const DesignOptions& options);
 
 /// Every plan (*.json) of a folder, sorted by name: the shipped plans for `cases_dir("plans")`.
 std::vector<std::string> plan_files(const std::string& dir);
@@ -45,13 +53,11 @@ struct PlanDesignReportInputs {
 };
 
 /// What the report adds to a design: each budget target's alignment parts over `alignment_time_s` in
-/// the noise option's laboratory (spec noise: its own; else the source's), every plan of
-/// `compare_files` predicted under the design's options, and the noise option's description.
-/// `compare_field` names the compared plans in messages (the laboratory was checked when the noise
-/// option was read).
+/// the noise option's laboratory (spec noise: its own; else the source's), every plan of `compared`
+/// predicted under the design's options, and the noise option's description (the laboratory was
+/// checked when the noise option was read).
 PlanDesignReportInputs plan_design_report_inputs(const DesignOptions& options, const DesignResult& result, const NoiseOption& noise,
-                                                 double alignment_time_s, const std::vector<std::string>& compare_files,
-                                                 const std::string& compare_field = "--compare");
+                                                 double alignment_time_s, const std::vector<ComparedPlan>& compared);
 
 /// The isu.plan-design/1 document.
 nlohmann::json plan_design_report_json(const DesignOptions& options, const DesignResult& result, const PlanDesignReportInputs& in);

@@ -240,6 +240,31 @@ HoldChoice next_to_hold(const std::vector<int>& undetermined, const LeastSquares
   return c;
 }
 
+// One round of a triad's fit (accelerometers or gyros), with what is held so far: the covariance when
+// nothing more is to be held, or nullopt after holding the next parameter at the prior in `start`,
+// the next round's start. Without a prior, a parameter the log cannot see is refused here.
+// `full_scale`: what one g reads, for the accelerometer biases' physical scale (0 for the gyros).
+struct TriadRound {
+  const std::vector<std::string>& names;
+  const char* what;  // "accelerometer", "gyro"
+  bool accel, counts;
+  double full_scale;
+};
+std::optional<LeastSquaresCovariance> covariance_or_hold(const TriadRound& t, const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                                                         const Eigen::MatrixXd& Sigma, const std::array<double, 9>& p,
+                                                         const TablelessOptions& o, Holding& holding, std::array<double, 9>& start) {
+  const std::vector<int> unseen = undetermined_parameters(J, holding.mask());
+  std::optional<LeastSquaresCovariance> cov;
+  if (unseen.empty() || !o.prior) cov = least_squares_covariance_holding(J, r, Sigma, o.sigma_from, t.names, t.what, holding.mask(), holding.variance);
+  const Eigen::VectorXd est = Eigen::Map<const Eigen::VectorXd>(p.data(), 9);
+  const HoldChoice next = next_to_hold(unseen, cov ? &*cov : nullptr, parameter_scales(t.names, est, p.data() + (t.accel ? 3 : 6), t.full_scale),
+                                       t.names, p.data(), t.accel, t.counts, o);
+  if (next.index < 0) return cov;
+  start = p;
+  holding.hold(next.index, t.names, start, t.accel, t.counts, *o.prior, next.sigma_from_log, next.reason);
+  return std::nullopt;
+}
+
 // The triad's covariance fields from a least-squares covariance.
 void take_covariance(const LeastSquaresCovariance& c, TriadCalibration& t) {
   t.covariance = c.used;
@@ -434,39 +459,32 @@ AccelStep calibrate_accelerometer_triad(const ImuLog& log, const std::vector<Sta
   res.accel.units = {"rad", "rad", "rad", "m/s^2 per " + araw, "m/s^2 per " + araw, "m/s^2 per " + araw, araw, araw, araw};
   const std::size_t m_iv = iv.size();
   const double sample_time = log.sample_time_s();
+  // The noise of each interval's mean on each channel, from its own scatter (the fit does not change it).
+  a.mean_var.resize(m_iv);
+  for (std::size_t k = 0; k < m_iv; ++k) a.mean_var[k] = mean_variance(log.accel, iv[k], log.accel_counts, sample_time);
   Holding holding;
+  const TriadRound round{res.accel.names, "accelerometer", true, log.accel_counts, g};
   // Each round fits with what is held so far; with a prior, a parameter the log cannot see (or sees
   // worse than the prior) is held and the rest fitted again.
   for (;;) {
     const double* pa = a.fit.p.data();
     a.M = accel_triad_matrix(pa);
-    // Each interval's |a| - g has the noise of its mean: u^T M Sigma_mean M^T u, from its own scatter.
+    // Each interval's |a| - g has the noise of its mean: u^T M Sigma_mean M^T u.
     a.noise_var = Eigen::VectorXd::Zero(Eigen::Index(m_iv));
     a.units.resize(m_iv);
-    a.mean_var.resize(m_iv);
     for (std::size_t k = 0; k < m_iv; ++k) {
       a.units[k] = calibrated_accel(pa, iv[k].accel_mean).normalized();
-      a.mean_var[k] = mean_variance(log.accel, iv[k], log.accel_counts, sample_time);
       const Vec3 mu = a.M.transpose() * a.units[k];
       a.noise_var[Eigen::Index(k)] = mu.cwiseProduct(mu).dot(a.mean_var[k]);
     }
     Eigen::MatrixXd J;
     Eigen::VectorXd r;
     gravity_jacobian(iv, g, pa, J, r);
-    const std::vector<int> unseen = undetermined_parameters(J, holding.mask());
-    std::optional<LeastSquaresCovariance> cov;
-    if (unseen.empty() || !o.prior)
-      cov = least_squares_covariance_holding(J, r, Eigen::MatrixXd(a.noise_var.asDiagonal()), o.sigma_from, res.accel.names, "accelerometer",
-                                             holding.mask(), holding.variance);
-    const Eigen::VectorXd est = Eigen::Map<const Eigen::VectorXd>(pa, 9);
-    const HoldChoice next = next_to_hold(unseen, cov ? &*cov : nullptr, parameter_scales(res.accel.names, est, pa + 3, g), res.accel.names, pa,
-                                         true, log.accel_counts, o);
-    if (next.index < 0) {
+    std::array<double, 9> start;
+    if (auto cov = covariance_or_hold(round, J, r, Eigen::MatrixXd(a.noise_var.asDiagonal()), a.fit.p, o, holding, start)) {
       a.cov = std::move(*cov);
       break;
     }
-    std::array<double, 9> start = a.fit.p;
-    holding.hold(next.index, res.accel.names, start, true, log.accel_counts, *o.prior, next.sigma_from_log, next.reason);
     a.fit = fit_accelerometers(iv, g, o.max_iterations, &start, holding.held);
   }
   res.accel.held_at_prior = holding.list;
@@ -867,23 +885,14 @@ TablelessResult calibrate_from_intervals(const ImuLog& log, StaticDetection dete
   int iterations = 0, passes = 0;
   std::optional<GyroResidualNoise> noise;
   std::optional<LeastSquaresCovariance> gyro_cov;
+  const TriadRound round{gyro_names, "gyro", false, log.gyro_counts, 0.0};
   // As the accelerometers' (calibrate_accelerometer_triad): rounds that hold what the log cannot see.
-  for (;;) {
+  while (!gyro_cov) {
     gfit = fit_gyro_directions(log, mv.motions, bg, start, o.max_iterations, holding.held);
     iterations += gfit.iterations;
     passes += gfit.passes;
     noise = gyro_residual_noise(log, iv, rest_index, a, mv, gfit, gyro_triad_matrix(gfit.p.data()), bg, res.accel.covariance);
-    const std::vector<int> unseen = undetermined_parameters(noise->Jg, holding.mask());
-    gyro_cov.reset();
-    if (unseen.empty() || !o.prior)
-      gyro_cov = least_squares_covariance_holding(noise->Jg, noise->r, noise->Sigma, o.sigma_from, gyro_names, "gyro", holding.mask(),
-                                                  holding.variance);
-    const Eigen::VectorXd est = Eigen::Map<const Eigen::VectorXd>(gfit.p.data(), 9);
-    const HoldChoice next = next_to_hold(unseen, gyro_cov ? &*gyro_cov : nullptr, parameter_scales(gyro_names, est, gfit.p.data() + 6, 0.0),
-                                         gyro_names, gfit.p.data(), false, log.gyro_counts, o);
-    if (next.index < 0) break;
-    start = gfit.p;
-    holding.hold(next.index, gyro_names, start, false, log.gyro_counts, *o.prior, next.sigma_from_log, next.reason);
+    gyro_cov = covariance_or_hold(round, noise->Jg, noise->r, noise->Sigma, gfit.p, o, holding, start);
   }
   res.gyro.held_at_prior = holding.list;
   const std::array<double, 9> pg = gfit.p;

@@ -125,6 +125,9 @@ TriadTerms triad_terms(const TablelessResult& r, const Mounting& m, const std::s
 }
 
 void name_design_targets(TablelessResult& r, const Mounting& m, const std::string& prior_field) {
+  // Nothing to name is the usual case: the mapping's differences are not worth computing then.
+  if (r.accel.weakly_determined.empty() && r.accel.held_at_prior.empty() && r.gyro.weakly_determined.empty() && r.gyro.held_at_prior.empty())
+    return;
   const TriadTerms t = triad_terms(r, m, prior_field);
   std::vector<bool> taken(t.index.size(), false);
   for (TriadCalibration* triad : {&r.accel, &r.gyro}) {

@@ -111,11 +111,11 @@ int design_plan_command(int argc, char** argv) {
   const std::string compare = args.value_or("compare", "plans");
   if (compare == "plans") compare_files = plan_files(cases_dir("plans"));
   else if (compare != "none") compare_files = split_commas(compare);
-  for (const auto& f : compare_files) load_calibration_plan(f, "--compare");
+  const std::vector<ComparedPlan> compared = load_compared_plans(compare_files, "--compare");
 
   const DesignResult r = design_plan(o);
 
-  const PlanDesignReportInputs in = plan_design_report_inputs(o, r, noise, alignment_s, compare_files);
+  const PlanDesignReportInputs in = plan_design_report_inputs(o, r, noise, alignment_s, compared);
   const nlohmann::json report = plan_design_report_json(o, r, in);
   const std::vector<PlanComparison>& comparisons = in.comparisons;
   const std::vector<std::optional<AlignmentParts>>& alignment = in.alignment;

@@ -655,13 +655,13 @@ py::object py_design_plan(const py::object& target, const py::object& budget_tar
   std::vector<std::string> files;
   if (compare.is_none() || (py::isinstance<py::str>(compare) && compare.cast<std::string>() == "plans")) files = plan_files(cases_dir("plans"));
   else if (!(py::isinstance<py::str>(compare) && compare.cast<std::string>() == "none")) files = words(compare, "compare");
-  for (const auto& f : files) load_calibration_plan(f, "compare");  // read before the design, which takes the time
+  const std::vector<ComparedPlan> compared = load_compared_plans(files, "compare");  // read before the design, which takes the time
   DesignResult r;
   PlanDesignReportInputs in;
   {
     py::gil_scoped_release release;
     r = design_plan(o);
-    in = plan_design_report_inputs(o, r, n, alignment_time_s, files, "compare");
+    in = plan_design_report_inputs(o, r, n, alignment_time_s, compared);
   }
   nlohmann::json j = plan_design_report_json(o, r, in);
   require_finite(j);

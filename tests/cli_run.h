@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <fstream>
@@ -44,13 +45,12 @@ inline CommandRun run_shell(const std::string& command) {
   return r;
 }
 
-// Today's date (UTC), YYYY-MM-DD: what a report's title page says.
+// Today's date (UTC), YYYY-MM-DD: what a report's title page says. Computed here the C++20 calendar's
+// way, not as the engine does (gmtime and strftime), so that the test is an independent reference.
 inline std::string today_utc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
+  const std::chrono::year_month_day d{std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now())};
   char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+  std::snprintf(buf, sizeof buf, "%04d-%02u-%02u", int(d.year()), unsigned(d.month()), unsigned(d.day()));
   return buf;
 }
 
